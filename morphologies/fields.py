@@ -81,11 +81,11 @@ def padded_model(template: Template) -> PaddedModel:
 
 
 def _nq(t):
-    return {mujoco.mjtJoint.mjJNT_FREE: 7, mujoco.mjtJoint.mjJNT_BALL: 4}.get(t, 1)
+    return {int(mujoco.mjtJoint.mjJNT_FREE): 7, int(mujoco.mjtJoint.mjJNT_BALL): 4}.get(int(t), 1)
 
 
 def _nv(t):
-    return {mujoco.mjtJoint.mjJNT_FREE: 6, mujoco.mjtJoint.mjJNT_BALL: 3}.get(t, 1)
+    return {int(mujoco.mjtJoint.mjJNT_FREE): 6, int(mujoco.mjtJoint.mjJNT_BALL): 3}.get(int(t), 1)
 
 
 def mjx_model(template: Template) -> mjx.Model:
@@ -95,7 +95,8 @@ def mjx_model(template: Template) -> mjx.Model:
 
 @functools.lru_cache(maxsize=None)
 def _mjx_model(template: Template, x64: bool) -> mjx.Model:
-    return mjx.put_model(padded_model(template).mj_model)
+    with jax.ensure_compile_time_eval():  # concrete arrays even when first called while tracing
+        return mjx.put_model(padded_model(template).mj_model)
 
 
 def to_model_fields(template: Template, morph: Morphology) -> dict:

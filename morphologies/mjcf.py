@@ -32,10 +32,11 @@ def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool
     ``padded=True``: every template node (absent ones too, with their clone geometry), bodies "node<i>" in
     template order, so MuJoCo body id = node + 1. This is the model MJX batches over.
     """
-    if morph is None:
-        morph = template.initial_morphology()
-    theta = np.asarray(morph.theta, np.float64)
-    exists = np.asarray(morph.exists)
+    if morph is None and padded:  # plain numpy: this also runs while a jitted caller is being traced
+        theta = np.asarray(template.theta0, np.float64)
+    else:
+        morph = template.initial_morphology() if morph is None else morph
+        theta = np.asarray(morph.theta, np.float64)
     # the sin mapping of physical_params, in float64 numpy for an exact export
     u = np.sin(theta * (np.pi / 2))
     params = template.attr_lo + (u + 1.0) * (template.attr_hi - template.attr_lo) / 2
@@ -138,3 +139,33 @@ def _root_joints(template: Template) -> list:
     if kind == "ant":
         return [f'<joint name="0_joint" type="free" armature="0" damping="0" limited="false"/>']
     raise ValueError(f"unknown body kind {kind!r}")
+
+
+class ConcreteBody:
+    """A morphology compiled on its own (only existing nodes) plus the template-node -> MuJoCo id maps.
+
+    ``body``, ``geom``, ``qpos``, ``dof``, ``actuator``: int arrays [N], -1 for absent nodes (and for the root's
+    hinge/motor entries, which it does not have). The reference for padded-vs-concrete tests and the CPU path.
+    """
+
+    def __init__(self, template: Template, morph: Morphology):
+        import mujoco
+
+        self.template = template
+        self.xml = to_mjcf(template, morph)
+        self.model = mujoco.MjModel.from_xml_string(self.xml)
+        names = body_names(template, morph)
+        n = template.num_nodes
+        self.body, self.geom, self.qpos, self.dof, self.actuator = (-np.ones(n, np.int32) for _ in range(5))
+        obj = mujoco.mjtObj
+        for i, name in enumerate(names):
+            if name is None:
+                continue
+            self.body[i] = mujoco.mj_name2id(self.model, obj.mjOBJ_BODY, name)
+            self.geom[i] = mujoco.mj_name2id(self.model, obj.mjOBJ_GEOM, name + "_geom")
+            if i > 0:
+                j = mujoco.mj_name2id(self.model, obj.mjOBJ_JOINT, name + "_joint")
+                self.qpos[i] = self.model.jnt_qposadr[j]
+                self.dof[i] = self.model.jnt_dofadr[j]
+                self.actuator[i] = mujoco.mj_name2id(self.model, obj.mjOBJ_ACTUATOR, name + "_joint")
+        self.names = names

@@ -59,8 +59,11 @@ class Physics:
     floor: str = "plane"  # "plane" (colliding), "none" (swimmer's non-colliding plane), "terrain"
     floor_friction: tuple | None = None
     floor_z: float = 0.0
-    solver_iterations: int = 100
-    ls_iterations: int = 50
+    # MuJoCo's defaults are 100 / 50 with early exit at tolerance 1e-8, which float32 MJX rarely reaches, so
+    # batched MJX would always run all 100. Newton converges in a few iterations: 10 changes a 50-step crawler
+    # rollout by < 1e-4 m against 100 (measured) at 2.6x the speed.
+    solver_iterations: int = 10
+    ls_iterations: int = 10
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

@@ -1,0 +1,303 @@
+"""BodyGen's MoSAT policy and critic: six separate TransformerSimple sub-networks (spec/algorithm.md §3-4).
+
+Leader θ_L = {"skeleton", "attribute"} policies, follower θ_F = {"control"} policy, critic = one sub-network per
+stage. No parameters are shared between any two of them (§4), so leader log-probs depend on θ_L only and follower
+log-probs on θ_F only. Everything works on batches with any leading shape: nodes [..., N, D], node_mask [..., N],
+body_index [..., N]; padded nodes (node_mask False) may hold anything, they never change a real node's output.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from typing import Any
+
+import flax.linen as nn
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, ObsSpec, Observation
+
+STAGES = (SKELETON, ATTRIBUTE, CONTROL)
+STAGE_NAMES = ("skeleton", "attribute", "control")  # keys of the parameter pytrees, by stage id
+HIDDEN, NUM_BLOCKS, FFN_DIM, MAX_INDEX = 64, 3, 256, 256  # §3.2
+NUM_SKELETON_OPS = 3  # no-op, add child, remove (§1)
+ATTRIBUTE_LOG_STD_INIT = -2.3  # §3.3
+CRITIC_HIDDEN = (512, 256)  # §3.4
+_HALF_LOG_2PI = 0.5 * math.log(2.0 * math.pi)
+
+
+def _uniform(bound: float):
+    return lambda key, shape, dtype: jax.random.uniform(key, shape, dtype, -bound, bound)
+
+
+class Linear(nn.Module):
+    """torch.nn.Linear with PyTorch's default init: weight and bias ~ U(±1/√fan_in) (§3.6).
+
+    ``head=True`` is the rescaled output head of §3.3-3.4: the default weight ×0.1 and a zero bias.
+    """
+
+    features: int
+    head: bool = False
+    param_dtype: Any = jnp.float32
+
+    @nn.compact
+    def __call__(self, x):
+        fan_in = x.shape[-1]
+        bound = 1.0 / math.sqrt(fan_in)
+        w = self.param("kernel", _uniform(bound * (0.1 if self.head else 1.0)), (fan_in, self.features),
+                       self.param_dtype)
+        b = self.param("bias", nn.initializers.zeros if self.head else _uniform(bound), (self.features,),
+                       self.param_dtype)
+        return x @ w + b
+
+
+class Block(nn.Module):
+    """Pre-LN block (§3.2): h += Attn(LN1(h)); h += FFN(LN2(h)).
+
+    Attn: one head of width 64, q/k/v Linear(64→64), softmax(q·kᵀ/√64) over real keys only, output = weights·v,
+    no output projection. FFN: Linear(64→256) → SiLU → Linear(256→64). LayerNorm eps 1e-5, affine.
+    """
+
+    param_dtype: Any = jnp.float32
+
+    @nn.compact
+    def __call__(self, h, node_mask):
+        dense = functools.partial(Linear, param_dtype=self.param_dtype)
+        norm = functools.partial(nn.LayerNorm, epsilon=1e-5, use_fast_variance=False, param_dtype=self.param_dtype)
+        y = norm(name="ln1")(h)
+        q, k, v = (dense(HIDDEN, name=n)(y) for n in ("query", "key", "value"))
+        scores = jnp.einsum("...qd,...kd->...qk", q, k) / math.sqrt(HIDDEN)
+        # Key-padding mask with a finite floor: padded keys get weight exactly 0, and a row with no real key
+        # (never the case for a real graph, whose root is real) stays finite instead of becoming NaN.
+        scores = jnp.where(node_mask[..., None, :], scores, jnp.finfo(scores.dtype).min)
+        h = h + jnp.einsum("...qk,...kd->...qd", jax.nn.softmax(scores, axis=-1), v)
+        y = norm(name="ln2")(h)
+        return h + dense(HIDDEN, name="ffn_out")(nn.silu(dense(FFN_DIM, name="ffn_in")(y)))
+
+
+class TransformerSimple(nn.Module):
+    """BodyGen's TransformerSimple (§3.2): per-node Linear(in→64) + Embedding(256, 64)[body_index], 3 pre-LN blocks,
+    no final LayerNorm. Returns [..., N, 64]; rows of padded nodes are computed and meaningless."""
+
+    param_dtype: Any = jnp.float32
+
+    @nn.compact
+    def __call__(self, x, node_mask, body_index):
+        x = jnp.where(node_mask[..., None], x, 0)  # padded rows are content-free: garbage (even NaN) cannot leak
+        body_index = jnp.where(node_mask, body_index, 0)
+        h = Linear(HIDDEN, param_dtype=self.param_dtype, name="input_proj")(x)
+        h = h + nn.Embed(MAX_INDEX, HIDDEN, embedding_init=nn.initializers.normal(1.0),
+                         param_dtype=self.param_dtype, name="index_embed")(body_index)
+        for i in range(NUM_BLOCKS):
+            h = Block(self.param_dtype, name=f"block_{i}")(h, node_mask)
+        return h
+
+
+class Policy(nn.Module):
+    """One stage's policy (§3.1, §3.3): TransformerSimple on the node-row ``columns`` (None = full row) + a per-node
+    Linear head; with ``log_std_shape`` it also returns a learnable state-independent log-std."""
+
+    columns: tuple | None
+    features: int
+    head_name: str
+    mean_head: bool = False  # True: ×0.1 weight, zero bias (the Gaussian mean heads)
+    log_std_shape: tuple | None = None
+    log_std_init: float = 0.0
+    param_dtype: Any = jnp.float32
+
+    @nn.compact
+    def __call__(self, nodes, node_mask, body_index):
+        x = nodes if self.columns is None else nodes[..., np.asarray(self.columns)]
+        h = TransformerSimple(self.param_dtype, name="transformer")(x, node_mask, body_index)
+        out = Linear(self.features, head=self.mean_head, param_dtype=self.param_dtype, name=self.head_name)(h)
+        if self.log_std_shape is None:
+            return out
+        return out, self.param("action_log_std", nn.initializers.constant(self.log_std_init), self.log_std_shape,
+                               self.param_dtype)
+
+
+class Critic(nn.Module):
+    """One stage's critic (§3.4): TransformerSimple(full row) → Linear(64→512) → tanh → Linear(512→256) → tanh →
+    Linear(256→1) (×0.1 head). The state value is the output at node 0, the root; returns [...]."""
+
+    param_dtype: Any = jnp.float32
+
+    @nn.compact
+    def __call__(self, nodes, node_mask, body_index):
+        h = TransformerSimple(self.param_dtype, name="transformer")(nodes, node_mask, body_index)[..., 0, :]
+        for i, width in enumerate(CRITIC_HIDDEN):  # the MLP is per node, so only the root's row is needed
+            h = jnp.tanh(Linear(width, param_dtype=self.param_dtype, name=f"mlp_{i}")(h))
+        return Linear(1, head=True, param_dtype=self.param_dtype, name="value_head")(h)[..., 0]
+
+
+@dataclasses.dataclass(frozen=True)
+class Networks:
+    """The flax modules (static, hashable: close over it or pass it as a static jit argument)."""
+
+    obs_spec: ObsSpec
+    skeleton: Policy
+    attribute: Policy
+    control: Policy
+    critic: Critic  # one architecture, three parameter sets (critic_params[stage name])
+    dtype: Any
+
+
+def make_networks(obs_spec: ObsSpec, control_log_std_init: float, param_dtype: Any = None) -> Networks:
+    """Build the six sub-networks of §3.1. ``control_log_std_init`` is task dependent (0.0 or -0.5, §3.3);
+    ``param_dtype`` defaults to float32, or float64 when jax_enable_x64 is on (the reference runs in float64)."""
+    dtype = jnp.dtype(jax.dtypes.canonicalize_dtype(jnp.float64) if param_dtype is None else param_dtype)
+    design = tuple(obs_spec.design_columns)
+    return Networks(
+        obs_spec=obs_spec,
+        skeleton=Policy(design, NUM_SKELETON_OPS, "action_logits", param_dtype=dtype),
+        attribute=Policy(design, obs_spec.design_dim, "action_mean", mean_head=True,
+                         log_std_shape=(obs_spec.design_dim,), log_std_init=ATTRIBUTE_LOG_STD_INIT, param_dtype=dtype),
+        control=Policy(None, 1, "action_mean", mean_head=True, log_std_shape=(),
+                       log_std_init=float(control_log_std_init), param_dtype=dtype),
+        critic=Critic(dtype),
+        dtype=dtype,
+    )
+
+
+def init_params(networks: Networks, key: jax.Array) -> tuple[dict, dict, dict]:
+    """(leader_params {"skeleton", "attribute"}, follower_params {"control"}, critic_params {"skeleton",
+    "attribute", "control"}) at the PyTorch-default initialisation of §3.6. Jittable, but XLA inlines one
+    threefry per parameter tensor, so a jitted init compiles slowly on CPU (~30 s on a busy 2-core box)."""
+    n, d = networks.obs_spec.num_nodes, networks.obs_spec.feature_dim
+    dummy = (jnp.zeros((1, n, d), networks.dtype), jnp.ones((1, n), bool), jnp.zeros((1, n), jnp.int32))
+    keys = jax.random.split(key, 6)
+    init = lambda module, k: module.init(k, *dummy)["params"]
+    leader = {"skeleton": init(networks.skeleton, keys[0]), "attribute": init(networks.attribute, keys[1])}
+    follower = {"control": init(networks.control, keys[2])}
+    critics = jax.vmap(lambda k: init(networks.critic, k))(keys[3:])  # same architecture: one traced init
+    critic = {name: jax.tree.map(lambda x: x[i], critics) for i, name in enumerate(STAGE_NAMES)}
+    return leader, follower, critic
+
+
+# ---- policy heads (§3.3) -------------------------------------------------------------------------------------
+
+def skeleton_logits(networks: Networks, leader_params, nodes, node_mask, body_index) -> jax.Array:
+    """Per-node logits over {no-op, add, remove}: [..., N, 3]."""
+    return networks.skeleton.apply({"params": leader_params["skeleton"]}, nodes, node_mask, body_index)
+
+
+def attribute_dist(networks: Networks, leader_params, nodes, node_mask, body_index):
+    """(mean [..., N, 5], log_std [5]) of the per-node diagonal Gaussian over design deltas (no tanh)."""
+    return networks.attribute.apply({"params": leader_params["attribute"]}, nodes, node_mask, body_index)
+
+
+def control_dist(networks: Networks, follower_params, nodes, node_mask, body_index):
+    """(mean [..., N], log_std []) of the per-node Gaussian control action."""
+    mean, log_std = networks.control.apply({"params": follower_params["control"]}, nodes, node_mask, body_index)
+    return mean[..., 0], log_std
+
+
+# ---- per-state log-probabilities and entropies: sums over real nodes (§3.3) ------------------------------------
+
+def skeleton_log_prob(logits, ops, node_mask) -> jax.Array:
+    """Σ_{real nodes} log Cat(ops | logits): [...]. Ops of padded nodes are ignored."""
+    ops = jnp.where(node_mask, ops, 0).astype(jnp.int32)
+    logp = jnp.take_along_axis(jax.nn.log_softmax(logits), ops[..., None], axis=-1)[..., 0]
+    return jnp.where(node_mask, logp, 0).sum(-1)
+
+
+def gaussian_log_prob(mean, log_std, x, node_mask) -> jax.Array:
+    """Σ_{real nodes} Σ_{dims} log N(x | mean, exp(log_std)²): [...]. mean/x are [..., N] or [..., N, A]; log_std
+    broadcasts against them. Root node included (§1: the root's control is sampled and scored, then ignored)."""
+    real = node_mask.reshape(node_mask.shape + (1,) * (jnp.ndim(mean) - node_mask.ndim))
+    x = jnp.where(real, x, 0)  # garbage at padded nodes never reaches the gradient
+    logp = -0.5 * jnp.square((x - mean) * jnp.exp(-log_std)) - log_std - _HALF_LOG_2PI
+    logp = logp.reshape(node_mask.shape + (-1,)).sum(-1)
+    return jnp.where(node_mask, logp, 0).sum(-1)
+
+
+def skeleton_entropy(logits, node_mask) -> jax.Array:
+    """Σ_{real nodes} entropy of the per-node categorical: [...] (logging only; no entropy term in the loss)."""
+    logp = jax.nn.log_softmax(logits)
+    return jnp.where(node_mask, -(jnp.exp(logp) * logp).sum(-1), 0).sum(-1)
+
+
+def gaussian_entropy(log_std, node_mask) -> jax.Array:
+    """Σ_{real nodes} Σ_{dims} (½ log 2πe + log σ): [...] (logging only)."""
+    return node_mask.sum(-1) * jnp.sum(log_std + _HALF_LOG_2PI + 0.5)
+
+
+# ---- whole-policy functions on Observation / Action batches ----------------------------------------------------
+
+def _stage_params(stage_id: int, leader_params, follower_params):
+    return follower_params if stage_id == CONTROL else leader_params
+
+
+def stage_log_prob(networks: Networks, params, stage_id: int, obs: Observation, action: Action) -> jax.Array:
+    """log π(a|s) [...] of stage ``stage_id`` (static) for a stage-sorted batch; ``params`` = leader_params for
+    stages 0/1, follower_params for stage 2. Runs only that stage's sub-network."""
+    graph = (obs.nodes, obs.node_mask, obs.body_index)
+    if stage_id == SKELETON:
+        return skeleton_log_prob(skeleton_logits(networks, params, *graph), action.skeleton, obs.node_mask)
+    if stage_id == ATTRIBUTE:
+        return gaussian_log_prob(*attribute_dist(networks, params, *graph), action.attributes, obs.node_mask)
+    return gaussian_log_prob(*control_dist(networks, params, *graph), action.control, obs.node_mask)
+
+
+def log_prob(networks: Networks, leader_params, follower_params, obs: Observation, action: Action,
+             stages: tuple = STAGES) -> jax.Array:
+    """log π(a|s) [...] of each state's own stage for a mixed-stage batch: runs the sub-network of every stage in
+    the static ``stages`` on the whole batch and selects by obs.stage (states of other stages get 0)."""
+    out = jnp.zeros(obs.stage.shape, networks.dtype)
+    for s in stages:
+        lp = stage_log_prob(networks, _stage_params(s, leader_params, follower_params), s, obs, action)
+        out = jnp.where(obs.stage == s, lp, out)
+    return out
+
+
+def sample_actions(networks: Networks, leader_params, follower_params, obs: Observation, key: jax.Array,
+                   deterministic: bool = False, stages: tuple = STAGES) -> tuple[Action, jax.Array]:
+    """(Action, log π(a|s) [...]) for a batch of observations of possibly mixed stages (§1, §3.3).
+
+    Each state gets its own stage's part of the Action; the other parts and padded nodes are 0 (as in the
+    reference). Every stage in the static ``stages`` runs on the whole batch and is selected by obs.stage: in a
+    vmapped rollout any env may be in any stage, so the default pays three policy passes per state. A caller that
+    knows all states are control states passes ``stages=(CONTROL,)`` (leader_params may then be None); states of
+    an omitted stage get a zero action and log-prob 0. The key is split per stage id, so the sample of a state does
+    not depend on ``stages``. ``deterministic`` (evaluation, §9.3): argmax ops, mean attributes, mean control.
+    """
+    graph, mask = (obs.nodes, obs.node_mask, obs.body_index), obs.node_mask
+    keys = jax.random.split(key, len(STAGES))
+    parts = {"skeleton": jnp.zeros(mask.shape, jnp.int32),
+             "attributes": jnp.zeros(mask.shape + (networks.obs_spec.design_dim,), networks.dtype),
+             "control": jnp.zeros(mask.shape, networks.dtype)}
+    logp = jnp.zeros(obs.stage.shape, networks.dtype)
+    for s in stages:
+        params = _stage_params(s, leader_params, follower_params)
+        if s == SKELETON:
+            logits = skeleton_logits(networks, params, *graph)
+            a = jnp.argmax(logits, -1) if deterministic else jax.random.categorical(keys[s], logits)
+            a = a.astype(jnp.int32)
+            lp, field = skeleton_log_prob(logits, a, mask), "skeleton"
+        else:
+            mean, log_std = (attribute_dist if s == ATTRIBUTE else control_dist)(networks, params, *graph)
+            a = mean if deterministic else mean + jnp.exp(log_std) * jax.random.normal(keys[s], mean.shape, mean.dtype)
+            lp, field = gaussian_log_prob(mean, log_std, a, mask), ("attributes" if s == ATTRIBUTE else "control")
+        on = (obs.stage[..., None] == s) & mask
+        parts[field] = jnp.where(on.reshape(on.shape + (1,) * (a.ndim - on.ndim)), a, 0)
+        logp = jnp.where(obs.stage == s, lp, logp)
+    return Action(**parts), logp
+
+
+# ---- critic (§3.4) ----------------------------------------------------------------------------------------------
+
+def stage_value(networks: Networks, critic_params, stage_id: int, nodes, node_mask, body_index) -> jax.Array:
+    """V(s) [...] from the critic of stage ``stage_id`` (static), for stage-sorted batches (normalised units, §5)."""
+    return networks.critic.apply({"params": critic_params[STAGE_NAMES[stage_id]]}, nodes, node_mask, body_index)
+
+
+def value(networks: Networks, critic_params, stage, nodes, node_mask, body_index, stages: tuple = STAGES):
+    """V(s) [...] from each state's own stage critic: the critics of the static ``stages`` run on the whole batch
+    and are selected by ``stage`` [...] (states of other stages get 0)."""
+    out = jnp.zeros(jnp.shape(stage), networks.dtype)
+    for s in stages:
+        out = jnp.where(stage == s, stage_value(networks, critic_params, s, nodes, node_mask, body_index), out)
+    return out

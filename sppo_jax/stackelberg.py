@@ -1,0 +1,344 @@
+"""The Stackelberg leader gradient: CG, Fisher-vector products and the implicit term (spec/algorithm.md §7.3-7.7).
+
+Everything works on pytrees of parameters and on closures; nothing here knows about networks or envs. Conventions
+follow the reference code (spec §8.1): every surrogate is a LOSS (negated objective), the curvature operator
+A = H + λI stands in for the Hessian of the follower's loss, and the leader descends
+
+    g = ∇_θL ℓ_L − α · ∇²_{θL θF} J_a · (H + λI)⁻¹ ∇_θF J_c        (paper Eq. final surrogate, loss form),
+
+i.e. the implicit-function-theorem total derivative of the leader loss when H = ∇²_θF(follower loss), λ = 0.
+Layers: `conjugate_gradient` (any pytree), `curvature_operator` (u ↦ H u, linearised once), `implicit_correction`
+(generic: s = (H + λI)⁻¹ v, g_δ = K s from closures), `implicit_leader_gradient` (the PPO surrogates of §7.3 on
+top). Global-norm clipping (40) and the Adam step are the caller's.
+
+Curvature modes (the paper's Hessian ablation, spec §7.4, §8.9, §13.3); `implicit_correction` adds the λI:
+- "fisher" (default): H = ∇²_θF mean_real_nodes KL(π_θF ‖ stopgrad π_θF) = the Fisher at the current θ_F.
+- "fisher_correct": the reference's `fisher_correct=True`, which differentiates φ = KL − J_c with J_c the clipped
+  follower LOSS: H = F − ∇²J_c = F + ∇²(follower objective).
+- "analytic": H = ∇²J_c, the Hessian of the follower's clipped PPO loss itself (paper Prop. "second derivative";
+  same sign as the Fisher it replaces). Indefinite in general: CG then stops on pᵀAp ≤ 0 and keeps its iterate.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from typing import Any, Callable, NamedTuple
+
+import jax
+import jax.numpy as jnp
+
+Params = Any  # a pytree of arrays
+Matvec = Callable[[Params], Params]
+
+CURVATURES = ("fisher", "fisher_correct", "analytic")
+
+
+# ------------------------------------------------------------------------------------------- pytree helpers
+def tree_vdot(a: Params, b: Params) -> jax.Array:
+    """⟨a, b⟩ over all leaves."""
+    return sum(jnp.vdot(x, y) for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b)))
+
+
+def tree_norm(a: Params) -> jax.Array:
+    """Euclidean norm of the flattened pytree."""
+    return jnp.sqrt(tree_vdot(a, a))
+
+
+def _axpy(alpha, x: Params, y: Params) -> Params:
+    return jax.tree.map(lambda xi, yi: alpha * xi + yi, x, y)
+
+
+def _where(cond, a: Params, b: Params) -> Params:
+    return jax.tree.map(lambda ai, bi: jnp.where(cond, ai, bi), a, b)
+
+
+def _masked_mean(x, mask, axis=None):
+    """Mean of x over entries with mask > 0 (padding never reaches the sum, even if it holds inf/NaN)."""
+    mask = mask > 0
+    return jnp.sum(jnp.where(mask, x, 0.0), axis=axis) / jnp.maximum(jnp.sum(mask, axis=axis), 1)
+
+
+# ------------------------------------------------------------------------------------------- CG (spec §7.4)
+class CGInfo(NamedTuple):
+    iterations: jax.Array  # int32: CG steps applied to x
+    residual: jax.Array  # final ‖r‖ / (‖b‖ + 1e-12)
+    stopped_on_curvature: jax.Array  # bool: stopped because pᵀAp ≤ 0 (or non-finite) with r ≠ 0
+
+
+def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: float = 1e-3, atol: float = 1e-8):
+    """Solve A x = b for a pytree b, exactly the reference CG (spec §7.4). Returns (x, CGInfo).
+
+    x₀ = 0, r₀ = p₀ = b; per step: Ap; stop (keeping x) if pᵀAp ≤ 0; α = rᵀr/(pᵀAp + 1e-12); x += αp; r −= αAp;
+    stop if ‖r‖/(‖b‖ + 1e-12) < rtol or ‖r‖ < atol; β = r'ᵀr'/(rᵀr + 1e-12); stop if β is not finite; p = r + βp.
+    A `lax.while_loop` with an `active` flag: it exits early when unbatched; under `vmap` JAX keeps stepping until
+    every member has stopped and freezes the finished ones, so each member gets exactly its own iterates.
+    max_iters/rtol/atol may be traced. Not reverse-differentiable (nothing needs to: the solution is detached).
+    b = 0 gives x = 0 after 0 steps (pᵀAp = 0, not counted as a curvature stop). A NaN pᵀAp also stops CG.
+    Like the reference, the +1e-12 guards stall progress once pᵀAp ≲ 1e-12 (‖r‖ ≲ 1e-6 for unit-scale A): harmless at
+    rtol = 1e-3 unless ‖b‖ itself is that small.
+    """
+    b_norm = tree_norm(b)
+    rr0 = tree_vdot(b, b)
+    zero = jnp.zeros((), jnp.int32)
+    init = (zero, jax.tree.map(jnp.zeros_like, b), b, b, rr0, jnp.array(True), jnp.array(False))
+
+    def cond(state):
+        k, *_, active, _ = state
+        return active & (k < max_iters)
+
+    def body(state):
+        k, x, r, p, rr, active, curv = state
+        ap = matvec(p)
+        pap = tree_vdot(p, ap)
+        ok = pap > 0  # False for NaN as well
+        alpha = rr / (pap + 1e-12)
+        x_new, r_new = _axpy(alpha, p, x), _axpy(-alpha, ap, r)
+        rr_new = tree_vdot(r_new, r_new)
+        r_norm = jnp.sqrt(rr_new)
+        converged = (r_norm / (b_norm + 1e-12) < rtol) | (r_norm < atol)
+        beta = rr_new / (rr + 1e-12)
+        step = active & ok
+        state_new = (k + step.astype(jnp.int32), *_where(step, (x_new, r_new, _axpy(beta, p, r_new), rr_new),
+                                                         (x, r, p, rr)))
+        curv = curv | (active & ~ok & (rr > 0))
+        active = step & ~converged & jnp.isfinite(beta)
+        return (*state_new, active, curv)
+
+    k, x, r, _, _, _, curv = jax.lax.while_loop(cond, body, init)
+    return x, CGInfo(k, tree_norm(r) / (b_norm + 1e-12), curv)
+
+
+# ------------------------------------------------------------------------------ curvature operators (§7.4)
+def hessian_vector_product(f: Callable[[Params], jax.Array], x: Params) -> Matvec:
+    """u ↦ ∇²f(x) u as forward-over-reverse (jvp of grad), linearised once at x (Pearlmutter; paper §4.2)."""
+    return jax.linearize(jax.grad(f), x)[1]
+
+
+def gaussian_kl(mean, log_std, mean_ref, log_std_ref):
+    """Element-wise KL(N(mean, e^log_std) ‖ N(mean_ref, e^log_std_ref))."""
+    var, var_ref = jnp.exp(2.0 * log_std), jnp.exp(2.0 * log_std_ref)
+    return log_std_ref - log_std + (var + (mean - mean_ref) ** 2) / (2.0 * var_ref) - 0.5
+
+
+def _node_weights(mask, like):
+    """Per-element weights of the mean over real nodes: mask/Σmask, broadcast over trailing action dims."""
+    w = (mask > 0).astype(like.dtype) / jnp.maximum(jnp.sum(mask > 0), 1)
+    return w.reshape(w.shape + (1,) * (like.ndim - w.ndim))
+
+
+def fisher_vector_product(dist_fn: Callable, theta_F: Params, form: str = "gauss_newton") -> Matvec:
+    """The follower Fisher F as a linear map u ↦ F u, linearised once at theta_F (spec §7.4, §7.6 step 2).
+
+    F = ∇²_θF mean_{real nodes} Σ_dims KL(π_θF(·|node) ‖ stopgrad π_θF(·|node)) for a per-node Gaussian.
+    `dist_fn(theta) -> (mean [S, N, ...], log_std (broadcastable to mean), node_mask [S, N])`; node_mask must be
+    0 on padded nodes AND on every node of padded samples/episodes (the mean is over nodes, not states: §13.9).
+    form="hessian": jvp of grad of the self-KL (the reference's double backward).
+    form="gauss_newton" (default, cheaper, PSD by construction, exact at the reference point because the KL's
+    output gradient vanishes there): F u = J_μᵀ diag(w/σ²) J_μ u + 2 J_ℓᵀ diag(w) J_ℓ u, one jvp + one vjp.
+    """
+    if form == "hessian":
+        mean0, log_std0, mask = jax.lax.stop_gradient(dist_fn(theta_F))
+
+        def self_kl(theta):
+            mean, log_std, _ = dist_fn(theta)
+            kl = gaussian_kl(mean, jnp.broadcast_to(log_std, mean.shape), mean0, log_std0)
+            return jnp.sum(kl * _node_weights(mask, mean))
+
+        return hessian_vector_product(self_kl, theta_F)
+    if form != "gauss_newton":
+        raise ValueError(f"unknown Fisher form {form!r}")
+
+    def outputs(theta):
+        mean, log_std, mask = dist_fn(theta)
+        return (mean, jnp.broadcast_to(log_std, mean.shape)), jax.lax.stop_gradient(mask)
+
+    (mean0, log_std0), jvp, mask = jax.linearize(outputs, theta_F, has_aux=True)
+    vjp = jax.linear_transpose(jvp, theta_F)
+    w = _node_weights(mask, mean0)
+    w_mean, w_log_std = w * jnp.exp(-2.0 * log_std0), 2.0 * w
+
+    def fvp(u):
+        d_mean, d_log_std = jvp(u)
+        return vjp((w_mean * d_mean, w_log_std * d_log_std))[0]
+
+    return fvp
+
+
+def curvature_operator(
+    curvature: str, theta_F: Params, dist_fn: Callable | None = None,
+    follower_loss: Callable | None = None, fvp_form: str = "gauss_newton",
+) -> Matvec:
+    """Undamped follower curvature u ↦ H u for the modes of the module docstring (spec §7.4, paper Fig. Hessian)."""
+    if curvature not in CURVATURES:
+        raise ValueError(f"curvature must be one of {CURVATURES}, got {curvature!r}")
+    if curvature == "fisher":
+        return fisher_vector_product(dist_fn, theta_F, fvp_form)
+    hess_loss = hessian_vector_product(follower_loss, theta_F)  # ∇²J_c, J_c the follower LOSS
+    if curvature == "analytic":
+        return hess_loss
+    fvp = fisher_vector_product(dist_fn, theta_F, fvp_form)
+    return lambda u: jax.tree.map(jnp.subtract, fvp(u), hess_loss(u))  # ∇²(KL − J_c)
+
+
+# ------------------------------------------------------------------------------- implicit term (§7.5-7.7)
+def _is_static_inf(x) -> bool:
+    """True when x is a Python/NumPy number equal to ±inf (then CG is skipped at trace time, spec §7.7)."""
+    return isinstance(x, numbers.Real) and math.isinf(x)
+
+
+def implicit_correction(cross_vjp: Matvec, curvature_matvec: Matvec | None, v: Params, damping=5.0,
+                        max_iters: int = 20, rtol: float = 1e-3, atol: float = 1e-8):
+    """g_δ = K s with s = (H + λI)⁻¹ v, K the leader-follower cross-derivative (paper Eq. final surrogate).
+
+    Generic over closures: `cross_vjp(s)` returns ∇²_{θL θF}(cross loss)·s as a pytree like θ_L and
+    `curvature_matvec(u)` = H u. λ = inf (a Python number) skips CG and returns g_δ = 0 without calling
+    `curvature_matvec` (decoupled PPO, spec §7.7; info: 0 iterations, residual ‖v‖/(‖v‖+1e-12)); a traced inf
+    gives the same result by masking (CG still runs, with λ = 1). λ = 0 is the undamped operator.
+    Returns (g_delta, s, CGInfo).
+    """
+    if _is_static_inf(damping):
+        s = jax.tree.map(jnp.zeros_like, v)
+        g_delta = jax.tree.map(lambda l: jnp.zeros(l.shape, l.dtype), jax.eval_shape(cross_vjp, s))
+        b_norm = tree_norm(v)
+        return g_delta, s, CGInfo(jnp.zeros((), jnp.int32), b_norm / (b_norm + 1e-12), jnp.array(False))
+    skip = jnp.isinf(damping)
+    lam = jnp.where(skip, 1.0, damping)
+    s, info = conjugate_gradient(lambda u: _axpy(lam, u, curvature_matvec(u)), v, max_iters, rtol, atol)
+    s = jax.tree.map(lambda x: jnp.where(skip, jnp.zeros_like(x), x), jax.lax.stop_gradient(s))
+    info = info._replace(iterations=jnp.where(skip, 0, info.iterations),
+                         stopped_on_curvature=info.stopped_on_curvature & ~skip)
+    return cross_vjp(s), s, info
+
+
+class StackelbergBatch(NamedTuple):
+    """Fixed data of one leader minibatch of E episodes, padded to static shapes (spec §7.2-7.3)."""
+
+    leader_old_logp: jax.Array  # [E, T] per-state log-probs of the design transitions at θ_L,old
+    leader_adv: jax.Array  # [E, T] design advantages Â
+    leader_mask: jax.Array  # [E, T] 1 = real design transition
+    follower_old_logp: jax.Array  # [E, m] the m paired control samples per episode
+    follower_adv: jax.Array  # [E, m] control advantages B̂
+    follower_mask: jax.Array  # [E, m]
+    episode_mask: jax.Array  # [E] 1 = real episode (a minibatch may be partially filled)
+
+
+def _ratio(logp, old_logp, mask):
+    return jnp.exp(jnp.where(mask > 0, logp - old_logp, 0.0))  # padded entries: ratio 1, never inf
+
+
+def ppo_loss(logp, old_logp, adv, mask, clip: float | None = 0.2):
+    """−mean_valid min(r A, clip(r, 1−ε, 1+ε) A); clip=None: −mean_valid r A (spec §6.1, §7.3)."""
+    r = _ratio(logp, old_logp, mask)
+    surr = r * adv
+    if clip is not None:
+        surr = jnp.minimum(surr, jnp.clip(r, 1.0 - clip, 1.0 + clip) * adv)
+    return -_masked_mean(surr, mask)
+
+
+def _leader_mean_ratio(logp_L, batch):
+    """l̄_e = mean_t r_et (unclipped), [E]."""
+    return _masked_mean(_ratio(logp_L, batch.leader_old_logp, batch.leader_mask), batch.leader_mask, axis=1)
+
+
+def _follower_mean_surrogate(logp_F, batch):
+    """f̄_e = mean_j ρ_ej B̂_ej (unclipped), [E]."""
+    rho = _ratio(logp_F, batch.follower_old_logp, batch.follower_mask)
+    return _masked_mean(rho * batch.follower_adv, batch.follower_mask, axis=1)
+
+
+def cross_loss(logp_L, logp_F, batch: StackelbergBatch):
+    """J_a = −mean_e l̄_e · f̄_e over real episodes; no clipping, no γ^T, no c (spec §7.3, §8.5)."""
+    return -_masked_mean(_leader_mean_ratio(logp_L, batch) * _follower_mean_surrogate(logp_F, batch),
+                         batch.episode_mask)
+
+
+def cross_term_double_backward(theta_L, theta_F, batch, leader_logp, follower_logp, s):
+    """Reference form of spec §7.5: g_a = ∇_θF J_a, s₂ = ⟨g_a, s⟩, g_δ = ∇_θL s₂ (reverse over reverse)."""
+
+    def s2(t_L):
+        g_a = jax.grad(lambda t_F: cross_loss(leader_logp(t_L), follower_logp(t_F), batch))(theta_F)
+        return tree_vdot(g_a, s)
+
+    return jax.grad(s2)(theta_L)
+
+
+def _ratio_metrics(logp, old_logp, mask, clip):
+    r = _ratio(logp, old_logp, mask)
+    out = {"approx_kl": _masked_mean(old_logp - logp, mask), "kl3": _masked_mean(r - 1.0 - jnp.log(r), mask)}
+    out["clip_frac"] = (_masked_mean((jnp.abs(r - 1.0) > clip).astype(r.dtype), mask) if clip is not None
+                        else jnp.zeros((), r.dtype))
+    return out
+
+
+def implicit_leader_gradient(
+    theta_L: Params, theta_F: Params, batch: StackelbergBatch,
+    leader_logp: Callable[[Params], jax.Array], follower_logp: Callable[[Params], jax.Array],
+    follower_dist: Callable | None = None, *, clip: float | None = 0.2, damping=5.0,
+    gradient_ratio_limit=1.0, s_gradient_limit=-1.0, curvature: str = "fisher", fvp_form: str = "gauss_newton",
+    cross_form: str = "jvp", cg_max_iters: int = 20, cg_rtol: float = 1e-3, cg_atol: float = 1e-8,
+):
+    """The leader's Stackelberg LOSS gradient g = g_surr − α g_δ on one leader minibatch (spec §7.3-7.7).
+
+    `leader_logp(θ_L) -> [E, T]` and `follower_logp(θ_F) -> [E, m]` are per-state log-probs (summed over nodes);
+    `follower_dist(θ_F) -> (mean, log_std, node_mask)` describes the follower states for the Fisher ("fisher*"
+    modes only). v = ∇J_c; s = CG(H + λI, v); g_δ = ∇²_{θL θF} J_a · s, by `cross_form` "jvp" (§7.6: d_e = JVP of
+    f̄_e along s, g_δ = VJP of −mean_e sg(d_e) l̄_e) or "double_backward" (§7.5); then the norm-ratio cap α
+    (limit ≤ 0: off) and the element-wise `s_gradient_limit` clamp (≤ 0: off). clip=None removes PPO clipping
+    everywhere (the "SID-only" ablation); damping=inf gives g = g_surr exactly (decoupled PPO, §7.7).
+    `damping`, `gradient_ratio_limit`, `s_gradient_limit`, `cg_*` and a float `clip` may be traced (vmap over a
+    hyper-parameter grid); None-ness of clip, `curvature`, `fvp_form` and `cross_form` are static.
+    Cost (spec §12): one leader forward + 2 VJPs, one follower linearisation (v by its transpose, d by its jvp),
+    per CG step one jvp + one vjp of `follower_dist` (Gauss–Newton form).
+    Returns (g like θ_L, metrics dict of scalars; `delta_scale` = α, `*_raw` = before the cap).
+    """
+    b = batch
+    # Leader: one forward, two VJPs (g_surr and g_δ) through the same linearisation (spec §12).
+    logp_L, leader_vjp = jax.vjp(leader_logp, theta_L)
+    loss_L, dloss_L = jax.value_and_grad(ppo_loss)(logp_L, b.leader_old_logp, b.leader_adv, b.leader_mask, clip)
+    g_surr = leader_vjp(dloss_L)[0]
+    # Follower: one linearisation gives v (transpose) and d_e (jvp).
+    logp_F, follower_jvp = jax.linearize(follower_logp, theta_F)
+    loss_F, dloss_F = jax.value_and_grad(ppo_loss)(logp_F, b.follower_old_logp, b.follower_adv,
+                                                   b.follower_mask, clip)
+    v = jax.linear_transpose(follower_jvp, theta_F)(dloss_F)[0]
+
+    def cross_vjp(s):
+        if cross_form == "double_backward":
+            return cross_term_double_backward(theta_L, theta_F, b, leader_logp, follower_logp, s)
+        d = jax.jvp(lambda lp: _follower_mean_surrogate(lp, b), (logp_F,), (follower_jvp(s),))[1]
+        weighted = lambda lp: -_masked_mean(jax.lax.stop_gradient(d) * _leader_mean_ratio(lp, b), b.episode_mask)
+        return leader_vjp(jax.grad(weighted)(logp_L))[0]
+
+    if cross_form not in ("jvp", "double_backward"):
+        raise ValueError(f"unknown cross_form {cross_form!r}")
+    matvec = None
+    if not _is_static_inf(damping):
+        follower_loss = lambda t_F: ppo_loss(follower_logp(t_F), b.follower_old_logp, b.follower_adv,
+                                             b.follower_mask, clip)
+        matvec = curvature_operator(curvature, theta_F, follower_dist, follower_loss, fvp_form)
+    g_delta_raw, s, info = implicit_correction(cross_vjp, matvec, v, damping, cg_max_iters, cg_rtol, cg_atol)
+
+    # Norm-ratio cap, then the element-wise clamp (spec §7.5, §8.2).
+    g_surr_norm, g_delta_norm_raw = tree_norm(g_surr), tree_norm(g_delta_raw)
+    ratio = g_delta_norm_raw / (g_surr_norm + 1e-12)
+    scale = jnp.where((gradient_ratio_limit > 0) & (ratio > gradient_ratio_limit),
+                      gradient_ratio_limit / (ratio + 1e-12), 1.0)
+    g_delta = jax.tree.map(lambda x: x * scale.astype(x.dtype), g_delta_raw)
+    g_delta = jax.tree.map(lambda x: jnp.where(s_gradient_limit > 0, jnp.clip(x, -s_gradient_limit,
+                                                                              s_gradient_limit), x), g_delta)
+    g = jax.tree.map(jnp.subtract, g_surr, g_delta)
+
+    g_delta_norm = tree_norm(g_delta)
+    metrics = {
+        "leader_loss": loss_L, "follower_loss": loss_F, "cross_loss": cross_loss(logp_L, logp_F, b),
+        "cg_iterations": info.iterations, "cg_residual": info.residual,
+        "cg_stopped_on_curvature": info.stopped_on_curvature,
+        "v_norm": tree_norm(v), "s_norm": tree_norm(s), "g_surr_norm": g_surr_norm,
+        "g_delta_norm_raw": g_delta_norm_raw, "g_delta_norm": g_delta_norm, "delta_scale": scale,
+        "cos_surr_delta": tree_vdot(g_surr, g_delta) / (g_surr_norm * g_delta_norm + 1e-12),
+    }
+    for who, logp, old, mask in (("leader", logp_L, b.leader_old_logp, b.leader_mask),
+                                 ("follower", logp_F, b.follower_old_logp, b.follower_mask)):
+        metrics.update({f"{who}_{k}": x for k, x in _ratio_metrics(logp, old, mask, clip).items()})
+    return g, metrics

@@ -1,0 +1,424 @@
+"""Morphologies: templates, edit rules, derived model fields vs MuJoCo's compile, padded vs concrete physics."""
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+import pytest
+from mujoco import mjx
+
+import morphologies as M
+from morphologies.morphology import check_invariants, sibling_ordinal
+
+
+def _np(x):
+    return np.asarray(x)
+
+
+# ---------------------------------------------------------------------------------------------- templates
+
+
+@pytest.mark.parametrize("task,n", [("crawler", 29), ("stepper", 29), ("pusher", 29), ("cheetah", 14),
+                                    ("swimmer", 14), ("terraincrosser", 14), ("walker-hard", 27),
+                                    ("walker-medium", 15), ("walker-regular", 7), ("glider-hard", 9),
+                                    ("glider-medium", 7), ("glider-regular", 5)])
+def test_template_sizes(task, n):
+    t = M.get_template(task)
+    assert t.num_nodes == n
+    # parents before children, depth = parent depth + 1
+    for i in range(1, n):
+        assert t.parent[i] < i and t.depth[i] == t.depth[t.parent[i]] + 1
+    assert t.depth.max() == t.max_depth - 1
+
+
+def test_initial_theta_matches_reference():
+    # spec/environments.md §3.3 step 5
+    np.testing.assert_allclose(M.get_template("cheetah").theta0[0], [0, -0.2620, 0, -0.1282, -0.1282], atol=1e-4)
+    np.testing.assert_allclose(M.get_template("walker-hard").theta0[1], [0, -0.7129, -0.0335, -0.1282, -1], atol=1e-4)
+    np.testing.assert_allclose(M.get_template("crawler").theta0[0], 0.0)
+    np.testing.assert_allclose(np.abs(M.get_template("crawler").theta0[1]), [0.5903, 0.5903, 0.2045, 0.2820, 1],
+                               atol=1e-4)
+    np.testing.assert_allclose(M.get_template("swimmer").theta0[0], [0, -0.4646, 0, -0.5065, -1], atol=1e-4)
+    np.testing.assert_allclose(M.get_template("swimmer").theta0[1], [0, -0.4646, -0.0455, -0.5065, -1], atol=1e-4)
+
+
+def test_unknown_task_lists_valid_names():
+    with pytest.raises(KeyError, match="crawler"):
+        M.get_template("crawlr")
+
+
+def _compiled(task, morph=None):
+    t = M.get_template(task)
+    return t, M.ConcreteBody(t, morph if morph is not None else t.initial_morphology())
+
+
+@pytest.mark.parametrize("task,root,limb", [("cheetah", 3.6652, 4.0579), ("walker-hard", 3.6652, 4.0579),
+                                            ("terraincrosser", 3.6652, 4.0579), ("crawler", 0.3272, 0.0676),
+                                            ("stepper", 0.3272, 0.0676), ("pusher", 0.3272, 0.0676),
+                                            ("swimmer", 22.251, 22.251)])
+def test_initial_body_masses(task, root, limb):
+    """The initial bodies reproduce the reference's compiled masses (spec/environments.md §2)."""
+    t, c = _compiled(task)
+    assert c.model.body_mass[c.body[0]] == pytest.approx(root, abs=5e-4)  # spec rounds
+    for i in np.flatnonzero(t.initial)[1:]:
+        assert c.model.body_mass[c.body[i]] == pytest.approx(limb, abs=5e-4)
+    if task == "pusher":
+        cube = mujoco.mj_name2id(c.model, mujoco.mjtObj.mjOBJ_BODY, "cube")
+        assert c.model.body_mass[cube] == pytest.approx(8.0)
+
+
+def test_initial_geometry_equals_reference_xml():
+    """Local-coordinate conversion of the reference's global XML (spec/environments.md §2)."""
+    t, c = _compiled("cheetah")
+    m, d = c.model, mujoco.MjData(c.model)
+    mujoco.mj_forward(m, d)
+    np.testing.assert_allclose(d.xpos[c.body[0]], [0, 0, 1.25], atol=1e-12)
+    np.testing.assert_allclose(d.xpos[c.body[1]], [0, 0, 1.05], atol=1e-12)
+    # leg capsule from (0,0,1.05) to (0,0,0.6): centre 0.825, half-length 0.225
+    np.testing.assert_allclose(d.geom_xpos[c.geom[1]], [0, 0, 0.825], atol=1e-12)
+    assert m.geom_size[c.geom[1], 1] == pytest.approx(0.225)
+    assert d.qpos[1] == pytest.approx(1.25)  # rootz ref: qpos[1] is the absolute root height
+    t, c = _compiled("crawler")
+    m, d = c.model, mujoco.MjData(c.model)
+    mujoco.mj_forward(m, d)
+    np.testing.assert_allclose(d.geom_xpos[c.geom[1]], [0.2, 0.2, 0], atol=1e-12)
+    assert m.actuator_gear[c.actuator[1], 0] == pytest.approx(150)
+    assert m.geom_size[c.geom[0], 0] == pytest.approx(0.25)
+
+
+# -------------------------------------------------------------------------------------------- edit rules
+
+
+def _ops(t, **by_node):
+    ops = np.zeros(t.num_nodes, np.int32)
+    for k, v in by_node.items():
+        ops[int(k[1:])] = v
+    return jnp.asarray(ops)
+
+
+def _child(t, node, slot):
+    return int(t.children[node, slot])
+
+
+def test_edit_permissions_table():
+    t = M.get_template("crawler")  # max_depth 4, max_children 2
+    m0 = t.initial_morphology()
+    add, rem = M.ADD, M.REMOVE
+    limb = 1
+    c1 = _child(t, limb, 0)
+    # rows: (description, morphology, ops, expected exists-set change)
+    m1 = M.apply_skeleton(t, m0, _ops(t, n1=add))  # limb 1 gets one child
+    m2 = M.apply_skeleton(t, m1, _ops(t, **{f"n{c1}": add}))  # the depth-2 child gets a depth-3 child
+    c2 = _child(t, c1, 0)
+    cases = [
+        ("root never adds", m0, _ops(t, n0=add), set()),
+        ("root never removed", m0, _ops(t, n0=rem), set()),
+        ("depth-1 limb adds", m0, _ops(t, n1=add), {c1}),
+        ("depth-1 limb never removed", m0, _ops(t, n1=rem), set()),
+        ("depth-2 leaf removed", m1, _ops(t, **{f"n{c1}": rem}), {-c1}),
+        ("depth-2 non-leaf not removed", m2, _ops(t, **{f"n{c1}": rem}), set()),
+        ("depth-3 leaf removed", m2, _ops(t, **{f"n{c2}": rem}), {-c2}),
+        ("depth-3 (= max_depth-1) never adds", m2, _ops(t, **{f"n{c2}": add}), set()),
+        ("limb with one child adds a second", m1, _ops(t, n1=add), {_child(t, limb, 1)}),
+        ("no-op", m2, _ops(t), set()),
+    ]
+    for desc, m, ops, change in cases:
+        out = M.apply_skeleton(t, m, ops)
+        check_invariants(t, out)
+        before, after = set(np.flatnonzero(_np(m.exists))), set(np.flatnonzero(_np(out.exists)))
+        got = {i for i in after - before} | {-i for i in before - after}
+        assert got == change, desc
+    # full parent: a limb with 2 children cannot add a third
+    m3 = M.apply_skeleton(t, m1, _ops(t, n1=add))
+    out = M.apply_skeleton(t, m3, _ops(t, n1=add))
+    assert (_np(out.exists) == _np(m3.exists)).all()
+    # in the same step a full parent's add is judged on the snapshot (its child's removal comes later in the
+    # body list): the reference ignores the add, then removes the child
+    out = M.apply_skeleton(t, m3, _ops(t, n1=add, **{f"n{c1}": rem}))
+    assert not out.exists[c1] and out.exists[_child(t, limb, 1)] and int(M.num_children(t, out.exists)[1]) == 1
+    # a node and its only child both asked to go: the parent is not a leaf at its turn, stays
+    out = M.apply_skeleton(t, m2, _ops(t, **{f"n{c1}": rem, f"n{c2}": rem}))
+    assert out.exists[c1] and not out.exists[c2]
+
+
+def test_clone_rule_and_one_child_per_step():
+    t = M.get_template("walker-hard")
+    m = t.initial_morphology()
+    m = M.apply_attributes(t, m, jnp.full((t.num_nodes, 5), 0.3))  # make parents distinct from template
+    ops = jnp.full((t.num_nodes,), M.ADD, jnp.int32)
+    out = M.apply_skeleton(t, m, ops)
+    new = np.flatnonzero(_np(out.exists) & ~_np(m.exists))
+    assert len(new) == 2  # one child per depth-1 limb, none for the new children themselves
+    for c in new:
+        p = t.parent[c]
+        np.testing.assert_array_equal(_np(out.theta[c]), _np(m.theta[p]))  # a clone of its parent
+        assert int(out.order[c]) >= int(m.next_order)  # appended to the body list
+    # order of new nodes follows the body-list order of their parents
+    assert int(out.order[new[0]]) < int(out.order[new[1]])
+    # geometry: the clone continues collinearly beyond its parent
+    c = M.ConcreteBody(t, out)
+    d = mujoco.MjData(c.model)
+    mujoco.mj_kinematics(c.model, d)
+    for k in new:
+        p = t.parent[k]
+        dp = d.xpos[c.body[k]] - d.xpos[c.body[p]]
+        assert np.linalg.norm(dp) > 0.1
+        grand = d.xpos[c.body[p]] - d.xpos[c.body[t.parent[p]]]
+        if t.parent[p] > 0:
+            np.testing.assert_allclose(dp, grand, atol=1e-12)
+
+
+REACHABLE = {  # spec/environments.md §3.6: body count after skeleton steps 0..5 when always adding
+    "cheetah": [2, 3, 5, 8, 11, 13], "swimmer": [2, 3, 5, 8, 11, 13], "crawler": [5, 9, 17, 25, 29, 29],
+    "walker-hard": [3, 5, 9, 15, 21, 25], "walker-medium": [3, 5, 9, 13, 15, 15],
+    "walker-regular": [3, 5, 7, 7, 7, 7], "glider-hard": [3, 5, 7, 9, 9, 9], "glider-medium": [3, 5, 7, 7, 7, 7],
+    "glider-regular": [3, 5, 5, 5, 5, 5],
+}
+
+
+@pytest.mark.parametrize("task", sorted(REACHABLE))
+def test_reachable_body_counts(task):
+    t = M.get_template(task)
+    m = t.initial_morphology()
+    counts = [int(m.exists.sum())]
+    step = jax.jit(lambda m: M.apply_skeleton(t, m, jnp.full((t.num_nodes,), M.ADD, jnp.int32)))
+    for _ in range(5):
+        m = step(m)
+        check_invariants(t, m)
+        counts.append(int(m.exists.sum()))
+    assert counts == REACHABLE[task]
+
+
+def test_body_index_and_renaming():
+    t = M.get_template("crawler")  # base 5
+    m = t.initial_morphology()
+    m = M.apply_skeleton(t, m, _ops(t, n1=M.ADD))
+    m = M.apply_skeleton(t, m, _ops(t, n1=M.ADD))
+    a, b = _child(t, 1, 0), _child(t, 1, 1)
+    names = M.body_names(t, m)
+    assert names[a] == "11" and names[b] == "21" and names[1] == "1" and names[0] == "0"
+    idx = _np(M.body_index(t, m))
+    assert idx[a] == 6 and idx[b] == 11 and idx[0] == 0 and idx[1] == 1  # "11" -> 6, "21" -> 11 (base 5)
+    m = M.apply_skeleton(t, m, _ops(t, **{f"n{a}": M.ADD}))
+    g = _child(t, a, 0)
+    assert M.body_names(t, m)[g] == "111" and int(M.body_index(t, m)[g]) == 31
+    # removing "111" then "11" renames "21" -> "11" (spec §3.5)
+    m = M.apply_skeleton(t, m, _ops(t, **{f"n{g}": M.REMOVE}))
+    m = M.apply_skeleton(t, m, _ops(t, **{f"n{a}": M.REMOVE}))
+    assert M.body_names(t, m)[b] == "11" and int(M.body_index(t, m)[b]) == 6
+    # after the removal, a new child of limb 1 is appended after "11" as "21", reusing the free slot
+    m = M.apply_skeleton(t, m, _ops(t, n1=M.ADD))
+    assert M.body_names(t, m)[a] == "21" and int(sibling_ordinal(t, m)[a]) == 2
+    # base 4 (cheetah): "11" -> 5, "321" -> 57
+    t4 = M.get_template("cheetah")
+    m = t4.initial_morphology()
+    for _ in range(3):
+        m = M.apply_skeleton(t4, m, _ops(t4, n1=M.ADD))
+    n21 = _child(t4, 1, 1)
+    m = M.apply_skeleton(t4, m, _ops(t4, **{f"n{n21}": M.ADD}))
+    m = M.apply_skeleton(t4, m, _ops(t4, **{f"n{n21}": M.ADD}))
+    m = M.apply_skeleton(t4, m, _ops(t4, **{f"n{n21}": M.ADD}))
+    names = M.body_names(t4, m)
+    k = names.index("321")
+    assert int(M.body_index(t4, m)[k]) == 57 and int(M.body_index(t4, m)[_child(t4, 1, 0)]) == 5
+
+
+def test_attribute_step_sin_mapping():
+    t = M.get_template("cheetah")
+    m = t.initial_morphology()
+    delta = jnp.zeros((t.num_nodes, 5)).at[1, 0].set(1.3).at[1, 3].set(-0.5).at[0, 2].set(0.7)
+    out = M.apply_attributes(t, m, delta)
+    # theta 1.3 folds to 0.7 (same physical value); padded slot (root gear) stays 0
+    assert float(out.theta[1, 0]) == pytest.approx(0.7, abs=1e-6)
+    assert float(out.theta[0, 2]) == 0.0
+    p = _np(M.physical_params(t, out))
+    assert p[1, 0] == pytest.approx(0.5 * np.sin(0.7 * np.pi / 2), abs=1e-6)  # offset x in [-0.5, 0.5]
+    assert p[1, 3] == pytest.approx(0.03 + (np.sin((-0.1282 - 0.5) * np.pi / 2) + 1) * 0.025, abs=1e-4)
+    # absent nodes are untouched
+    assert (_np(out.theta[~t.initial]) == _np(m.theta[~t.initial])).all()
+
+
+# ---------------------------------------------------------------------- derived fields vs MuJoCo's compile
+
+
+def _random_batch(t, n, seed):
+    keys = jax.random.split(jax.random.PRNGKey(seed), n)
+    return jax.jit(jax.vmap(lambda k: M.random_morphology(t, k)))(keys)
+
+
+def _tensor(q, inertia):
+    r = np.zeros(9)
+    mujoco.mju_quat2Mat(r, np.asarray(q, np.float64))
+    r = r.reshape(3, 3)
+    return r @ np.diag(inertia) @ r.T
+
+
+def _rel(a, b):
+    a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-12))
+
+
+@pytest.mark.parametrize("task", M.TASKS)
+def test_derived_fields_match_mujoco_compile(task, capsys):
+    with jax.enable_x64(True):
+        t = M.get_template(task)
+        morphs = _random_batch(t, 20, seed=1)
+        fields = jax.jit(jax.vmap(lambda m: M.to_model_fields(t, m)))(morphs)
+        pm = M.padded_model(t)
+        worst = {}
+        for e in range(20):
+            morph = jax.tree.map(lambda x: x[e], morphs)
+            check_invariants(t, morph)
+            f = {k: _np(v[e]) for k, v in fields.items()}
+            c = M.ConcreteBody(t, morph)
+            m = c.model
+            for i in np.flatnonzero(_np(morph.exists)):
+                pb, cb, pg, cg = pm.body[i], c.body[i], pm.geom[i], c.geom[i]
+                errs = {k: _rel(f[k][pb], getattr(m, k)[cb])
+                        for k in ("body_pos", "body_mass", "body_ipos", "body_subtreemass", "body_invweight0")}
+                errs["inertia"] = _rel(_tensor(f["body_iquat"][pb], f["body_inertia"][pb]),
+                                       _tensor(m.body_iquat[cb], m.body_inertia[cb]))
+                errs.update({k: _rel(f[k][pg], getattr(m, k)[cg])
+                             for k in ("geom_size", "geom_pos", "geom_quat", "geom_rbound", "geom_aabb")})
+                if i > 0:
+                    pa, ca = pm.actuator[i], c.actuator[i]
+                    errs["actuator_gear"] = _rel(f["actuator_gear"][pa], m.actuator_gear[ca])
+                    errs["actuator_acc0"] = _rel(f["actuator_acc0"][pa], m.actuator_acc0[ca])
+                    errs["dof_invweight0"] = _rel(f["dof_invweight0"][pm.dof[i]], m.dof_invweight0[c.dof[i]])
+                for k, v in errs.items():
+                    worst[k] = max(worst.get(k, 0.0), v)
+            nr = len(pm.root_dof)  # the root's joints come first in both models
+            worst["dof_invweight0"] = max(worst.get("dof_invweight0", 0.0),
+                                          _rel(f["dof_invweight0"][pm.root_dof], m.dof_invweight0[:nr]))
+            # absent nodes are inert
+            ab = ~_np(morph.exists)
+            assert (f["body_mass"][pm.body[ab]] == 0).all() and (f["geom_margin"][pm.geom[ab]] < -1e3).all()
+            assert (f["actuator_gear"][pm.actuator[np.flatnonzero(ab)], 0] == 0).all()
+        with capsys.disabled():
+            print(f"\n[{task}] max relative error per field over 20 random bodies: "
+                  + ", ".join(f"{k} {v:.1e}" for k, v in sorted(worst.items())))
+        assert max(worst.values()) < 1e-9, worst
+
+
+# ------------------------------------------------------------------------------ padded vs concrete physics
+
+
+def _rollout(m, qpos0, ctrl):
+    d = mjx.make_data(m)
+    d = d.replace(qpos=qpos0)
+
+    def body(d, c):
+        d = mjx.step(m, d.replace(ctrl=c))
+        return d, (d.qpos, d.qvel)
+
+    return jax.lax.scan(body, d, ctrl)[1]
+
+
+# Euler keeps CI compile times down; the padding argument does not depend on the integrator (crawler uses its
+# own RK4 physics).
+@pytest.mark.parametrize("task,physics", [("crawler", {}), ("cheetah", {"integrator": "Euler"}),
+                                          ("walker-hard", {"integrator": "Euler"})])
+def test_padded_equals_concrete_in_mjx(task, physics, capsys):
+    """The padded template with a morphology's fields steps exactly like that body compiled alone (MJX, f64)."""
+    steps, n_bodies = 200, 3
+    with jax.enable_x64(True):
+        t = M.get_template(task, physics=physics)
+        morphs = _random_batch(t, n_bodies, seed=7)
+        pm = M.padded_model(t)
+        base = M.mjx_model(t)
+        rng = np.random.default_rng(0)
+        ctrl_nodes = rng.uniform(-1, 1, (n_bodies, steps, t.num_nodes))
+        ctrl_pad = np.zeros((n_bodies, steps, base.nu))
+        ctrl_pad[:, :, pm.actuator[1:]] = ctrl_nodes[:, :, 1:]
+        q0 = np.asarray(pm.mj_model.qpos0).copy()
+        if t.body.kind == "ant":
+            q0[2] = 0.6  # start above the floor
+        padded = jax.jit(jax.vmap(lambda morph, c: _rollout(base.replace(**M.to_model_fields(t, morph)),
+                                                              jnp.asarray(q0), c)))
+        qp, vp = (_np(x) for x in padded(morphs, jnp.asarray(ctrl_pad)))
+        report = []
+        for e in range(n_bodies):
+            morph = jax.tree.map(lambda x: x[e], morphs)
+            c = M.ConcreteBody(t, morph)
+            ex = _np(morph.exists)
+            act = [int(np.flatnonzero(c.actuator == a)[0]) for a in range(c.model.nu)]
+            qc0 = np.asarray(c.model.qpos0).copy()
+            qc0[: len(pm.root_qpos)] = q0[pm.root_qpos]
+            qc, vc = (_np(x) for x in jax.jit(_rollout)(mjx.put_model(c.model), jnp.asarray(qc0),
+                                                         jnp.asarray(ctrl_nodes[e][:, act])))
+            root_err = np.abs(qp[e][:, pm.root_qpos] - qc[:, : len(pm.root_qpos)]).max()
+            hinges = np.flatnonzero(ex)[1:]
+            joint_err = np.abs(qp[e][:, pm.qpos[hinges]] - qc[:, c.qpos[hinges]]).max()
+            absent = np.flatnonzero(~ex)
+            if absent.size:  # padded joints do not move at all
+                assert np.abs(qp[e][:, pm.qpos[absent]]).max() == 0.0
+                assert np.abs(vp[e][:, pm.dof[absent]]).max() == 0.0
+            report.append(f"{int(ex.sum())} bodies: root {root_err:.1e}, joints {joint_err:.1e}")
+            assert root_err < 1e-6 and joint_err < 1e-6
+        with capsys.disabled():
+            print(f"\n[{task}] padded vs concrete MJX after {steps} steps: " + "; ".join(report))
+
+
+@pytest.mark.parametrize("task", ["crawler", "cheetah"])
+def test_padded_mjx_vs_cpu_mujoco_short_horizon(task, capsys):
+    """Across engines the same body agrees only over the first steps (contact dynamics are chaotic and the
+    two solvers differ, spec/mjx.md §3); check the first 100 physics steps, with ground contact."""
+    steps = 100
+    with jax.enable_x64(True):
+        t = M.get_template(task, physics={"integrator": "Euler"})
+        morph = jax.tree.map(lambda x: x[0], _random_batch(t, 1, seed=3))
+        pm = M.padded_model(t)
+        base = M.mjx_model(t)
+        c = M.ConcreteBody(t, morph)
+        rng = np.random.default_rng(1)
+        ctrl_nodes = rng.uniform(-1, 1, (steps, t.num_nodes))
+        ctrl_pad = np.zeros((steps, base.nu))
+        ctrl_pad[:, pm.actuator[1:]] = ctrl_nodes[:, 1:]
+        q0 = np.asarray(pm.mj_model.qpos0).copy()
+        if t.body.kind == "ant":
+            q0[2] = 0.3  # the sphere (r 0.25) is about to touch the floor
+        else:
+            q0[1] = 0.9  # planar: legs start in the floor, so contacts from step 1
+        qp, _ = jax.jit(lambda m, c: _rollout(m.replace(**M.to_model_fields(t, morph)), jnp.asarray(q0), c))(
+            base, jnp.asarray(ctrl_pad))
+        qp = _np(qp)
+        d = mujoco.MjData(c.model)
+        d.qpos[: len(pm.root_qpos)] = q0[pm.root_qpos]
+        act = [int(np.flatnonzero(c.actuator == a)[0]) for a in range(c.model.nu)]
+        errs, ncon = [], 0
+        for k in range(steps):
+            d.ctrl[:] = ctrl_nodes[k][act]
+            mujoco.mj_step(c.model, d)
+            ncon = max(ncon, d.ncon)
+            errs.append(np.abs(d.qpos[: len(pm.root_qpos)] - qp[k][pm.root_qpos]).max())
+        assert ncon > 0, "the comparison must include ground contacts"
+        with capsys.disabled():
+            print(f"\n[{task}] MJX vs CPU MuJoCo root error after 1/10/40/100 physics steps: "
+                  f"{errs[0]:.1e} / {errs[9]:.1e} / {errs[39]:.1e} / {errs[-1]:.1e}")
+        assert errs[9] < 1e-4 and errs[39] < 1e-2
+
+
+def test_batch_of_256_crawlers_steps_without_nan():
+    t = M.get_template("crawler", physics={"integrator": "Euler"})  # Euler: 4x cheaper on the CI CPU
+    base = M.mjx_model(t)
+    keys = jax.random.split(jax.random.PRNGKey(0), 256)
+
+    @jax.jit
+    def run(keys):
+        def one(key):
+            morph = M.random_morphology(t, key)
+            m = base.replace(**M.to_model_fields(t, morph))
+            d = mjx.make_data(m)
+            d = d.replace(qpos=d.qpos.at[2].set(0.5))
+            ctrl = jax.random.uniform(key, (100, m.nu), minval=-1, maxval=1)
+
+            def body(d, c):
+                d = mjx.step(m, d.replace(ctrl=c))
+                return d, None
+
+            return jax.lax.scan(body, d, ctrl)[0]
+
+        return jax.vmap(one)(keys)
+
+    d = run(keys)
+    assert np.isfinite(_np(d.qpos)).all() and np.isfinite(_np(d.qvel)).all()
