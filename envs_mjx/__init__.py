@@ -3,3 +3,36 @@
 from morphologies._runtime import configure_xla as _configure_xla
 
 _configure_xla()
+
+import dataclasses  # noqa: E402
+
+import morphologies as _M  # noqa: E402
+from envs_mjx.env import CoDesignEnv  # noqa: E402
+from envs_mjx.tasks import TASK_CONFIGS, TaskConfig  # noqa: E402
+from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec, State  # noqa: E402
+
+
+def names() -> tuple:
+    """The registered task names (the paper's 13 configs)."""
+    return tuple(TASK_CONFIGS)
+
+
+def make(name: str, physics: dict | None = None, **overrides) -> CoDesignEnv:
+    """Build a task's env. ``overrides`` replace `TaskConfig` fields (e.g. ``num_skeleton_steps=7``,
+    ``max_control_steps=200``, ``ctrl_cost_weight=0``); ``physics`` replaces engine options of the template
+    (e.g. ``{"integrator": "Euler", "solver_iterations": 4}``)."""
+    if name not in TASK_CONFIGS:
+        raise KeyError(f"unknown task {name!r}; valid tasks: {', '.join(TASK_CONFIGS)}")
+    valid = {f.name for f in dataclasses.fields(TaskConfig)} - {"name", "template", "body"}
+    bad = set(overrides) - valid
+    if bad:
+        raise KeyError(f"unknown env option(s) {sorted(bad)} for task {name!r}; valid: {sorted(valid)}")
+    config = dataclasses.replace(TASK_CONFIGS[name], **overrides)
+    if config.num_skeleton_steps < 0 or config.max_control_steps < 1:
+        raise ValueError("num_skeleton_steps must be >= 0 and max_control_steps >= 1")
+    template = _M.get_template(config.template, **({"physics": physics} if physics else {}))
+    return CoDesignEnv(config, template)
+
+
+__all__ = ["ATTRIBUTE", "CONTROL", "SKELETON", "Action", "CoDesignEnv", "Observation", "ObsSpec", "State",
+           "TaskConfig", "make", "names"]

@@ -50,6 +50,8 @@ class PaddedModel:
     root_dof: np.ndarray  # dof addresses of the root joints
     robot_dofs: np.ndarray  # [nv] bool: dof belongs to the robot (not e.g. the pusher cube)
     terrain_geoms: np.ndarray  # geom ids of the movable terrain boxes (may be empty)
+    cube_qpos: np.ndarray  # qpos addresses of the pusher cube's x/y slides (empty elsewhere)
+    cube_dof: np.ndarray
 
 
 @functools.lru_cache(maxsize=None)
@@ -76,8 +78,12 @@ def padded_model(template: Template) -> PaddedModel:
     robot_dofs = np.array([m.dof_bodyid[v] in robot_bodies for v in range(m.nv)])
     terr = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"terrain{k}")
             for k in range(worlds.TERRAIN_WINDOW.get(template.world, 0))]
+    cube = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in ("cube_slide", "cube_slide2")]
+    cube = [j for j in cube if j >= 0]
     return PaddedModel(m, body, geom, jnt, dof, qpos, act, root_qpos.astype(np.int32),
-                       root_dof.astype(np.int32), robot_dofs, np.asarray(terr, np.int32))
+                       root_dof.astype(np.int32), robot_dofs, np.asarray(terr, np.int32),
+                       np.asarray([m.jnt_qposadr[j] for j in cube], np.int32),
+                       np.asarray([m.jnt_dofadr[j] for j in cube], np.int32))
 
 
 def _nq(t):

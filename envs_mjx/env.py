@@ -1,0 +1,243 @@
+"""The phase-separated co-design env in MJX: skeleton steps -> one attribute step -> control steps.
+
+Pure functions over pytrees (``reset(key)``, ``step(state, action)``), unbatched; callers vmap. An episode is
+``num_skeleton_steps`` skeleton steps, 1 attribute step, then up to ``max_control_steps`` control steps of
+``frame_skip`` physics steps each; design steps give reward 0; on ``done`` the state auto-resets to the task's
+initial body (spec/environments.md §4, spec/algorithm.md §1).
+
+Under vmap, ``lax.cond`` becomes a select, so every branch (design edits, the body's model fields and
+execution reset, the physics) is evaluated for every env each step and the stage picks the result.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from mujoco import mjx
+
+import morphologies as M
+from envs_mjx import tasks
+from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec, State
+from morphologies import worlds
+
+
+def _select(pred, a, b):
+    return jax.tree.map(lambda x, y: jnp.where(pred, x, y), a, b)
+
+
+class CoDesignEnv:
+    """One task: its padded template, physics, observations, reward and termination."""
+
+    def __init__(self, config: tasks.TaskConfig, template: M.Template):
+        self.config = config
+        self.template = template
+        self.pm = M.padded_model(template)
+        self.frame_skip = template.physics.frame_skip
+        self.dt = template.physics.timestep * self.frame_skip
+        self.obs_spec = ObsSpec(num_nodes=template.num_nodes, depth_dim=template.max_depth,
+                                sim_dim=tasks.SIM_DIMS[config.body])
+        nq, nv = self.pm.mj_model.nq, self.pm.mj_model.nv
+        self._qpos0 = np.asarray(self.pm.mj_model.qpos0, np.float64)
+        self._depth_onehot = np.eye(template.max_depth)[template.depth]
+        # qpos/qvel components that get reset noise: root joints and the cube always; hinges if they exist
+        self._noise_q_fixed = np.zeros(nq, bool)
+        self._noise_q_fixed[self.pm.root_qpos] = True
+        self._noise_q_fixed[self.pm.cube_qpos] = True
+        self._noise_v_fixed = np.zeros(nv, bool)
+        self._noise_v_fixed[self.pm.root_dof] = True
+        self._noise_v_fixed[self.pm.cube_dof] = True
+        self._has_terrain = template.world in worlds.TERRAIN_WINDOW
+
+    # ------------------------------------------------------------------------------------------ public API
+
+    @property
+    def model(self) -> mjx.Model:
+        return M.mjx_model(self.template)
+
+    @property
+    def num_nodes(self) -> int:
+        return self.template.num_nodes
+
+    def zero_action(self) -> Action:
+        n = self.num_nodes
+        f = self.model.body_mass.dtype
+        return Action(skeleton=jnp.zeros((n,), jnp.int32), attributes=jnp.zeros((n, M.NUM_ATTRS), f),
+                      control=jnp.zeros((n,), f))
+
+    def reset(self, key: jax.Array) -> State:
+        """The task's initial body at the first skeleton step (no noise; spec/environments.md §6)."""
+        morph = M.initial_morphology(self.template)
+        fields = self._initial_fields()
+        data = self._design_data(reset=True)
+        obs = self._observe(morph, data.qpos, data.qvel, jnp.asarray(SKELETON, jnp.int32))
+        zero = jnp.zeros((), data.qpos.dtype)
+        return State(
+            morph=morph, fields=fields, data=data, stage=jnp.asarray(SKELETON, jnp.int32),
+            design_step=jnp.zeros((), jnp.int32), control_step=jnp.zeros((), jnp.int32), obs=obs,
+            final_obs=obs, reward=zero, done=jnp.zeros((), bool), terminated=jnp.zeros((), bool),
+            truncated=jnp.zeros((), bool), metrics=self._zero_metrics(zero), rng=key,
+        )
+
+    def step(self, state: State, action: Action) -> State:
+        """One env step; the stage decides which part of ``action`` applies (spec/environments.md §4)."""
+        cfg = self.config
+        stage = state.stage
+        rng, k_exec, k_reset = jax.random.split(state.rng, 3)
+        is_skel, is_attr, is_ctrl = stage == SKELETON, stage == ATTRIBUTE, stage == CONTROL
+
+        # design stages: edit the body (cheap), count the step, move on to the next stage
+        skel = M.apply_skeleton(self.template, state.morph, action.skeleton)
+        attr = M.apply_attributes(self.template, state.morph, action.attributes)
+        morph = _select(is_skel, skel, _select(is_attr, attr, state.morph))
+        design_step = state.design_step + (stage != CONTROL).astype(jnp.int32)
+        next_stage = jnp.where(
+            is_skel, jnp.where(design_step >= cfg.num_skeleton_steps, ATTRIBUTE, SKELETON), CONTROL
+        ).astype(jnp.int32)
+
+        # attribute step: the new body's model fields and the noisy execution start (spec §6)
+        exec_fields = M.to_model_fields(self.template, attr)
+        exec_fields, exec_data = self._execution_start(exec_fields, attr, k_exec)
+
+        # control step: physics, reward, termination
+        ctrl_fields, ctrl_data, reward, terms, failed = self._control_step(state, action.control)
+
+        design_data = self._design_data(reset=False)
+        data = _select(is_ctrl, ctrl_data, _select(is_attr, exec_data, design_data))
+        fields = _select(is_ctrl, ctrl_fields, _select(is_attr, exec_fields, state.fields))
+        control_step = state.control_step + is_ctrl.astype(jnp.int32)
+        reward = jnp.where(is_ctrl & ~failed, reward, 0.0)
+        terms = jax.tree.map(lambda x: jnp.where(is_ctrl & ~failed, x, 0.0), terms)
+        terminated = is_ctrl & failed
+        truncated = is_ctrl & ~terminated & (control_step >= cfg.max_control_steps)
+        done = terminated | truncated
+
+        # the observation after this step; a blown-up state is zeroed (never leaks NaN; no bootstrap)
+        finite = jnp.all(jnp.isfinite(data.qpos)) & jnp.all(jnp.isfinite(data.qvel))
+        qpos = jnp.where(finite, data.qpos, 0.0)
+        qvel = jnp.where(finite, data.qvel, 0.0)
+        obs = self._observe(morph, qpos, qvel, next_stage)
+        metrics = {**terms, "x_position": tasks.root_position(jnp, cfg, qpos)[0]}
+
+        new = State(
+            morph=morph, fields=fields, data=data, stage=next_stage, design_step=design_step,
+            control_step=control_step, obs=obs, final_obs=obs, reward=reward, done=done, terminated=terminated,
+            truncated=truncated, metrics=metrics, rng=rng,
+        )
+        # auto-reset: the next episode's first state; keep this step's reward/flags and its final obs
+        fresh = self.reset(k_reset)
+        fresh = fresh.replace(final_obs=obs, reward=reward, done=done, terminated=terminated,
+                              truncated=truncated, metrics=metrics, rng=rng)
+        return _select(done, fresh, new)
+
+    # ------------------------------------------------------------------------------------------- internals
+
+    @functools.cached_property
+    def _initial_fields_np(self):
+        with jax.ensure_compile_time_eval():
+            f = M.to_model_fields(self.template, M.initial_morphology(self.template))
+            return jax.tree.map(np.asarray, f)
+
+    def _initial_fields(self) -> dict:
+        return jax.tree.map(jnp.asarray, self._initial_fields_np)
+
+    def _zero_metrics(self, zero) -> dict:
+        terms = tasks.reward_terms(np, self.config, self.pm, self.dt, self._qpos0, self._qpos0,
+                                   np.zeros(1), np.zeros(1, bool))[1]
+        return {**{k: zero for k in terms}, "x_position": zero}
+
+    def _design_data(self, reset: bool) -> mjx.Data:
+        """Data shown during design stages: the freshly loaded model (qpos0, zero velocity); at reset the
+        ant family's root starts at ``init_height`` (spec/environments.md §5.3, §6)."""
+        qpos = self._qpos0.copy()
+        if reset and self.config.init_height is not None:
+            qpos[2] = self.config.init_height
+        return mjx.make_data(self.model).replace(qpos=jnp.asarray(qpos, self.model.body_mass.dtype))
+
+    def _dof_masks(self, morph: M.Morphology):
+        n = self.num_nodes
+        nq, nv = self._noise_q_fixed.shape[0], self._noise_v_fixed.shape[0]
+        hinge = np.arange(n) > 0  # the root's entries map to index 0 with False: harmless under the OR
+        q = self._noise_q_fixed | jnp.zeros(nq, bool).at[np.maximum(self.pm.qpos, 0)].set(morph.exists & hinge)
+        v = self._noise_v_fixed | jnp.zeros(nv, bool).at[np.maximum(self.pm.dof, 0)].set(morph.exists & hinge)
+        assert q.shape == (nq,) and v.shape == (nv,)
+        return q, v
+
+    def _execution_start(self, fields: dict, morph: M.Morphology, key):
+        """Switch to execution: qpos0 + U(-c, c) and U(-c, c) velocities on the body's dofs (spec §6)."""
+        cfg = self.config
+        dtype = self.model.body_mass.dtype
+        qmask, vmask = self._dof_masks(morph)
+        kq, kv = jax.random.split(key)
+        c = cfg.reset_noise
+        qpos = jnp.asarray(self._qpos0, dtype) + qmask * jax.random.uniform(kq, qmask.shape, dtype, -c, c)
+        qvel = vmask * jax.random.uniform(kv, vmask.shape, dtype, -c, c)
+        if cfg.init_height is not None:
+            qpos = qpos.at[2].set(cfg.init_height)
+        if self._has_terrain:
+            fields = self._place_terrain(fields, qpos)
+        data = mjx.make_data(self.model).replace(qpos=qpos, qvel=qvel)
+        if cfg.lift_until_free:
+            data = self._lift_until_free(fields, data)
+        return fields, data
+
+    def _lift_until_free(self, fields: dict, data: mjx.Data, step: float = 0.05, max_lifts: int = 80):
+        """TerrainCrosser: raise the root by 0.05 while any robot geom touches the ground (within margin)."""
+        m = self.model.replace(**fields)
+
+        def touching(d):
+            d = mjx.kinematics(m, d)
+            d = mjx.collision(m, d)
+            c = d._impl.contact
+            return jnp.any(c.dist < c.includemargin)
+
+        def cond(carry):
+            d, k = carry
+            return (k < max_lifts) & touching(d)
+
+        def body(carry):
+            d, k = carry
+            return d.replace(qpos=d.qpos.at[1].add(step)), k + 1
+
+        return jax.lax.while_loop(cond, body, (data, 0))[0]
+
+    def _place_terrain(self, fields: dict, qpos) -> dict:
+        """Move the window of terrain boxes under the robot (morphologies.worlds)."""
+        pos, quat, size = worlds.terrain_window(jnp, self.template.world, qpos[0])
+        g = self.pm.terrain_geoms
+        out = dict(fields)
+        out["geom_pos"] = fields["geom_pos"].at[g].set(pos.astype(fields["geom_pos"].dtype))
+        out["geom_quat"] = fields["geom_quat"].at[g].set(quat.astype(fields["geom_quat"].dtype))
+        out["geom_size"] = fields["geom_size"].at[g].set(size.astype(fields["geom_size"].dtype))
+        out["geom_rbound"] = fields["geom_rbound"].at[g].set(jnp.sqrt(jnp.sum(size**2, axis=1)).astype(
+            fields["geom_rbound"].dtype))
+        aabb = jnp.concatenate([jnp.zeros_like(size), size], axis=1)
+        out["geom_aabb"] = fields["geom_aabb"].at[g].set(aabb.astype(fields["geom_aabb"].dtype))
+        return out
+
+    def _control_step(self, state: State, control):
+        cfg = self.config
+        fields = state.fields
+        if self._has_terrain:
+            fields = self._place_terrain(fields, state.data.qpos)
+        m = self.model.replace(**fields)
+        act = self.pm.actuator[1:]
+        ctrl = jnp.zeros((m.nu,), control.dtype).at[act].set(control[1:])
+        d0 = state.data.replace(ctrl=ctrl)
+        d1 = jax.lax.fori_loop(0, self.frame_skip, lambda _, d: mjx.step(m, d), d0)
+        mask = state.morph.exists[1:]
+        reward, terms = tasks.reward_terms(jnp, cfg, self.pm, self.dt, d0.qpos, d1.qpos, control[1:], mask)
+        failed = tasks.is_terminated(jnp, cfg, d1.qpos, d1.qvel)
+        return fields, d1, reward, terms, failed
+
+    def _observe(self, morph: M.Morphology, qpos, qvel, stage) -> Observation:
+        """Per-node rows [depth one-hot | sim | design theta] (spec/environments.md §5.2); absent rows 0."""
+        dtype = qpos.dtype
+        sim = tasks.sim_features(jnp, self.config, self.template, self.pm, qpos, qvel)
+        rows = jnp.concatenate([jnp.asarray(self._depth_onehot, dtype), sim.astype(dtype),
+                                morph.theta.astype(dtype)], axis=1)
+        rows = jnp.where(morph.exists[:, None], rows, 0.0)
+        return Observation(nodes=rows, node_mask=morph.exists, body_index=M.body_index(self.template, morph),
+                           stage=stage)

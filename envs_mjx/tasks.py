@@ -1,0 +1,177 @@
+"""Task definitions: observation features, rewards, terminations and resets per task (spec/environments.md §5-8).
+
+Every function is written over an array module ``xp`` (jax.numpy inside the MJX env, numpy in the CPU MuJoCo
+reference path) and over the *padded* qpos/qvel layout, so both paths share one implementation.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from morphologies import worlds
+from morphologies.fields import PaddedModel
+from morphologies.template import Template
+
+QVEL_CLIP = 10.0
+
+
+@dataclasses.dataclass(frozen=True)
+class TaskConfig:
+    """Everything about a task beyond its body template; every field is overridable through ``make``.
+
+    The defaults are the reference's (spec/environments.md §4-8, spec/algorithm.md §1).
+    """
+
+    name: str
+    template: str  # morphologies template name
+    body: str  # "hopper" | "walker" | "gap" | "swimmer" | "ant" | "stair" | "pusher": features/reward family
+    num_skeleton_steps: int = 5  # T^stru; the leader-horizon ablation varies it
+    max_control_steps: int = 1000
+    ctrl_cost_weight: float = 0.0  # 1e-4 for the 3-D tasks and the swimmer
+    reset_noise: float = 0.005
+    min_height: float = -np.inf  # terminate when root z <= min_height
+    max_height: float = np.inf  # ... or root z >= max_height
+    max_angle: float = np.inf  # degrees: |pitch| (planar) or tilt (3-D) >= max_angle terminates
+    init_height: float | None = None  # ant family: root z set to this at reset and at the execution start
+    lift_until_free: bool = False  # terraincrosser: raise the robot until it has no ground contact
+    lateral_weight: float = 0.1  # pusher
+    proximity_weight: float = 1.0  # pusher
+    control_log_std: float = 0.0  # initial control log-std of the follower policy (task yml)
+
+    @property
+    def termination_enabled(self) -> bool:
+        return bool(np.isfinite(self.min_height) or np.isfinite(self.max_height) or np.isfinite(self.max_angle))
+
+
+def _registry() -> dict:
+    hopper = dict(body="hopper", min_height=0.7, max_height=2.0, max_angle=20.0)
+    walker = dict(body="walker", min_height=0.7, max_height=2.0, max_angle=60.0)
+    ant = dict(ctrl_cost_weight=1e-4, reset_noise=0.1, init_height=0.4, control_log_std=-0.5)
+    tasks = {
+        "cheetah": dict(template="cheetah", **hopper),
+        "crawler": dict(template="crawler", body="ant", min_height=0.0, max_height=2.0, max_angle=60.0, **ant),
+        "swimmer": dict(template="swimmer", body="swimmer", ctrl_cost_weight=1e-4, reset_noise=0.1),
+        "terraincrosser": dict(template="terraincrosser", body="gap", min_height=0.7, max_height=2.0,
+                               max_angle=20.0, lift_until_free=True, control_log_std=-0.5),
+        "stepper": dict(template="stepper", body="stair", min_height=0.0, max_angle=90.0, **ant),
+        "stepper-hard": dict(template="stepper-hard", body="stair", min_height=0.0, max_angle=90.0, **ant),
+        "pusher": dict(template="pusher", body="pusher", min_height=0.0, max_height=2.0, max_angle=60.0, **ant),
+    }
+    for level in ("regular", "medium", "hard"):
+        tasks[f"glider-{level}"] = dict(template=f"glider-{level}", **walker)
+        tasks[f"walker-{level}"] = dict(template=f"walker-{level}", **walker)
+    return {k: TaskConfig(name=k, **v) for k, v in tasks.items()}
+
+
+TASK_CONFIGS = _registry()
+
+SIM_DIMS = {"hopper": 5, "walker": 5, "gap": 6, "swimmer": 4, "ant": 13, "stair": 13, "pusher": 17}
+
+
+# ---------------------------------------------------------------------------------------------- root state
+
+
+def root_position(xp, cfg: TaskConfig, qpos):
+    """World (x, y, z) of the root body origin (what the reference's get_body_com returns)."""
+    if cfg.body in ("ant", "stair", "pusher"):
+        return qpos[0:3]
+    if cfg.body == "swimmer":
+        return xp.stack([qpos[0], qpos[1], xp.zeros_like(qpos[0])])
+    return xp.stack([qpos[0], xp.zeros_like(qpos[0]), qpos[1]])  # planar xz: qpos[1] is absolute z
+
+
+def tilt_degrees(xp, quat):
+    """Angle between the body z-axis and world z: arccos(1 - 2(qx^2 + qy^2)) of the normalised quaternion."""
+    q = quat / xp.sqrt(xp.sum(quat**2))
+    return xp.degrees(xp.arccos(xp.clip(1.0 - 2.0 * (q[1] ** 2 + q[2] ** 2), -1.0, 1.0)))
+
+
+# -------------------------------------------------------------------------------------------- observations
+
+
+def sim_features(xp, cfg: TaskConfig, template: Template, pm: PaddedModel, qpos, qvel):
+    """float [N, sim_dim]: the per-node simulation features of spec/environments.md §5.2 (qvel clipped)."""
+    n = template.num_nodes
+    v = xp.clip(qvel, -QVEL_CLIP, QVEL_CLIP)
+    hinge_q = qpos[np.maximum(pm.qpos, 0)] * (pm.qpos >= 0)
+    hinge_v = v[np.maximum(pm.dof, 0)] * (pm.dof >= 0)
+    is_root = np.arange(n) == 0
+    z = xp.zeros((n,), qpos.dtype)
+    b = cfg.body
+    if b in ("hopper", "walker", "gap"):
+        root = xp.stack([qpos[2], qpos[1], v[2], v[1], v[0]])
+        other = xp.stack([hinge_q, z, hinge_v, z, z], axis=1)
+        feats = xp.where(is_root[:, None], root[None, :], other)
+        if b == "gap":
+            x = qpos[0] / 3.2
+            phase = x - xp.trunc(x)
+            feats = xp.concatenate([xp.full((n, 1), phase, qpos.dtype), feats], axis=1)
+        return feats
+    if b == "swimmer":
+        root = xp.stack([qpos[2], v[2], v[1], v[0]])
+        other = xp.stack([hinge_q, hinge_v, z, z], axis=1)
+        return xp.where(is_root[:, None], root[None, :], other)
+    # ant family: root [height, quat(4), qvel[0:6], extras..., 0, 0]; others [0..., angle, velocity]
+    height = qpos[2]
+    if b == "stair":
+        ground = worlds.terrain_height(xp, template.world, qpos[0], qpos[1])
+        height = qpos[2] - ground
+        height = xp.where((height < 0) & (height > -1e-6), 0.0, height)
+    parts = [height[None], qpos[3:7], v[0:6]]
+    if b == "pusher":
+        cube = cube_position(xp, pm, qpos)
+        parts.append(cube - qpos[0:3])
+        parts.append(xp.zeros((3,), qpos.dtype))
+    else:
+        parts.append(xp.zeros((2,), qpos.dtype))
+    root = xp.concatenate(parts)
+    d = root.shape[0]
+    other = xp.concatenate([xp.zeros((n, d - 2), qpos.dtype), hinge_q[:, None], hinge_v[:, None]], axis=1)
+    return xp.where(is_root[:, None], root[None, :], other)
+
+
+def cube_position(xp, pm: PaddedModel, qpos):
+    """The pusher cube's body frame origin (slide_x, slide_y, 0) (spec/environments.md §2.5)."""
+    a = pm.cube_qpos
+    return xp.stack([qpos[a[0]], qpos[a[1]], xp.zeros_like(qpos[a[0]])])
+
+
+# ---------------------------------------------------------------------------------- reward and termination
+
+
+def reward_terms(xp, cfg: TaskConfig, pm: PaddedModel, dt: float, qpos_before, qpos_after, ctrl, ctrl_mask):
+    """Per-term execution reward (spec/environments.md §8); returns (total, dict of terms)."""
+    p0 = root_position(xp, cfg, qpos_before)
+    p1 = root_position(xp, cfg, qpos_after)
+    terms = {}
+    nact = xp.maximum(xp.sum(ctrl_mask), 1)
+    ctrl_cost = -cfg.ctrl_cost_weight * xp.sum(xp.where(ctrl_mask, ctrl**2, 0.0)) / nact
+    if cfg.body == "pusher":
+        c0 = cube_position(xp, pm, qpos_before)
+        c1 = cube_position(xp, pm, qpos_after)
+        terms["cube_forward"] = (c1[0] - c0[0]) / dt
+        terms["cube_lateral"] = -cfg.lateral_weight * xp.abs(c1[1] - c0[1]) / dt
+        terms["proximity"] = cfg.proximity_weight / (1.0 + xp.sqrt(xp.sum((c1 - p1) ** 2)))
+    else:
+        terms["forward"] = (p1[0] - p0[0]) / dt
+    if cfg.ctrl_cost_weight:
+        terms["ctrl_cost"] = ctrl_cost
+    total = sum(terms.values())
+    return total, terms
+
+
+def is_terminated(xp, cfg: TaskConfig, qpos, qvel):
+    """Physical failure after the step (spec/environments.md §8), or a non-finite state."""
+    bad = ~(xp.all(xp.isfinite(qpos)) & xp.all(xp.isfinite(qvel)))
+    if cfg.body in ("ant", "stair", "pusher"):
+        z = qpos[2]
+        angle = tilt_degrees(xp, qpos[3:7])
+    elif cfg.body == "swimmer":
+        return bad
+    else:
+        z = qpos[1]
+        angle = xp.abs(xp.degrees(qpos[2]))
+    fail = (z <= cfg.min_height) | (z >= cfg.max_height) | (angle >= cfg.max_angle)
+    return bad | fail
