@@ -134,14 +134,8 @@ class CoDesignEnv:
 
     # ------------------------------------------------------------------------------------------- internals
 
-    @functools.cached_property
-    def _initial_fields_np(self):
-        with jax.ensure_compile_time_eval():
-            f = M.to_model_fields(self.template, M.initial_morphology(self.template))
-            return jax.tree.map(np.asarray, f)
-
     def _initial_fields(self) -> dict:
-        return jax.tree.map(jnp.asarray, self._initial_fields_np)
+        return jax.tree.map(jnp.asarray, _initial_fields_host(self.template, bool(jax.config.jax_enable_x64)))
 
     def _zero_metrics(self, zero) -> dict:
         terms = tasks.reward_terms(np, self.config, self.pm, self.dt, self._qpos0, self._qpos0,
@@ -241,3 +235,17 @@ class CoDesignEnv:
         rows = jnp.where(morph.exists[:, None], rows, 0.0)
         return Observation(nodes=rows, node_mask=morph.exists, body_index=M.body_index(self.template, morph),
                            stage=stage)
+
+
+@functools.lru_cache(maxsize=None)
+def _initial_fields_host(template: M.Template, x64: bool) -> dict:
+    """The initial body's model fields as host constants, per template and dtype mode (float32 / float64).
+
+    Computed by one ahead-of-time compiled call, which runs concretely even while a caller is being traced.
+    (Evaluating ``to_model_fields`` op by op under ``ensure_compile_time_eval`` compiled ~700 tiny XLA programs,
+    ~40 s on a 2-core CPU, at the first trace of every env.)"""
+    assert bool(jax.config.jax_enable_x64) == x64
+    with jax.ensure_compile_time_eval():  # concrete leaves even while a caller is being traced
+        morph = jax.tree.map(np.asarray, M.initial_morphology(template))
+    fn = jax.jit(functools.partial(M.to_model_fields, template)).lower(morph).compile()
+    return jax.tree.map(np.asarray, fn(morph))

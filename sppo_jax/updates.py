@@ -1,0 +1,399 @@
+"""The policy/critic updates of one iteration, each a pure function of (state, batch, key).
+
+- `sppo_update` (spec/algorithm.md §7): per optimisation epoch, all leader minibatches first (whole episodes:
+  their design transitions + m paired follower samples; one design-critic step and one Stackelberg leader step
+  each), then the follower's PPO minibatches of 2048 control transitions (one control-critic step each).
+  Separate Adam states and grad-norm clips for leader, follower, design critics and control critic (§4).
+  ``damping = inf`` is the decoupled-PPO ablation (§7.7): the same loop with g = g_surr.
+- `bodygen_update` (§6.2): per epoch a design-first ordering of all states, minibatches of 2048 mixing design
+  and control states, one joint clipped-PPO loss, joint grad clip 40, one Adam over all policy parameters, one
+  critic step over all critics.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import optax
+from flax import struct
+
+from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation
+from sppo_jax import networks as nets
+from sppo_jax import stackelberg as sb
+from sppo_jax.config import TrainConfig
+
+
+@struct.dataclass
+class FollowerBatch:
+    """Flat [M] control-transition slots of the unroll (normalised observations)."""
+
+    obs: Observation
+    control: jax.Array  # [M, N]
+    old_logp: jax.Array
+    adv: jax.Array  # standardised
+    target: jax.Array  # normalised return (control critic target)
+    mask: jax.Array
+
+
+@struct.dataclass
+class LeaderBatch:
+    """[E] finished episodes: T_d design transitions each and S = m x epochs follower samples."""
+
+    design_obs: Observation  # [E, T_d]
+    design_action: Action  # [E, T_d]
+    design_old_logp: jax.Array  # [E, T_d]
+    design_adv: jax.Array  # [E, T_d] standardised
+    design_target: jax.Array  # [E, T_d] normalised design return
+    sample_obs: Observation  # [E, S]
+    sample_control: jax.Array  # [E, S, N]
+    sample_old_logp: jax.Array  # [E, S]
+    sample_adv: jax.Array  # [E, S]
+    mask: jax.Array  # [E]
+
+
+@dataclasses.dataclass(frozen=True)
+class Learner:
+    """Static pieces of the update: config, networks, optimisers."""
+
+    config: TrainConfig
+    networks: Any
+    policy_opt: Any  # clip 40 + Adam(5e-5)
+    critic_opt: Any  # clip 40 + Adam(3e-4)
+
+    @classmethod
+    def create(cls, config: TrainConfig, networks) -> "Learner":
+        def opt(lr):
+            return optax.chain(optax.clip_by_global_norm(config.max_grad_norm),
+                               optax.adam(lr, b1=0.9, b2=0.999, eps=1e-8))
+
+        return cls(config, networks, opt(config.policy_lr), opt(config.critic_lr))
+
+    def init_opt_states(self, leader, follower, critic) -> dict:
+        """Optimiser states as the reference effectively has them (spec §4)."""
+        if self.config.method == "bodygen":
+            return {"policy": self.policy_opt.init((leader, follower)), "critic": self.critic_opt.init(critic)}
+        design_critic = {k: critic[k] for k in ("skeleton", "attribute")}
+        return {"leader": self.policy_opt.init(leader), "follower": self.policy_opt.init(follower),
+                "design_critic": self.critic_opt.init(design_critic),
+                "control_critic": self.critic_opt.init({"control": critic["control"]})}
+
+
+def _apply(opt, grads, opt_state, params):
+    updates, opt_state = opt.update(grads, opt_state, params)
+    return optax.apply_updates(params, updates), opt_state
+
+
+def _masked_mean(x, mask):
+    m = mask.astype(x.dtype)
+    return jnp.sum(x * m) / jnp.maximum(jnp.sum(m), 1.0)
+
+
+def _valid_first_perm(key, mask):
+    """A random permutation with the valid entries (random order) before the invalid ones."""
+    u = jax.random.uniform(key, mask.shape)
+    return jnp.argsort(jnp.where(mask, u, 2.0 + u))
+
+
+def _take(tree, idx):
+    return jax.tree.map(lambda x: x[idx], tree)
+
+
+def _flat2(tree):
+    return jax.tree.map(lambda x: x.reshape((-1,) + x.shape[2:]), tree)
+
+
+def _graph(obs):
+    return obs.nodes, obs.node_mask, obs.body_index
+
+
+# ---------------------------------------------------------------------------------------------- loss pieces
+
+
+def _design_logp(learner: Learner, leader, obs: Observation, action: Action, num_skel: int):
+    """Per-state log-probs [E, T_d] of design transitions (T_d - 1 skeleton states, then 1 attribute state)."""
+    net = learner.networks
+    sk = jax.tree.map(lambda x: x[:, :num_skel], obs)
+    at = jax.tree.map(lambda x: x[:, num_skel:], obs)
+    lp_s = nets.stage_log_prob(net, leader, SKELETON, sk, jax.tree.map(lambda x: x[:, :num_skel], action))
+    lp_a = nets.stage_log_prob(net, leader, ATTRIBUTE, at, jax.tree.map(lambda x: x[:, num_skel:], action))
+    return jnp.concatenate([lp_s, lp_a], axis=1)
+
+
+def _design_values(learner: Learner, critic, obs: Observation, num_skel: int):
+    net = learner.networks
+    sk = jax.tree.map(lambda x: x[:, :num_skel], obs)
+    at = jax.tree.map(lambda x: x[:, num_skel:], obs)
+    return jnp.concatenate([nets.stage_value(net, critic, SKELETON, *_graph(sk)),
+                            nets.stage_value(net, critic, ATTRIBUTE, *_graph(at))], axis=1)
+
+
+def _control_logp(learner: Learner, follower, obs: Observation, control):
+    mean, log_std = nets.control_dist(learner.networks, follower, *_graph(obs))
+    return nets.gaussian_log_prob(mean, log_std, control, obs.node_mask)
+
+
+def _ppo_metrics(logp, old, mask, clip):
+    r = jnp.exp(jnp.where(mask, logp - old, 0.0))
+    out = {"approx_kl": _masked_mean(old - logp, mask), "kl3": _masked_mean(r - 1.0 - jnp.log(r), mask)}
+    out["clip_frac"] = _masked_mean((jnp.abs(r - 1.0) > clip).astype(r.dtype), mask) if clip else 0.0 * r.sum()
+    return out
+
+
+# ---------------------------------------------------------------------------------------------- Stackelberg
+
+
+def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch, num_skel):
+    """One leader minibatch: a design-critic step, then the (implicit-gradient) leader step (spec §7.2-7.5)."""
+    cfg = learner.config
+    leader, follower, critic = params
+    m = cfg.follower_samples
+    ep_mask = lb.mask[idx]
+    obs_d = _take(lb.design_obs, idx)
+    act_d = _take(lb.design_action, idx)
+    t_d = lb.design_old_logp.shape[1]
+    d_mask = jnp.broadcast_to(ep_mask[:, None], (idx.shape[0], t_d))
+
+    # (a) one critic step on the design states, skeleton + attribute critics only
+    dcrit = {k: critic[k] for k in ("skeleton", "attribute")}
+
+    def critic_loss(dc):
+        v = _design_values(learner, dc, obs_d, num_skel)
+        return _masked_mean((v - lb.design_target[idx]) ** 2, d_mask)
+
+    vloss, g = jax.value_and_grad(critic_loss)(dcrit)
+    dcrit, opt_dc = _apply(learner.critic_opt, g, opt["design_critic"], dcrit)
+
+    # (b) the leader step with the epoch's block of m paired follower samples
+    def block(x):
+        return jax.lax.dynamic_slice_in_dim(x[idx], epoch * m, m, axis=1)
+
+    obs_f = jax.tree.map(block, lb.sample_obs)
+    ctrl_f = block(lb.sample_control)
+    f_mask = jnp.broadcast_to(ep_mask[:, None], (idx.shape[0], m))
+    batch = sb.StackelbergBatch(
+        leader_old_logp=lb.design_old_logp[idx], leader_adv=lb.design_adv[idx], leader_mask=d_mask,
+        follower_old_logp=block(lb.sample_old_logp), follower_adv=block(lb.sample_adv), follower_mask=f_mask,
+        episode_mask=ep_mask)
+    flat_obs_f = _flat2(obs_f)
+
+    def leader_logp(theta_l):
+        return _design_logp(learner, theta_l, obs_d, act_d, num_skel)
+
+    def follower_logp(theta_f):
+        return _control_logp(learner, theta_f, flat_obs_f, _flat2(ctrl_f)).reshape(f_mask.shape)
+
+    def follower_dist(theta_f):
+        mean, log_std = nets.control_dist(learner.networks, theta_f, *_graph(flat_obs_f))
+        node_mask = flat_obs_f.node_mask & f_mask.reshape(-1)[:, None]
+        return mean, log_std, node_mask
+
+    g_lead, sm = sb.implicit_leader_gradient(
+        leader, follower, batch, leader_logp, follower_logp, follower_dist, clip=cfg.clip,
+        damping=cfg.effective_damping, gradient_ratio_limit=cfg.gradient_ratio_limit,
+        s_gradient_limit=cfg.s_gradient_limit, curvature=cfg.curvature, cg_max_iters=cfg.cg_max_iters,
+        cg_rtol=cfg.cg_rtol, cg_atol=cfg.cg_atol)
+    leader, opt_l = _apply(learner.policy_opt, g_lead, opt["leader"], leader)
+    critic = {**critic, **dcrit}
+    opt = {**opt, "leader": opt_l, "design_critic": opt_dc}
+    sm = {**sm, "design_value_loss": vloss, "leader_grad_norm": optax.global_norm(g_lead)}
+    return (leader, follower, critic), opt, sm
+
+
+def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx, active):
+    """One follower minibatch of control transitions: control-critic step + clipped PPO step (spec §6.1)."""
+    cfg = learner.config
+    leader, follower, critic = params
+    obs = _take(fb.obs, idx)
+    mask = fb.mask[idx] & active
+
+    def critic_loss(cc):
+        v = nets.stage_value(learner.networks, cc, CONTROL, *_graph(obs))
+        return _masked_mean((v - fb.target[idx]) ** 2, mask)
+
+    ccrit = {"control": critic["control"]}
+    vloss, g = jax.value_and_grad(critic_loss)(ccrit)
+    new_cc, opt_cc = _apply(learner.critic_opt, g, opt["control_critic"], ccrit)
+
+    def policy_loss(f):
+        lp = _control_logp(learner, f, obs, fb.control[idx])
+        return sb.ppo_loss(lp, fb.old_logp[idx], fb.adv[idx], mask, cfg.clip), lp
+
+    (ploss, lp), g = jax.value_and_grad(policy_loss, has_aux=True)(follower)
+    new_f, opt_f = _apply(learner.policy_opt, g, opt["follower"], follower)
+    # inactive (beyond the batch's whole minibatches): keep everything as it was
+    keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(active, a, b), new, old)  # noqa: E731
+    follower = keep(new_f, follower)
+    critic = {**critic, "control": keep(new_cc["control"], critic["control"])}
+    opt = {**opt, "follower": keep(opt_f, opt["follower"]), "control_critic": keep(opt_cc, opt["control_critic"])}
+    met = {"follower_ppo_loss": ploss, "control_value_loss": vloss, "follower_grad_norm": optax.global_norm(g),
+           **{f"follower_ppo_{k}": v for k, v in _ppo_metrics(lp, fb.old_logp[idx], mask, cfg.clip).items()}}
+    return (leader, follower, critic), opt, met
+
+
+def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatch, key, num_skel: int):
+    """Stackelberg PPO (or decoupled PPO when damping = inf): ``num_epochs`` x (leader phase, follower phase)."""
+    cfg = learner.config
+    e_cap = lb.mask.shape[0]
+    per = cfg.leader_episodes_per_minibatch
+    n_l = max(1, math.ceil(e_cap / per))
+    m_slots = fb.mask.shape[0]
+    mb = min(cfg.minibatch_size, m_slots)
+    n_f = max(1, m_slots // mb)
+    n_valid_f = jnp.sum(fb.mask) // mb  # whole minibatches only, the remainder is dropped (spec §6.1)
+
+    def epoch(carry, xs):
+        params, opt = carry
+        k, ek = xs
+        k_ep, k_f = jax.random.split(ek)
+        ep_perm = _valid_first_perm(k_ep, lb.mask)
+        ep_perm = jnp.concatenate([ep_perm, jnp.full((n_l * per - e_cap,), e_cap, ep_perm.dtype)])
+        # pad index e_cap -> an invalid episode slot (mask False); extend the batch by one empty slot
+        lbp = jax.tree.map(lambda x: jnp.concatenate([x, jnp.zeros_like(x[:1])]), lb)
+
+        def leader_step(c, j):
+            p, o = c
+            idx = jax.lax.dynamic_slice_in_dim(ep_perm, j * per, per)
+            run = jnp.any(lbp.mask[idx])
+
+            def go(args):
+                return _leader_minibatch(learner, args[0], args[1], lbp, idx, k, num_skel)
+
+            def skip(args):
+                return args[0], args[1], _zero_like_metrics(lambda a: go(a)[2], args)
+
+            p, o, met = jax.lax.cond(run, go, skip, (p, o))
+            return (p, o), met
+
+        (params, opt), lmet = jax.lax.scan(leader_step, (params, opt), jnp.arange(n_l))
+        perm = _valid_first_perm(k_f, fb.mask)
+
+        def follower_step(c, j):
+            p, o = c
+            idx = jax.lax.dynamic_slice_in_dim(perm, j * mb, mb)
+            p, o, met = _follower_minibatch(learner, p, o, fb, idx, j < n_valid_f)
+            return (p, o), met
+
+        (params, opt), fmet = jax.lax.scan(follower_step, (params, opt), jnp.arange(n_f))
+        # the leader metrics of the last non-empty minibatch (spec §7.5 logging); follower: mean over active
+        last = jnp.maximum(jnp.sum(jnp.any(lbp.mask[ep_perm.reshape(n_l, per)], axis=1)) - 1, 0)
+        met = {k2: v[last] for k2, v in lmet.items()}
+        act = (jnp.arange(n_f) < n_valid_f).astype(jnp.float32)
+        met.update({k2: jnp.sum(v * act) / jnp.maximum(jnp.sum(act), 1.0) for k2, v in fmet.items()})
+        return (params, opt), met
+
+    keys = jax.random.split(key, cfg.num_epochs)
+    (params, opt), met = jax.lax.scan(epoch, (params, opt), (jnp.arange(cfg.num_epochs), keys))
+    met = jax.tree.map(lambda x: x[-1], met)  # the last epoch's metrics, as the reference logs them
+    met["leader_episodes"] = jnp.sum(lb.mask).astype(jnp.float32)
+    met["follower_minibatches"] = n_valid_f.astype(jnp.float32)
+    return params, opt, met
+
+
+def _zero_like_metrics(fn, args):
+    shapes = jax.eval_shape(fn, args)
+    return jax.tree.map(lambda s: jnp.zeros(s.shape, s.dtype), shapes)
+
+
+# ---------------------------------------------------------------------------------------------- BodyGen
+
+
+def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatch, key, num_skel: int):
+    """The BodyGen baseline (spec §6.2): joint PPO over design-first mixed minibatches."""
+    cfg = learner.config
+    net = learner.networks
+    e_cap, t_d = lb.design_old_logp.shape
+    # flatten the design transitions: [E * T_d] with their stage
+    d_obs = _flat2(lb.design_obs)
+    d_act = _flat2(lb.design_action)
+    d_old = lb.design_old_logp.reshape(-1)
+    d_adv = lb.design_adv.reshape(-1)
+    d_tgt = lb.design_target.reshape(-1)
+    d_mask = jnp.repeat(lb.mask, t_d)
+    n_d_slots = d_mask.shape[0]
+    m_slots = fb.mask.shape[0]
+    mb = min(cfg.minibatch_size, n_d_slots + m_slots)
+    n_mb = max(1, (n_d_slots + m_slots) // mb)
+    n_design = jnp.sum(d_mask)
+    n_valid = (n_design + jnp.sum(fb.mask)) // mb
+
+    def epoch(carry, ek):
+        params, opt = carry
+        kd, kc = jax.random.split(ek)
+        dperm = _valid_first_perm(kd, d_mask)
+        cperm = _valid_first_perm(kc, fb.mask)
+
+        def step(c, j):
+            (leader, follower, critic), o = c
+            pos = j * mb + jnp.arange(mb)  # positions in the design-first order
+            in_d = pos < n_design
+            di = dperm[jnp.clip(pos, 0, n_d_slots - 1)]
+            ci = cperm[jnp.clip(pos - n_design, 0, m_slots - 1)]
+            active = j < n_valid
+            dm = in_d & d_mask[di] & active
+            cm = ~in_d & fb.mask[ci] & active
+            obs_d, obs_c = _take(d_obs, di), _take(fb.obs, ci)
+            has_design = jnp.any(dm)
+
+            def design_terms(leader_p, critic_p):
+                lp = jnp.zeros((mb,), net.dtype)
+                v = jnp.zeros((mb,), net.dtype)
+                for s in (SKELETON, ATTRIBUTE):
+                    lp = jnp.where(obs_d.stage == s, nets.stage_log_prob(net, leader_p, s, obs_d, _take(d_act, di)), lp)
+                    v = jnp.where(obs_d.stage == s, nets.stage_value(net, critic_p, s, *_graph(obs_d)), v)
+                return lp, v
+
+            def maybe_design(leader_p, critic_p):
+                return jax.lax.cond(has_design, design_terms,
+                                    lambda *_: (jnp.zeros((mb,), net.dtype), jnp.zeros((mb,), net.dtype)),
+                                    leader_p, critic_p)
+
+            n = jnp.maximum(jnp.sum(dm) + jnp.sum(cm), 1).astype(net.dtype)
+
+            def policy_loss(pol):
+                lead, foll = pol
+                lp_d, _ = maybe_design(lead, critic)
+                lp_c = _control_logp(learner, foll, obs_c, fb.control[ci])
+                lp = jnp.where(dm, lp_d, lp_c)
+                old = jnp.where(dm, d_old[di], fb.old_logp[ci])
+                adv = jnp.where(dm, d_adv[di], fb.adv[ci])
+                mask = dm | cm
+                r = jnp.exp(jnp.where(mask, lp - old, 0.0))
+                surr = r * adv
+                if cfg.clip is not None:
+                    surr = jnp.minimum(surr, jnp.clip(r, 1 - cfg.clip, 1 + cfg.clip) * adv)
+                return -jnp.sum(jnp.where(mask, surr, 0.0)) / n, (lp, old, mask)
+
+            def critic_loss(cr):
+                _, v_d = maybe_design(leader, cr)
+                v_c = nets.stage_value(net, cr, CONTROL, *_graph(obs_c))
+                v = jnp.where(dm, v_d, v_c)
+                tgt = jnp.where(dm, d_tgt[di], fb.target[ci])
+                return jnp.sum(jnp.where(dm | cm, (v - tgt) ** 2, 0.0)) / n
+
+            vloss, gc = jax.value_and_grad(critic_loss)(critic)
+            (ploss, (lp, old, mask)), gp = jax.value_and_grad(policy_loss, has_aux=True)((leader, follower))
+            new_critic, o_c = _apply(learner.critic_opt, gc, o["critic"], critic)
+            new_pol, o_p = _apply(learner.policy_opt, gp, o["policy"], (leader, follower))
+            keep = lambda a, b: jax.tree.map(lambda x, y: jnp.where(active, x, y), a, b)  # noqa: E731
+            params = keep((new_pol[0], new_pol[1], new_critic), (leader, follower, critic))
+            o = keep({"policy": o_p, "critic": o_c}, o)
+            met = {"bodygen_ppo_loss": ploss, "value_loss": vloss, "policy_grad_norm": optax.global_norm(gp),
+                   **{f"ppo_{k}": v for k, v in _ppo_metrics(lp, old, mask, cfg.clip).items()},
+                   "design_in_minibatch": jnp.sum(dm).astype(net.dtype)}
+            return (params, o), met
+
+        (params, opt), met = jax.lax.scan(step, (params, opt), jnp.arange(n_mb))
+        act = (jnp.arange(n_mb) < n_valid).astype(jnp.float32)
+        met = {k: jnp.sum(v * act) / jnp.maximum(jnp.sum(act), 1.0) for k, v in met.items()}
+        return (params, opt), met
+
+    keys = jax.random.split(key, cfg.num_epochs)
+    (params, opt), met = jax.lax.scan(epoch, (params, opt), keys)
+    met = jax.tree.map(lambda x: x[-1], met)
+    met["leader_episodes"] = jnp.sum(lb.mask).astype(jnp.float32)
+    met["minibatches"] = n_valid.astype(jnp.float32)
+    return params, opt, met
