@@ -1,8 +1,8 @@
 """The phase-separated co-design environments (skeleton -> attribute -> control) in MuJoCo MJX."""
 
-from morphologies._runtime import configure_xla as _configure_xla
+from morphologies._runtime import configure as _configure_runtime
 
-_configure_xla()
+_configure_runtime()
 
 import dataclasses  # noqa: E402
 

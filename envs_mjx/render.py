@@ -31,6 +31,10 @@ from envs_mjx.cpu import PaddedMap
 from envs_mjx.env import CoDesignEnv
 from morphologies import worlds
 
+__all__ = ["BACKENDS", "Camera", "default_camera", "execution_start_qpos", "mujoco_available",
+           "mujoco_unavailable_reason", "render_design_png", "render_frame", "render_frames", "render_rollout",
+           "save_mp4", "save_png"]
+
 BACKENDS = ("auto", "mujoco", "matplotlib")
 
 # None: not tried yet; True: works; str: why it does not (auto mode then uses matplotlib)
@@ -206,7 +210,14 @@ def render_frames(env, morph: M.Morphology | None, qpos_traj, width: int = 640, 
     ``env``: a ``CoDesignEnv`` or a task name. ``morph`` None: the task's initial body. ``backend``: "auto"
     (default; ``$SPPO_RENDER_BACKEND`` overrides), "mujoco" (OpenGL; raises if unavailable) or "matplotlib".
     """
-    global _MUJOCO_STATUS
+    env, morph, traj, width, height, backend = _check_args(env, morph, qpos_traj, width, height, backend)
+    out = np.empty((len(traj), height, width, 3), np.uint8)
+    for t, frame in enumerate(_frames(env, morph, traj, width, height, camera, backend)):
+        out[t] = frame
+    return out
+
+
+def _check_args(env, morph, qpos_traj, width, height, backend):
     backend = backend or os.environ.get("SPPO_RENDER_BACKEND", "auto")
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
@@ -214,23 +225,32 @@ def render_frames(env, morph: M.Morphology | None, qpos_traj, width: int = 640, 
     if width < 8 or height < 8:
         raise ValueError(f"image size {width}x{height} too small")
     env = _as_env(env)
-    morph = _as_morph(env, morph)
-    traj = _as_traj(env, qpos_traj)
+    return env, _as_morph(env, morph), _as_traj(env, qpos_traj), width, height, backend
+
+
+def _frames(env, morph, traj, width, height, camera, backend):
+    """Frame by frame (uint8 [H, W, 3]) with the chosen backend; "auto" falls back if MuJoCo's first frame fails."""
+    global _MUJOCO_STATUS
     scene = _Scene(env, morph)
     cams, radius = scene.cameras(traj, camera)
-    if backend == "mujoco":
-        if not mujoco_available():
-            raise RuntimeError(f"MuJoCo rendering unavailable ({_MUJOCO_STATUS}); set MUJOCO_GL=egl (NVIDIA GPU) or "
-                               "osmesa before mujoco is first imported, or use backend='matplotlib'")
-        return _render_mujoco(scene, traj, cams, width, height)
-    if backend == "auto" and mujoco_available():
+    if backend == "mujoco" and not mujoco_available():
+        raise RuntimeError(f"MuJoCo rendering unavailable ({_MUJOCO_STATUS}); set MUJOCO_GL=egl (NVIDIA GPU) or "
+                           "osmesa before mujoco is first imported, or use backend='matplotlib'")
+    if backend in ("mujoco", "auto") and mujoco_available():
+        frames = _render_mujoco(scene, traj, cams, width, height)
         try:
-            return _render_mujoco(scene, traj, cams, width, height)
+            first = next(frames)
         except Exception as e:  # a context that probes fine but cannot render: use the software renderer
+            if backend == "mujoco":
+                raise
             _MUJOCO_STATUS = _reason(e)
+        else:
+            yield first
+            yield from frames
+            return
     if backend == "auto":
         _notice()
-    return _render_matplotlib(scene, traj, cams, radius, width, height)
+    yield from _render_matplotlib(scene, traj, cams, radius, width, height)
 
 
 def render_frame(env, morph: M.Morphology | None, qpos, **kwargs) -> np.ndarray:
@@ -271,12 +291,15 @@ def render_design_png(env, morph: M.Morphology | None, path, width: int = 640, h
 
 
 def render_rollout(env, morph: M.Morphology | None, qpos_traj, path, fps: float | None = None,
-                   **kwargs) -> np.ndarray:
-    """Render a recorded trajectory and write it as MP4 (default fps: real time, 1 / env.dt)."""
-    env = _as_env(env)
-    frames = render_frames(env, morph, qpos_traj, **kwargs)
-    save_mp4(frames, path, fps=fps if fps is not None else 1.0 / env.dt)
-    return frames
+                   width: int = 640, height: int = 480, camera: Camera | None = None,
+                   backend: str | None = None) -> int:
+    """Render a recorded trajectory straight into an MP4 (frames are streamed, not held in memory).
+
+    Default fps: real time, 1 / env.dt (subsample with ``qpos_traj[::k]`` and ``fps / k``). Returns the frame count.
+    """
+    env, morph, traj, width, height, backend = _check_args(env, morph, qpos_traj, width, height, backend)
+    return save_mp4(_frames(env, morph, traj, width, height, camera, backend), path,
+                    fps=fps if fps is not None else 1.0 / env.dt)
 
 
 def save_png(frame, path) -> None:
@@ -290,20 +313,25 @@ def save_png(frame, path) -> None:
     iio.imwrite(os.fspath(path), frame.astype(np.uint8))
 
 
-def save_mp4(frames, path, fps: float = 30.0) -> None:
-    """Write uint8 ``[T, H, W, 3]`` frames as H.264 MP4 (yuv420p; odd sizes are padded to even)."""
+def save_mp4(frames, path, fps: float = 30.0) -> int:
+    """Write uint8 frames (``[T, H, W, 3]`` or any iterable of ``[H, W, 3]``) as H.264 MP4 (yuv420p; odd sizes
+    are padded to even). Returns the number of frames written."""
     import imageio.v2 as iio
 
-    frames = np.asarray(frames)
-    if frames.ndim != 4 or frames.shape[3] != 3 or len(frames) == 0:
-        raise ValueError(f"frames must be [T, H, W, 3] with T >= 1, got {frames.shape}")
-    h, w = frames.shape[1:3]
-    frames = np.pad(frames, ((0, 0), (0, h % 2), (0, w % 2), (0, 0)), mode="edge").astype(np.uint8)
     _mkdir(path)
+    count = 0
     with iio.get_writer(os.fspath(path), fps=float(fps), codec="libx264", macro_block_size=2, quality=7,
                         ffmpeg_log_level="error") as writer:
         for f in frames:
-            writer.append_data(f)
+            f = np.asarray(f)
+            if f.ndim != 3 or f.shape[2] != 3:
+                raise ValueError(f"frames must be [H, W, 3] each, got {f.shape}")
+            h, w = f.shape[:2]
+            writer.append_data(np.pad(f, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge").astype(np.uint8))
+            count += 1
+    if count == 0:
+        raise ValueError("no frames to write")
+    return count
 
 
 def mujoco_available() -> bool:
@@ -374,7 +402,7 @@ def _mkdir(path) -> None:
 # ------------------------------------------------------------------------------------------ MuJoCo backend
 
 
-def _render_mujoco(scene: _Scene, traj, cams, width, height) -> np.ndarray:
+def _render_mujoco(scene: _Scene, traj, cams, width, height):
     m = scene.model
     m.vis.global_.offwidth = max(int(m.vis.global_.offwidth), width)
     m.vis.global_.offheight = max(int(m.vis.global_.offheight), height)
@@ -388,15 +416,13 @@ def _render_mujoco(scene: _Scene, traj, cams, width, height) -> np.ndarray:
     try:
         cam = mujoco.MjvCamera()
         cam.type = mujoco.mjtCamera.mjCAMERA_FREE
-        out = np.empty((len(traj), height, width, 3), np.uint8)
-        for t, (q, (look, dist, az, el, fovy)) in enumerate(zip(traj, cams)):
+        for q, (look, dist, az, el, fovy) in zip(traj, cams):
             m.vis.global_.fovy = fovy
             scene.set_qpos(q)
             cam.lookat[:] = look
             cam.distance, cam.azimuth, cam.elevation = dist, az, el
             renderer.update_scene(scene.data, cam)
-            out[t] = renderer.render()
-        return out
+            yield renderer.render()
     finally:
         renderer.close()
 
@@ -523,7 +549,7 @@ class _Painter:
         return coll
 
 
-def _render_matplotlib(scene: _Scene, traj, cams, radius, width, height) -> np.ndarray:
+def _render_matplotlib(scene: _Scene, traj, cams, radius, width, height):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -537,29 +563,29 @@ def _render_matplotlib(scene: _Scene, traj, cams, radius, width, height) -> np.n
     ax.imshow(sky, extent=(-aspect, aspect, -1, 1), aspect="auto", interpolation="bilinear", zorder=0)
     ax.set_xlim(-aspect, aspect)
     ax.set_ylim(-1, 1)
-    out = np.empty((len(traj), height, width, 3), np.uint8)
     drawn = []
-    for t, (q, (look, dist, az, el, fovy)) in enumerate(zip(traj, cams)):
+    for q, (look, dist, az, el, fovy) in zip(traj, cams):
         for coll in drawn:
             coll.remove()
         scene.set_qpos(q)
         drawn = _draw_world(ax, scene, _View(look, dist, az, el, fovy, aspect), radius)
         canvas.draw()
         img = np.asarray(canvas.buffer_rgba())[..., :3]
+        out = np.full((height, width, 3), 255, np.uint8)  # Agg may round the canvas size by a pixel
         h, w = min(img.shape[0], height), min(img.shape[1], width)
-        out[t] = 255
-        out[t, :h, :w] = img[:h, :w]
-    return out
+        out[:h, :w] = img[:h, :w]
+        yield out
 
 
-def _draw_world(ax, scene: _Scene, view: _View, radius: float) -> None:
+def _draw_world(ax, scene: _Scene, view: _View, radius: float) -> list:
+    """Add this frame's artists to the axes; returns them (removed before the next frame)."""
     m, d = scene.model, scene.data
     G = mujoco.mjtGeom
     static, dynamic = _Painter(), _Painter()
     # floor planes
     planes = np.flatnonzero(m.geom_type == int(G.mjGEOM_PLANE))
     for g in planes:
-        _floor(static, view, float(d.geom_xpos[g, 2]), radius)
+        _floor(static, view, float(d.geom_xpos[g, 2]))
     floor_z = max((float(d.geom_xpos[g, 2]) for g in planes), default=None)
     # static boxes (terrain), far to near
     boxes = [g for g in np.flatnonzero((m.geom_bodyid == 0) & (m.geom_type == int(G.mjGEOM_BOX)))
@@ -597,7 +623,7 @@ def _draw_world(ax, scene: _Scene, view: _View, radius: float) -> None:
     return [c for c in drawn if c is not None]
 
 
-def _floor(p: _Painter, view: _View, z: float, radius: float) -> None:
+def _floor(p: _Painter, view: _View, z: float) -> None:
     """A checker floor around the camera's lookat, hazing out with distance; a far plane to the horizon."""
     look = view.eye + view.dist * view.f
     far = 500.0 * view.dist

@@ -1,5 +1,5 @@
 """The ``sppo`` experiment launcher: CLI, presets for the paper's experiments, benchmarks and reports."""
 
-from morphologies._runtime import configure_xla as _configure_xla
+from morphologies._runtime import configure as _configure_runtime
 
-_configure_xla()
+_configure_runtime()

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from morphologies._runtime import configure_xla
+from morphologies._runtime import configure
 
-configure_xla()  # before anything imports jax
+configure()  # before anything imports jax or mujoco
 
 
 class UsageError(Exception):

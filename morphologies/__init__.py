@@ -1,8 +1,8 @@
 """Padded body templates, the morphology pytree, design edits, MJCF export and morphology -> MJX fields."""
 
-from morphologies._runtime import configure_xla as _configure_xla
+from morphologies._runtime import configure as _configure_runtime
 
-_configure_xla()
+_configure_runtime()
 
 from morphologies.fields import FIELDS, apply_fields, mjx_model, padded_model, to_model_fields  # noqa: E402
 from morphologies.mjcf import ConcreteBody, to_mjcf  # noqa: E402

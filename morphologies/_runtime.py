@@ -38,3 +38,38 @@ def _jax_backend_started() -> bool:
         return bool(getattr(xla_bridge, "_backends", {}))
     except Exception:  # pragma: no cover - private API moved
         return True
+
+
+def configure_mujoco_gl(environ=os.environ) -> str | None:
+    """Pick a headless OpenGL backend for ``mujoco.Renderer`` unless the user chose one (``MUJOCO_GL``).
+
+    MuJoCo reads ``MUJOCO_GL`` once, when ``mujoco`` is first imported, so this must run before that. Linux
+    only (macOS / Windows: MuJoCo's defaults). An NVIDIA driver and libEGL -> ``egl``; else a desktop session
+    (``DISPLAY`` / ``WAYLAND_DISPLAY``) -> unset (MuJoCo's GLFW default uses the desktop's GL); else libOSMesa
+    -> ``osmesa``; else unset (``envs_mjx.render`` then falls back to matplotlib). A ``PYOPENGL_PLATFORM`` of
+    egl/osmesa set by the user wins (MuJoCo refuses a mismatch). Returns the value in effect (None: default).
+    """
+    if "MUJOCO_GL" in environ or "mujoco" in sys.modules or not sys.platform.startswith("linux"):
+        return environ.get("MUJOCO_GL")
+    import ctypes.util
+
+    pyopengl = environ.get("PYOPENGL_PLATFORM", "").lower()
+    nvidia = any(os.path.exists(p) for p in ("/proc/driver/nvidia/version", "/dev/nvidiactl", "/dev/nvidia0"))
+    if pyopengl in ("egl", "osmesa"):
+        gl = pyopengl
+    elif nvidia and ctypes.util.find_library("EGL"):
+        gl = "egl"
+    elif environ.get("DISPLAY") or environ.get("WAYLAND_DISPLAY"):
+        return None
+    elif ctypes.util.find_library("OSMesa"):
+        gl = "osmesa"
+    else:
+        return None
+    environ["MUJOCO_GL"] = gl
+    return gl
+
+
+def configure() -> None:
+    """Everything a process of this project sets before jax / mujoco start."""
+    configure_xla()
+    configure_mujoco_gl()

@@ -1,5 +1,5 @@
 """Test configuration: the XLA CPU flag is set before jax is imported by any test module."""
 
-from morphologies._runtime import configure_xla
+from morphologies._runtime import configure
 
-configure_xla()
+configure()

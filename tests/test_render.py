@@ -113,7 +113,7 @@ def test_png_mp4_roundtrip(tmp_path):
     frames = R.render_frames(env, morph, traj[:5], width=W + 1, height=H + 1, backend="matplotlib")  # odd size
     R.save_png(frames[0], tmp_path / "f.png")
     np.testing.assert_array_equal(iio.imread(tmp_path / "f.png")[..., :3], frames[0])
-    R.save_mp4(frames, tmp_path / "sub" / "v.mp4", fps=10)
+    assert R.save_mp4(frames, tmp_path / "sub" / "v.mp4", fps=10) == 5
     reader = iio.get_reader(tmp_path / "sub" / "v.mp4")
     try:
         assert reader.count_frames() == 5
@@ -124,7 +124,7 @@ def test_png_mp4_roundtrip(tmp_path):
     assert np.abs(first[:H + 1, :W + 1].astype(int) - frames[0].astype(int)).mean() < 12  # lossy, but close
     out = R.render_design_png(env, morph, tmp_path / "design.png", width=W, height=H, backend="matplotlib")
     assert iio.imread(tmp_path / "design.png").shape[:2] == (H, W) and _robot_pixels(out) > 0.005
-    R.render_rollout(env, morph, traj[:3], tmp_path / "r.mp4", width=W, height=H, backend="matplotlib")
+    assert R.render_rollout(env, morph, traj[:3], tmp_path / "r.mp4", width=W, height=H, backend="matplotlib") == 3
     reader = iio.get_reader(tmp_path / "r.mp4")
     try:
         assert reader.count_frames() == 3
