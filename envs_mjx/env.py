@@ -50,6 +50,12 @@ class CoDesignEnv:
         self._noise_v_fixed[self.pm.root_dof] = True
         self._noise_v_fixed[self.pm.cube_dof] = True
         self._has_terrain = template.world in worlds.TERRAIN_WINDOW
+        # MJX box-contact margin workaround (see _place_terrain): MuJoCo >= 3 pairs take the SUM of both geoms'
+        # margins (CPU and MJX alike); the robot's geoms all carry the template's margin.
+        robot_margin = float(template.physics.geom_margin)
+        box_margin = np.asarray(self.pm.mj_model.geom_margin[self.pm.terrain_geoms], np.float64)
+        self._terrain_inflate = robot_margin + box_margin  # the pair margin CPU MuJoCo applies
+        self._terrain_margin = np.full(box_margin.shape, -robot_margin)  # pair margin 0 in MJX
 
     # ------------------------------------------------------------------------------------------ public API
 
@@ -108,8 +114,11 @@ class CoDesignEnv:
         data = _select(is_ctrl, ctrl_data, _select(is_attr, exec_data, design_data))
         fields = _select(is_ctrl, ctrl_fields, _select(is_attr, exec_fields, state.fields))
         control_step = state.control_step + is_ctrl.astype(jnp.int32)
-        reward = jnp.where(is_ctrl & ~failed, reward, 0.0)
-        terms = jax.tree.map(lambda x: jnp.where(is_ctrl & ~failed, x, 0.0), terms)
+        # A terminating step keeps its reward, as in the reference (reward first, termination check after);
+        # only a blown-up simulation (the reference's simulator exception) gives reward 0.
+        sim_ok = jnp.all(jnp.isfinite(ctrl_data.qpos)) & jnp.all(jnp.isfinite(ctrl_data.qvel))
+        reward = jnp.where(is_ctrl & sim_ok, reward, 0.0)
+        terms = jax.tree.map(lambda x: jnp.where(is_ctrl & sim_ok, x, 0.0), terms)
         terminated = is_ctrl & failed
         truncated = is_ctrl & ~terminated & (control_step >= cfg.max_control_steps)
         done = terminated | truncated
@@ -198,8 +207,18 @@ class CoDesignEnv:
         return jax.lax.while_loop(cond, body, (data, 0))[0]
 
     def _place_terrain(self, fields: dict, qpos) -> dict:
-        """Move the window of terrain boxes under the robot (morphologies.worlds)."""
+        """Move the window of terrain boxes under the robot (morphologies.worlds).
+
+        MJX's box collisions (capsule/sphere vs box) ignore the contact margin: they report a contact only once
+        the geoms overlap, and then with ``dist - includemargin`` as if already ``includemargin`` deep, where
+        CPU MuJoCo (the reference path) makes contact at ``dist < margin`` smoothly. So in MJX each box is
+        inflated by the pair margin and the box's own margin cancels the robot's (pair margin 0): a face contact
+        then starts, and pushes, exactly as CPU MuJoCo's on the uninflated box (edges and corners differ within
+        the margin, 1-2 mm / 1-2 cm). Measured on TerrainCrosser: the first box contact differed by ~5e-2 in
+        reward without this (MJX missed a contact at dist 1e-4 < margin 2e-3).
+        """
         pos, quat, size = worlds.terrain_window(jnp, self.template.world, qpos[0])
+        size = size + self._terrain_inflate[:, None]
         g = self.pm.terrain_geoms
         out = dict(fields)
         out["geom_pos"] = fields["geom_pos"].at[g].set(pos.astype(fields["geom_pos"].dtype))
@@ -209,6 +228,8 @@ class CoDesignEnv:
             fields["geom_rbound"].dtype))
         aabb = jnp.concatenate([jnp.zeros_like(size), size], axis=1)
         out["geom_aabb"] = fields["geom_aabb"].at[g].set(aabb.astype(fields["geom_aabb"].dtype))
+        out["geom_margin"] = fields["geom_margin"].at[g].set(
+            jnp.asarray(self._terrain_margin, fields["geom_margin"].dtype))
         return out
 
     def _control_step(self, state: State, control):

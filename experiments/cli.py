@@ -1,9 +1,23 @@
-"""The ``sppo`` command line: one entry point, one subcommand per job."""
+"""The ``sppo`` command line: one entry point, one subcommand per job.
+
+  sppo train TASK [--method sppo|bodygen|ppo-decoupled] [--preset NAME] [--seeds 0-6] [--set key=value ...]
+  sppo eval RUN        sppo render RUN --out rollout.mp4        sppo export RUN --out DIR
+  sppo report RUN... --out DIR        sppo bench        sppo list
+
+Bad input (unknown task/method/preset/key, out-of-range values, missing or corrupt runs) is reported as one line
+on stderr with exit code 2.
+"""
 
 from __future__ import annotations
 
 import argparse
+import ast
+import dataclasses
+import json
+import math
+import os
 import sys
+import time
 
 from morphologies._runtime import configure
 
@@ -12,6 +26,9 @@ configure()  # before anything imports jax or mujoco
 
 class UsageError(Exception):
     """Bad input from the user: reported as one line and exit code 2, never a traceback."""
+
+
+ALIASES = {"lambda": "damping", "lam": "damping", "envs": "num_envs", "updates": "num_updates"}
 
 
 def _version() -> str:
@@ -25,30 +42,342 @@ def _version() -> str:
         return sppo_jax.__version__
 
 
-def cmd_list(args: argparse.Namespace) -> int:
+def _parse_value(text: str):
+    low = text.strip().lower()
+    if low in ("none", "null"):
+        return None
+    if low in ("inf", "+inf", "infinity"):
+        return math.inf
+    if low in ("true", "false"):
+        return low == "true"
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return text
+
+
+def apply_overrides(base: dict, sets: list) -> dict:
+    """``key=value`` overrides onto a TrainConfig dict; ``env.K`` / ``physics.K`` go into the nested dicts."""
+    from sppo_jax.config import TrainConfig
+
+    fields = {f.name for f in dataclasses.fields(TrainConfig)}
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in base.items()}
+    for item in sets or []:
+        key, eq, value = item.partition("=")
+        key = key.strip()
+        if not eq or not key:
+            raise UsageError(f"--set expects key=value, got {item!r}")
+        val = _parse_value(value)
+        head, dot, rest = key.partition(".")
+        if dot and head in ("env", "physics"):
+            out.setdefault(head, {})
+            out[head] = {**out[head], rest: val}
+            continue
+        key = ALIASES.get(key, key)
+        if key not in fields:
+            raise UsageError(f"unknown override key {key!r}; valid keys: {', '.join(sorted(fields))} "
+                             "(and env.<option>, physics.<option>)")
+        out[key] = val
+    return out
+
+
+def _config_from_args(args, task: str, method: str, extra: dict | None = None):
+    from experiments import presets
+    from sppo_jax.config import ConfigError, TrainConfig
+
+    try:
+        base = presets.preset_overrides(args.preset)
+    except KeyError as e:
+        raise UsageError(str(e).strip("'\"")) from None
+    d = {**base, **(extra or {}), "task": task, "method": method}
+    d = apply_overrides(d, args.set)
+    try:
+        cfg = TrainConfig(**d)
+        cfg.validate()
+    except (TypeError, ConfigError) as e:
+        raise UsageError(str(e)) from None
+    _check_env_options(cfg)
+    return cfg
+
+
+def _check_env_options(cfg):
     import envs_mjx
+    from morphologies.template import Physics
+
+    if cfg.task not in envs_mjx.names():
+        raise UsageError(f"unknown task {cfg.task!r}; valid tasks: {', '.join(envs_mjx.names())}")
+    valid_env = {f.name for f in dataclasses.fields(envs_mjx.TaskConfig)} - {"name", "template", "body"}
+    bad = set(cfg.env) - valid_env
+    if bad:
+        raise UsageError(f"unknown env option(s) {sorted(bad)}; valid: {', '.join(sorted(valid_env))}")
+    valid_ph = {f.name for f in dataclasses.fields(Physics)}
+    bad = set(cfg.physics) - valid_ph
+    if bad:
+        raise UsageError(f"unknown physics option(s) {sorted(bad)}; valid: {', '.join(sorted(valid_ph))}")
+    for k in ("num_skeleton_steps", "max_control_steps"):
+        if k in cfg.env and (not isinstance(cfg.env[k], int) or cfg.env[k] < (0 if k == "num_skeleton_steps" else 1)):
+            raise UsageError(f"env.{k} must be a {'non-negative' if k == 'num_skeleton_steps' else 'positive'} "
+                             f"integer (got {cfg.env[k]!r})")
+
+
+# ------------------------------------------------------------------------------------------------- commands
+
+
+def cmd_list(args) -> int:
+    import envs_mjx
+    from experiments import presets
 
     print("tasks:")
     for name in envs_mjx.names():
         print(f"  {name}")
-    try:
-        from experiments import presets
-    except ImportError:
-        return 0
     print("presets:")
     for name, doc in presets.describe().items():
-        print(f"  {name:<22s} {doc}")
+        print(f"  {name:<24s} {doc}")
+    print("methods: sppo (default), bodygen, ppo-decoupled")
     return 0
 
 
+def cmd_train(args) -> int:
+    from experiments import presets
+    from experiments.run import parse_seeds, train_run
+    from sppo_jax.config import ConfigError
+
+    try:
+        seeds = parse_seeds(args.seeds if args.seeds is not None else args.seed)
+    except ConfigError as e:
+        raise UsageError(str(e)) from None
+    if args.preset in presets.EXPERIMENTS:
+        return _train_experiment(args, seeds)
+    cfg = _config_from_args(args, args.task, args.method)
+    out = args.out or os.path.join("runs", f"{cfg.task}-{cfg.method}-{time.strftime('%Y%m%d-%H%M%S')}")
+    if args.resume:
+        out = args.resume
+    print(f"sppo: training {cfg.task} with {cfg.method} ({args.preset} preset, seeds {seeds}) -> {out}")
+    summary = train_run(cfg, out, seeds=seeds, resume=bool(args.resume), force=args.force,
+                        checkpoint_every=args.checkpoint_every)
+    print(json.dumps({k: summary[k] for k in ("updates", "wall_clock_s", "jit_s", "transitions_per_s",
+                                              "final_eval_return")}, default=str))
+    return 0
+
+
+def _train_experiment(args, seeds) -> int:
+    from experiments import presets
+    from experiments.run import train_run
+
+    desc, runs = presets.EXPERIMENTS[args.preset]
+    base_preset = args.base
+    out_root = args.out or os.path.join("runs", f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}")
+    if args.preset == "main-table" and args.seeds is None:
+        seeds = list(range(7))
+    print(f"sppo: experiment {args.preset}: {desc} ({len(runs)} runs, base preset {base_preset}) -> {out_root}")
+    sub = argparse.Namespace(**{**vars(args), "preset": base_preset})
+    for task, method, extra in runs:
+        task = args.task if task == "{task}" else task
+        if args.preset == "main-table" and args.task not in ("all", None) and task != args.task:
+            continue
+        cfg = _config_from_args(sub, task, method, extra)
+        tag = "-".join([task, method] + [f"{k}={v}" for k, v in sorted(_flatten(extra).items())])
+        train_run(cfg, os.path.join(out_root, tag.replace("/", "_")), seeds=seeds, force=args.force,
+                  checkpoint_every=args.checkpoint_every)
+    return 0
+
+
+def _flatten(d, prefix=""):
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flatten(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
+def _load_run(path):
+    """(trainer, seed-stacked state, seeds, run config meta) of a run directory's latest checkpoint."""
+    import jax
+    import numpy as np
+
+    from experiments.run import RunDir, RunError
+    from sppo_jax import checkpoint as ckpt
+    from sppo_jax.config import ConfigError, TrainConfig
+    from sppo_jax.train import make_train
+
+    rd = RunDir(path)
+    meta = rd.read_config()
+    try:
+        cfg = TrainConfig.from_dict(meta["config"])
+        seeds = list(meta["seeds"])
+    except (KeyError, TypeError, ConfigError) as e:
+        raise RunError(f"{rd.config_path} does not hold a valid run config ({e})") from None
+    trainer = make_train(cfg)
+    target = jax.eval_shape(trainer.init_seeds, jax.vmap(jax.random.PRNGKey)(np.asarray(seeds)))
+    cmeta = ckpt.read_meta(rd.ckpt_dir)
+    if cmeta.get("task") != cfg.task:
+        raise RunError(f"checkpoint in {path} is for task {cmeta.get('task')!r}, not {cfg.task!r}")
+    state, _ = ckpt.restore(rd.ckpt_dir, target)
+    return trainer, jax.device_put(state), seeds, meta
+
+
+def cmd_eval(args) -> int:
+    import jax
+    import numpy as np
+
+    trainer, state, seeds, meta = _load_run(args.run)
+    if args.episodes:
+        trainer = dataclasses.replace(trainer, config=trainer.config.replace(eval_envs=args.episodes))
+    keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds) + 10_000)
+    ev = jax.device_get(trainer.jit_evaluate_seeds(state, keys))
+    out = {"run": args.run, "task": trainer.config.task, "method": trainer.config.method,
+           "update": int(np.asarray(state.update)[0]), "episodes_per_seed": trainer.config.eval_envs,
+           "seeds": seeds, **{k: [float(x) for x in np.asarray(v)] for k, v in ev.items()}}
+    r = np.asarray(ev["eval/episode_return"])
+    print(f"{trainer.config.task}/{trainer.config.method} update {out['update']}: eval return "
+          f"{np.nanmean(r):.2f} +- {np.nanstd(r):.2f} over seeds {seeds}")
+    with open(os.path.join(args.run, "eval.json"), "w") as f:
+        json.dump(out, f, indent=2)
+    return 0
+
+
+def _best_seed(trainer, state, seeds):
+    import jax
+    import numpy as np
+
+    keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds) + 20_000)
+    ev = jax.device_get(trainer.jit_evaluate_seeds(state, keys))
+    r = np.nan_to_num(np.asarray(ev["eval/episode_return"]), nan=-np.inf)
+    i = int(np.argmax(r))
+    return i, float(r[i])
+
+
+def cmd_export(args) -> int:
+    import jax
+    import mujoco
+
+    import morphologies as M
+    from envs_mjx import render
+    from experiments.run import design_json
+
+    trainer, state, seeds, meta = _load_run(args.run)
+    i, ret = _best_seed(trainer, state, seeds)
+    s = jax.tree.map(lambda x: x[i], state)
+    morph = jax.device_get(trainer.jit_design(s, jax.random.PRNGKey(seeds[i])))
+    os.makedirs(args.out, exist_ok=True)
+    xml = M.to_mjcf(trainer.env.template, morph)
+    mujoco.MjModel.from_xml_string(xml)  # it must compile
+    paths = {k: os.path.join(args.out, f"design.{k}") for k in ("xml", "json", "png")}
+    with open(paths["xml"], "w") as f:
+        f.write(xml)
+    d = design_json(trainer.env.template, morph)
+    d.update({"seed": seeds[i], "eval_return": ret, "run": args.run})
+    with open(paths["json"], "w") as f:
+        json.dump(d, f, indent=2)
+    render.render_design_png(trainer.env, morph, paths["png"], width=args.width, height=args.height)
+    print(f"exported the design of seed {seeds[i]} (eval return {ret:.2f}, {d['num_bodies']} bodies): "
+          + ", ".join(paths.values()))
+    return 0
+
+
+def cmd_render(args) -> int:
+    import jax
+    import numpy as np
+
+    from envs_mjx import render
+
+    trainer, state, seeds, meta = _load_run(args.run)
+    i = seeds.index(args.seed) if args.seed is not None else _best_seed(trainer, state, seeds)[0]
+    s = jax.tree.map(lambda x: x[i], state)
+    morphs, qpos, rew, stage, done = jax.device_get(trainer.jit_episode(s, jax.random.PRNGKey(seeds[i]), True))
+    ctrl = np.flatnonzero(np.asarray(stage) == 2)
+    if ctrl.size == 0:
+        raise UsageError("the episode has no control steps to render")
+    end = np.flatnonzero(np.asarray(done))
+    last = int(end[0]) if end.size else len(stage) - 1
+    frames = ctrl[ctrl <= last]
+    if args.steps:
+        frames = frames[: args.steps]
+    morph = jax.tree.map(lambda x: x[frames[0]], morphs)
+    n = render.render_rollout(trainer.env, morph, np.asarray(qpos)[frames], args.out, width=args.width,
+                              height=args.height)
+    print(f"rendered {n} frames of seed {seeds[i]} (return {float(np.asarray(rew)[frames].sum()):.2f}) -> {args.out}")
+    return 0
+
+
+def cmd_report(args) -> int:
+    from experiments import report
+
+    out = report.make_report(args.runs, args.out)
+    print(f"report: {out['markdown']}, {out['json']}, {len(out['plots'])} plot(s)")
+    return 0
+
+
+def cmd_bench(args) -> int:
+    from experiments import bench
+
+    return bench.main(args)
+
+
+# ------------------------------------------------------------------------------------------------- parser
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="sppo",
-        description="Stackelberg PPO for morphology-control co-design (JAX + MuJoCo MJX).",
-    )
+    from experiments import presets
+
+    parser = argparse.ArgumentParser(prog="sppo", description="Stackelberg PPO for morphology-control co-design "
+                                     "(JAX + MuJoCo MJX).")
     parser.add_argument("--version", action="version", version=f"sppo-jax {_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    p = sub.add_parser("list", help="list the registered tasks and presets")
+
+    p = sub.add_parser("train", help="train a policy (a run directory with metrics, checkpoints, designs)")
+    p.add_argument("task", nargs="?", default="crawler", help="task name (see `sppo list`); default crawler")
+    p.add_argument("--method", default="sppo", help="sppo (default), bodygen or ppo-decoupled")
+    p.add_argument("--preset", default="smoke",
+                   help=f"settings preset ({', '.join(presets.PRESETS)}) or a paper experiment "
+                        f"({', '.join(presets.EXPERIMENTS)}); default smoke")
+    p.add_argument("--base", default="paper", help="batch preset an experiment preset runs with (default paper)")
+    p.add_argument("--seed", type=int, default=None, help="one seed (default 0)")
+    p.add_argument("--seeds", default=None, help="several seeds trained vmapped in one process: 0-6 or 0,2,5")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a config value "
+                   "(e.g. --set lambda=10 --set clip=0.4 --set env.max_control_steps=200)")
+    p.add_argument("--out", default=None, help="run directory (default runs/<task>-<method>-<time>)")
+    p.add_argument("--resume", default=None, metavar="RUN", help="continue the run in this directory")
+    p.add_argument("--force", action="store_true", help="overwrite an existing run directory")
+    p.add_argument("--checkpoint-every", type=int, default=10, help="updates between checkpoints (default 10)")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("eval", help="evaluate a run's latest checkpoint with deterministic actions")
+    p.add_argument("run")
+    p.add_argument("--episodes", type=int, default=0, help="episodes per seed (default: the run's eval_envs)")
+    p.set_defaults(func=cmd_eval)
+
+    p = sub.add_parser("export", help="export the best seed's design: MJCF, JSON and a PNG picture")
+    p.add_argument("run")
+    p.add_argument("--out", required=True)
+    p.add_argument("--width", type=int, default=800)
+    p.add_argument("--height", type=int, default=600)
+    p.set_defaults(func=cmd_export)
+
+    p = sub.add_parser("render", help="render a deterministic episode of a run to MP4")
+    p.add_argument("run")
+    p.add_argument("--out", default="rollout.mp4")
+    p.add_argument("--seed", type=int, default=None, help="which seed (default: the best)")
+    p.add_argument("--steps", type=int, default=0, help="render at most this many control steps")
+    p.add_argument("--width", type=int, default=640)
+    p.add_argument("--height", type=int, default=480)
+    p.set_defaults(func=cmd_render)
+
+    p = sub.add_parser("report", help="learning curves and a results table (paper layout) of one or more runs")
+    p.add_argument("runs", nargs="+")
+    p.add_argument("--out", required=True)
+    p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("bench", help="measure physics / rollout / training throughput on this device")
+    p.add_argument("--task", default="crawler")
+    p.add_argument("--num-envs", type=int, nargs="+", default=None)
+    p.add_argument("--out", default="experiments/results/bench.json")
+    p.add_argument("--quick", action="store_true", help="small sizes (CPU smoke check)")
+    p.set_defaults(func=cmd_bench)
+
+    p = sub.add_parser("list", help="list the registered tasks, presets and paper experiments")
     p.set_defaults(func=cmd_list)
     return parser
 
@@ -59,10 +388,17 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    from experiments.run import RunError
+    from sppo_jax.checkpoint import CheckpointError
+    from sppo_jax.config import ConfigError
+
     try:
         return int(args.func(args) or 0)
-    except UsageError as e:
+    except (UsageError, ConfigError, RunError, CheckpointError) as e:
         print(f"sppo: error: {e}", file=sys.stderr)
+        return 2
+    except KeyError as e:  # unknown task / option names raised by the libraries
+        print(f"sppo: error: {str(e).strip(chr(34)).strip(chr(39))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("sppo: interrupted", file=sys.stderr)

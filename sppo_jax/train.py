@@ -16,7 +16,7 @@ import jax.numpy as jnp
 from flax import struct
 
 import envs_mjx
-from envs_mjx.types import CONTROL
+from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
 from sppo_jax import networks as nets
 from sppo_jax.advantages import RunningNorm, gae, standardize
 from sppo_jax.config import TrainConfig
@@ -263,6 +263,53 @@ class Trainer:
         return {"eval/episode_return": jnp.nanmean(ret), "eval/episode_return_std": jnp.nanstd(ret),
                 "eval/episode_length": jnp.mean(fin.length.astype(jnp.float32)),
                 "eval/num_bodies": jnp.sum(morph_obs.node_mask).astype(jnp.float32)}, tr
+
+    def design(self, state: TrainState, key):
+        """The deterministic design (argmax skeleton ops, mean attribute deltas) from the initial body, without
+        stepping the physics: the design stages only edit the body (spec §4)."""
+        import morphologies as M
+
+        env = self.env
+        morph = M.initial_morphology(env.template)
+        data = env._design_data(reset=True)
+        for t in range(self.num_design):
+            stage = jnp.asarray(SKELETON if t < self.num_design - 1 else ATTRIBUTE, jnp.int32)
+            obs = env._observe(morph, data.qpos, data.qvel, stage)
+            batched = jax.tree.map(lambda x: x[None], self._norm_obs(state.obs_norm, obs))
+            action, _ = nets.sample_actions(self.learner.networks, state.leader, None, batched, key,
+                                            deterministic=True, stages=(SKELETON, ATTRIBUTE))
+            action = jax.tree.map(lambda x: x[0], action)
+            if t < self.num_design - 1:
+                morph = M.apply_skeleton(env.template, morph, action.skeleton)
+                data = env._design_data(reset=False)
+            else:
+                morph = M.apply_attributes(env.template, morph, action.attributes)
+        return morph
+
+    @functools.cached_property
+    def jit_design(self):
+        return jax.jit(self.design)
+
+    def episode(self, state: TrainState, key, deterministic: bool = True):
+        """One whole episode of one env (deterministic by default), recording the physics state for rendering.
+        Returns per step (morphology [T], qpos after the step [T, nq], reward [T], stage of the step [T],
+        done [T]); the designed body is the morphology of the first control step."""
+        env = self.env
+        s0 = env.reset(key)
+
+        def body(s, k):
+            batched = jax.tree.map(lambda x: x[None], self._norm_obs(state.obs_norm, s.obs))
+            action, _ = nets.sample_actions(self.learner.networks, state.leader, state.follower, batched, k,
+                                            deterministic=deterministic)
+            s2 = env.step(s, jax.tree.map(lambda x: x[0], action))
+            return s2, (s2.data.qpos, s2.reward, s.stage, s2.done, s.morph)
+
+        _, (qpos, rew, stage, done, morphs) = jax.lax.scan(body, s0, jax.random.split(key, self.max_episode_steps))
+        return morphs, qpos, rew, stage, done
+
+    @functools.cached_property
+    def jit_episode(self):
+        return jax.jit(self.episode, static_argnums=2)
 
     @functools.cached_property
     def jit_evaluate(self):

@@ -1,0 +1,73 @@
+"""Presets: batch/physics settings (smoke, paper, gpu, fast) and one sweep per paper experiment.
+
+A *preset* is a set of `TrainConfig` overrides. An *experiment* is a list of runs (task, method, overrides)
+reproducing one table or figure of the paper; `sppo train TASK --preset NAME` uses the first, `sppo list`
+shows both.
+"""
+
+from __future__ import annotations
+
+import math
+
+PAPER_TASKS = ("crawler", "cheetah", "swimmer", "walker-hard", "glider-hard", "terraincrosser", "pusher",
+               "stepper", "stepper-hard")
+
+PRESETS = {
+    "smoke": (
+        "minutes on a laptop CPU: 8 envs, 100-step episodes, Euler physics, 10 small updates",
+        dict(num_envs=8, unroll_length=64, episode_mode="lagged", num_updates=10, num_epochs=2,
+             minibatch_size=256, leader_episodes_per_minibatch=8, eval_envs=2, eval_interval=5,
+             env={"max_control_steps": 100}, physics={"integrator": "Euler", "solver_iterations": 4,
+                                                       "ls_iterations": 4}),
+    ),
+    "paper": (
+        "the paper's setting: ~50k transitions per update (64 envs x 782 steps), 1000 updates, RK4 physics",
+        dict(num_envs=64, unroll_length=782, episode_mode="lagged", num_updates=1000, eval_interval=10),
+    ),
+    "paper-complete": (
+        "the reference's batch exactly: every update 64 whole on-policy episodes from the initial body",
+        dict(num_envs=64, episode_mode="complete", num_updates=1000, eval_interval=10),
+    ),
+    "gpu": (
+        "one GPU: 2048 envs x 25 steps (~51k transitions per update), 1000 updates, RK4 physics",
+        dict(num_envs=2048, unroll_length=25, episode_mode="lagged", num_updates=1000, updates_per_chunk=10,
+             eval_interval=10, eval_envs=16),
+    ),
+    "fast": (
+        "the gpu batch with fast physics (Euler, 4 solver iterations)",
+        dict(num_envs=2048, unroll_length=25, episode_mode="lagged", num_updates=1000, updates_per_chunk=10,
+             eval_interval=10, eval_envs=16,
+             physics={"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}),
+    ),
+}
+
+# Paper experiments: (description, [(task, method, overrides), ...]); "{task}" runs use the task given on the
+# command line (default: the paper's task for that figure).
+EXPERIMENTS = {
+    "main-table": ("Table 1: 9 tasks x {sppo, bodygen}, 7 seeds",
+                   [(t, m, {}) for t in PAPER_TASKS for m in ("sppo", "bodygen")]),
+    "lambda-sweep": ("Fisher damping lambda in {0, 0.5, 1, 5, 10, inf} (inf = decoupled PPO)",
+                     [("{task}", "sppo" if not math.isinf(lam) else "ppo-decoupled", {"damping": lam})
+                      for lam in (0.0, 0.5, 1.0, 5.0, 10.0, math.inf)]),
+    "clip-sweep": ("PPO clip epsilon in {0.1, 0.2, 0.4, 0.6, 0.8, none} on stepper",
+                   [("stepper", "sppo", {"clip": c}) for c in (0.1, 0.2, 0.4, 0.6, 0.8, None)]),
+    "fisher": ("curvature: Fisher vs Fisher-corrected vs analytic Hessian",
+               [("{task}", "sppo", {"curvature": c}) for c in ("fisher", "fisher_correct", "analytic")]),
+    "horizon": ("leader horizon T (skeleton steps) in {3, 5, 7, 9, 11}",
+                [("{task}", "sppo", {"env": {"num_skeleton_steps": t}}) for t in (3, 5, 7, 9, 11)]),
+    "sid-only": ("SID only: the Stackelberg gradient without PPO clipping",
+                 [("{task}", "sppo", {"clip": None})]),
+}
+
+
+def describe() -> dict:
+    """name -> one-line description, presets then experiments."""
+    out = {k: v[0] for k, v in PRESETS.items()}
+    out.update({f"experiment:{k}": v[0] for k, v in EXPERIMENTS.items()})
+    return out
+
+
+def preset_overrides(name: str) -> dict:
+    if name not in PRESETS:
+        raise KeyError(f"unknown preset {name!r}; valid: {', '.join(PRESETS)}")
+    return dict(PRESETS[name][1])

@@ -1,0 +1,145 @@
+"""`sppo report`: learning curves (PNG) and a results table in the paper's layout (mean +- std over seeds), with
+the paper's numbers beside ours, as Markdown and JSON."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections import defaultdict
+
+import numpy as np
+
+from experiments.run import RunDir, RunError
+
+# Paper Table 1 (mean, std over 7 seeds) -- spec/algorithm.md §10
+PAPER = {
+    "crawler": {"sppo": (11047.90, 126.20), "bodygen": (9098.72, 558.26)},
+    "cheetah": {"sppo": (13514.94, None), "bodygen": (11575.87, None)},
+    "swimmer": {"sppo": (1334.98, None), "bodygen": (1302.64, None)},
+    "walker-hard": {"sppo": (13612.32, None), "bodygen": (11645.89, None)},
+    "glider-hard": {"sppo": (12414.50, None), "bodygen": (11049.95, None)},
+    "terraincrosser": {"sppo": (4488.07, None), "bodygen": (4103.25, None)},
+    "pusher": {"sppo": (3462.77, None), "bodygen": (2779.95, None)},
+    "stepper": {"sppo": (7215.20, 449.02), "bodygen": (4685.94, 845.23)},
+    "stepper-hard": {"sppo": (6003.59, None), "bodygen": (4685.41, None)},
+}
+THRESHOLDS = {"crawler": 9000.0, "stepper": 4500.0}
+
+
+def load_run(path: str) -> dict:
+    rd = RunDir(path)
+    meta = rd.read_config()
+    rows = rd.read_metrics()
+    if not rows:
+        raise RunError(f"{path} has no metrics yet")
+    summary = {}
+    sp = os.path.join(path, "summary.json")
+    if os.path.exists(sp):
+        with open(sp) as f:
+            summary = json.load(f)
+    return {"path": path, "meta": meta, "rows": rows, "summary": summary}
+
+
+def _per_seed(rows, key):
+    out = defaultdict(list)
+    for r in rows:
+        v = r.get(key)
+        if v is not None:
+            out[r.get("seed", 0)].append((r["transitions"], v))
+    return out
+
+
+def make_report(run_paths, out_dir: str) -> dict:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    runs = [load_run(p) for p in run_paths]
+    os.makedirs(out_dir, exist_ok=True)
+    groups = defaultdict(list)
+    for r in runs:
+        groups[(r["meta"]["task"], r["meta"]["method"])].append(r)
+
+    results = {}
+    for (task, method), rs in sorted(groups.items()):
+        finals, to_thr, walls, transitions = [], [], [], []
+        for r in rs:
+            ev = _per_seed(r["rows"], "eval/episode_return")
+            tr = _per_seed(r["rows"], "train/episode_return")
+            for seed in sorted(set(ev) | set(tr)):
+                curve = ev.get(seed) or tr.get(seed)
+                finals.append(curve[-1][1])
+                transitions.append(curve[-1][0])
+                thr = THRESHOLDS.get(task)
+                hit = next((t for t, v in curve if thr is not None and v >= thr), None)
+                to_thr.append(hit)
+            if r["summary"].get("wall_clock_s") is not None:
+                walls.append(r["summary"]["wall_clock_s"])
+        f = np.asarray(finals, float)
+        results.setdefault(task, {})[method] = {
+            "final_return": [float(x) for x in f], "mean": float(np.mean(f)) if f.size else None,
+            "std": float(np.std(f)) if f.size else None, "seeds": int(f.size),
+            "transitions": int(max(transitions)) if transitions else 0,
+            "wall_clock_s": float(max(walls)) if walls else None,
+            "transitions_to_threshold": to_thr, "threshold": THRESHOLDS.get(task),
+            "runs": [r["path"] for r in rs],
+        }
+
+    # learning curves, one PNG per task
+    plots = []
+    for task in sorted({t for t, _ in groups}):
+        fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
+        for (t, method), rs in sorted(groups.items()):
+            if t != task:
+                continue
+            curves = []
+            for r in rs:
+                ev = _per_seed(r["rows"], "eval/episode_return") or _per_seed(r["rows"], "train/episode_return")
+                curves.extend(ev.values())
+            if not curves:
+                continue
+            n = min(len(c) for c in curves)
+            xs = np.asarray([x for x, _ in curves[0][:n]], float)
+            ys = np.asarray([[y for _, y in c[:n]] for c in curves], float)
+            m, s = ys.mean(0), ys.std(0)
+            ax.plot(xs, m, label=f"{method} ({len(curves)} seeds)")
+            ax.fill_between(xs, m - s, m + s, alpha=0.2)
+        paper = PAPER.get(task, {})
+        for method, (mu, _) in paper.items():
+            ax.axhline(mu, ls="--", lw=0.8, color="gray")
+            ax.text(ax.get_xlim()[0], mu, f" paper {method}", fontsize=7, va="bottom", color="gray")
+        ax.set_xlabel("transitions")
+        ax.set_ylabel("evaluation return")
+        ax.set_title(task)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        p = os.path.join(out_dir, f"{task}_curve.png")
+        fig.savefig(p)
+        plt.close(fig)
+        plots.append(p)
+
+    def fmt(mu, sd):
+        if mu is None:
+            return "-"
+        return f"{mu:.2f} ± {sd:.2f}" if sd is not None and not math.isnan(sd) else f"{mu:.2f}"
+
+    methods = sorted({m for _, m in groups})
+    lines = ["| task | " + " | ".join(f"{m} (ours)" for m in methods) + " | "
+             + " | ".join(f"{m} (paper)" for m in ("sppo", "bodygen")) + " | transitions |",
+             "|---" * (2 + len(methods) + 2) + "|"]
+    for task, res in sorted(results.items()):
+        ours = [fmt(res[m]["mean"], res[m]["std"]) if m in res else "-" for m in methods]
+        paper = [fmt(*PAPER[task][m]) if task in PAPER and m in PAPER[task] else "-" for m in ("sppo", "bodygen")]
+        tr = max(r["transitions"] for r in res.values())
+        lines.append(f"| {task} | " + " | ".join(ours) + " | " + " | ".join(paper) + f" | {tr:,} |")
+    md = "# Results\n\nFinal evaluation return (deterministic policy), mean ± std over seeds.\n\n" + "\n".join(lines)
+    md += "\n\n" + "\n".join(f"![{os.path.basename(p)}]({os.path.basename(p)})" for p in plots) + "\n"
+    md_path = os.path.join(out_dir, "results.md")
+    js_path = os.path.join(out_dir, "results.json")
+    with open(md_path, "w") as f:
+        f.write(md)
+    with open(js_path, "w") as f:
+        json.dump({"results": results, "paper": PAPER}, f, indent=2)
+    return {"markdown": md_path, "json": js_path, "plots": plots, "results": results}

@@ -1,0 +1,315 @@
+"""The host side of a training run: run directory, progress line, metrics.jsonl + TensorBoard, evaluation,
+checkpoints and resume. Usable from the CLI (`sppo train`) and from notebooks (`train_run`).
+
+Run directory layout:
+  config.json        the TrainConfig, seeds, versions, git revision
+  metrics.jsonl      one JSON object per update and seed
+  tb/                TensorBoard events
+  checkpoints/       orbax checkpoints of the full (seed-stacked) TrainState
+  designs/           the evaluated design per seed (MJCF, JSON) written at the end of training
+"""
+
+from __future__ import annotations
+
+import datetime
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from sppo_jax.config import ConfigError, TrainConfig
+
+
+class RunError(RuntimeError):
+    """A problem with a run directory (missing, corrupt, would be overwritten): a one-line CLI error."""
+
+
+def versions() -> dict:
+    from importlib import metadata
+
+    out = {"python": platform.python_version()}
+    for pkg in ("sppo-jax", "jax", "jaxlib", "mujoco", "mujoco-mjx", "flax", "optax", "orbax-checkpoint"):
+        try:
+            out[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            out[pkg] = None
+    return out
+
+
+def git_revision() -> str | None:
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        rev = subprocess.run(["git", "rev-parse", "HEAD"], cwd=here, capture_output=True, text=True, timeout=5)
+        dirty = subprocess.run(["git", "status", "--porcelain"], cwd=here, capture_output=True, text=True, timeout=5)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    if rev.returncode:
+        return None
+    return rev.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
+
+
+def _json_default(x):
+    if isinstance(x, (np.floating, np.integer)):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    raise TypeError(type(x))
+
+
+def _clean(v):
+    v = float(v)
+    return None if math.isnan(v) or math.isinf(v) else v
+
+
+class RunDir:
+    def __init__(self, path: str):
+        self.path = path
+
+    @property
+    def config_path(self):
+        return os.path.join(self.path, "config.json")
+
+    @property
+    def metrics_path(self):
+        return os.path.join(self.path, "metrics.jsonl")
+
+    @property
+    def ckpt_dir(self):
+        return os.path.join(self.path, "checkpoints")
+
+    def read_config(self) -> dict:
+        if not os.path.isdir(self.path):
+            raise RunError(f"run directory {self.path} does not exist")
+        try:
+            with open(self.config_path) as f:
+                return json.load(f)
+        except FileNotFoundError:
+            raise RunError(f"{self.path} is not a run directory (no config.json)") from None
+        except json.JSONDecodeError as e:
+            raise RunError(f"{self.config_path} is corrupt ({e})") from None
+
+    def read_metrics(self) -> list:
+        if not os.path.exists(self.metrics_path):
+            return []
+        out = []
+        with open(self.metrics_path) as f:
+            for i, line in enumerate(f):
+                line = line.strip()
+                if not line:
+                    continue
+                try:
+                    out.append(json.loads(line))
+                except json.JSONDecodeError:
+                    raise RunError(f"{self.metrics_path} line {i + 1} is corrupt") from None
+        return out
+
+
+def parse_seeds(spec: str | int | None) -> list:
+    """"3" -> [3]; "0-6" -> [0..6]; "0,2,5" -> [0, 2, 5]."""
+    if spec is None:
+        return [0]
+    if isinstance(spec, int):
+        return [spec]
+    try:
+        out = []
+        for part in str(spec).split(","):
+            a, sep, b = part.partition("-")
+            out.extend(range(int(a), int(b) + 1) if sep else [int(a)])
+    except ValueError:
+        raise ConfigError(f"bad seeds {spec!r}: use e.g. 0, 0-6 or 0,2,5") from None
+    if not out or len(set(out)) != len(out) or min(out) < 0:
+        raise ConfigError(f"bad seeds {spec!r}: need distinct non-negative integers")
+    return out
+
+
+def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = False, force: bool = False,
+              checkpoint_every: int = 10, progress: bool = True, log=print) -> dict:
+    """Train ``config`` for every seed in ``seeds`` (vmapped in one process) into ``run_dir``.
+
+    Returns a summary dict (final train/eval returns per seed, wall-clock, transitions/s, jit seconds).
+    ``resume``: continue from the directory's latest checkpoint (its config wins; ``config.num_updates`` may
+    raise the target). Existing runs are never overwritten unless ``force``.
+    """
+    import jax
+
+    from sppo_jax import checkpoint as ckpt
+    from sppo_jax.train import make_train, params_checksum
+
+    rd = RunDir(run_dir)
+    seeds = list(seeds)
+    if resume:
+        saved = rd.read_config()
+        try:
+            base = TrainConfig.from_dict(saved["config"])
+        except (KeyError, TypeError, ConfigError) as e:
+            raise RunError(f"{rd.config_path} does not hold a valid config ({e})") from None
+        if saved.get("seeds") != seeds and seeds != [0]:
+            raise RunError(f"the run was trained with seeds {saved.get('seeds')}, not {seeds}")
+        seeds = saved["seeds"]
+        config = base.replace(num_updates=max(base.num_updates, config.num_updates))
+    else:
+        if os.path.isdir(run_dir) and os.listdir(run_dir) and not force:
+            raise RunError(f"{run_dir} already holds a run; use --resume to continue it or --force to overwrite")
+        if force and os.path.isdir(run_dir):
+            import shutil
+
+            shutil.rmtree(run_dir)
+        os.makedirs(run_dir, exist_ok=True)
+    config.validate()
+    trainer = make_train(config)
+    cfg = trainer.config
+    meta = {"config": cfg.to_dict(), "seeds": seeds, "task": cfg.task, "method": cfg.method,
+            "versions": versions(), "git_revision": git_revision(), "platform": platform.platform(),
+            "device": str(jax.devices()[0].device_kind), "created": datetime.datetime.now().isoformat(),
+            "transitions_per_update": trainer.transitions_per_update}
+
+    keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds))
+    t0 = time.time()
+    state = trainer.init_seeds(keys)
+    if resume:
+        step = ckpt.latest_step(rd.ckpt_dir)
+        if step is None:
+            raise RunError(f"{run_dir} has no checkpoint to resume from")
+        cmeta = ckpt.read_meta(rd.ckpt_dir, step)
+        if cmeta.get("task") != cfg.task:
+            raise RunError(f"the checkpoint in {run_dir} is for task {cmeta.get('task')!r}, not {cfg.task!r}")
+        try:
+            state, _ = ckpt.restore(rd.ckpt_dir, state, step)
+        except ckpt.CheckpointError as e:
+            raise RunError(str(e)) from None
+        state = jax.device_put(state)
+    else:
+        with open(rd.config_path, "w") as f:
+            json.dump(meta, f, indent=2, default=_json_default)
+    init_s = time.time() - t0
+
+    start = int(np.asarray(state.update)[0])
+    total = cfg.num_updates
+    chunk = cfg.updates_per_chunk
+    writer = _tb_writer(os.path.join(run_dir, "tb"))
+    mfile = open(rd.metrics_path, "a")
+    jit_s = None
+    t_train = time.time()
+    done_updates = 0
+    last_eval = {}
+    summary = {"seeds": seeds}
+    try:
+        u = start
+        while u < total:
+            tc = time.time()
+            state, m = trainer.jit_train_chunk_seeds(state)
+            m = jax.device_get(m)  # {key: [seeds, chunk]}
+            dt = time.time() - tc
+            if jit_s is None:
+                jit_s = dt  # first call: compile + run
+            n_chunk = int(np.asarray(m["params_checksum"]).shape[1])
+            u += n_chunk
+            done_updates += n_chunk
+            evaluated = cfg.eval_interval and (u % cfg.eval_interval < n_chunk or u >= total)
+            if evaluated:
+                ek = jax.vmap(lambda k: jax.random.fold_in(k, u))(keys)
+                ev = jax.device_get(trainer.jit_evaluate_seeds(state, ek))
+                last_eval = ev
+            for si, seed in enumerate(seeds):
+                for j in range(n_chunk):
+                    upd = u - n_chunk + j + 1
+                    rec = {"update": upd, "seed": seed,
+                           "transitions": upd * trainer.transitions_per_update,
+                           "time/chunk_s": dt, "time/transitions_per_s": n_chunk * trainer.transitions_per_update
+                           * len(seeds) / dt}
+                    rec.update({k: _clean(v[si, j]) for k, v in m.items()})
+                    if evaluated and j == n_chunk - 1:
+                        rec.update({k: _clean(v[si]) for k, v in ev.items()})
+                    mfile.write(json.dumps(rec) + "\n")
+                    if writer is not None:
+                        for k, v in rec.items():
+                            if isinstance(v, float) and k not in ("update", "seed"):
+                                writer.add_scalar(f"seed{seed}/{k}", v, rec["transitions"])
+            mfile.flush()
+            if progress:
+                el = time.time() - t_train
+                rate = done_updates * trainer.transitions_per_update * len(seeds) / max(el, 1e-9)
+                eta = (total - u) * el / max(done_updates, 1)
+                tr_ret = np.nanmean(np.asarray(m["train/episode_return"])[:, -1]) if np.isfinite(
+                    np.asarray(m["train/episode_return"])[:, -1]).any() else float("nan")
+                ev_txt = (f" eval {np.nanmean(np.asarray(last_eval['eval/episode_return'])):9.2f}"
+                          if last_eval else "")
+                log(f"[{cfg.task}/{cfg.method}] update {u:5d}/{total}  {rate:8.0f} transitions/s  "
+                    f"train return {tr_ret:9.2f}{ev_txt}  ETA {_fmt_s(eta)}")
+            if checkpoint_every and (u % checkpoint_every < n_chunk or u >= total):
+                ckpt.save(rd.ckpt_dir, u, state, {**meta, "update": u})
+    finally:
+        mfile.close()
+        if writer is not None:
+            writer.close()
+    wall = time.time() - t_train
+    summary.update({
+        "updates": int(np.asarray(state.update)[0]), "wall_clock_s": wall, "init_s": init_s, "jit_s": jit_s,
+        "transitions_per_s": done_updates * trainer.transitions_per_update * len(seeds) / max(wall, 1e-9),
+        "params_checksum": [float(x) for x in np.asarray(jax.vmap(params_checksum)(state))],
+        "final_eval_return": [_clean(x) for x in np.asarray(last_eval.get("eval/episode_return", [np.nan] * len(seeds)))],
+    })
+    export_designs(trainer, state, seeds, os.path.join(run_dir, "designs"))
+    with open(os.path.join(run_dir, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=2, default=_json_default)
+    return summary
+
+
+def export_designs(trainer, state, seeds, out_dir: str) -> list:
+    """The deterministic design of every seed as MJCF + JSON (the PNG picture is made by `sppo export`)."""
+    import jax
+
+    import morphologies as M
+
+    os.makedirs(out_dir, exist_ok=True)
+    paths = []
+    for si, seed in enumerate(seeds):
+        s = jax.tree.map(lambda x: x[si], state)
+        morph = trainer.jit_design(s, jax.random.PRNGKey(seed))
+        morph = jax.device_get(morph)
+        base = os.path.join(out_dir, f"seed{seed}")
+        with open(base + ".xml", "w") as f:
+            f.write(M.to_mjcf(trainer.env.template, morph))
+        with open(base + ".json", "w") as f:
+            json.dump(design_json(trainer.env.template, morph), f, indent=2, default=_json_default)
+        paths.append(base)
+    return paths
+
+
+def design_json(template, morph) -> dict:
+    import morphologies as M
+
+    names = M.body_names(template, morph)
+    params = np.asarray(M.physical_params(template, morph))
+    bodies = []
+    for i in M.body_list(template, morph):
+        p = template.parent[i]
+        entry = {"name": names[i], "node": i, "parent": names[p] if p >= 0 else None, "depth": int(template.depth[i]),
+                 "theta": np.asarray(morph.theta[i]).tolist()}
+        for k, name in enumerate(M.ATTR_NAMES):
+            if template.attr_mask[i, k]:
+                entry[name] = float(params[i, k])
+        bodies.append(entry)
+    return {"task": template.name, "num_bodies": len(bodies), "bodies": bodies}
+
+
+def _tb_writer(path):
+    try:
+        from tensorboardX import SummaryWriter
+    except ImportError:  # pragma: no cover
+        return None
+    return SummaryWriter(path)
+
+
+def _fmt_s(s: float) -> str:
+    s = int(max(s, 0))
+    return f"{s // 3600:d}h{(s % 3600) // 60:02d}m" if s >= 3600 else f"{s // 60:d}m{s % 60:02d}s"
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit("use the `sppo` command")
