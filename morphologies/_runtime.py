@@ -69,7 +69,43 @@ def configure_mujoco_gl(environ=os.environ) -> str | None:
     return gl
 
 
+def configure_compile_cache(environ=os.environ) -> str | None:
+    """Turn on JAX's persistent compilation cache (``~/.cache/sppo-jax/jax``, or ``$XDG_CACHE_HOME``) unless the
+    user set ``JAX_COMPILATION_CACHE_DIR`` or ``SPPO_NO_COMPILE_CACHE=1``. The training programs take minutes to
+    compile on a small CPU; a second run of the same configuration (a resumed run, ``sppo eval``, the notebook,
+    the tests) then loads them in seconds. Returns the cache directory in effect (None: off)."""
+    if environ.get("SPPO_NO_COMPILE_CACHE", "") not in ("", "0"):
+        return None
+    if "JAX_COMPILATION_CACHE_DIR" not in environ:
+        base = environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+        environ["JAX_COMPILATION_CACHE_DIR"] = os.path.join(base, "sppo-jax", "jax")
+    if "jax" in sys.modules:  # jax read its environment already: set the option directly
+        import jax
+
+        if not jax.config.jax_compilation_cache_dir:
+            jax.config.update("jax_compilation_cache_dir", environ["JAX_COMPILATION_CACHE_DIR"])
+    return environ["JAX_COMPILATION_CACHE_DIR"]
+
+
+def quiet_mjx_import() -> None:
+    """Import ``mujoco.mjx`` once with stdout captured: without the optional MuJoCo Warp backend (not used here)
+    it prints two "Failed to import warp" lines at import, which would clutter every CLI command."""
+    if "mujoco.mjx" in sys.modules:
+        return
+    import contextlib
+    import io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        import mujoco.mjx  # noqa: F401
+    other = [ln for ln in buf.getvalue().splitlines() if ln and "import warp" not in ln and "mujoco_warp" not in ln]
+    if other:
+        print("\n".join(other))
+
+
 def configure() -> None:
     """Everything a process of this project sets before jax / mujoco start."""
     configure_xla()
     configure_mujoco_gl()
+    configure_compile_cache()
+    quiet_mjx_import()

@@ -301,6 +301,18 @@ def _zero_like_metrics(fn, args):
 # ---------------------------------------------------------------------------------------------- BodyGen
 
 
+def design_first_minibatch(dperm, cperm, d_mask, c_mask, j, mb: int):
+    """Minibatch ``j`` of BodyGen's design-first order (spec §6.2): the valid design transitions (in ``dperm``
+    order) followed by the valid control transitions (``cperm`` order), cut into minibatches of ``mb``.
+    Returns (in_design [mb], design index [mb], control index [mb], design mask [mb], control mask [mb])."""
+    n_design = jnp.sum(d_mask)
+    pos = j * mb + jnp.arange(mb)
+    in_d = pos < n_design
+    di = dperm[jnp.clip(pos, 0, d_mask.shape[0] - 1)]
+    ci = cperm[jnp.clip(pos - n_design, 0, c_mask.shape[0] - 1)]
+    return in_d, di, ci, in_d & d_mask[di], ~in_d & c_mask[ci]
+
+
 def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatch, key, num_skel: int):
     """The BodyGen baseline (spec §6.2): joint PPO over design-first mixed minibatches."""
     cfg = learner.config
@@ -328,13 +340,9 @@ def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderB
 
         def step(c, j):
             (leader, follower, critic), o = c
-            pos = j * mb + jnp.arange(mb)  # positions in the design-first order
-            in_d = pos < n_design
-            di = dperm[jnp.clip(pos, 0, n_d_slots - 1)]
-            ci = cperm[jnp.clip(pos - n_design, 0, m_slots - 1)]
             active = j < n_valid
-            dm = in_d & d_mask[di] & active
-            cm = ~in_d & fb.mask[ci] & active
+            in_d, di, ci, dm, cm = design_first_minibatch(dperm, cperm, d_mask, fb.mask, j, mb)
+            dm, cm = dm & active, cm & active
             obs_d, obs_c = _take(d_obs, di), _take(fb.obs, ci)
             has_design = jnp.any(dm)
 

@@ -1,0 +1,262 @@
+"""`sppo bench`: throughput on whatever device jax sees, JIT time reported separately (issue "GPU performance").
+
+Measures, for one task:
+  (a) physics   env steps/s of the padded batch, random actions, no networks (the ceiling)
+  (b) rollout   transitions/s of policy + env (`sppo_jax.rollout.unroll`)
+  (c) train     transitions/s of the whole jitted update (rollout + advantages + update) for bodygen and sppo,
+                at the paper's ~50k transitions per update and at a larger batch
+  (d) seeds     time per update of 7 vmapped seeds / 1 seed
+  (e) memory    peak device memory
+and extrapolates the wall-clock of a 50M-transition run (faithful RK4 physics and the fast preset) from the
+measured time per update plus the measured JIT time. Writes bench.json and bench.md.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import platform
+import time
+
+PAPER_TRANSITIONS = 50_000_000
+
+
+def _block(x):
+    import jax
+
+    return jax.block_until_ready(x)
+
+
+def _peak_memory():
+    import jax
+
+    try:
+        stats = jax.devices()[0].memory_stats() or {}
+    except Exception:  # noqa: BLE001 - backends without memory stats
+        stats = {}
+    if "peak_bytes_in_use" in stats:
+        return int(stats["peak_bytes_in_use"])
+    import resource
+
+    return int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss) * 1024  # CPU: the process's peak RSS
+
+
+def physics_rate(task: str, num_envs: int, physics: dict, steps: int = 100, repeats: int = 3) -> dict:
+    """(a) env steps/s: ``steps`` env steps of ``num_envs`` envs with random actions in one scan."""
+    import jax
+    import jax.numpy as jnp
+
+    import envs_mjx
+    import morphologies as M
+
+    env = envs_mjx.make(task, physics=physics)
+    n = env.num_nodes
+
+    def run(s, key):
+        def body(s, k):
+            k1, k2 = jax.random.split(k)
+            a = envs_mjx.Action(skeleton=jax.random.randint(k1, (num_envs, n), 0, 3),
+                                attributes=jnp.zeros((num_envs, n, M.NUM_ATTRS)),
+                                control=jax.random.uniform(k2, (num_envs, n), minval=-1.0, maxval=1.0))
+            return jax.vmap(env.step)(s, a), None
+
+        return jax.lax.scan(body, s, jax.random.split(key, steps))[0]
+
+    s = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(0), num_envs))
+    fn = jax.jit(run, donate_argnums=0)
+    t0 = time.perf_counter()
+    s = _block(fn(s, jax.random.PRNGKey(1)))
+    jit = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    for r in range(repeats):
+        s = fn(s, jax.random.PRNGKey(2 + r))
+    _block(s)
+    dt = (time.perf_counter() - t0) / repeats
+    return {"num_envs": num_envs, "steps_per_s": num_envs * steps / dt, "jit_s": jit}
+
+
+def _trainer(task, method, overrides, num_seeds=1):
+    import jax
+    import numpy as np
+
+    from sppo_jax.config import TrainConfig
+    from sppo_jax.train import make_train
+
+    cfg = TrainConfig(task=task, method=method, **{**overrides, "updates_per_chunk": 1, "num_updates": 10})
+    tr = make_train(cfg)
+    keys = jax.vmap(jax.random.PRNGKey)(np.arange(num_seeds))
+    return tr, tr.init_seeds(keys)
+
+
+def rollout_rate(task: str, overrides: dict, repeats: int = 3) -> dict:
+    """(b) transitions/s of policy + env over one unroll."""
+    import jax
+
+    from sppo_jax.rollout import unroll
+
+    tr, st = _trainer(task, "sppo", overrides)
+    st = jax.tree.map(lambda x: x[0], st)
+    cfg = tr.config
+
+    def roll(carry, key):
+        return unroll(tr.env, tr.learner.networks, st.leader, st.follower, st.obs_norm, carry, key,
+                      tr.unroll_length, cfg.reward_shift, cfg.obs_clip, cfg.episode_mode == "complete")[0]
+
+    fn = jax.jit(roll, donate_argnums=0)
+    carry = st.carry
+    t0 = time.perf_counter()
+    carry = _block(fn(carry, jax.random.PRNGKey(0)))
+    jit = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    for r in range(repeats):
+        carry = fn(carry, jax.random.PRNGKey(r + 1))
+    _block(carry)
+    dt = (time.perf_counter() - t0) / repeats
+    return {"num_envs": cfg.num_envs, "transitions_per_s": tr.transitions_per_update / dt, "jit_s": jit}
+
+
+def train_rate(task: str, method: str, overrides: dict, num_seeds: int = 1, repeats: int = 3) -> dict:
+    """(c)/(d) seconds per update of the whole jitted iteration (seeds vmapped), after one warm-up call."""
+    tr, st = _trainer(task, method, overrides, num_seeds)
+    fn = tr.jit_train_chunk_seeds
+    t0 = time.perf_counter()
+    st, m = fn(st)
+    _block(st)
+    jit = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    for _ in range(repeats):
+        st, m = fn(st)
+    _block(st)
+    dt = (time.perf_counter() - t0) / repeats
+    import numpy as np
+
+    cg = np.asarray(m.get("update/cg_iterations", np.zeros(1)))
+    return {"method": method, "num_envs": tr.config.num_envs, "unroll_length": tr.unroll_length,
+            "num_seeds": num_seeds, "transitions_per_update": tr.transitions_per_update,
+            "seconds_per_update": dt, "transitions_per_s": tr.transitions_per_update * num_seeds / dt,
+            "jit_s": jit, "cg_iterations": float(cg.mean())}
+
+
+def run_seconds(per_update: dict) -> float:
+    """Wall-clock of a 50M-transition run from a measured per-update time plus its JIT time."""
+    updates = math.ceil(PAPER_TRANSITIONS / per_update["transitions_per_update"])
+    return per_update["jit_s"] + updates * per_update["seconds_per_update"]
+
+
+def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, log=print) -> dict:
+    import jax
+
+    from experiments import presets
+    from sppo_jax.train import make_train  # noqa: F401  (import errors surface before timing)
+
+    dev = jax.devices()[0]
+    on_cpu = dev.platform == "cpu"
+    fast_phys = dict(presets.PRESETS["fast"][1]["physics"])
+    paper_phys = {}
+    if quick or on_cpu:
+        sizes = num_envs or [8]
+        batch = dict(presets.preset_overrides("smoke"))
+        batch.pop("physics")
+        big = None
+        repeats = 2
+    else:
+        sizes = num_envs or [2048, 8192]
+        batch = {k: v for k, v in presets.preset_overrides("gpu").items() if k not in ("physics",)}
+        big = {**batch, "num_envs": 8192, "minibatch_size": 8192}
+        repeats = 3
+    res = {"device": dev.device_kind, "platform": dev.platform, "task": task, "versions": _versions(),
+           "host": platform.node(), "num_envs": batch["num_envs"], "batch": {k: v for k, v in batch.items()
+                                                                              if not isinstance(v, dict)}}
+    log(f"bench on {dev.device_kind} ({dev.platform}), task {task}")
+    res["physics"] = {}
+    for name, ph in (("paper", paper_phys), ("fast", fast_phys)):
+        res["physics"][name] = [physics_rate(task, b, ph, steps=25 if on_cpu else 100, repeats=repeats)
+                                for b in sizes]
+        log(f"(a) physics {name}: " + ", ".join(f"{r['num_envs']} envs {r['steps_per_s']:.0f}/s"
+                                             for r in res["physics"][name]))
+    fast = {**batch, "physics": fast_phys}
+    paper = {**batch, "physics": paper_phys}
+    res["rollout"] = rollout_rate(task, fast, repeats=repeats)
+    log(f"(b) rollout (fast physics): {res['rollout']['transitions_per_s']:.0f} transitions/s")
+    res["train"] = {}
+    for m in ("bodygen", "sppo"):
+        res["train"][m] = train_rate(task, m, fast, repeats=repeats)
+        log(f"(c) train {m} (fast physics): {res['train'][m]['seconds_per_update']:.3f} s/update, "
+            f"{res['train'][m]['transitions_per_s']:.0f} transitions/s, jit {res['train'][m]['jit_s']:.0f} s")
+    res["train_paper_physics"] = train_rate(task, "sppo", paper, repeats=repeats)
+    log(f"(c) train sppo (paper RK4 physics): {res['train_paper_physics']['seconds_per_update']:.3f} s/update")
+    if big is not None:
+        res["train_big"] = train_rate(task, "sppo", {**big, "physics": fast_phys}, repeats=repeats)
+        log(f"(c) train sppo big batch: {res['train_big']['transitions_per_s']:.0f} transitions/s")
+    n_seeds = 7
+    res["seeds7"] = train_rate(task, "sppo", fast, num_seeds=n_seeds, repeats=repeats)
+    res["peak_memory_bytes"] = _peak_memory()
+
+    fast_phys_rate = next((r for r in res["physics"]["fast"] if r["num_envs"] == batch["num_envs"]),
+                          res["physics"]["fast"][0])["steps_per_s"]
+    res.update({
+        "physics_steps_per_s": fast_phys_rate,
+        "physics_steps_per_s_paper": next((r for r in res["physics"]["paper"] if r["num_envs"] == batch["num_envs"]),
+                                          res["physics"]["paper"][0])["steps_per_s"],
+        "rollout_steps_per_s": res["rollout"]["transitions_per_s"],
+        "train_steps_per_s": {m: res["train"][m]["transitions_per_s"] for m in ("bodygen", "sppo")},
+        "paper_run_seconds": run_seconds(res["train_paper_physics"]),
+        "fast_run_seconds": run_seconds(res["train"]["sppo"]),
+        "seed7_time_ratio": res["seeds7"]["seconds_per_update"] / res["train"]["sppo"]["seconds_per_update"],
+        "sppo_over_bodygen": res["train"]["sppo"]["seconds_per_update"] / res["train"]["bodygen"]["seconds_per_update"],
+        "sppo_fraction_of_physics": res["train"]["sppo"]["transitions_per_s"] / fast_phys_rate,
+        "jit_seconds": res["train"]["sppo"]["jit_s"],
+    })
+    return res
+
+
+def _versions():
+    from experiments.run import versions
+
+    return versions()
+
+
+def markdown(res: dict) -> str:
+    gib = res["peak_memory_bytes"] / 2**30
+    rows = [
+        ("(a) physics, fast (Euler, 4 iters), env steps/s", f"{res['physics_steps_per_s']:,.0f}"),
+        ("(a) physics, paper (RK4, 10 iters), env steps/s", f"{res['physics_steps_per_s_paper']:,.0f}"),
+        ("(b) rollout (policy + env), transitions/s", f"{res['rollout_steps_per_s']:,.0f}"),
+        ("(c) train bodygen, transitions/s", f"{res['train_steps_per_s']['bodygen']:,.0f}"),
+        ("(c) train sppo, transitions/s", f"{res['train_steps_per_s']['sppo']:,.0f}"),
+        ("sppo / bodygen time per update", f"{res['sppo_over_bodygen']:.2f}"),
+        ("sppo / raw physics throughput", f"{res['sppo_fraction_of_physics']:.2f}"),
+        ("50M transitions, paper physics (s)", f"{res['paper_run_seconds']:,.0f}"),
+        ("50M transitions, fast physics (s)", f"{res['fast_run_seconds']:,.0f}"),
+        ("(d) 7 seeds / 1 seed time per update", f"{res['seed7_time_ratio']:.2f}"),
+        ("JIT of the sppo update (s)", f"{res['jit_seconds']:.0f}"),
+        ("(e) peak memory (GiB)", f"{gib:.2f}"),
+    ]
+    out = [f"# sppo bench: {res['task']} on {res['device']}", "",
+           f"batch: {res['batch'].get('num_envs')} envs x {res['batch'].get('unroll_length')} steps per update", "",
+           "| measure | value |", "|---|---|"]
+    out += [f"| {a} | {b} |" for a, b in rows]
+    if "train_big" in res:
+        tb = res["train_big"]
+        out.append(f"| (c) train sppo at {tb['num_envs']} envs, transitions/s | {tb['transitions_per_s']:,.0f} |")
+    out.append("")
+    for name, rs in res["physics"].items():
+        out.append(f"physics {name}: " + ", ".join(f"{r['num_envs']} envs {r['steps_per_s']:,.0f}/s (jit {r['jit_s']:.0f} s)"
+                                                for r in rs))
+        out.append("")
+    return "\n".join(out)
+
+
+def main(args) -> int:
+    res = run_bench(task=args.task, num_envs=args.num_envs, quick=args.quick)
+    out = args.out
+    os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+    with open(out, "w") as f:
+        json.dump(res, f, indent=2)
+    md = os.path.splitext(out)[0] + ".md"
+    with open(md, "w") as f:
+        f.write(markdown(res))
+    print(markdown(res))
+    print(f"wrote {out} and {md}")
+    return 0
