@@ -154,7 +154,7 @@ def cmd_train(args) -> int:
         out = args.resume
     print(f"sppo: training {cfg.task} with {cfg.method} ({args.preset} preset, seeds {seeds}) -> {out}")
     summary = train_run(cfg, out, seeds=seeds, resume=bool(args.resume), force=args.force,
-                        checkpoint_every=args.checkpoint_every)
+                        checkpoint_every=args.checkpoint_every, devices=args.devices)
     print(json.dumps({k: summary[k] for k in ("updates", "wall_clock_s", "jit_s", "transitions_per_s",
                                               "final_eval_return")}, default=str))
     return 0
@@ -178,7 +178,7 @@ def _train_experiment(args, seeds) -> int:
         cfg = _config_from_args(sub, task, method, extra)
         tag = "-".join([task, method] + [f"{k}={v}" for k, v in sorted(_flatten(extra).items())])
         train_run(cfg, os.path.join(out_root, tag.replace("/", "_")), seeds=seeds, force=args.force,
-                  checkpoint_every=args.checkpoint_every)
+                  checkpoint_every=args.checkpoint_every, devices=args.devices)
     return 0
 
 
@@ -193,29 +193,9 @@ def _flatten(d, prefix=""):
 
 
 def _load_run(path):
-    """(trainer, seed-stacked state, seeds, run config meta) of a run directory's latest checkpoint."""
-    import jax
-    import numpy as np
+    from experiments.run import load_run
 
-    from experiments.run import RunDir, RunError
-    from sppo_jax import checkpoint as ckpt
-    from sppo_jax.config import ConfigError, TrainConfig
-    from sppo_jax.train import make_train
-
-    rd = RunDir(path)
-    meta = rd.read_config()
-    try:
-        cfg = TrainConfig.from_dict(meta["config"])
-        seeds = list(meta["seeds"])
-    except (KeyError, TypeError, ConfigError) as e:
-        raise RunError(f"{rd.config_path} does not hold a valid run config ({e})") from None
-    trainer = make_train(cfg)
-    target = jax.eval_shape(trainer.init_seeds, jax.vmap(jax.random.PRNGKey)(np.asarray(seeds)))
-    cmeta = ckpt.read_meta(rd.ckpt_dir)
-    if cmeta.get("task") != cfg.task:
-        raise RunError(f"checkpoint in {path} is for task {cmeta.get('task')!r}, not {cfg.task!r}")
-    state, _ = ckpt.restore(rd.ckpt_dir, target)
-    return trainer, jax.device_put(state), seeds, meta
+    return load_run(path)
 
 
 def cmd_eval(args) -> int:
@@ -342,6 +322,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", default=None, metavar="RUN", help="continue the run in this directory")
     p.add_argument("--force", action="store_true", help="overwrite an existing run directory")
     p.add_argument("--checkpoint-every", type=int, default=10, help="updates between checkpoints (default 10)")
+    p.add_argument("--devices", type=int, default=None,
+                   help="split the env batch over this many devices (default: all visible)")
     p.set_defaults(func=cmd_train)
 
     p = sub.add_parser("eval", help="evaluate a run's latest checkpoint with deterministic actions")

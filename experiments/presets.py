@@ -14,9 +14,10 @@ PAPER_TASKS = ("crawler", "cheetah", "swimmer", "walker-hard", "glider-hard", "t
 
 PRESETS = {
     "smoke": (
-        "minutes on a laptop CPU: 8 envs, 100-step episodes, Euler physics, 10 small updates",
+        "minutes on a laptop CPU: 8 envs, 100-step episodes, Euler physics, 10 small updates, larger steps",
         dict(num_envs=8, unroll_length=64, episode_mode="lagged", num_updates=10, num_epochs=2,
              minibatch_size=256, leader_episodes_per_minibatch=8, eval_envs=2, eval_interval=5,
+             policy_lr=1e-3, critic_lr=1e-3,  # 512-transition batches: larger steps so a few updates show learning
              env={"max_control_steps": 100}, physics={"integrator": "Euler", "solver_iterations": 4,
                                                        "ls_iterations": 4}),
     ),

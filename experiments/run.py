@@ -128,19 +128,22 @@ def parse_seeds(spec: str | int | None) -> list:
 
 
 def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = False, force: bool = False,
-              checkpoint_every: int = 10, progress: bool = True, log=print) -> dict:
+              checkpoint_every: int = 10, progress: bool = True, devices: int | None = None, log=print) -> dict:
     """Train ``config`` for every seed in ``seeds`` (vmapped in one process) into ``run_dir``.
 
     Returns a summary dict (final train/eval returns per seed, wall-clock, transitions/s, jit seconds).
     ``resume``: continue from the directory's latest checkpoint (its config wins; ``config.num_updates`` may
-    raise the target). Existing runs are never overwritten unless ``force``.
+    raise the target). Existing runs are never overwritten unless ``force``. ``devices``: split the env batch
+    over this many devices (default: all that jax sees; `sppo_jax.sharding`).
     """
     import jax
 
     from sppo_jax import checkpoint as ckpt
+    from sppo_jax import sharding
     from sppo_jax.train import make_train, params_checksum
 
     rd = RunDir(run_dir)
+    mesh = sharding.make_mesh(devices)
     seeds = list(seeds)
     if resume:
         saved = rd.read_config()
@@ -161,12 +164,15 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             shutil.rmtree(run_dir)
         os.makedirs(run_dir, exist_ok=True)
     config.validate()
+    if mesh.devices.size > 1 and config.num_envs % mesh.devices.size:
+        raise ConfigError(f"num_envs ({config.num_envs}) must be divisible by the number of devices "
+                          f"({mesh.devices.size}); pick --devices or num_envs accordingly")
     trainer = make_train(config)
     cfg = trainer.config
     meta = {"config": cfg.to_dict(), "seeds": seeds, "task": cfg.task, "method": cfg.method,
             "versions": versions(), "git_revision": git_revision(), "platform": platform.platform(),
             "device": str(jax.devices()[0].device_kind), "created": datetime.datetime.now().isoformat(),
-            "transitions_per_update": trainer.transitions_per_update}
+            "transitions_per_update": trainer.transitions_per_update, "num_devices": int(mesh.devices.size)}
 
     keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds))
     t0 = time.time()
@@ -182,10 +188,15 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             state, _ = ckpt.restore(rd.ckpt_dir, state, step)
         except ckpt.CheckpointError as e:
             raise RunError(str(e)) from None
-        state = jax.device_put(state)
     else:
         with open(rd.config_path, "w") as f:
             json.dump(meta, f, indent=2, default=_json_default)
+    if mesh.devices.size > 1:
+        state = sharding.shard_state(state, cfg.num_envs, mesh)
+        chunk_fn = sharding.sharded_train_chunk(trainer, state, mesh)
+    else:
+        state = jax.device_put(state)
+        chunk_fn = trainer.jit_train_chunk_seeds
     init_s = time.time() - t0
 
     start = int(np.asarray(state.update)[0])
@@ -202,7 +213,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
         u = start
         while u < total:
             tc = time.time()
-            state, m = trainer.jit_train_chunk_seeds(state)
+            state, m = chunk_fn(state)
             m = jax.device_get(m)  # {key: [seeds, chunk]}
             dt = time.time() - tc
             if jit_s is None:
@@ -258,6 +269,32 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     with open(os.path.join(run_dir, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2, default=_json_default)
     return summary
+
+
+def load_run(path: str):
+    """(trainer, seed-stacked state, seeds, run config meta) of a run directory's latest checkpoint: what
+    `sppo eval|export|render` and notebooks start from."""
+    import jax
+    import numpy as np
+
+    from sppo_jax import checkpoint as ckpt
+    from sppo_jax.config import ConfigError, TrainConfig
+    from sppo_jax.train import make_train
+
+    rd = RunDir(path)
+    meta = rd.read_config()
+    try:
+        cfg = TrainConfig.from_dict(meta["config"])
+        seeds = list(meta["seeds"])
+    except (KeyError, TypeError, ConfigError) as e:
+        raise RunError(f"{rd.config_path} does not hold a valid run config ({e})") from None
+    cmeta = ckpt.read_meta(rd.ckpt_dir)
+    if cmeta.get("task") != cfg.task:
+        raise RunError(f"the checkpoint in {path} is for task {cmeta.get('task')!r}, not {cfg.task!r}")
+    trainer = make_train(cfg)
+    target = jax.eval_shape(trainer.init_seeds, jax.vmap(jax.random.PRNGKey)(np.asarray(seeds)))
+    state, _ = ckpt.restore(rd.ckpt_dir, target)
+    return trainer, jax.device_put(state), seeds, meta
 
 
 def export_designs(trainer, state, seeds, out_dir: str) -> list:

@@ -314,9 +314,9 @@ def _rollout(m, qpos0, ctrl):
     return jax.lax.scan(body, d, ctrl)[1]
 
 
-# Euler keeps CI compile times down; the padding argument does not depend on the integrator (crawler uses its
-# own RK4 physics).
-@pytest.mark.parametrize("task,physics", [("crawler", {}), ("cheetah", {"integrator": "Euler"}),
+# Euler keeps CI compile times down; the padding argument does not depend on the integrator. (The 256-env
+# random-batch stress test lives in test_envs.py, through the whole env.)
+@pytest.mark.parametrize("task,physics", [("crawler", {"integrator": "Euler"}), ("cheetah", {"integrator": "Euler"}),
                                           ("walker-hard", {"integrator": "Euler"})])
 def test_padded_equals_concrete_in_mjx(task, physics, capsys):
     """The padded template with a morphology's fields steps exactly like that body compiled alone (MJX, f64)."""
@@ -396,29 +396,3 @@ def test_padded_mjx_vs_cpu_mujoco_short_horizon(task, capsys):
             print(f"\n[{task}] MJX vs CPU MuJoCo root error after 1/10/40/100 physics steps: "
                   f"{errs[0]:.1e} / {errs[9]:.1e} / {errs[39]:.1e} / {errs[-1]:.1e}")
         assert errs[9] < 1e-4 and errs[39] < 1e-2
-
-
-def test_batch_of_256_crawlers_steps_without_nan():
-    t = M.get_template("crawler", physics={"integrator": "Euler"})  # Euler: 4x cheaper on the CI CPU
-    base = M.mjx_model(t)
-    keys = jax.random.split(jax.random.PRNGKey(0), 256)
-
-    @jax.jit
-    def run(keys):
-        def one(key):
-            morph = M.random_morphology(t, key)
-            m = base.replace(**M.to_model_fields(t, morph))
-            d = mjx.make_data(m)
-            d = d.replace(qpos=d.qpos.at[2].set(0.5))
-            ctrl = jax.random.uniform(key, (100, m.nu), minval=-1, maxval=1)
-
-            def body(d, c):
-                d = mjx.step(m, d.replace(ctrl=c))
-                return d, None
-
-            return jax.lax.scan(body, d, ctrl)[0]
-
-        return jax.vmap(one)(keys)
-
-    d = run(keys)
-    assert np.isfinite(_np(d.qpos)).all() and np.isfinite(_np(d.qvel)).all()

@@ -1,0 +1,171 @@
+"""The `sppo` launcher end to end on the smoke preset (train -> eval -> export -> render -> report -> resume) and
+its one-line errors for bad input (exit code 2, no traceback)."""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+import mujoco
+import numpy as np
+import pytest
+
+from experiments.cli import main
+
+pytestmark = pytest.mark.xdist_group("cli")  # one smoke training shared by these tests
+
+# the smoke preset, shortened: every update is the smoke preset's program (shared through the compile cache)
+SMOKE = ["--preset", "smoke", "--set", "num_updates=4", "--set", "eval_interval=2"]
+
+
+def _sppo(*argv):
+    """Run the CLI in a subprocess, as a user would; returns (exit code, stdout, stderr)."""
+    p = subprocess.run([sys.executable, "-m", "experiments.cli", *argv], capture_output=True, text=True,
+                       timeout=900, cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    return p.returncode, p.stdout, p.stderr
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    out = str(tmp_path_factory.mktemp("runs") / "smoke")
+    code, stdout, stderr = _sppo("train", "crawler", *SMOKE, "--checkpoint-every", "2", "--out", out)
+    assert code == 0, stderr[-3000:]
+    return out, stdout
+
+
+def test_train_writes_a_complete_run_directory(smoke_run):
+    out, stdout = smoke_run
+    assert "update     4/4" in stdout and "transitions/s" in stdout  # the progress line
+    meta = json.load(open(os.path.join(out, "config.json")))
+    assert meta["task"] == "crawler" and meta["method"] == "sppo" and meta["seeds"] == [0]
+    assert meta["versions"]["jax"] and meta["versions"]["mujoco"] == "3.17.0"
+    rows = [json.loads(x) for x in open(os.path.join(out, "metrics.jsonl"))]
+    assert [r["update"] for r in rows] == [1, 2, 3, 4]
+    for key in ("transitions", "train/episode_return", "design/num_bodies", "params_checksum", "time/chunk_s"):
+        assert key in rows[-1], key
+    assert rows[1]["transitions"] == 2 * 8 * 64
+    assert np.isfinite(rows[-1]["eval/episode_return"]) and "eval/episode_return" in rows[1]
+    assert len(set(r["params_checksum"] for r in rows)) == 4, "parameters change every update"
+    assert os.listdir(os.path.join(out, "tb")), "TensorBoard events"
+    assert sorted(os.listdir(os.path.join(out, "checkpoints")))[-1] == "4"
+    mujoco.MjModel.from_xml_path(os.path.join(out, "designs", "seed0.xml"))
+
+
+def test_eval_export_render_report(smoke_run, tmp_path):
+    out, _ = smoke_run
+    code, stdout, stderr = _sppo("eval", out, "--episodes", "2")
+    assert code == 0, stderr[-3000:]
+    ev = json.load(open(os.path.join(out, "eval.json")))
+    assert ev["update"] == 4 and np.isfinite(ev["eval/episode_return"][0])
+
+    exp = tmp_path / "export"
+    code, stdout, stderr = _sppo("export", out, "--out", str(exp), "--width", "320", "--height", "240")
+    assert code == 0, stderr[-3000:]
+    m = mujoco.MjModel.from_xml_path(str(exp / "design.xml"))  # the exported MJCF loads in MuJoCo
+    d = json.load(open(exp / "design.json"))
+    assert d["task"] == "crawler" and d["num_bodies"] == len(d["bodies"]) and m.nbody >= d["num_bodies"]
+    assert (exp / "design.png").stat().st_size > 1000
+
+    video = tmp_path / "rollout.mp4"
+    code, stdout, stderr = _sppo("render", out, "--out", str(video), "--steps", "12", "--width", "160",
+                                 "--height", "120")
+    assert code == 0, stderr[-3000:]
+    frames = int(re.search(r"rendered (\d+) frames", stdout).group(1))
+    assert 1 <= frames <= 12 and video.stat().st_size > 1000, stdout  # the episode may end before 12 steps
+
+    rep = tmp_path / "report"
+    code, stdout, stderr = _sppo("report", out, "--out", str(rep))
+    assert code == 0, stderr[-3000:]
+    res = json.load(open(rep / "results.json"))
+    assert "crawler" in json.dumps(res) and (rep / "results.md").exists()
+    assert any(f.endswith(".png") for f in os.listdir(rep))
+
+
+def test_resume_continues_bit_identically(smoke_run, tmp_path):
+    """4 updates in one go vs 2 updates + resume + 2 more: the same parameters (CPU is deterministic)."""
+    out, _ = smoke_run
+    half = str(tmp_path / "half")
+    assert main(["train", "crawler", *SMOKE, "--set", "num_updates=2", "--checkpoint-every", "2", "--out", half]) == 0
+    assert main(["train", "--resume", half, "--set", "num_updates=4", "--checkpoint-every", "2"]) == 0
+    full = json.load(open(os.path.join(out, "summary.json")))
+    resumed = json.load(open(os.path.join(half, "summary.json")))
+    assert resumed["updates"] == 4
+    assert resumed["params_checksum"] == full["params_checksum"]
+    rows = [json.loads(x) for x in open(os.path.join(half, "metrics.jsonl"))]
+    assert [r["update"] for r in rows] == [1, 2, 3, 4]
+
+
+def _err(capsys, argv):
+    code = main(argv)
+    err = capsys.readouterr().err.strip()
+    return code, err
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["train", "nosuchtask"], "unknown task 'nosuchtask'"),
+    (["train", "crawler", "--method", "ppo2"], "unknown method 'ppo2'"),
+    (["train", "crawler", "--preset", "huge"], "unknown preset 'huge'"),
+    (["train", "crawler", "--set", "learning_rate=1"], "unknown override key 'learning_rate'"),
+    (["train", "crawler", "--set", "num_envs=-4"], "num_envs must be >= 1"),
+    (["train", "crawler", "--set", "lambda=-1"], "damping (lambda) must be >= 0"),
+    (["train", "crawler", "--set", "clip=0"], "clip must be > 0"),
+    (["train", "crawler", "--set", "env.max_control_steps=0"], "env.max_control_steps must be a positive"),
+    (["train", "crawler", "--set", "physics.gravity=1"], "unknown physics option"),
+    (["train", "crawler", "--seeds", "3-x"], "bad seeds"),
+    (["eval", "/nonexistent/run"], "does not exist"),
+])
+def test_bad_input_is_one_line_and_exit_2(capsys, argv, message):
+    code, err = _err(capsys, argv)
+    assert code == 2
+    assert message in err and len(err.splitlines()) == 1 and "Traceback" not in err, err
+
+
+def test_bad_run_directories(capsys, smoke_run, tmp_path):
+    out, _ = smoke_run
+    # not a run directory / corrupt config
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    code, err = _err(capsys, ["eval", str(empty)])
+    assert code == 2 and "not a run directory" in err
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "config.json").write_text("{not json")
+    code, err = _err(capsys, ["eval", str(bad)])
+    assert code == 2 and "corrupt" in err
+    # a checkpoint of another task
+    other = tmp_path / "other"
+    shutil.copytree(out, other)
+    meta = json.load(open(other / "config.json"))
+    meta["config"]["task"] = "cheetah"
+    json.dump(meta, open(other / "config.json", "w"))
+    code, err = _err(capsys, ["eval", str(other)])
+    assert code == 2 and "is for task 'crawler', not 'cheetah'" in err
+    # a corrupt checkpoint
+    broken = tmp_path / "broken"
+    shutil.copytree(out, broken)
+    ck = broken / "checkpoints" / "4" / "state"
+    for root, _, files in os.walk(ck):
+        for f in files:
+            if not f.startswith("_"):
+                open(os.path.join(root, f), "wb").write(b"garbage")
+    code, err = _err(capsys, ["eval", str(broken)])
+    assert code == 2 and "cannot restore checkpoint" in err and "Traceback" not in err
+    # nothing is overwritten without --force
+    code, err = _err(capsys, ["train", "crawler", "--out", out])
+    assert code == 2 and "already holds a run" in err
+    # the subprocess path: exit code 2, one line, no traceback
+    code, stdout, stderr = _sppo("train", "walker")
+    assert code == 2 and stderr.strip().count("\n") == 0 and "unknown task 'walker'" in stderr
+
+
+def test_version_and_list(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0 and "sppo-jax" in capsys.readouterr().out
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    for name in ("crawler", "stepper-hard", "pusher", "smoke", "paper", "gpu", "fast", "experiment:lambda-sweep",
+                 "experiment:clip-sweep", "experiment:horizon", "experiment:sid-only", "experiment:main-table"):
+        assert name in out, name
