@@ -144,12 +144,22 @@ def run_seconds(per_update: dict) -> float:
     return per_update["jit_s"] + updates * per_update["seconds_per_update"]
 
 
-def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, log=print) -> dict:
+PARTS = ("physics", "rollout", "train", "seeds", "paper", "big")
+
+
+def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=None, log=print,
+              save=None) -> dict:
+    """Measure ``parts`` (default: all but "big") in order of cost; after each one ``save(res)`` is called with
+    the results so far, so a run cut short by a time limit still leaves its numbers behind."""
     import jax
 
     from experiments import presets
-    from sppo_jax.train import make_train  # noqa: F401  (import errors surface before timing)
 
+    parts = tuple(parts or [p for p in PARTS if p != "big"])
+    unknown = set(parts) - set(PARTS)
+    if unknown:
+        raise KeyError(f"unknown bench part(s) {sorted(unknown)}; valid: {', '.join(PARTS)}")
+    save = save or (lambda r: None)
     dev = jax.devices()[0]
     on_cpu = dev.platform == "cpu"
     fast_phys = dict(presets.PRESETS["fast"][1]["physics"])
@@ -158,57 +168,86 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, log=pri
         sizes = num_envs or [8]
         batch = dict(presets.preset_overrides("smoke"))
         batch.pop("physics")
-        big = None
-        repeats = 2
     else:
         sizes = num_envs or [2048, 8192]
         batch = {k: v for k, v in presets.preset_overrides("gpu").items() if k not in ("physics",)}
-        big = {**batch, "num_envs": 8192, "minibatch_size": 8192}
-        repeats = 3
-    res = {"device": dev.device_kind, "platform": dev.platform, "task": task, "versions": _versions(),
-           "host": platform.node(), "num_envs": batch["num_envs"], "batch": {k: v for k, v in batch.items()
-                                                                              if not isinstance(v, dict)}}
-    log(f"bench on {dev.device_kind} ({dev.platform}), task {task}")
-    res["physics"] = {}
-    for name, ph in (("paper", paper_phys), ("fast", fast_phys)):
-        res["physics"][name] = [physics_rate(task, b, ph, steps=25 if on_cpu else 100, repeats=repeats)
-                                for b in sizes]
-        log(f"(a) physics {name}: " + ", ".join(f"{r['num_envs']} envs {r['steps_per_s']:.0f}/s"
-                                             for r in res["physics"][name]))
+    big = {**batch, "num_envs": 4 * batch["num_envs"], "minibatch_size": 4 * batch["minibatch_size"]}
+    repeats = 2
     fast = {**batch, "physics": fast_phys}
     paper = {**batch, "physics": paper_phys}
-    res["rollout"] = rollout_rate(task, fast, repeats=repeats)
-    log(f"(b) rollout (fast physics): {res['rollout']['transitions_per_s']:.0f} transitions/s")
-    res["train"] = {}
-    for m in ("bodygen", "sppo"):
-        res["train"][m] = train_rate(task, m, fast, repeats=repeats)
-        log(f"(c) train {m} (fast physics): {res['train'][m]['seconds_per_update']:.3f} s/update, "
-            f"{res['train'][m]['transitions_per_s']:.0f} transitions/s, jit {res['train'][m]['jit_s']:.0f} s")
-    res["train_paper_physics"] = train_rate(task, "sppo", paper, repeats=repeats)
-    log(f"(c) train sppo (paper RK4 physics): {res['train_paper_physics']['seconds_per_update']:.3f} s/update")
-    if big is not None:
-        res["train_big"] = train_rate(task, "sppo", {**big, "physics": fast_phys}, repeats=repeats)
-        log(f"(c) train sppo big batch: {res['train_big']['transitions_per_s']:.0f} transitions/s")
-    n_seeds = 7
-    res["seeds7"] = train_rate(task, "sppo", fast, num_seeds=n_seeds, repeats=repeats)
-    res["peak_memory_bytes"] = _peak_memory()
+    res = {"device": dev.device_kind, "platform": dev.platform, "task": task, "versions": _versions(),
+           "host": platform.node(), "num_envs": batch["num_envs"], "parts": list(parts),
+           "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)}}
+    log(f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}")
 
-    fast_phys_rate = next((r for r in res["physics"]["fast"] if r["num_envs"] == batch["num_envs"]),
-                          res["physics"]["fast"][0])["steps_per_s"]
-    res.update({
-        "physics_steps_per_s": fast_phys_rate,
-        "physics_steps_per_s_paper": next((r for r in res["physics"]["paper"] if r["num_envs"] == batch["num_envs"]),
-                                          res["physics"]["paper"][0])["steps_per_s"],
-        "rollout_steps_per_s": res["rollout"]["transitions_per_s"],
-        "train_steps_per_s": {m: res["train"][m]["transitions_per_s"] for m in ("bodygen", "sppo")},
-        "paper_run_seconds": run_seconds(res["train_paper_physics"]),
-        "fast_run_seconds": run_seconds(res["train"]["sppo"]),
-        "seed7_time_ratio": res["seeds7"]["seconds_per_update"] / res["train"]["sppo"]["seconds_per_update"],
-        "sppo_over_bodygen": res["train"]["sppo"]["seconds_per_update"] / res["train"]["bodygen"]["seconds_per_update"],
-        "sppo_fraction_of_physics": res["train"]["sppo"]["transitions_per_s"] / fast_phys_rate,
-        "jit_seconds": res["train"]["sppo"]["jit_s"],
-    })
+    def done(msg):
+        log(msg)
+        res["peak_memory_bytes"] = _peak_memory()
+        res.update(summarize(res))
+        save(res)
+
+    if "physics" in parts:
+        res["physics"] = {"fast": [], "paper": []}
+        for name, ph, bs in (("fast", fast_phys, sizes), ("paper", paper_phys, sizes[:1])):
+            for b in bs:
+                res["physics"][name].append(physics_rate(task, b, ph, steps=25, repeats=repeats))
+                r = res["physics"][name][-1]
+                done(f"(a) physics {name}: {b} envs {r['steps_per_s']:.0f} env steps/s (jit {r['jit_s']:.0f} s)")
+    if "rollout" in parts:
+        res["rollout"] = rollout_rate(task, fast, repeats=repeats)
+        done(f"(b) rollout (fast physics): {res['rollout']['transitions_per_s']:.0f} transitions/s "
+             f"(jit {res['rollout']['jit_s']:.0f} s)")
+    if "train" in parts:
+        res["train"] = {}
+        for m in ("sppo", "bodygen"):
+            res["train"][m] = r = train_rate(task, m, fast, repeats=repeats)
+            done(f"(c) train {m} (fast physics): {r['seconds_per_update']:.3f} s/update, "
+                 f"{r['transitions_per_s']:.0f} transitions/s, jit {r['jit_s']:.0f} s, CG iterations "
+                 f"{r['cg_iterations']:.1f}")
+    if "seeds" in parts:
+        res["seeds7"] = r = train_rate(task, "sppo", fast, num_seeds=7, repeats=repeats)
+        done(f"(d) 7 seeds sppo: {r['seconds_per_update']:.3f} s/update, jit {r['jit_s']:.0f} s")
+    if "paper" in parts:
+        res["train_paper_physics"] = r = train_rate(task, "sppo", paper, repeats=repeats)
+        done(f"(c) train sppo (paper RK4 physics): {r['seconds_per_update']:.3f} s/update, jit {r['jit_s']:.0f} s")
+    if "big" in parts:
+        res["train_big"] = r = train_rate(task, "sppo", {**big, "physics": fast_phys}, repeats=repeats)
+        done(f"(c) train sppo at {big['num_envs']} envs: {r['transitions_per_s']:.0f} transitions/s")
     return res
+
+
+def summarize(res: dict) -> dict:
+    """The top-level keys of bench.json from the parts measured so far (None where a part is missing)."""
+    def get(*path):
+        x = res
+        for k in path:
+            if not isinstance(x, dict) or k not in x:
+                return None
+            x = x[k]
+        return x
+
+    def at_batch(rows):
+        if not rows:
+            return None
+        return next((r for r in rows if r["num_envs"] == res["num_envs"]), rows[0])["steps_per_s"]
+
+    phys = at_batch(get("physics", "fast"))
+    sppo, bodygen = get("train", "sppo"), get("train", "bodygen")
+    seeds7, paper = get("seeds7"), get("train_paper_physics")
+    ratio = lambda a, b: a / b if a is not None and b else None  # noqa: E731
+    return {
+        "physics_steps_per_s": phys,
+        "physics_steps_per_s_paper": at_batch(get("physics", "paper")),
+        "rollout_steps_per_s": get("rollout", "transitions_per_s"),
+        "train_steps_per_s": {"bodygen": bodygen and bodygen["transitions_per_s"],
+                              "sppo": sppo and sppo["transitions_per_s"]},
+        "paper_run_seconds": paper and run_seconds(paper),
+        "fast_run_seconds": sppo and run_seconds(sppo),
+        "seed7_time_ratio": ratio(seeds7 and seeds7["seconds_per_update"], sppo and sppo["seconds_per_update"]),
+        "sppo_over_bodygen": ratio(sppo and sppo["seconds_per_update"], bodygen and bodygen["seconds_per_update"]),
+        "sppo_fraction_of_physics": ratio(sppo and sppo["transitions_per_s"], phys),
+        "jit_seconds": sppo and sppo["jit_s"],
+    }
 
 
 def _versions():
@@ -218,45 +257,54 @@ def _versions():
 
 
 def markdown(res: dict) -> str:
-    gib = res["peak_memory_bytes"] / 2**30
+    def f(x, fmt="{:,.0f}"):
+        return "not measured" if x is None else fmt.format(x)
+
+    mem = res.get("peak_memory_bytes")
+    tr = res.get("train_steps_per_s") or {}
     rows = [
-        ("(a) physics, fast (Euler, 4 iters), env steps/s", f"{res['physics_steps_per_s']:,.0f}"),
-        ("(a) physics, paper (RK4, 10 iters), env steps/s", f"{res['physics_steps_per_s_paper']:,.0f}"),
-        ("(b) rollout (policy + env), transitions/s", f"{res['rollout_steps_per_s']:,.0f}"),
-        ("(c) train bodygen, transitions/s", f"{res['train_steps_per_s']['bodygen']:,.0f}"),
-        ("(c) train sppo, transitions/s", f"{res['train_steps_per_s']['sppo']:,.0f}"),
-        ("sppo / bodygen time per update", f"{res['sppo_over_bodygen']:.2f}"),
-        ("sppo / raw physics throughput", f"{res['sppo_fraction_of_physics']:.2f}"),
-        ("50M transitions, paper physics (s)", f"{res['paper_run_seconds']:,.0f}"),
-        ("50M transitions, fast physics (s)", f"{res['fast_run_seconds']:,.0f}"),
-        ("(d) 7 seeds / 1 seed time per update", f"{res['seed7_time_ratio']:.2f}"),
-        ("JIT of the sppo update (s)", f"{res['jit_seconds']:.0f}"),
-        ("(e) peak memory (GiB)", f"{gib:.2f}"),
+        ("(a) physics, fast (Euler, 4 iters), env steps/s", f(res.get("physics_steps_per_s"))),
+        ("(a) physics, paper (RK4, 10 iters), env steps/s", f(res.get("physics_steps_per_s_paper"))),
+        ("(b) rollout (policy + env, fast physics), transitions/s", f(res.get("rollout_steps_per_s"))),
+        ("(c) train bodygen, transitions/s", f(tr.get("bodygen"))),
+        ("(c) train sppo, transitions/s", f(tr.get("sppo"))),
+        ("sppo / bodygen time per update", f(res.get("sppo_over_bodygen"), "{:.2f}")),
+        ("sppo / raw physics throughput", f(res.get("sppo_fraction_of_physics"), "{:.2f}")),
+        ("50M transitions, paper physics (s)", f(res.get("paper_run_seconds"))),
+        ("50M transitions, fast physics (s)", f(res.get("fast_run_seconds"))),
+        ("(d) 7 seeds / 1 seed time per update", f(res.get("seed7_time_ratio"), "{:.2f}")),
+        ("JIT of the sppo update (s)", f(res.get("jit_seconds"))),
+        ("(e) peak memory (GiB)", f(mem and mem / 2**30, "{:.2f}")),
     ]
     out = [f"# sppo bench: {res['task']} on {res['device']}", "",
-           f"batch: {res['batch'].get('num_envs')} envs x {res['batch'].get('unroll_length')} steps per update", "",
-           "| measure | value |", "|---|---|"]
+           f"batch: {res['batch'].get('num_envs')} envs x {res['batch'].get('unroll_length')} steps per update; "
+           f"parts: {', '.join(res.get('parts', []))}", "", "| measure | value |", "|---|---|"]
     out += [f"| {a} | {b} |" for a, b in rows]
     if "train_big" in res:
         tb = res["train_big"]
         out.append(f"| (c) train sppo at {tb['num_envs']} envs, transitions/s | {tb['transitions_per_s']:,.0f} |")
     out.append("")
-    for name, rs in res["physics"].items():
-        out.append(f"physics {name}: " + ", ".join(f"{r['num_envs']} envs {r['steps_per_s']:,.0f}/s (jit {r['jit_s']:.0f} s)"
-                                                for r in rs))
+    for name, rs in (res.get("physics") or {}).items():
+        out.append(f"physics {name}: " + ", ".join(
+            f"{r['num_envs']} envs {r['steps_per_s']:,.0f}/s (jit {r['jit_s']:.0f} s)" for r in rs))
         out.append("")
     return "\n".join(out)
 
 
 def main(args) -> int:
-    res = run_bench(task=args.task, num_envs=args.num_envs, quick=args.quick)
     out = args.out
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
-    with open(out, "w") as f:
-        json.dump(res, f, indent=2)
     md = os.path.splitext(out)[0] + ".md"
-    with open(md, "w") as f:
-        f.write(markdown(res))
+
+    def save(res):
+        with open(out, "w") as fh:
+            json.dump(res, fh, indent=2)
+        with open(md, "w") as fh:
+            fh.write(markdown(res))
+
+    parts = [p.strip() for p in args.parts.split(",")] if getattr(args, "parts", None) else None
+    res = run_bench(task=args.task, num_envs=args.num_envs, quick=args.quick, parts=parts, save=save)
+    save(res)
     print(markdown(res))
     print(f"wrote {out} and {md}")
     return 0

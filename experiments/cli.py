@@ -357,6 +357,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--num-envs", type=int, nargs="+", default=None)
     p.add_argument("--out", default="experiments/results/bench.json")
     p.add_argument("--quick", action="store_true", help="small sizes (CPU smoke check)")
+    p.add_argument("--parts", default=None, help="comma-separated subset of physics,rollout,train,seeds,paper,big "
+                   "(default: all but big); results are saved after each part")
     p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("list", help="list the registered tasks, presets and paper experiments")

@@ -58,5 +58,5 @@ def sharded_train_chunk(trainer, state, mesh: Mesh, seed_axis: bool = True):
     """The jitted (seed-vmapped if ``seed_axis``) training chunk with the state kept in its sharding across
     calls (no resharding, no recompiles between chunks; the state buffers are donated)."""
     sh = state_shardings(state, trainer.config.num_envs, mesh, seed_axis)
-    fn = jax.vmap(trainer.train_chunk) if seed_axis else trainer.train_chunk
+    fn = trainer.train_chunk_seeds if seed_axis else trainer.train_chunk
     return jax.jit(fn, in_shardings=(sh,), out_shardings=(sh, NamedSharding(mesh, P())), donate_argnums=0)

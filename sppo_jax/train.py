@@ -235,9 +235,19 @@ class Trainer:
     def jit_train_chunk(self):
         return jax.jit(self.train_chunk, donate_argnums=0)
 
+    def train_chunk_seeds(self, state: TrainState):
+        """`train_chunk` over a seed-stacked state. One seed is run unbatched: under `jax.vmap` every `lax.cond`
+        of the update (skipped leader minibatches, design-free BodyGen minibatches) turns into a select that
+        evaluates both branches (the likely reason BodyGen measured 1.6x slower than SPPO per update on an H200,
+        experiments/results/perf_notes.md)."""
+        if jax.tree.leaves(state)[0].shape[0] == 1:
+            out = self.train_chunk(jax.tree.map(lambda x: x[0], state))
+            return jax.tree.map(lambda x: x[None], out)
+        return jax.vmap(self.train_chunk)(state)
+
     @functools.cached_property
     def jit_train_chunk_seeds(self):
-        return jax.jit(jax.vmap(self.train_chunk), donate_argnums=0)
+        return jax.jit(self.train_chunk_seeds, donate_argnums=0)
 
     def init_seeds(self, keys) -> TrainState:
         return jax.jit(jax.vmap(self.init))(keys)
