@@ -16,11 +16,12 @@ WIDTHS = {"cheetah": 14, "crawler": 22, "glider": 13, "walker": 14, "swimmer": 1
 
 # MJX vs CPU MuJoCo: max |reward difference| over the first control steps of a random designed body.
 # Contact-free or smooth-contact tasks agree to round-off; TerrainCrosser's box terrain differs within the
-# contact margin at edges (envs_mjx.env._place_terrain); Pusher starts with the cube 0.28 m inside the robot and
-# MJX's box-capsule/sphere contact resolves that deep overlap differently from CPU MuJoCo (padded and concrete
-# MJX agree to 1e-16 there), so only its first step is compared tightly.
+# contact margin at edges (envs_mjx.env._place_terrain). Pusher starts with the cube 0.28 m inside the robot, and
+# MJX's box-capsule/sphere contact resolves that deep overlap differently from CPU MuJoCo from the first step
+# (reward error ~0.6 of ~1.9; padded and concrete MJX agree to 1e-16 there): for the engine comparison the cube
+# is slid 1 m forward (out of reach for 10 steps) in both engines' start state.
 REWARD_TOL = {"terraincrosser": 5e-2}
-COMPARE_STEPS = {"pusher": 1}
+CUBE_SHIFT = {"pusher": 1.0}
 
 
 def _width(task):
@@ -71,10 +72,13 @@ def test_task_jit_stages_shapes_and_mjx_vs_cpu(task, capsys):
         nb = int(s.obs.node_mask[1].sum())
         assert nb == int(np.asarray(cpu.morph.exists).sum())
         # same execution start on both engines (MJX drew the noise; TerrainCrosser's lift included)
+        if task in CUBE_SHIFT:
+            i = int(env.pm.cube_qpos[0])
+            s = s.replace(data=s.data.replace(qpos=s.data.qpos.at[1, i].add(CUBE_SHIFT[task])))
         cpu.set_padded_state(np.asarray(s.data.qpos[1]), np.asarray(s.data.qvel[1]))
 
         steps = env.config.max_control_steps
-        ctrl = rng.uniform(-1, 1, (COMPARE_STEPS.get(task, 10), n))
+        ctrl = rng.uniform(-1, 1, (10, n))
         r_mjx, r_cpu, ret0, length0, cpu_done = [], [], 0.0, None, False
         for k in range(steps):
             c1 = ctrl[k] if k < len(ctrl) else np.zeros(n)
