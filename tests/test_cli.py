@@ -35,6 +35,7 @@ def smoke_run(tmp_path_factory):
     return out, stdout
 
 
+@pytest.mark.timeout(1200)  # includes the smoke_run fixture: a cold compile of the smoke programs
 def test_train_writes_a_complete_run_directory(smoke_run):
     out, stdout = smoke_run
     assert "update     4/4" in stdout and "transitions/s" in stdout  # the progress line

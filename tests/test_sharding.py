@@ -7,6 +7,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 SCRIPT = r"""
 import json, sys
@@ -55,6 +56,7 @@ print(json.dumps({"param_diff": diff, "param_moved": moved, "obs_norm_diff": obs
 """
 
 
+@pytest.mark.timeout(1200)
 def test_sharded_update_equals_single_device():
     env = dict(os.environ)
     env["XLA_FLAGS"] = (env.get("XLA_FLAGS", "") + " --xla_force_host_platform_device_count=4").strip()

@@ -12,6 +12,7 @@ from sppo_jax.train import make_train, params_checksum
 pytestmark = pytest.mark.xdist_group("cli")  # the smoke preset's programs, compiled once per worker
 
 
+@pytest.mark.timeout(1200)  # compile-bound: ~5-7 min on a busy 2-core CPU
 def test_smoke_run_learns(capsys):
     cfg = TrainConfig(task="crawler", method="sppo", **presets.preset_overrides("smoke")).replace(num_updates=12)
     tr = make_train(cfg)
