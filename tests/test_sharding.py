@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 SCRIPT = r"""
-import json, sys
-import jax, jax.numpy as jnp, numpy as np
+import json
+import jax, numpy as np
 from sppo_jax import sharding
 from sppo_jax.config import TrainConfig
-from sppo_jax.train import make_train, params_checksum
+from sppo_jax.train import make_train
 
 assert jax.device_count() == 4, jax.devices()
 cfg = TrainConfig(task="glider-regular", method="sppo", num_envs=8, unroll_length=16, num_updates=2, num_epochs=1,
@@ -50,7 +50,6 @@ moved = float(np.linalg.norm(flat(pa) - flat(p0)))
 obs = float(np.max(np.abs(a.obs_norm.mean - b.obs_norm.mean)))
 trans = float(np.max(np.abs(a.carry.env_state.data.qpos - b.carry.env_state.data.qpos)))
 print(json.dumps({"param_diff": diff, "param_moved": moved, "obs_norm_diff": obs, "qpos_diff": trans,
-                  "loss_a": np.asarray(ma["update/value_loss"]).tolist() if "update/value_loss" in ma else None,
                   "ret_a": np.asarray(ma["train/step_reward"]).tolist(),
                   "ret_b": np.asarray(mb["train/step_reward"]).tolist()}))
 """
