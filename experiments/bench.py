@@ -144,7 +144,96 @@ def run_seconds(per_update: dict) -> float:
     return per_update["jit_s"] + updates * per_update["seconds_per_update"]
 
 
-PARTS = ("physics", "rollout", "train", "seeds", "paper", "big")
+SCOPES = ("rollout", "leader_minibatch", "cg", "follower_minibatch", "bodygen_minibatch", "learn")
+
+
+def _scope_of(event: dict) -> str:
+    """The innermost named scope of `sppo_jax` (train.update / updates.py) that a device event belongs to."""
+    text = " ".join(str(v) for v in (event.get("args") or {}).values()) + " " + event.get("name", "")
+    found = [s for s in SCOPES if s in text]
+    if not found:
+        return "other"
+    order = {"cg": 0, "leader_minibatch": 1, "follower_minibatch": 1, "bodygen_minibatch": 1, "rollout": 1,
+             "learn": 2}
+    return min(found, key=order.get)
+
+
+def summarize_trace(trace: dict, wall_s: float, top: int = 25) -> dict:
+    """Device busy time per scope and the busiest kernels from a Perfetto/Chrome trace (jax.profiler)."""
+    from collections import defaultdict
+
+    events = trace.get("traceEvents", trace if isinstance(trace, list) else [])
+    pname = {e["pid"]: e.get("args", {}).get("name", "") for e in events
+             if e.get("ph") == "M" and e.get("name") == "process_name"}
+    tname = {(e["pid"], e.get("tid")): e.get("args", {}).get("name", "") for e in events
+             if e.get("ph") == "M" and e.get("name") == "thread_name"}
+    dev = {p for p, n in pname.items() if "/device:gpu" in n.lower() or "/device:tpu" in n.lower()}
+    per_thread = defaultdict(lambda: [0.0, 0])
+    for e in events:
+        if e.get("ph") == "X" and e.get("pid") in dev:
+            t = per_thread[f"{pname[e['pid']]} | {tname.get((e['pid'], e.get('tid')), '')}"]
+            t[0] += float(e.get("dur", 0.0)) * 1e-6
+            t[1] += 1
+    kernels = [e for e in events if e.get("ph") == "X" and e.get("pid") in dev
+               and "stream" in tname.get((e["pid"], e.get("tid")), "").lower()]
+    ops = [e for e in events if e.get("ph") == "X" and e.get("pid") in dev
+           and "xla ops" in tname.get((e["pid"], e.get("tid")), "").lower()]
+    by_scope, by_name, by_scope_ops = (defaultdict(lambda: [0.0, 0]) for _ in range(3))
+    for e in kernels:
+        d = float(e.get("dur", 0.0)) * 1e-6
+        for table, key in ((by_scope, _scope_of(e)), (by_name, e.get("name", "?")[:80])):
+            table[key][0] += d
+            table[key][1] += 1
+    for e in ops:  # the HLO-op view of the same device time: its metadata carries the named scopes
+        t = by_scope_ops[_scope_of(e)]
+        t[0] += float(e.get("dur", 0.0)) * 1e-6
+        t[1] += 1
+    busy = sum(v[0] for v in by_scope.values())
+    return {"wall_s": wall_s, "kernel_s": busy, "kernels": len(kernels),
+            "busy_fraction": busy / wall_s if wall_s else None,
+            "mean_kernel_us": 1e6 * busy / max(len(kernels), 1),
+            "threads": {k: {"s": v[0], "events": v[1]} for k, v in per_thread.items()},
+            "example_args": [{k: str(v)[:300] for k, v in list((e.get("args") or {}).items())[:6]}
+                             for e in kernels[:2] + ops[:2]],
+            "by_scope_ops": {k: {"s": v[0], "ops": v[1]} for k, v in sorted(by_scope_ops.items(),
+                                                                             key=lambda x: -x[1][0])},
+            "by_scope": {k: {"s": v[0], "kernels": v[1]} for k, v in sorted(by_scope.items(), key=lambda x: -x[1][0])},
+            "top_kernels": [{"name": k, "s": v[0], "count": v[1]}
+                            for k, v in sorted(by_name.items(), key=lambda x: -x[1][0])[:top]]}
+
+
+def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> dict:
+    """One whole update (rollout + learning) under `jax.profiler`, after a warm-up call; returns
+    `summarize_trace` of it (device kernels only, so on CPU there is nothing to count)."""
+    import glob
+    import gzip
+
+    import jax
+
+    tr, st = _trainer(task, method, overrides)
+    fn = tr.jit_train_chunk_seeds
+    st, _ = fn(st)
+    _block(st)
+    d = os.path.join(trace_dir, method)
+    opts = jax.profiler.ProfileOptions()
+    opts.host_tracer_level = 0  # device activity only: the trace keeps at most ~1M events
+    opts.python_tracer_level = 0
+    jax.profiler.start_trace(d, create_perfetto_trace=True, profiler_options=opts)
+    t0 = time.perf_counter()
+    st, _ = fn(st)
+    _block(st)
+    wall = time.perf_counter() - t0
+    jax.profiler.stop_trace()
+    files = sorted(glob.glob(os.path.join(d, "**", "perfetto_trace.json.gz"), recursive=True))
+    if not files:
+        return {"wall_s": wall, "error": f"no perfetto trace under {d}"}
+    with gzip.open(files[-1], "rt") as fh:
+        out = summarize_trace(json.load(fh), wall)
+    out["trace_file"] = files[-1]
+    return out
+
+
+PARTS = ("physics", "rollout", "train", "profile", "seeds", "paper", "big")
 
 
 def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=None, log=print,
@@ -204,6 +293,14 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
             done(f"(c) train {m} (fast physics): {r['seconds_per_update']:.3f} s/update, "
                  f"{r['transitions_per_s']:.0f} transitions/s, jit {r['jit_s']:.0f} s, CG iterations "
                  f"{r['cg_iterations']:.1f}")
+    if "profile" in parts:
+        res["profile"] = {}
+        trace_dir = os.environ.get("SPPO_TRACE_DIR") or os.path.join("/tmp", "sppo-bench-trace")
+        for m in ("sppo", "bodygen"):
+            res["profile"][m] = p = profile_update(task, m, fast, trace_dir)
+            shares = ", ".join(f"{k} {v['s']:.3f} s" for k, v in list((p.get("by_scope") or {}).items())[:6])
+            done(f"(profile) {m}: wall {p['wall_s']:.3f} s, device kernels {p.get('kernel_s', 0):.3f} s in "
+                 f"{p.get('kernels', 0)} launches ({p.get('mean_kernel_us', 0):.1f} us each); {shares}")
     if "seeds" in parts:
         res["seeds7"] = r = train_rate(task, "sppo", fast, num_seeds=7, repeats=repeats)
         done(f"(d) 7 seeds sppo: {r['seconds_per_update']:.3f} s/update, jit {r['jit_s']:.0f} s")

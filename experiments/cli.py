@@ -153,10 +153,14 @@ def cmd_train(args) -> int:
     if args.resume:
         out = args.resume
     print(f"sppo: training {cfg.task} with {cfg.method} ({args.preset} preset, seeds {seeds}) -> {out}")
+    if args.time_limit is not None and not args.time_limit > 0:
+        raise UsageError(f"--time-limit must be > 0 minutes (got {args.time_limit})")
+    limit = args.time_limit * 60.0 if args.time_limit else None
     summary = train_run(cfg, out, seeds=seeds, resume=bool(args.resume), force=args.force,
-                        checkpoint_every=args.checkpoint_every, devices=args.devices)
+                        checkpoint_every=args.checkpoint_every, devices=args.devices, time_limit_s=limit)
     print(json.dumps({k: summary[k] for k in ("updates", "wall_clock_s", "jit_s", "transitions_per_s",
-                                              "final_eval_return")}, default=str))
+                                              "final_eval_return", "stopped_early") if k in summary},
+                     default=str))
     return 0
 
 
@@ -324,6 +328,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--checkpoint-every", type=int, default=10, help="updates between checkpoints (default 10)")
     p.add_argument("--devices", type=int, default=None,
                    help="split the env batch over this many devices (default: all visible)")
+    p.add_argument("--time-limit", type=float, default=None, metavar="MINUTES",
+                   help="stop (checkpointed, resumable) before a chunk would end past this many minutes")
     p.set_defaults(func=cmd_train)
 
     p = sub.add_parser("eval", help="evaluate a run's latest checkpoint with deterministic actions")
@@ -357,8 +363,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--num-envs", type=int, nargs="+", default=None)
     p.add_argument("--out", default="experiments/results/bench.json")
     p.add_argument("--quick", action="store_true", help="small sizes (CPU smoke check)")
-    p.add_argument("--parts", default=None, help="comma-separated subset of physics,rollout,train,seeds,paper,big "
-                   "(default: all but big); results are saved after each part")
+    p.add_argument("--parts", default=None, help="comma-separated subset of physics,rollout,train,profile,seeds,"
+                   "paper,big (default: all but big); results are saved after each part")
     p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("list", help="list the registered tasks, presets and paper experiments")

@@ -128,13 +128,16 @@ def parse_seeds(spec: str | int | None) -> list:
 
 
 def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = False, force: bool = False,
-              checkpoint_every: int = 10, progress: bool = True, devices: int | None = None, log=print) -> dict:
+              checkpoint_every: int = 10, progress: bool = True, devices: int | None = None,
+              time_limit_s: float | None = None, log=print) -> dict:
     """Train ``config`` for every seed in ``seeds`` (vmapped in one process) into ``run_dir``.
 
     Returns a summary dict (final train/eval returns per seed, wall-clock, transitions/s, jit seconds).
     ``resume``: continue from the directory's latest checkpoint (its config wins; ``config.num_updates`` may
     raise the target). Existing runs are never overwritten unless ``force``. ``devices``: split the env batch
-    over this many devices (default: all that jax sees; `sppo_jax.sharding`).
+    over this many devices (default: all that jax sees; `sppo_jax.sharding`). ``time_limit_s``: stop before a
+    chunk that would end past this many seconds of training (timed from the first chunk, compile included),
+    checkpoint, and mark the summary ``stopped_early`` (a time-boxed GPU job or notebook; ``resume`` goes on).
     """
     import jax
 
@@ -252,8 +255,14 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
                           if last_eval else "")
                 log(f"[{cfg.task}/{cfg.method}] update {u:5d}/{total}  {rate:8.0f} transitions/s  "
                     f"train return {tr_ret:9.2f}{ev_txt}  ETA {_fmt_s(eta)}")
-            if checkpoint_every and (u % checkpoint_every < n_chunk or u >= total):
+            out_of_time = bool(time_limit_s) and u < total and time.time() - t_train + dt > time_limit_s
+            if (checkpoint_every and (u % checkpoint_every < n_chunk or u >= total)) or out_of_time:
                 ckpt.save(rd.ckpt_dir, u, state, {**meta, "update": u})
+            if out_of_time:
+                summary["stopped_early"] = True
+                log(f"[{cfg.task}/{cfg.method}] time limit: stopped after update {u}/{total}; continue with "
+                    f"`sppo train --resume {run_dir}`")
+                break
     finally:
         mfile.close()
         if writer is not None:

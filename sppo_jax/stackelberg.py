@@ -204,7 +204,8 @@ def implicit_correction(cross_vjp: Matvec, curvature_matvec: Matvec | None, v: P
         return g_delta, s, CGInfo(jnp.zeros((), jnp.int32), b_norm / (b_norm + 1e-12), jnp.array(False))
     skip = jnp.isinf(damping)
     lam = jnp.where(skip, 1.0, damping)
-    s, info = conjugate_gradient(lambda u: _axpy(lam, u, curvature_matvec(u)), v, max_iters, rtol, atol)
+    with jax.named_scope("cg"):
+        s, info = conjugate_gradient(lambda u: _axpy(lam, u, curvature_matvec(u)), v, max_iters, rtol, atol)
     s = jax.tree.map(lambda x: jnp.where(skip, jnp.zeros_like(x), x), jax.lax.stop_gradient(s))
     info = info._replace(iterations=jnp.where(skip, 0, info.iterations),
                          stopped_on_curvature=info.stopped_on_curvature & ~skip)

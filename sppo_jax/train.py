@@ -121,8 +121,9 @@ class Trainer:
         carry = carry.replace(trunc_count=jnp.zeros_like(carry.trunc_count), dropped=jnp.zeros_like(carry.dropped),
                               finished=carry.finished.replace(valid=jnp.zeros_like(carry.finished.valid)))
         t_len, b = self.unroll_length, cfg.num_envs
-        carry, tr = unroll(env, net, state.leader, state.follower, state.obs_norm, carry, k_roll, t_len,
-                           cfg.reward_shift, cfg.obs_clip, complete)
+        with jax.named_scope("rollout"):  # scope names label the device profile (sppo bench --parts profile)
+            carry, tr = unroll(env, net, state.leader, state.follower, state.obs_norm, carry, k_roll, t_len,
+                               cfg.reward_shift, cfg.obs_clip, complete)
 
         # 1. observation normaliser: all node rows of all states of this batch (spec §2, §5.4)
         rows = tr.obs.nodes.reshape(-1, tr.obs.nodes.shape[-1])
@@ -190,7 +191,8 @@ class Trainer:
                          sample_old_logp=lp_s, sample_adv=ep.sample_adv, mask=ep_mask)
         params = (state.leader, state.follower, state.critic)
         upd = bodygen_update if cfg.method == "bodygen" else sppo_update
-        (leader, follower, critic), opt, umet = upd(self.learner, params, state.opt, fb, lb, k_upd, num_skel)
+        with jax.named_scope("learn"):
+            (leader, follower, critic), opt, umet = upd(self.learner, params, state.opt, fb, lb, k_upd, num_skel)
 
         n_ep = jnp.sum(ep_mask)
         mean_ep = lambda x: jnp.sum(jnp.where(ep_mask, x, 0.0)) / jnp.maximum(n_ep, 1)  # noqa: E731

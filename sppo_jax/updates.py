@@ -260,7 +260,8 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
             run = jnp.any(lbp.mask[idx])
 
             def go(args):
-                return _leader_minibatch(learner, args[0], args[1], lbp, idx, k, num_skel)
+                with jax.named_scope("leader_minibatch"):
+                    return _leader_minibatch(learner, args[0], args[1], lbp, idx, k, num_skel)
 
             def skip(args):
                 return args[0], args[1], _zero_like_metrics(lambda a: go(a)[2], args)
@@ -274,7 +275,8 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         def follower_step(c, j):
             p, o = c
             idx = jax.lax.dynamic_slice_in_dim(perm, j * mb, mb)
-            p, o, met = _follower_minibatch(learner, p, o, fb, idx, j < n_valid_f)
+            with jax.named_scope("follower_minibatch"):
+                p, o, met = _follower_minibatch(learner, p, o, fb, idx, j < n_valid_f)
             return (p, o), met
 
         (params, opt), fmet = jax.lax.scan(follower_step, (params, opt), jnp.arange(n_f))
@@ -338,6 +340,7 @@ def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderB
         dperm = _valid_first_perm(kd, d_mask)
         cperm = _valid_first_perm(kc, fb.mask)
 
+        @jax.named_scope("bodygen_minibatch")
         def step(c, j):
             (leader, follower, critic), o = c
             active = j < n_valid

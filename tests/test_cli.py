@@ -85,13 +85,17 @@ def test_eval_export_render_report(smoke_run, tmp_path):
 
 
 def test_resume_continues_bit_identically(smoke_run, tmp_path):
-    """4 updates in one go vs 2 updates + resume + 2 more: the same parameters (CPU is deterministic)."""
+    """4 updates in one go vs a run stopped by --time-limit after its first update + resume to 4: the same
+    parameters (CPU is deterministic)."""
     out, _ = smoke_run
     half = str(tmp_path / "half")
-    assert main(["train", "crawler", *SMOKE, "--set", "num_updates=2", "--checkpoint-every", "2", "--out", half]) == 0
+    assert main(["train", "crawler", *SMOKE, "--checkpoint-every", "2", "--time-limit", "1e-4", "--out", half]) == 0
+    stopped = json.load(open(os.path.join(half, "summary.json")))
+    assert stopped["stopped_early"] and stopped["updates"] == 1, stopped
     assert main(["train", "--resume", half, "--set", "num_updates=4", "--checkpoint-every", "2"]) == 0
     full = json.load(open(os.path.join(out, "summary.json")))
     resumed = json.load(open(os.path.join(half, "summary.json")))
+    assert "stopped_early" not in resumed
     assert resumed["updates"] == 4
     assert resumed["params_checksum"] == full["params_checksum"]
     rows = [json.loads(x) for x in open(os.path.join(half, "metrics.jsonl"))]
@@ -115,6 +119,7 @@ def _err(capsys, argv):
     (["train", "crawler", "--set", "env.max_control_steps=0"], "env.max_control_steps must be a positive"),
     (["train", "crawler", "--set", "physics.gravity=1"], "unknown physics option"),
     (["train", "crawler", "--seeds", "3-x"], "bad seeds"),
+    (["train", "crawler", "--time-limit", "0"], "--time-limit must be > 0"),
     (["eval", "/nonexistent/run"], "does not exist"),
 ])
 def test_bad_input_is_one_line_and_exit_2(capsys, argv, message):

@@ -1,0 +1,56 @@
+"""`sppo bench` bookkeeping that needs no device: the trace summary (device time per named scope) and the
+top-level keys derived from the measured parts."""
+
+import math
+
+from experiments import bench
+
+
+def _trace():
+    meta = [
+        {"ph": "M", "pid": 1, "name": "process_name", "args": {"name": "/device:GPU:0"}},
+        {"ph": "M", "pid": 1, "tid": 7, "name": "thread_name", "args": {"name": "Stream #13(Compute)"}},
+        {"ph": "M", "pid": 1, "tid": 8, "name": "thread_name", "args": {"name": "XLA Ops"}},
+        {"ph": "M", "pid": 2, "name": "process_name", "args": {"name": "/host:CPU"}},
+        {"ph": "M", "pid": 2, "tid": 9, "name": "thread_name", "args": {"name": "python"}},
+    ]
+    k = lambda name, dur, scope, tid=7, pid=1: {"ph": "X", "pid": pid, "tid": tid, "ts": 0, "dur": dur,  # noqa
+                                               "name": name, "args": {"tf_op": f"jit(train_chunk)/{scope}/dot"}}
+    ev = [k("gemm_a", 300.0, "while/body/learn/follower_minibatch"),
+          k("gemm_a", 100.0, "while/body/learn/leader_minibatch/cg/while/body"),
+          k("fusion_1", 50.0, "while/body/rollout/while/body"),
+          k("fusion_2", 50.0, "learn/leader_minibatch"),
+          k("copy", 25.0, "somewhere"),
+          k("fusion.9", 400.0, "learn/follower_minibatch", tid=8),  # an HLO-op event: not a kernel
+          k("host_work", 1e6, "learn", tid=9, pid=2)]  # host events are never device time
+    return {"traceEvents": meta + ev}
+
+
+def test_trace_summary_counts_device_kernels_by_scope():
+    s = bench.summarize_trace(_trace(), wall_s=0.001)
+    assert s["kernels"] == 5
+    assert math.isclose(s["kernel_s"], 525e-6)
+    assert math.isclose(s["busy_fraction"], 0.525)
+    sc = s["by_scope"]
+    assert math.isclose(sc["follower_minibatch"]["s"], 300e-6)
+    assert math.isclose(sc["cg"]["s"], 100e-6)  # the innermost scope wins over leader_minibatch / learn
+    assert math.isclose(sc["leader_minibatch"]["s"], 50e-6) and sc["rollout"]["kernels"] == 1
+    assert math.isclose(sc["other"]["s"], 25e-6)
+    top = s["top_kernels"][0]
+    assert top["name"] == "gemm_a" and top["count"] == 2 and math.isclose(top["s"], 400e-6)
+    assert s["by_scope_ops"]["follower_minibatch"]["ops"] == 1
+
+
+def test_summarize_derives_the_issue_keys():
+    per = {"transitions_per_update": 50_000, "seconds_per_update": 2.0, "jit_s": 100.0, "transitions_per_s": 25_000}
+    res = {"num_envs": 2048,
+           "physics": {"fast": [{"num_envs": 2048, "steps_per_s": 100_000.0, "jit_s": 1.0}], "paper": []},
+           "train": {"sppo": per, "bodygen": {**per, "seconds_per_update": 1.6, "transitions_per_s": 31_250}},
+           "seeds7": {**per, "seconds_per_update": 5.0}}
+    out = bench.summarize(res)
+    assert out["fast_run_seconds"] == 100.0 + 1000 * 2.0
+    assert out["paper_run_seconds"] is None  # not measured: never invented
+    assert math.isclose(out["seed7_time_ratio"], 2.5) and math.isclose(out["sppo_over_bodygen"], 1.25)
+    assert math.isclose(out["sppo_fraction_of_physics"], 0.25)
+    res.update(out, task="crawler", device="test", batch={"num_envs": 2048, "unroll_length": 25})
+    assert "not measured" in bench.markdown(res)
