@@ -238,14 +238,16 @@ class Trainer:
         return jax.jit(self.train_chunk, donate_argnums=0)
 
     def train_chunk_seeds(self, state: TrainState):
-        """`train_chunk` over a seed-stacked state. One seed is run unbatched: under `jax.vmap` every `lax.cond`
-        of the update (skipped leader minibatches, design-free BodyGen minibatches) turns into a select that
-        evaluates both branches (the likely reason BodyGen measured 1.6x slower than SPPO per update on an H200,
-        experiments/results/perf_notes.md)."""
+        """`train_chunk` over a seed-stacked state. Under a plain `jax.vmap` every `lax.cond` of the update
+        (skipped leader minibatches, design-free BodyGen minibatches) turns into a select that evaluates both
+        branches (the likely reason BodyGen measured 1.6x slower than SPPO per update on an H200,
+        experiments/results/perf_notes.md). So one seed runs unbatched, and several seeds run under a named vmap
+        axis with batch-uniform predicates (`Learner.seed_axis`): a branch runs when any seed needs it."""
         if jax.tree.leaves(state)[0].shape[0] == 1:
             out = self.train_chunk(jax.tree.map(lambda x: x[0], state))
             return jax.tree.map(lambda x: x[None], out)
-        return jax.vmap(self.train_chunk)(state)
+        batched = dataclasses.replace(self, learner=dataclasses.replace(self.learner, seed_axis="seed"))
+        return jax.vmap(batched.train_chunk, axis_name="seed")(state)
 
     @functools.cached_property
     def jit_train_chunk_seeds(self):

@@ -63,6 +63,10 @@ class Learner:
     networks: Any
     policy_opt: Any  # clip 40 + Adam(5e-5)
     critic_opt: Any  # clip 40 + Adam(3e-4)
+    # Name of the `jax.vmap` axis of several seeds (None: unbatched). Under vmap a `lax.cond` with a per-seed
+    # predicate becomes a select that runs both branches for every seed; with the axis named, the predicates are
+    # made batch-uniform (`_any_seed`) so the conds stay conds, and each seed masks its own result.
+    seed_axis: str | None = None
 
     @classmethod
     def create(cls, config: TrainConfig, networks) -> "Learner":
@@ -96,6 +100,13 @@ def _valid_first_perm(key, mask):
     """A random permutation with the valid entries (random order) before the invalid ones."""
     u = jax.random.uniform(key, mask.shape)
     return jnp.argsort(jnp.where(mask, u, 2.0 + u))
+
+
+def _any_seed(learner: Learner, pred):
+    """``pred`` for every seed of the vmapped seed axis (any seed true), or ``pred`` itself when unbatched."""
+    if learner.seed_axis is None:
+        return pred
+    return jax.lax.pmax(pred.astype(jnp.int32), learner.seed_axis) > 0
 
 
 def _take(tree, idx):
@@ -261,12 +272,18 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
 
             def go(args):
                 with jax.named_scope("leader_minibatch"):
-                    return _leader_minibatch(learner, args[0], args[1], lbp, idx, k, num_skel)
+                    p2, o2, m2 = _leader_minibatch(learner, args[0], args[1], lbp, idx, k, num_skel)
+                if learner.seed_axis is None:
+                    return p2, o2, m2
+                # another seed's episodes brought this seed here: an empty minibatch must change nothing
+                keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(run, a, b), new, old)  # noqa: E731
+                zero = lambda x: jnp.where(run, x, jnp.zeros_like(x))  # noqa: E731
+                return keep(p2, args[0]), keep(o2, args[1]), jax.tree.map(zero, m2)
 
             def skip(args):
                 return args[0], args[1], _zero_like_metrics(lambda a: go(a)[2], args)
 
-            p, o, met = jax.lax.cond(run, go, skip, (p, o))
+            p, o, met = jax.lax.cond(_any_seed(learner, run), go, skip, (p, o))
             return (p, o), met
 
         (params, opt), lmet = jax.lax.scan(leader_step, (params, opt), jnp.arange(n_l))
@@ -358,7 +375,8 @@ def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderB
                 return lp, v
 
             def maybe_design(leader_p, critic_p):
-                return jax.lax.cond(has_design, design_terms,
+                # a seed without design states here ignores the design terms (masked by dm below)
+                return jax.lax.cond(_any_seed(learner, has_design), design_terms,
                                     lambda *_: (jnp.zeros((mb,), net.dtype), jnp.zeros((mb,), net.dtype)),
                                     leader_p, critic_p)
 

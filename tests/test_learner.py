@@ -186,3 +186,74 @@ def test_bodygen_minibatches_are_design_first():
         assert got == order[j * mb:(j + 1) * mb]
     # permutations put valid entries first, in random order
     assert set(np.asarray(dperm)[: d_mask.sum()].tolist()) == set(np.flatnonzero(d_mask).tolist())
+
+
+@pytest.mark.parametrize("method", ["sppo", "bodygen"])
+def test_vmapped_seeds_with_uniform_conds_match_each_seed_alone(method):
+    """Two seeds vmapped under the named seed axis (batch-uniform cond predicates, `Learner.seed_axis`) vs each
+    seed's update run alone. Seed 1 has no finished episodes: its leader minibatch is empty (SPPO) or its
+    minibatches hold no design states (BodyGen), so running the branch for seed 0 must leave seed 1 as if it had
+    been skipped."""
+    import dataclasses
+    import functools
+
+    from sppo_jax.config import TrainConfig
+    from sppo_jax.train import make_train
+    from sppo_jax.updates import (FollowerBatch, LeaderBatch, _control_logp, _design_logp, bodygen_update,
+                                  sppo_update)
+
+    cfg = TrainConfig(task="crawler", method=method, num_envs=2, unroll_length=8, num_epochs=2, minibatch_size=16,
+                      leader_episodes_per_minibatch=4, follower_samples=2, env={"max_control_steps": 20})
+    tr = make_train(cfg)
+    learner, num_skel, t_d = tr.learner, tr.env.config.num_skeleton_steps, tr.num_design
+    st = tr.init(jax.random.PRNGKey(0))
+    one = jax.tree.map(lambda x: x[0], st.carry.env_state.obs)
+    n = one.nodes.shape[0]
+    rng = np.random.default_rng(0)
+    m_slots, e, s = 32, 4, cfg.follower_samples * cfg.num_epochs
+
+    def obs(shape, stage):
+        return Observation(nodes=jnp.asarray(rng.normal(size=shape + one.nodes.shape)),
+                           node_mask=jnp.broadcast_to(one.node_mask, shape + (n,)),
+                           body_index=jnp.broadcast_to(one.body_index, shape + (n,)),
+                           stage=jnp.full(shape, stage, jnp.int32))
+
+    def batches(has_episodes):
+        f_obs, ctrl = obs((m_slots,), CONTROL), jnp.asarray(0.3 * rng.normal(size=(m_slots, n)))
+        fb = FollowerBatch(obs=f_obs, control=ctrl, old_logp=_control_logp(learner, st.follower, f_obs, ctrl) - 0.01,
+                           adv=jnp.asarray(rng.normal(size=m_slots)), target=jnp.asarray(rng.normal(size=m_slots)),
+                           mask=jnp.ones(m_slots, bool))
+        d_obs = obs((e, t_d), SKELETON)
+        d_obs = d_obs.replace(stage=d_obs.stage.at[:, num_skel:].set(ATTRIBUTE))
+        act = Action(skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),
+                     attributes=jnp.asarray(0.1 * rng.normal(size=(e, t_d, n, 5))), control=jnp.zeros((e, t_d, n)))
+        s_obs, s_ctrl = obs((e, s), CONTROL), jnp.asarray(0.3 * rng.normal(size=(e, s, n)))
+        s_lp = _control_logp(learner, st.follower, jax.tree.map(lambda x: x.reshape((-1,) + x.shape[2:]), s_obs),
+                             s_ctrl.reshape(-1, n)).reshape(e, s)
+        lb = LeaderBatch(design_obs=d_obs, design_action=act,
+                         design_old_logp=_design_logp(learner, st.leader, d_obs, act, num_skel) + 0.01,
+                         design_adv=jnp.asarray(rng.normal(size=(e, t_d))),
+                         design_target=jnp.asarray(rng.normal(size=(e, t_d))), sample_obs=s_obs,
+                         sample_control=s_ctrl, sample_old_logp=s_lp, sample_adv=jnp.asarray(rng.normal(size=(e, s))),
+                         mask=jnp.full((e,), has_episodes))
+        return fb, lb
+
+    upd = bodygen_update if method == "bodygen" else sppo_update
+    params = (st.leader, st.follower, st.critic)
+    data = [batches(True), batches(False)]
+    keys = jax.random.split(jax.random.PRNGKey(1), 2)
+    alone = jax.jit(functools.partial(upd, learner, num_skel=num_skel))
+    singles = [alone(params, st.opt, fb, lb, k)[:2] for (fb, lb), k in zip(data, keys)]
+    named = dataclasses.replace(learner, seed_axis="seed")
+    both = jax.jit(jax.vmap(lambda fb, lb, k: upd(named, params, st.opt, fb, lb, k, num_skel)[:2], axis_name="seed"))
+    stack = lambda *xs: jax.tree.map(lambda *a: jnp.stack(a), *xs)  # noqa: E731
+    out = both(stack(*[d[0] for d in data]), stack(*[d[1] for d in data]), keys)
+    for i, ref in enumerate(singles):
+        got = jax.tree.map(lambda x: x[i], out)
+        for a, b in zip(jax.tree.leaves(got), jax.tree.leaves(ref)):
+            np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=1e-9, atol=1e-12)
+    if method == "sppo":  # the empty leader minibatch moved nothing of seed 1's leader
+        for a, b in zip(jax.tree.leaves(singles[1][0][0]), jax.tree.leaves(st.leader)):
+            np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    changed = [not np.array_equal(a, b) for a, b in zip(jax.tree.leaves(singles[0][0][0]), jax.tree.leaves(st.leader))]
+    assert any(changed), "seed 0's leader learns"
