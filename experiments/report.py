@@ -136,6 +136,26 @@ def make_report(run_paths, out_dir: str) -> dict:
         lines.append(f"| {task} | " + " | ".join(ours) + " | " + " | ".join(paper) + f" | {tr:,} |")
     md = "# Results\n\nFinal evaluation return (deterministic policy), mean ± std over seeds.\n\n" + "\n".join(lines)
     md += "\n\n" + "\n".join(f"![{os.path.basename(p)}]({os.path.basename(p)})" for p in plots) + "\n"
+    # one <task>.json / <task>.md per task: our numbers, where they came from, the paper's beside them
+    for task, res in sorted(results.items()):
+        devices = sorted({r["meta"].get("device") or "?" for (t, _), rs in groups.items() if t == task for r in rs})
+        per_task = {"task": task, "device": ", ".join(devices), "methods": res,
+                    "paper": {m: {"mean": mu, "std": sd} for m, (mu, sd) in PAPER.get(task, {}).items()}}
+        with open(os.path.join(out_dir, f"{task}.json"), "w") as f:
+            json.dump(per_task, f, indent=2)
+        rows = [f"# {task}: final evaluation return ({per_task['device']})", "",
+                "| method | ours (mean ± std) | seeds | per seed | transitions per run | wall-clock per run (s) "
+                f"| transitions to {THRESHOLDS.get(task)} | paper |", "|---|---|---|---|---|---|---|---|"]
+        for m, r in sorted(res.items()):
+            hits = ", ".join("-" if h is None else f"{h:,}" for h in r["transitions_to_threshold"])
+            wall = "-" if r["wall_clock_s"] is None else f"{r['wall_clock_s']:.0f}"
+            pm = PAPER.get(task, {}).get(m)
+            rows.append(f"| {m} | {fmt(r['mean'], r['std'])} | {r['seeds']} | "
+                        + ", ".join(f"{x:.1f}" for x in r["final_return"])
+                        + f" | {r['transitions']:,} | {wall} | {hits} | {fmt(*pm) if pm else '-'} |")
+        rows += ["", f"![{task}_curve.png]({task}_curve.png)", ""]
+        with open(os.path.join(out_dir, f"{task}.md"), "w") as f:
+            f.write("\n".join(rows))
     md_path = os.path.join(out_dir, "results.md")
     js_path = os.path.join(out_dir, "results.json")
     with open(md_path, "w") as f:

@@ -255,7 +255,9 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
                           if last_eval else "")
                 log(f"[{cfg.task}/{cfg.method}] update {u:5d}/{total}  {rate:8.0f} transitions/s  "
                     f"train return {tr_ret:9.2f}{ev_txt}  ETA {_fmt_s(eta)}")
-            out_of_time = bool(time_limit_s) and u < total and time.time() - t_train + dt > time_limit_s
+            # the next chunk is predicted to take as long as this one, except after the first (compile) chunk
+            nxt = dt if done_updates > n_chunk else 0.0
+            out_of_time = bool(time_limit_s) and u < total and time.time() - t_train + nxt > time_limit_s
             if (checkpoint_every and (u % checkpoint_every < n_chunk or u >= total)) or out_of_time:
                 ckpt.save(rd.ckpt_dir, u, state, {**meta, "update": u})
             if out_of_time:

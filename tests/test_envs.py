@@ -158,11 +158,12 @@ def test_pusher_zero_control_matches_mujoco_2():
 
 @pytest.mark.timeout(1500)
 def test_random_batch_of_crawlers_for_a_whole_episode():
-    """128 envs, random designs and random controls, 1006 env steps in one jitted scan: no NaN anywhere
-    (a blown-up body would be zeroed in the observation, so also check the raw physics state). 128 rather than
-    256 envs: 256 x 1006 steps took more than 10 minutes on the 2-core CI machine."""
+    """48 envs, random designs and random controls, 1006 env steps in one jitted scan: no NaN anywhere
+    (a blown-up body would be zeroed in the observation, so also check the raw physics state). 48 rather than
+    256 envs: 256 x 1006 steps took more than 10 minutes on the 2-core CI machine, 128 took 11 minutes of the
+    suite's ~25."""
     env = envs_mjx.make("crawler", physics={"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4})
-    b, n = 128, env.num_nodes
+    b, n = 48, env.num_nodes
     steps = env.config.num_skeleton_steps + 1 + env.config.max_control_steps
 
     @jax.jit
