@@ -236,13 +236,27 @@ def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> d
 PARTS = ("physics", "rollout", "train", "profile", "seeds", "paper", "big")
 
 
+def bench_configs(small: bool, num_envs=None):
+    """(physics batch sizes, batch overrides, fast-physics, paper-physics and 4x-batch `TrainConfig` overrides):
+    the smoke batch when ``small`` (CPU), else the `gpu` preset's ~51k transitions per update."""
+    from experiments import presets
+    from sppo_jax.config import TrainConfig
+
+    name = "smoke" if small else "gpu"
+    batch = {k: v for k, v in presets.preset_overrides(name).items() if k != "physics"}
+    sizes = list(num_envs or ([8] if small else [2048, 8192]))
+    fast = {**batch, "physics": dict(presets.PRESETS["fast"][1]["physics"])}
+    paper = {**batch, "physics": {}}
+    mb = batch.get("minibatch_size", TrainConfig.minibatch_size)
+    big = {**fast, "num_envs": 4 * batch["num_envs"], "minibatch_size": 4 * mb}
+    return sizes, batch, fast, paper, big
+
+
 def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=None, log=print,
               save=None) -> dict:
     """Measure ``parts`` (default: all but "big") in order of cost; after each one ``save(res)`` is called with
     the results so far, so a run cut short by a time limit still leaves its numbers behind."""
     import jax
-
-    from experiments import presets
 
     parts = tuple(parts or [p for p in PARTS if p != "big"])
     unknown = set(parts) - set(PARTS)
@@ -250,20 +264,9 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
         raise KeyError(f"unknown bench part(s) {sorted(unknown)}; valid: {', '.join(PARTS)}")
     save = save or (lambda r: None)
     dev = jax.devices()[0]
-    on_cpu = dev.platform == "cpu"
-    fast_phys = dict(presets.PRESETS["fast"][1]["physics"])
-    paper_phys = {}
-    if quick or on_cpu:
-        sizes = num_envs or [8]
-        batch = dict(presets.preset_overrides("smoke"))
-        batch.pop("physics")
-    else:
-        sizes = num_envs or [2048, 8192]
-        batch = {k: v for k, v in presets.preset_overrides("gpu").items() if k not in ("physics",)}
-    big = {**batch, "num_envs": 4 * batch["num_envs"], "minibatch_size": 4 * batch["minibatch_size"]}
+    sizes, batch, fast, paper, big = bench_configs(quick or dev.platform == "cpu", num_envs)
+    fast_phys, paper_phys = fast["physics"], paper["physics"]
     repeats = 2
-    fast = {**batch, "physics": fast_phys}
-    paper = {**batch, "physics": paper_phys}
     res = {"device": dev.device_kind, "platform": dev.platform, "task": task, "versions": _versions(),
            "host": platform.node(), "num_envs": batch["num_envs"], "parts": list(parts),
            "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)}}
@@ -308,7 +311,7 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
         res["train_paper_physics"] = r = train_rate(task, "sppo", paper, repeats=repeats)
         done(f"(c) train sppo (paper RK4 physics): {r['seconds_per_update']:.3f} s/update, jit {r['jit_s']:.0f} s")
     if "big" in parts:
-        res["train_big"] = r = train_rate(task, "sppo", {**big, "physics": fast_phys}, repeats=repeats)
+        res["train_big"] = r = train_rate(task, "sppo", big, repeats=repeats)
         done(f"(c) train sppo at {big['num_envs']} envs: {r['transitions_per_s']:.0f} transitions/s")
     return res
 

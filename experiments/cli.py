@@ -152,7 +152,10 @@ def cmd_train(args) -> int:
     out = args.out or os.path.join("runs", f"{cfg.task}-{cfg.method}-{time.strftime('%Y%m%d-%H%M%S')}")
     if args.resume:
         out = args.resume
-    print(f"sppo: training {cfg.task} with {cfg.method} ({args.preset} preset, seeds {seeds}) -> {out}")
+    if args.resume:
+        print(f"sppo: resuming {out}")
+    else:
+        print(f"sppo: training {cfg.task} with {cfg.method} ({args.preset} preset, seeds {seeds}) -> {out}")
     if args.time_limit is not None and not args.time_limit > 0:
         raise UsageError(f"--time-limit must be > 0 minutes (got {args.time_limit})")
     limit = args.time_limit * 60.0 if args.time_limit else None
@@ -387,8 +390,11 @@ def main(argv: list[str] | None = None) -> int:
     except (UsageError, ConfigError, RunError, CheckpointError) as e:
         print(f"sppo: error: {e}", file=sys.stderr)
         return 2
-    except KeyError as e:  # unknown task / option names raised by the libraries
-        print(f"sppo: error: {str(e).strip(chr(34)).strip(chr(39))}", file=sys.stderr)
+    except KeyError as e:  # unknown task / option names raised by the libraries ("unknown ..." messages)
+        msg = str(e.args[0]) if e.args else ""
+        if not msg.startswith("unknown "):
+            raise  # a missing key anywhere else is a bug: show the traceback, not a one-line "usage" error
+        print(f"sppo: error: {msg}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("sppo: interrupted", file=sys.stderr)

@@ -221,9 +221,13 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             dt = time.time() - tc
             if jit_s is None:
                 jit_s = dt  # first call: compile + run
-            n_chunk = int(np.asarray(m["params_checksum"]).shape[1])
+            checks = np.asarray(m["params_checksum"])  # [seeds, chunk]
+            n_chunk = int(checks.shape[1])
             u += n_chunk
             done_updates += n_chunk
+            if not np.isfinite(checks).all():  # a diverged seed: stop before checkpointing NaN parameters
+                si, j = np.argwhere(~np.isfinite(checks))[0]
+                summary["diverged"] = {"seed": seeds[int(si)], "update": u - n_chunk + int(j) + 1}
             evaluated = cfg.eval_interval and (u % cfg.eval_interval < n_chunk or u >= total)
             if evaluated:
                 ek = jax.vmap(lambda k: jax.random.fold_in(k, u))(keys)
@@ -257,6 +261,11 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
                     f"train return {tr_ret:9.2f}{ev_txt}  ETA {_fmt_s(eta)}")
             # the next chunk is predicted to take as long as this one, except after the first (compile) chunk
             nxt = dt if done_updates > n_chunk else 0.0
+            if "diverged" in summary:
+                d = summary["diverged"]
+                log(f"[{cfg.task}/{cfg.method}] seed {d['seed']}: parameters are not finite after update "
+                    f"{d['update']}; stopping (the last checkpoint holds the state before)")
+                break
             out_of_time = bool(time_limit_s) and u < total and time.time() - t_train + nxt > time_limit_s
             if (checkpoint_every and (u % checkpoint_every < n_chunk or u >= total)) or out_of_time:
                 ckpt.save(rd.ckpt_dir, u, state, {**meta, "update": u})
@@ -276,9 +285,14 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
         "params_checksum": [float(x) for x in np.asarray(jax.vmap(params_checksum)(state))],
         "final_eval_return": [_clean(x) for x in np.asarray(last_eval.get("eval/episode_return", [np.nan] * len(seeds)))],
     })
-    export_designs(trainer, state, seeds, os.path.join(run_dir, "designs"))
+    if "diverged" not in summary:
+        export_designs(trainer, state, seeds, os.path.join(run_dir, "designs"))
     with open(os.path.join(run_dir, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2, default=_json_default)
+    if "diverged" in summary:
+        d = summary["diverged"]
+        raise RunError(f"training diverged: seed {d['seed']} has non-finite parameters after update {d['update']} "
+                       f"(metrics up to there are in {rd.metrics_path})")
     return summary
 
 

@@ -224,13 +224,24 @@ class StackelbergBatch(NamedTuple):
     episode_mask: jax.Array  # [E] 1 = real episode (a minibatch may be partially filled)
 
 
-def _ratio(logp, old_logp, mask):
-    return jnp.exp(jnp.where(mask > 0, logp - old_logp, 0.0))  # padded entries: ratio 1, never inf
+RATIO_LOG_LIMIT = 20.0
+
+
+def ratio(logp, old_logp, mask):
+    """r = exp(logp − old_logp) of valid entries (1 at padding), with a float32 guard: above log r = 20
+    (r ≈ 4.9e8) r continues linearly in log r, value and slope exp(20)·(1 + log r − 20). A design log-prob is a
+    sum over up to 29 nodes x 5 dims, so after a few epochs log r can pass 88, where float32 exp overflows to inf
+    and the loss, the gradient and then every parameter become NaN (seen in BodyGen crawler runs on a GPU). The
+    reference (float64) overflows only at 709; there, as here, the grad-norm clip (40) leaves such a sample's
+    gradient dominating the step. Identical to exp below the limit."""
+    x = jnp.where(mask > 0, logp - old_logp, 0.0)
+    return jnp.exp(jnp.minimum(x, RATIO_LOG_LIMIT)) * (1.0 + jnp.maximum(x - RATIO_LOG_LIMIT, 0.0))
+
 
 
 def ppo_loss(logp, old_logp, adv, mask, clip: float | None = 0.2):
     """−mean_valid min(r A, clip(r, 1−ε, 1+ε) A); clip=None: −mean_valid r A (spec §6.1, §7.3)."""
-    r = _ratio(logp, old_logp, mask)
+    r = ratio(logp, old_logp, mask)
     surr = r * adv
     if clip is not None:
         surr = jnp.minimum(surr, jnp.clip(r, 1.0 - clip, 1.0 + clip) * adv)
@@ -239,12 +250,12 @@ def ppo_loss(logp, old_logp, adv, mask, clip: float | None = 0.2):
 
 def _leader_mean_ratio(logp_L, batch):
     """l̄_e = mean_t r_et (unclipped), [E]."""
-    return _masked_mean(_ratio(logp_L, batch.leader_old_logp, batch.leader_mask), batch.leader_mask, axis=1)
+    return _masked_mean(ratio(logp_L, batch.leader_old_logp, batch.leader_mask), batch.leader_mask, axis=1)
 
 
 def _follower_mean_surrogate(logp_F, batch):
     """f̄_e = mean_j ρ_ej B̂_ej (unclipped), [E]."""
-    rho = _ratio(logp_F, batch.follower_old_logp, batch.follower_mask)
+    rho = ratio(logp_F, batch.follower_old_logp, batch.follower_mask)
     return _masked_mean(rho * batch.follower_adv, batch.follower_mask, axis=1)
 
 
@@ -264,9 +275,11 @@ def cross_term_double_backward(theta_L, theta_F, batch, leader_logp, follower_lo
     return jax.grad(s2)(theta_L)
 
 
-def _ratio_metrics(logp, old_logp, mask, clip):
-    r = _ratio(logp, old_logp, mask)
-    out = {"approx_kl": _masked_mean(old_logp - logp, mask), "kl3": _masked_mean(r - 1.0 - jnp.log(r), mask)}
+def ratio_metrics(logp, old_logp, mask, clip):
+    """Logged PPO statistics: approx-KL mean(old − new), "kl3" mean(r − 1 − log r), clip fraction (spec §7.5)."""
+    r = ratio(logp, old_logp, mask)
+    log_r = jnp.where(mask > 0, logp - old_logp, 0.0)
+    out = {"approx_kl": _masked_mean(old_logp - logp, mask), "kl3": _masked_mean(r - 1.0 - log_r, mask)}
     out["clip_frac"] = (_masked_mean((jnp.abs(r - 1.0) > clip).astype(r.dtype), mask) if clip is not None
                         else jnp.zeros((), r.dtype))
     return out
@@ -341,5 +354,5 @@ def implicit_leader_gradient(
     }
     for who, logp, old, mask in (("leader", logp_L, b.leader_old_logp, b.leader_mask),
                                  ("follower", logp_F, b.follower_old_logp, b.follower_mask)):
-        metrics.update({f"{who}_{k}": x for k, x in _ratio_metrics(logp, old, mask, clip).items()})
+        metrics.update({f"{who}_{k}": x for k, x in ratio_metrics(logp, old, mask, clip).items()})
     return g, metrics

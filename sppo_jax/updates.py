@@ -147,11 +147,7 @@ def _control_logp(learner: Learner, follower, obs: Observation, control):
     return nets.gaussian_log_prob(mean, log_std, control, obs.node_mask)
 
 
-def _ppo_metrics(logp, old, mask, clip):
-    r = jnp.exp(jnp.where(mask, logp - old, 0.0))
-    out = {"approx_kl": _masked_mean(old - logp, mask), "kl3": _masked_mean(r - 1.0 - jnp.log(r), mask)}
-    out["clip_frac"] = _masked_mean((jnp.abs(r - 1.0) > clip).astype(r.dtype), mask) if clip else 0.0 * r.sum()
-    return out
+_ppo_metrics = sb.ratio_metrics
 
 
 # ---------------------------------------------------------------------------------------------- Stackelberg
@@ -390,7 +386,7 @@ def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderB
                 old = jnp.where(dm, d_old[di], fb.old_logp[ci])
                 adv = jnp.where(dm, d_adv[di], fb.adv[ci])
                 mask = dm | cm
-                r = jnp.exp(jnp.where(mask, lp - old, 0.0))
+                r = sb.ratio(lp, old, mask)  # exp with a float32 overflow guard
                 surr = r * adv
                 if cfg.clip is not None:
                     surr = jnp.minimum(surr, jnp.clip(r, 1 - cfg.clip, 1 + cfg.clip) * adv)

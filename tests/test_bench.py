@@ -4,6 +4,7 @@ top-level keys derived from the measured parts."""
 import math
 
 from experiments import bench
+from experiments.bench import bench_configs
 
 
 def _trace():
@@ -54,3 +55,18 @@ def test_summarize_derives_the_issue_keys():
     assert math.isclose(out["sppo_fraction_of_physics"], 0.25)
     res.update(out, task="crawler", device="test", batch={"num_envs": 2048, "unroll_length": 25})
     assert "not measured" in bench.markdown(res)
+
+
+def test_bench_configs_are_valid_for_cpu_and_gpu():
+    """Every configuration the bench trains with is a valid TrainConfig, on both branches (the GPU branch once
+    failed on the device with a KeyError that a CPU run could not show)."""
+    from sppo_jax.config import TrainConfig
+
+    for small in (True, False):
+        sizes, batch, fast, paper, big = bench_configs(small)
+        assert sizes and batch["num_envs"] in sizes
+        for ov in (fast, paper, big):
+            cfg = TrainConfig(task="crawler", **{**ov, "updates_per_chunk": 1, "num_updates": 10}).validate()
+            assert cfg.num_envs * cfg.unroll_length >= (512 if small else 50_000)
+        assert big["num_envs"] == 4 * batch["num_envs"] and big["physics"] == fast["physics"]
+        assert fast["physics"]["integrator"] == "Euler" and paper["physics"] == {}

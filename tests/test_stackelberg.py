@@ -433,3 +433,23 @@ def test_quadratic_game_stackelberg_equilibrium():
     np.testing.assert_allclose(y_g, jnp.linalg.solve(q, bmat @ c), atol=1e-8)
     value = lambda x: -loss_l(x, jnp.linalg.solve(q, bmat @ x))  # the leader's Stackelberg objective
     assert float(value(x_s)) > float(value(x_g)) + 1e-3
+
+
+def test_ratio_is_exp_below_the_limit_and_never_overflows_float32():
+    """r = exp(log r) up to log r = 20, then linear in log r with slope e^20: a design log-ratio of 150 (a policy
+    far from its behaviour policy) gives a finite clipped loss and gradient in float32 instead of inf/NaN."""
+    x = jnp.asarray([-30.0, -1.0, 0.0, 0.5, 19.0, 20.0, 21.0, 150.0], jnp.float32)
+    mask = jnp.ones_like(x)
+    r = st.ratio(x, jnp.zeros_like(x), mask)
+    np.testing.assert_allclose(np.asarray(r[:6]), np.exp(np.asarray(x[:6], np.float64)), rtol=2e-6)
+    e20 = np.exp(20.0)
+    np.testing.assert_allclose(np.asarray(r[6:]), e20 * (1.0 + np.asarray(x[6:]) - 20.0), rtol=2e-6)
+    slope = jax.vmap(jax.grad(lambda v: st.ratio(v, 0.0, 1.0)))(x)
+    np.testing.assert_allclose(np.asarray(slope[:5]), np.exp(np.asarray(x[:5], np.float64)), rtol=2e-6)
+    np.testing.assert_allclose(np.asarray(slope[6:]), e20, rtol=2e-6)
+    assert np.isinf(np.exp(np.float32(150.0)))  # what a plain exp would give
+    adv = jnp.asarray([1.0, -1.0, 0.5, -0.5, 1.0, -1.0, 1.0, -2.0], jnp.float32)
+    loss, g = jax.value_and_grad(lambda lp: st.ppo_loss(lp, jnp.zeros_like(lp), adv, mask, 0.2))(x)
+    assert np.isfinite(float(loss)) and np.all(np.isfinite(np.asarray(g)))
+    assert float(g[-1]) > 0  # the negative-advantage sample still pushes its log-prob down (loss ascends in it)
+    assert float(jnp.sum(jnp.abs(st.ratio(x, x + 1.0, jnp.zeros_like(x)) - 1.0))) == 0.0  # padding: ratio 1
