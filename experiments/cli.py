@@ -292,7 +292,7 @@ def cmd_render(args) -> int:
 def cmd_report(args) -> int:
     from experiments import report
 
-    out = report.make_report(args.runs, args.out)
+    out = report.make_report(args.runs, args.out, note=args.note)
     print(f"report: {out['markdown']}, {out['json']}, {len(out['plots'])} plot(s)")
     return 0
 
@@ -359,6 +359,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("report", help="learning curves and a results table (paper layout) of one or more runs")
     p.add_argument("runs", nargs="+")
     p.add_argument("--out", required=True)
+    p.add_argument("--note", default=None,
+                   help="a provenance line written into every table (e.g. how far the runs got)")
     p.set_defaults(func=cmd_report)
 
     p = sub.add_parser("bench", help="measure physics / rollout / training throughput on this device")

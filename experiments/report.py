@@ -50,7 +50,7 @@ def _per_seed(rows, key):
     return out
 
 
-def make_report(run_paths, out_dir: str) -> dict:
+def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -134,16 +134,18 @@ def make_report(run_paths, out_dir: str) -> dict:
         paper = [fmt(*PAPER[task][m]) if task in PAPER and m in PAPER[task] else "-" for m in ("sppo", "bodygen")]
         tr = max(r["transitions"] for r in res.values())
         lines.append(f"| {task} | " + " | ".join(ours) + " | " + " | ".join(paper) + f" | {tr:,} |")
-    md = "# Results\n\nFinal evaluation return (deterministic policy), mean ± std over seeds.\n\n" + "\n".join(lines)
+    md = "# Results\n\n" + (f"**{note}**\n\n" if note else "") + \
+        "Final evaluation return (deterministic policy), mean ± std over seeds.\n\n" + "\n".join(lines)
     md += "\n\n" + "\n".join(f"![{os.path.basename(p)}]({os.path.basename(p)})" for p in plots) + "\n"
     # one <task>.json / <task>.md per task: our numbers, where they came from, the paper's beside them
     for task, res in sorted(results.items()):
         devices = sorted({r["meta"].get("device") or "?" for (t, _), rs in groups.items() if t == task for r in rs})
-        per_task = {"task": task, "device": ", ".join(devices), "methods": res,
+        per_task = {"task": task, "device": ", ".join(devices), "note": note, "methods": res,
                     "paper": {m: {"mean": mu, "std": sd} for m, (mu, sd) in PAPER.get(task, {}).items()}}
         with open(os.path.join(out_dir, f"{task}.json"), "w") as f:
             json.dump(per_task, f, indent=2)
         rows = [f"# {task}: final evaluation return ({per_task['device']})", "",
+                *([f"**{note}**", ""] if note else []),
                 "| method | ours (mean ± std) | seeds | per seed | transitions per run | wall-clock per run (s) "
                 f"| transitions to {THRESHOLDS.get(task)} | paper |", "|---|---|---|---|---|---|---|---|"]
         for m, r in sorted(res.items()):
@@ -161,5 +163,5 @@ def make_report(run_paths, out_dir: str) -> dict:
     with open(md_path, "w") as f:
         f.write(md)
     with open(js_path, "w") as f:
-        json.dump({"results": results, "paper": PAPER}, f, indent=2)
+        json.dump({"note": note, "results": results, "paper": PAPER}, f, indent=2)
     return {"markdown": md_path, "json": js_path, "plots": plots, "results": results}

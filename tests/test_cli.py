@@ -77,10 +77,15 @@ def test_eval_export_render_report(smoke_run, tmp_path):
     assert 1 <= frames <= 12 and video.stat().st_size > 1000, stdout  # the episode may end before 12 steps
 
     rep = tmp_path / "report"
-    code, stdout, stderr = _sppo("report", out, "--out", str(rep))
+    code, stdout, stderr = _sppo("report", out, "--out", str(rep), "--note", "smoke test")
     assert code == 0, stderr[-3000:]
     res = json.load(open(rep / "results.json"))
     assert "crawler" in json.dumps(res) and (rep / "results.md").exists()
+    task = json.load(open(rep / "crawler.json"))  # the per-task file of the results issue
+    assert task["task"] == "crawler" and task["device"] and task["note"] == "smoke test"
+    sppo = task["methods"]["sppo"]
+    assert len(sppo["final_return"]) == 1 and sppo["transitions"] == 4 * 8 * 64 and sppo["wall_clock_s"] > 0
+    assert task["paper"]["sppo"]["mean"] == 11047.90 and "smoke test" in (rep / "crawler.md").read_text()
     assert any(f.endswith(".png") for f in os.listdir(rep))
 
 
