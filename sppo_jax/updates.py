@@ -7,7 +7,9 @@
   ``damping = inf`` is the decoupled-PPO ablation (§7.7): the same loop with g = g_surr.
 - `bodygen_update` (§6.2): per epoch a design-first ordering of all states, minibatches of 2048 mixing design
   and control states, one joint clipped-PPO loss, joint grad clip 40, one Adam over all policy parameters, one
-  critic step over all critics.
+  critic step over all critics -- where, as in the reference (whose per-stage sub-networks run only on the
+  stages present in a minibatch, so PyTorch's Adam skips the others), a stage's sub-network takes an Adam step
+  only in minibatches holding states of its stage.
 """
 
 from __future__ import annotations
@@ -71,19 +73,26 @@ class Learner:
     @classmethod
     def create(cls, config: TrainConfig, networks) -> "Learner":
         def opt(lr):
-            return optax.chain(optax.clip_by_global_norm(config.max_grad_norm),
-                               optax.adam(lr, b1=0.9, b2=0.999, eps=1e-8))
+            return optax.chain(optax.clip_by_global_norm(config.max_grad_norm), _adam(lr))
 
         return cls(config, networks, opt(config.policy_lr), opt(config.critic_lr))
 
     def init_opt_states(self, leader, follower, critic) -> dict:
-        """Optimiser states as the reference effectively has them (spec §4)."""
+        """Optimiser states as the reference effectively has them (spec §4). BodyGen: one Adam state per stage
+        sub-network (policy and critic), since PyTorch's Adam skips -- no moments, no step count -- every
+        sub-network that a minibatch holds no states for (`bodygen_update`)."""
         if self.config.method == "bodygen":
-            return {"policy": self.policy_opt.init((leader, follower)), "critic": self.critic_opt.init(critic)}
+            pol = {"skeleton": leader["skeleton"], "attribute": leader["attribute"], "control": follower["control"]}
+            return {"policy": {k: _adam(self.config.policy_lr).init(v) for k, v in pol.items()},
+                    "critic": {k: _adam(self.config.critic_lr).init(v) for k, v in critic.items()}}
         design_critic = {k: critic[k] for k in ("skeleton", "attribute")}
         return {"leader": self.policy_opt.init(leader), "follower": self.policy_opt.init(follower),
                 "design_critic": self.critic_opt.init(design_critic),
                 "control_critic": self.critic_opt.init({"control": critic["control"]})}
+
+
+def _adam(lr):
+    return optax.adam(lr, b1=0.9, b2=0.999, eps=1e-8)
 
 
 def _apply(opt, grads, opt_state, params):
@@ -328,6 +337,20 @@ def design_first_minibatch(dperm, cperm, d_mask, c_mask, j, mb: int):
     return in_d, di, ci, in_d & d_mask[di], ~in_d & c_mask[ci]
 
 
+def _stage_adam_step(lr, max_norm, grads: dict, states: dict, params: dict, present: dict):
+    """One step of BodyGen's single Adam over stage sub-networks {name: params}: the gradients clipped jointly to
+    global norm ``max_norm`` (spec §6.2), then each sub-network with ``present[name]`` takes its own Adam step
+    (own moments and step count); the others keep parameters and state (PyTorch Adam on `grad is None`)."""
+    grads, _ = optax.clip_by_global_norm(max_norm).update(grads, optax.EmptyState())
+    new_p, new_s = {}, {}
+    for k in params:
+        upd, st = _adam(lr).update(grads[k], states[k], params[k])
+        on = present[k]
+        new_p[k] = jax.tree.map(lambda a, b: jnp.where(on, a, b), optax.apply_updates(params[k], upd), params[k])
+        new_s[k] = jax.tree.map(lambda a, b: jnp.where(on, a, b), st, states[k])
+    return new_p, new_s
+
+
 def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatch, key, num_skel: int):
     """The BodyGen baseline (spec §6.2): joint PPO over design-first mixed minibatches."""
     cfg = learner.config
@@ -401,10 +424,18 @@ def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderB
 
             vloss, gc = jax.value_and_grad(critic_loss)(critic)
             (ploss, (lp, old, mask)), gp = jax.value_and_grad(policy_loss, has_aux=True)((leader, follower))
-            new_critic, o_c = _apply(learner.critic_opt, gc, o["critic"], critic)
-            new_pol, o_p = _apply(learner.policy_opt, gp, o["policy"], (leader, follower))
+            # Stage sub-networks without states in this minibatch take no step at all (the reference runs only
+            # the sub-networks of the stages present, so the others get no gradient and Adam skips them); their
+            # gradients are exactly 0 here, so the joint clip over all equals the clip over those present.
+            present = {"skeleton": jnp.any(dm & (obs_d.stage == SKELETON)),
+                       "attribute": jnp.any(dm & (obs_d.stage == ATTRIBUTE)), "control": jnp.any(cm)}
+            pol = {"skeleton": leader["skeleton"], "attribute": leader["attribute"], "control": follower["control"]}
+            g_pol = {"skeleton": gp[0]["skeleton"], "attribute": gp[0]["attribute"], "control": gp[1]["control"]}
+            new_pol, o_p = _stage_adam_step(cfg.policy_lr, cfg.max_grad_norm, g_pol, o["policy"], pol, present)
+            new_critic, o_c = _stage_adam_step(cfg.critic_lr, cfg.max_grad_norm, gc, o["critic"], critic, present)
+            new_leader = {"skeleton": new_pol["skeleton"], "attribute": new_pol["attribute"]}
             keep = lambda a, b: jax.tree.map(lambda x, y: jnp.where(active, x, y), a, b)  # noqa: E731
-            params = keep((new_pol[0], new_pol[1], new_critic), (leader, follower, critic))
+            params = keep((new_leader, {"control": new_pol["control"]}, new_critic), (leader, follower, critic))
             o = keep({"policy": o_p, "critic": o_c}, o)
             met = {"bodygen_ppo_loss": ploss, "value_loss": vloss, "policy_grad_norm": optax.global_norm(gp),
                    **{f"ppo_{k}": v for k, v in _ppo_metrics(lp, old, mask, cfg.clip).items()},

@@ -257,3 +257,61 @@ def test_vmapped_seeds_with_uniform_conds_match_each_seed_alone(method):
             np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
     changed = [not np.array_equal(a, b) for a, b in zip(jax.tree.leaves(singles[0][0][0]), jax.tree.leaves(st.leader))]
     assert any(changed), "seed 0's leader learns"
+
+
+def test_bodygen_steps_only_the_stage_networks_present_in_a_minibatch():
+    """BodyGen's single Adam skips a stage sub-network in minibatches without states of its stage (the reference's
+    per-stage forward leaves it without a gradient). Two valid episodes (12 design states) all land in the first
+    of the two active minibatches of 16, so per epoch the skeleton/attribute policies and critics take 1 Adam step
+    and the control ones 2; a second update without design states leaves the design networks exactly as they
+    were. Without the gating, zero-gradient Adam steps would still move them by their momentum. (Same config and
+    shapes as the vmapped-seeds test above, so the compiled update is shared through the compile cache.)"""
+    import functools
+
+    from sppo_jax.config import TrainConfig
+    from sppo_jax.train import make_train
+    from sppo_jax.updates import FollowerBatch, LeaderBatch, bodygen_update
+
+    cfg = TrainConfig(task="crawler", method="bodygen", num_envs=2, unroll_length=8, num_epochs=2, minibatch_size=16,
+                      leader_episodes_per_minibatch=4, follower_samples=2, env={"max_control_steps": 20})
+    tr = make_train(cfg)
+    num_skel, t_d = tr.env.config.num_skeleton_steps, tr.num_design
+    st = tr.init(jax.random.PRNGKey(0))
+    one = jax.tree.map(lambda x: x[0], st.carry.env_state.obs)
+    n = one.nodes.shape[0]
+    rng = np.random.default_rng(1)
+    m_slots, e, s = 32, 4, cfg.follower_samples * cfg.num_epochs
+
+    def obs(shape, stage):
+        return Observation(nodes=jnp.asarray(rng.normal(size=shape + one.nodes.shape)),
+                           node_mask=jnp.broadcast_to(one.node_mask, shape + (n,)),
+                           body_index=jnp.broadcast_to(one.body_index, shape + (n,)),
+                           stage=jnp.full(shape, stage, jnp.int32))
+
+    def normal(*shape):
+        return jnp.asarray(rng.normal(size=shape))
+
+    d_obs = obs((e, t_d), SKELETON)
+    d_obs = d_obs.replace(stage=d_obs.stage.at[:, num_skel:].set(ATTRIBUTE))
+    act = Action(skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),
+                 attributes=0.1 * normal(e, t_d, n, 5), control=jnp.zeros((e, t_d, n)))
+    fb = FollowerBatch(obs=obs((m_slots,), CONTROL), control=0.3 * normal(m_slots, n), old_logp=normal(m_slots),
+                       adv=normal(m_slots), target=normal(m_slots), mask=jnp.ones(m_slots, bool))
+    lb = LeaderBatch(design_obs=d_obs, design_action=act, design_old_logp=normal(e, t_d), design_adv=normal(e, t_d),
+                     design_target=normal(e, t_d), sample_obs=obs((e, s), CONTROL), sample_control=normal(e, s, n),
+                     sample_old_logp=normal(e, s), sample_adv=normal(e, s),
+                     mask=jnp.asarray([True, True, False, False]))
+    update = jax.jit(functools.partial(bodygen_update, tr.learner, num_skel=num_skel))
+    (leader, follower, critic), opt, met = update((st.leader, st.follower, st.critic), st.opt, fb, lb,
+                                                  jax.random.PRNGKey(2))
+    assert float(met["minibatches"]) == 2
+    count = lambda state: int(state[0].count)  # noqa: E731  (scale_by_adam state of the optax.adam chain)
+    for group in ("policy", "critic"):
+        assert count(opt[group]["skeleton"]) == 2 and count(opt[group]["attribute"]) == 2, group
+        assert count(opt[group]["control"]) == 4, group
+    (leader2, _, critic2), opt2, _ = update((leader, follower, critic), opt, fb.replace(adv=-fb.adv),
+                                            lb.replace(mask=jnp.zeros(e, bool)), jax.random.PRNGKey(3))
+    for a, b in zip(jax.tree.leaves((leader2, critic2["skeleton"], critic2["attribute"])),
+                    jax.tree.leaves((leader, critic["skeleton"], critic["attribute"]))):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    assert count(opt2["policy"]["control"]) == 8 and count(opt2["policy"]["skeleton"]) == 2

@@ -6,45 +6,57 @@
 #   bash experiments/gpu/jobs.sh bench     # `sppo bench` alone on the card, from the compile cache: the numbers
 #   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
+# PRESET (fast), SEEDS (0-2), BENCH_ARGS ("") and RUNS (/tmp/sppo-runs) override the defaults, e.g. for a CPU
+# dry run of this script: PRESET=smoke SEEDS=0 BENCH_ARGS=--quick.
+# Every process gets a hard `timeout` a minute past its budget, and the run folders are packed into $OUT
+# (metrics, config, summary, designs; no checkpoints) even when the command itself is stopped.
 set -u
 : "${OUT:?set OUT}" "${JAX_COMPILATION_CACHE_DIR:?set JAX_COMPILATION_CACHE_DIR}"
 export PYTHONUNBUFFERED=1
+PRESET=${PRESET:-fast}; SEEDS=${SEEDS:-0-2}; BENCH_ARGS=${BENCH_ARGS:-}; RUNS=${RUNS:-/tmp/sppo-runs}
 py() { python3 -m experiments.cli "$@"; }
 m() { XLA_PYTHON_CLIENT_MEM_FRACTION=$1 "${@:2}"; }  # cap each process's share of the card's memory
-RUNS=${RUNS:-/tmp/sppo-runs}
 train() {  # method minutes [--resume]
+  local where
   if [ "${3:-}" = "--resume" ]; then where=(--resume "$RUNS/crawler-$1"); else
-    where=(crawler --method "$1" --preset fast --seeds 0-2 --out "$RUNS/crawler-$1" --force); fi
-  py train "${where[@]}" --checkpoint-every 20 --time-limit "$2"
+    where=(crawler --method "$1" --preset "$PRESET" --seeds "$SEEDS" --out "$RUNS/crawler-$1" --force); fi
+  timeout "$(python3 -c "print(int(float('$2') * 60 + 60))")" python3 -m experiments.cli train "${where[@]}" \
+    --checkpoint-every 20 --time-limit "$2"
 }
 runs() {  # minutes [--resume]
   m 0.25 train sppo "$@" > "$OUT/run_sppo.log" 2>&1 &
   m 0.25 train bodygen "$@" > "$OUT/run_bodygen.log" 2>&1 &
 }
 pack() {
-  wait
   for meth in sppo bodygen; do
-    [ -d "$RUNS/crawler-$meth" ] && tar czf "$OUT/crawler-$meth.tgz" -C "$RUNS" --exclude checkpoints --exclude tb \
-      "crawler-$meth"
+    if [ -d "$RUNS/crawler-$meth" ]; then
+      tar czf "$OUT/crawler-$meth.tgz" -C "$RUNS" --exclude checkpoints --exclude tb "crawler-$meth"
+    fi
   done
   tail -n 3 "$OUT"/*.log
 }
+trap 'echo "jobs.sh: stopped, packing what there is"; pack; exit 124' TERM INT
 case "${1:-}" in
   start)
+    minutes=${2:?minutes}
     mkdir -p /tmp/warm
-    m 0.08 py bench --parts physics,rollout --out /tmp/warm/a.json > "$OUT/warm_a.log" 2>&1 &
-    m 0.10 py bench --parts train --out /tmp/warm/b.json > "$OUT/warm_b.log" 2>&1 &
-    m 0.15 py bench --parts seeds --out /tmp/warm/c.json > "$OUT/warm_c.log" 2>&1 &
-    m 0.10 py bench --parts paper --out /tmp/warm/d.json > "$OUT/warm_d.log" 2>&1 &
-    runs "$2"
+    # shellcheck disable=SC2086
+    for spec in "0.08 physics,rollout" "0.10 train" "0.15 seeds" "0.10 paper"; do
+      set -- $spec
+      m "$1" py bench $BENCH_ARGS --parts "$2" --out "/tmp/warm/$2.json" > "$OUT/warm_${2%%,*}.log" 2>&1 &
+    done
+    runs "$minutes"
+    wait
     pack
     du -sh "$JAX_COMPILATION_CACHE_DIR"
     ;;
   bench)
-    SPPO_TRACE_DIR=/tmp/trace py bench --task crawler --out "$OUT/bench.json" 2>&1 | tee "$OUT/bench.log"
+    # shellcheck disable=SC2086
+    SPPO_TRACE_DIR=/tmp/trace py bench $BENCH_ARGS --task crawler --out "$OUT/bench.json" 2>&1 | tee "$OUT/bench.log"
     ;;
   resume)
-    runs "$2" --resume
+    runs "${2:?minutes}" --resume
+    wait
     pack
     ;;
   *) echo "usage: $0 start MINUTES | bench | resume MINUTES" >&2; exit 2 ;;
