@@ -6,8 +6,10 @@
 #   bash experiments/gpu/jobs.sh bench     # `sppo bench` alone on the card, from the compile cache: the numbers
 #   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
-# PRESET (fast), SEEDS (0-2), BENCH_ARGS ("") and RUNS (/tmp/sppo-runs) override the defaults, e.g. for a CPU
-# dry run of this script: PRESET=smoke SEEDS=0 BENCH_ARGS=--quick.
+# PRESET (fast), SEEDS (0-2), BENCH_ARGS (""), WARM (the warm-up bench processes, "memory-fraction:parts" each) and
+# RUNS (/tmp/sppo-runs) override the defaults, e.g. for a CPU dry run of this script:
+#   PRESET=smoke SEEDS=0 BENCH_ARGS=--quick WARM="0.1:physics" OUT=/tmp/o JAX_COMPILATION_CACHE_DIR=/tmp/c \
+#   bash experiments/gpu/jobs.sh start 0.5
 # Every process gets a hard `timeout` a minute past its budget, and the run folders are packed into $OUT
 # (metrics, config, summary, designs; no checkpoints) even when the command itself is stopped.
 set -u
@@ -41,9 +43,9 @@ case "${1:-}" in
     minutes=${2:?minutes}
     mkdir -p /tmp/warm
     # shellcheck disable=SC2086
-    for spec in "0.08 physics,rollout" "0.10 train" "0.15 seeds" "0.10 paper"; do
-      set -- $spec
-      m "$1" py bench $BENCH_ARGS --parts "$2" --out "/tmp/warm/$2.json" > "$OUT/warm_${2%%,*}.log" 2>&1 &
+    for spec in ${WARM:-0.08:physics,rollout 0.10:train 0.15:seeds 0.10:paper}; do
+      frac=${spec%%:*}; parts=${spec#*:}
+      m "$frac" py bench $BENCH_ARGS --parts "$parts" --out "/tmp/warm/$parts.json" > "$OUT/warm_${parts%%,*}.log" 2>&1 &
     done
     runs "$minutes"
     wait
