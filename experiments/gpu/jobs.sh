@@ -10,7 +10,7 @@
 # RUNS (/tmp/sppo-runs) override the defaults, e.g. for a CPU dry run of this script:
 #   PRESET=smoke SEEDS=0 BENCH_ARGS=--quick WARM="0.1:physics" OUT=/tmp/o JAX_COMPILATION_CACHE_DIR=/tmp/c \
 #   bash experiments/gpu/jobs.sh start 0.5
-# Every process gets a hard `timeout` a minute past its budget, and the run folders are packed into $OUT
+# Every process gets a hard `timeout` two minutes past its budget (init + export), and the run folders are packed into $OUT
 # (metrics, config, summary, designs; no checkpoints) even when the command itself is stopped.
 set -u
 : "${OUT:?set OUT}" "${JAX_COMPILATION_CACHE_DIR:?set JAX_COMPILATION_CACHE_DIR}"
@@ -22,7 +22,7 @@ train() {  # method minutes [--resume]
   local where
   if [ "${3:-}" = "--resume" ]; then where=(--resume "$RUNS/crawler-$1"); else
     where=(crawler --method "$1" --preset "$PRESET" --seeds "$SEEDS" --out "$RUNS/crawler-$1" --force); fi
-  timeout "$(python3 -c "print(int(float('$2') * 60 + 60))")" python3 -m experiments.cli train "${where[@]}" \
+  timeout "$(python3 -c "print(int(float('$2') * 60 + 120))")" python3 -m experiments.cli train "${where[@]}" \
     --checkpoint-every 20 --time-limit "$2"
 }
 runs() {  # minutes [--resume]
