@@ -283,7 +283,8 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
         "updates": int(np.asarray(state.update)[0]), "wall_clock_s": wall, "init_s": init_s, "jit_s": jit_s,
         "transitions_per_s": done_updates * trainer.transitions_per_update * len(seeds) / max(wall, 1e-9),
         "params_checksum": [float(x) for x in np.asarray(jax.vmap(params_checksum)(state))],
-        "final_eval_return": [_clean(x) for x in np.asarray(last_eval.get("eval/episode_return", [np.nan] * len(seeds)))],
+        "final_eval_return": [_clean(x) for x in
+                              np.asarray(last_eval.get("eval/episode_return", [np.nan] * len(seeds)))],
     })
     if "diverged" not in summary:
         export_designs(trainer, state, seeds, os.path.join(run_dir, "designs"))

@@ -188,6 +188,29 @@ def test_bodygen_minibatches_are_design_first():
     assert set(np.asarray(dperm)[: d_mask.sum()].tolist()) == set(np.flatnonzero(d_mask).tolist())
 
 
+def _tiny_learner(method, seed):
+    """(trainer, state, rng, obs(shape, stage) -> random Observations) of a tiny crawler learner. The update tests
+    below share this config and their batch shapes, so their compiled updates are shared through the cache."""
+    from sppo_jax.config import TrainConfig
+    from sppo_jax.train import make_train
+
+    cfg = TrainConfig(task="crawler", method=method, num_envs=2, unroll_length=8, num_epochs=2, minibatch_size=16,
+                      leader_episodes_per_minibatch=4, follower_samples=2, env={"max_control_steps": 20})
+    tr = make_train(cfg)
+    st = tr.init(jax.random.PRNGKey(0))
+    one = jax.tree.map(lambda x: x[0], st.carry.env_state.obs)
+    rng = np.random.default_rng(seed)
+
+    def obs(shape, stage):
+        n = one.nodes.shape[0]
+        return Observation(nodes=jnp.asarray(rng.normal(size=shape + one.nodes.shape)),
+                           node_mask=jnp.broadcast_to(one.node_mask, shape + (n,)),
+                           body_index=jnp.broadcast_to(one.body_index, shape + (n,)),
+                           stage=jnp.full(shape, stage, jnp.int32))
+
+    return tr, st, rng, obs
+
+
 @pytest.mark.parametrize("method", ["sppo", "bodygen"])
 def test_vmapped_seeds_with_uniform_conds_match_each_seed_alone(method):
     """Two seeds vmapped under the named seed axis (batch-uniform cond predicates, `Learner.seed_axis`) vs each
@@ -197,26 +220,13 @@ def test_vmapped_seeds_with_uniform_conds_match_each_seed_alone(method):
     import dataclasses
     import functools
 
-    from sppo_jax.config import TrainConfig
-    from sppo_jax.train import make_train
     from sppo_jax.updates import (FollowerBatch, LeaderBatch, _control_logp, _design_logp, bodygen_update,
                                   sppo_update)
 
-    cfg = TrainConfig(task="crawler", method=method, num_envs=2, unroll_length=8, num_epochs=2, minibatch_size=16,
-                      leader_episodes_per_minibatch=4, follower_samples=2, env={"max_control_steps": 20})
-    tr = make_train(cfg)
-    learner, num_skel, t_d = tr.learner, tr.env.config.num_skeleton_steps, tr.num_design
-    st = tr.init(jax.random.PRNGKey(0))
-    one = jax.tree.map(lambda x: x[0], st.carry.env_state.obs)
-    n = one.nodes.shape[0]
-    rng = np.random.default_rng(0)
+    tr, st, rng, obs = _tiny_learner(method, seed=0)
+    cfg, learner, num_skel, t_d = tr.config, tr.learner, tr.env.config.num_skeleton_steps, tr.num_design
+    n = st.carry.env_state.obs.nodes.shape[1]
     m_slots, e, s = 32, 4, cfg.follower_samples * cfg.num_epochs
-
-    def obs(shape, stage):
-        return Observation(nodes=jnp.asarray(rng.normal(size=shape + one.nodes.shape)),
-                           node_mask=jnp.broadcast_to(one.node_mask, shape + (n,)),
-                           body_index=jnp.broadcast_to(one.body_index, shape + (n,)),
-                           stage=jnp.full(shape, stage, jnp.int32))
 
     def batches(has_episodes):
         f_obs, ctrl = obs((m_slots,), CONTROL), jnp.asarray(0.3 * rng.normal(size=(m_slots, n)))
@@ -268,25 +278,12 @@ def test_bodygen_steps_only_the_stage_networks_present_in_a_minibatch():
     shapes as the vmapped-seeds test above, so the compiled update is shared through the compile cache.)"""
     import functools
 
-    from sppo_jax.config import TrainConfig
-    from sppo_jax.train import make_train
     from sppo_jax.updates import FollowerBatch, LeaderBatch, bodygen_update
 
-    cfg = TrainConfig(task="crawler", method="bodygen", num_envs=2, unroll_length=8, num_epochs=2, minibatch_size=16,
-                      leader_episodes_per_minibatch=4, follower_samples=2, env={"max_control_steps": 20})
-    tr = make_train(cfg)
-    num_skel, t_d = tr.env.config.num_skeleton_steps, tr.num_design
-    st = tr.init(jax.random.PRNGKey(0))
-    one = jax.tree.map(lambda x: x[0], st.carry.env_state.obs)
-    n = one.nodes.shape[0]
-    rng = np.random.default_rng(1)
+    tr, st, rng, obs = _tiny_learner("bodygen", seed=1)
+    cfg, num_skel, t_d = tr.config, tr.env.config.num_skeleton_steps, tr.num_design
+    n = st.carry.env_state.obs.nodes.shape[1]
     m_slots, e, s = 32, 4, cfg.follower_samples * cfg.num_epochs
-
-    def obs(shape, stage):
-        return Observation(nodes=jnp.asarray(rng.normal(size=shape + one.nodes.shape)),
-                           node_mask=jnp.broadcast_to(one.node_mask, shape + (n,)),
-                           body_index=jnp.broadcast_to(one.body_index, shape + (n,)),
-                           stage=jnp.full(shape, stage, jnp.int32))
 
     def normal(*shape):
         return jnp.asarray(rng.normal(size=shape))
