@@ -127,6 +127,16 @@ def parse_seeds(spec: str | int | None) -> list:
     return out
 
 
+def first_nonfinite(checksums, seeds, first_update: int) -> dict | None:
+    """{"seed", "update"} of the earliest non-finite parameter checksum in a chunk's [seeds, updates] array
+    (update numbers start after ``first_update``), or None when every seed's parameters are finite."""
+    bad = ~np.isfinite(np.asarray(checksums))
+    if not bad.any():
+        return None
+    j = int(np.argmax(bad.any(axis=0)))  # the earliest update with a bad seed, then the first such seed
+    return {"seed": seeds[int(np.argmax(bad[:, j]))], "update": first_update + j + 1}
+
+
 def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = False, force: bool = False,
               checkpoint_every: int = 10, progress: bool = True, devices: int | None = None,
               time_limit_s: float | None = None, log=print) -> dict:
@@ -225,9 +235,9 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             n_chunk = int(checks.shape[1])
             u += n_chunk
             done_updates += n_chunk
-            if not np.isfinite(checks).all():  # a diverged seed: stop before checkpointing NaN parameters
-                si, j = np.argwhere(~np.isfinite(checks))[0]
-                summary["diverged"] = {"seed": seeds[int(si)], "update": u - n_chunk + int(j) + 1}
+            bad = first_nonfinite(checks, seeds, u - n_chunk)  # a diverged seed: stop before checkpointing it
+            if bad:
+                summary["diverged"] = bad
             evaluated = cfg.eval_interval and (u % cfg.eval_interval < n_chunk or u >= total)
             if evaluated:
                 ek = jax.vmap(lambda k: jax.random.fold_in(k, u))(keys)

@@ -1,7 +1,9 @@
-"""`sppo bench` bookkeeping that needs no device: the trace summary (device time per named scope) and the
-top-level keys derived from the measured parts."""
+"""`sppo bench` and run bookkeeping that needs no device: the trace summary (device time per named scope), the
+top-level keys derived from the measured parts, the bench configs of both branches, divergence detection."""
 
 import math
+
+import numpy as np
 
 from experiments import bench
 from experiments.bench import bench_configs
@@ -70,3 +72,14 @@ def test_bench_configs_are_valid_for_cpu_and_gpu():
             assert cfg.num_envs * cfg.unroll_length >= (512 if small else 50_000)
         assert big["num_envs"] == 4 * batch["num_envs"] and big["physics"] == fast["physics"]
         assert fast["physics"]["integrator"] == "Euler" and paper["physics"] == {}
+
+
+def test_first_nonfinite_names_the_earliest_diverged_seed_and_update():
+    from experiments.run import first_nonfinite
+
+    ok = np.ones((3, 4))
+    assert first_nonfinite(ok, [0, 5, 7], 10) is None
+    bad = ok.copy()
+    bad[2, 1] = np.nan  # seed 7 at update 12
+    bad[1, 3] = np.inf  # seed 5 later, at update 14
+    assert first_nonfinite(bad, [0, 5, 7], 10) == {"seed": 7, "update": 12}
