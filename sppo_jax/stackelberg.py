@@ -238,7 +238,6 @@ def ratio(logp, old_logp, mask):
     return jnp.exp(jnp.minimum(x, RATIO_LOG_LIMIT)) * (1.0 + jnp.maximum(x - RATIO_LOG_LIMIT, 0.0))
 
 
-
 def ppo_loss(logp, old_logp, adv, mask, clip: float | None = 0.2):
     """−mean_valid min(r A, clip(r, 1−ε, 1+ε) A); clip=None: −mean_valid r A (spec §6.1, §7.3)."""
     r = ratio(logp, old_logp, mask)

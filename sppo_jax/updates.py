@@ -156,9 +156,6 @@ def _control_logp(learner: Learner, follower, obs: Observation, control):
     return nets.gaussian_log_prob(mean, log_std, control, obs.node_mask)
 
 
-_ppo_metrics = sb.ratio_metrics
-
-
 # ---------------------------------------------------------------------------------------------- Stackelberg
 
 
@@ -246,7 +243,7 @@ def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx, a
     critic = {**critic, "control": keep(new_cc["control"], critic["control"])}
     opt = {**opt, "follower": keep(opt_f, opt["follower"]), "control_critic": keep(opt_cc, opt["control_critic"])}
     met = {"follower_ppo_loss": ploss, "control_value_loss": vloss, "follower_grad_norm": optax.global_norm(g),
-           **{f"follower_ppo_{k}": v for k, v in _ppo_metrics(lp, fb.old_logp[idx], mask, cfg.clip).items()}}
+           **{f"follower_ppo_{k}": v for k, v in sb.ratio_metrics(lp, fb.old_logp[idx], mask, cfg.clip).items()}}
     return (leader, follower, critic), opt, met
 
 
@@ -438,7 +435,7 @@ def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderB
             params = keep((new_leader, {"control": new_pol["control"]}, new_critic), (leader, follower, critic))
             o = keep({"policy": o_p, "critic": o_c}, o)
             met = {"bodygen_ppo_loss": ploss, "value_loss": vloss, "policy_grad_norm": optax.global_norm(gp),
-                   **{f"ppo_{k}": v for k, v in _ppo_metrics(lp, old, mask, cfg.clip).items()},
+                   **{f"ppo_{k}": v for k, v in sb.ratio_metrics(lp, old, mask, cfg.clip).items()},
                    "design_in_minibatch": jnp.sum(dm).astype(net.dtype)}
             return (params, o), met
 
