@@ -42,7 +42,16 @@ def _peak_memory():
     return int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss) * 1024  # CPU: the process's peak RSS
 
 
-def physics_rate(task: str, num_envs: int, physics: dict, steps: int = 100, repeats: int = 3) -> dict:
+def _compile_s(fn, *args) -> float:
+    """Seconds to lower and compile ``fn`` for ``args`` without running it (fills the persistent compilation
+    cache, when one is set, for a later call with the same arguments)."""
+    t0 = time.perf_counter()
+    fn.lower(*args).compile()
+    return time.perf_counter() - t0
+
+
+def physics_rate(task: str, num_envs: int, physics: dict, steps: int = 100, repeats: int = 3,
+                 compile_only: bool = False) -> dict:
     """(a) env steps/s: ``steps`` env steps of ``num_envs`` envs with random actions in one scan."""
     import jax
     import jax.numpy as jnp
@@ -65,6 +74,8 @@ def physics_rate(task: str, num_envs: int, physics: dict, steps: int = 100, repe
 
     s = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(0), num_envs))
     fn = jax.jit(run, donate_argnums=0)
+    if compile_only:
+        return {"num_envs": num_envs, "compile_s": _compile_s(fn, s, jax.random.PRNGKey(1))}
     t0 = time.perf_counter()
     s = _block(fn(s, jax.random.PRNGKey(1)))
     jit = time.perf_counter() - t0
@@ -89,7 +100,7 @@ def _trainer(task, method, overrides, num_seeds=1):
     return tr, tr.init_seeds(keys)
 
 
-def rollout_rate(task: str, overrides: dict, repeats: int = 3) -> dict:
+def rollout_rate(task: str, overrides: dict, repeats: int = 3, compile_only: bool = False) -> dict:
     """(b) transitions/s of policy + env over one unroll."""
     import jax
 
@@ -105,6 +116,8 @@ def rollout_rate(task: str, overrides: dict, repeats: int = 3) -> dict:
 
     fn = jax.jit(roll, donate_argnums=0)
     carry = st.carry
+    if compile_only:
+        return {"num_envs": cfg.num_envs, "compile_s": _compile_s(fn, carry, jax.random.PRNGKey(0))}
     t0 = time.perf_counter()
     carry = _block(fn(carry, jax.random.PRNGKey(0)))
     jit = time.perf_counter() - t0
@@ -116,10 +129,14 @@ def rollout_rate(task: str, overrides: dict, repeats: int = 3) -> dict:
     return {"num_envs": cfg.num_envs, "transitions_per_s": tr.transitions_per_update / dt, "jit_s": jit}
 
 
-def train_rate(task: str, method: str, overrides: dict, num_seeds: int = 1, repeats: int = 3) -> dict:
+def train_rate(task: str, method: str, overrides: dict, num_seeds: int = 1, repeats: int = 3,
+               compile_only: bool = False) -> dict:
     """(c)/(d) seconds per update of the whole jitted iteration (seeds vmapped), after one warm-up call."""
     tr, st = _trainer(task, method, overrides, num_seeds)
     fn = tr.jit_train_chunk_seeds
+    if compile_only:
+        return {"method": method, "num_envs": tr.config.num_envs, "num_seeds": num_seeds,
+                "compile_s": _compile_s(fn, st)}
     t0 = time.perf_counter()
     st, m = fn(st)
     _block(st)
@@ -139,9 +156,41 @@ def train_rate(task: str, method: str, overrides: dict, num_seeds: int = 1, repe
 
 
 def run_seconds(per_update: dict) -> float:
-    """Wall-clock of a 50M-transition run from a measured per-update time plus its JIT time."""
+    """Wall-clock of a 50M-transition run from a measured per-update time plus its JIT time: the cold compile
+    (``compile_s``, from a `--compile-only` bench) where known, else this process's first call (``jit_s``)."""
     updates = math.ceil(PAPER_TRANSITIONS / per_update["transitions_per_update"])
-    return per_update["jit_s"] + updates * per_update["seconds_per_update"]
+    return per_update.get("compile_s", per_update["jit_s"]) + updates * per_update["seconds_per_update"]
+
+
+MEASURED = (("physics", "fast"), ("physics", "paper"), ("rollout",), ("train", "sppo"), ("train", "bodygen"),
+            ("seeds7",), ("train_paper_physics",), ("train_big",))  # the parts' entries that carry a jit time
+
+
+def merge_compile_times(res: dict, compiled: list) -> int:
+    """Copy ``compile_s`` from `--compile-only` bench results (same task and sizes) onto the matching measured
+    entries of ``res``; returns how many were matched. Physics rows match by ``num_envs``."""
+    def get(d, path):
+        for k in path:
+            d = d.get(k) if isinstance(d, dict) else None
+        return d
+
+    n = 0
+    for c in compiled:
+        if c.get("task") != res.get("task"):
+            continue
+        for path in MEASURED:
+            mine, theirs = get(res, path), get(c, path)
+            if isinstance(mine, list) and isinstance(theirs, list):
+                by_size = {r["num_envs"]: r["compile_s"] for r in theirs if "compile_s" in r}
+                for r in mine:
+                    if r["num_envs"] in by_size:
+                        r["compile_s"] = by_size[r["num_envs"]]
+                        n += 1
+            elif isinstance(mine, dict) and isinstance(theirs, dict) and "compile_s" in theirs \
+                    and theirs.get("num_envs") == mine.get("num_envs"):
+                mine["compile_s"] = theirs["compile_s"]
+                n += 1
+    return n
 
 
 SCOPES = ("rollout", "leader_minibatch", "cg", "follower_minibatch", "bodygen_minibatch", "learn")
@@ -253,12 +302,14 @@ def bench_configs(small: bool, num_envs=None):
 
 
 def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=None, log=print,
-              save=None) -> dict:
-    """Measure ``parts`` (default: all but "big") in order of cost; after each one ``save(res)`` is called with
-    the results so far, so a run cut short by a time limit still leaves its numbers behind."""
+              save=None, compile_only: bool = False) -> dict:
+    """Measure ``parts`` (default: all) in order of cost; after each one ``save(res)`` is called with the results
+    so far, so a run cut short by a time limit still leaves its numbers behind. ``compile_only``: only compile
+    each part's programs and record ``compile_s`` (no timing, no profile): run beside other jobs to fill the
+    persistent compilation cache, then merge its compile times into the timed bench (`merge_compile_times`)."""
     import jax
 
-    parts = tuple(parts or [p for p in PARTS if p != "big"])
+    parts = tuple(parts or PARTS)
     unknown = set(parts) - set(PARTS)
     if unknown:
         raise KeyError(f"unknown bench part(s) {sorted(unknown)}; valid: {', '.join(PARTS)}")
@@ -267,36 +318,44 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
     sizes, batch, fast, paper, big = bench_configs(quick or dev.platform == "cpu", num_envs)
     fast_phys, paper_phys = fast["physics"], paper["physics"]
     repeats = 2
+    co = {"compile_only": True} if compile_only else {}
     res = {"device": dev.device_kind, "platform": dev.platform, "task": task, "versions": _versions(),
            "host": platform.node(), "num_envs": batch["num_envs"], "parts": list(parts),
-           "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)}}
-    log(f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}")
+           "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)},
+           "compile_only": compile_only, "compilation_cache": jax.config.jax_compilation_cache_dir}
+    log(f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}"
+        + (" (compile only)" if compile_only else ""))
 
     def done(msg):
         log(msg)
         res["peak_memory_bytes"] = _peak_memory()
-        res.update(summarize(res))
+        if not compile_only:
+            res.update(summarize(res))
         save(res)
+
+    def jit(r):
+        return f"compile {r['compile_s']:.0f} s" if compile_only else f"jit {r['jit_s']:.0f} s"
+
+    def rate(r, key="transitions_per_s", unit="transitions/s"):
+        return "" if compile_only else f"{r[key]:.0f} {unit}, "
 
     if "physics" in parts:
         res["physics"] = {"fast": [], "paper": []}
         for name, ph, bs in (("fast", fast_phys, sizes), ("paper", paper_phys, sizes[:1])):
             for b in bs:
-                res["physics"][name].append(physics_rate(task, b, ph, steps=25, repeats=repeats))
-                r = res["physics"][name][-1]
-                done(f"(a) physics {name}: {b} envs {r['steps_per_s']:.0f} env steps/s (jit {r['jit_s']:.0f} s)")
+                res["physics"][name].append(r := physics_rate(task, b, ph, steps=25, repeats=repeats, **co))
+                done(f"(a) physics {name}: {b} envs {rate(r, 'steps_per_s', 'env steps/s')}{jit(r)}")
     if "rollout" in parts:
-        res["rollout"] = rollout_rate(task, fast, repeats=repeats)
-        done(f"(b) rollout (fast physics): {res['rollout']['transitions_per_s']:.0f} transitions/s "
-             f"(jit {res['rollout']['jit_s']:.0f} s)")
+        res["rollout"] = r = rollout_rate(task, fast, repeats=repeats, **co)
+        done(f"(b) rollout (fast physics): {rate(r)}{jit(r)}")
     if "train" in parts:
         res["train"] = {}
         for m in ("sppo", "bodygen"):
-            res["train"][m] = r = train_rate(task, m, fast, repeats=repeats)
-            done(f"(c) train {m} (fast physics): {r['seconds_per_update']:.3f} s/update, "
-                 f"{r['transitions_per_s']:.0f} transitions/s, jit {r['jit_s']:.0f} s, CG iterations "
-                 f"{r['cg_iterations']:.1f}")
-    if "profile" in parts:
+            res["train"][m] = r = train_rate(task, m, fast, repeats=repeats, **co)
+            done(f"(c) train {m} (fast physics): {rate(r)}{jit(r)}"
+                 + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update, CG iterations "
+                                            f"{r['cg_iterations']:.1f}"))
+    if "profile" in parts and not compile_only:  # the train programs again: nothing new to compile
         res["profile"] = {}
         trace_dir = os.environ.get("SPPO_TRACE_DIR") or os.path.join("/tmp", "sppo-bench-trace")
         for m in ("sppo", "bodygen"):
@@ -305,14 +364,15 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
             done(f"(profile) {m}: wall {p['wall_s']:.3f} s, device kernels {p.get('kernel_s', 0):.3f} s in "
                  f"{p.get('kernels', 0)} launches ({p.get('mean_kernel_us', 0):.1f} us each); {shares}")
     if "seeds" in parts:
-        res["seeds7"] = r = train_rate(task, "sppo", fast, num_seeds=7, repeats=repeats)
-        done(f"(d) 7 seeds sppo: {r['seconds_per_update']:.3f} s/update, jit {r['jit_s']:.0f} s")
+        res["seeds7"] = r = train_rate(task, "sppo", fast, num_seeds=7, repeats=repeats, **co)
+        done(f"(d) 7 seeds sppo: {rate(r)}{jit(r)}"
+             + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update"))
     if "paper" in parts:
-        res["train_paper_physics"] = r = train_rate(task, "sppo", paper, repeats=repeats)
-        done(f"(c) train sppo (paper RK4 physics): {r['seconds_per_update']:.3f} s/update, jit {r['jit_s']:.0f} s")
+        res["train_paper_physics"] = r = train_rate(task, "sppo", paper, repeats=repeats, **co)
+        done(f"(c) train sppo (paper RK4 physics): {rate(r)}{jit(r)}")
     if "big" in parts:
-        res["train_big"] = r = train_rate(task, "sppo", big, repeats=repeats)
-        done(f"(c) train sppo at {big['num_envs']} envs: {r['transitions_per_s']:.0f} transitions/s")
+        res["train_big"] = r = train_rate(task, "sppo", big, repeats=repeats, **co)
+        done(f"(c) train sppo at {big['num_envs']} envs: {rate(r)}{jit(r)}")
     return res
 
 
@@ -346,7 +406,9 @@ def summarize(res: dict) -> dict:
         "seed7_time_ratio": ratio(seeds7 and seeds7["seconds_per_update"], sppo and sppo["seconds_per_update"]),
         "sppo_over_bodygen": ratio(sppo and sppo["seconds_per_update"], bodygen and bodygen["seconds_per_update"]),
         "sppo_fraction_of_physics": ratio(sppo and sppo["transitions_per_s"], phys),
-        "jit_seconds": sppo and sppo["jit_s"],
+        "jit_seconds": sppo and sppo.get("compile_s", sppo["jit_s"]),
+        "jit_seconds_source": sppo and ("cold compile (--compile-only bench)" if "compile_s" in sppo
+                                        else "first call in this process"),
     }
 
 
@@ -373,7 +435,8 @@ def markdown(res: dict) -> str:
         ("50M transitions, paper physics (s)", f(res.get("paper_run_seconds"))),
         ("50M transitions, fast physics (s)", f(res.get("fast_run_seconds"))),
         ("(d) 7 seeds / 1 seed time per update", f(res.get("seed7_time_ratio"), "{:.2f}")),
-        ("JIT of the sppo update (s)", f(res.get("jit_seconds"))),
+        (f"JIT of the sppo update (s), {res.get('jit_seconds_source') or 'not measured'}",
+         f(res.get("jit_seconds"))),
         ("(e) peak memory (GiB)", f(mem and mem / 2**30, "{:.2f}")),
     ]
     out = [f"# sppo bench: {res['task']} on {res['device']}", "",
@@ -391,20 +454,32 @@ def markdown(res: dict) -> str:
     return "\n".join(out)
 
 
-def main(args) -> int:
+def main(args, compiled: dict | None = None) -> int:
+    """`sppo bench`. ``compiled``: {file name: result of a `--compile-only` bench} whose compile times to merge."""
     out = args.out
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     md = os.path.splitext(out)[0] + ".md"
+    compile_only = bool(getattr(args, "compile_only", False))
+    names, compiled = list(compiled or {}), list((compiled or {}).values())
 
     def save(res):
+        if compiled and not compile_only:
+            res["compile_times_from"] = names
+            res["compile_times_matched"] = merge_compile_times(res, compiled)
+            res.update(summarize(res))
         with open(out, "w") as fh:
             json.dump(res, fh, indent=2)
-        with open(md, "w") as fh:
-            fh.write(markdown(res))
+        if not compile_only:
+            with open(md, "w") as fh:
+                fh.write(markdown(res))
 
     parts = [p.strip() for p in args.parts.split(",")] if getattr(args, "parts", None) else None
-    res = run_bench(task=args.task, num_envs=args.num_envs, quick=args.quick, parts=parts, save=save)
+    res = run_bench(task=args.task, num_envs=args.num_envs, quick=args.quick, parts=parts, save=save,
+                    compile_only=compile_only)
     save(res)
+    if compile_only:
+        print(f"wrote {out}")
+        return 0
     print(markdown(res))
     print(f"wrote {out} and {md}")
     return 0

@@ -300,7 +300,18 @@ def cmd_report(args) -> int:
 def cmd_bench(args) -> int:
     from experiments import bench
 
-    return bench.main(args)
+    compiled = {}
+    for path in args.compile_times or []:
+        try:
+            with open(path) as fh:
+                compiled[os.path.basename(path)] = c = json.load(fh)
+        except (OSError, json.JSONDecodeError) as e:
+            raise UsageError(f"--compile-times: cannot read {path} ({e})") from None
+        if not (isinstance(c, dict) and c.get("compile_only")):
+            raise UsageError(f"--compile-times: {path} is not the output of `sppo bench --compile-only`")
+    if compiled and args.compile_only:
+        raise UsageError("--compile-times and --compile-only exclude each other")
+    return bench.main(args, compiled)
 
 
 # ------------------------------------------------------------------------------------------------- parser
@@ -369,7 +380,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="experiments/results/bench.json")
     p.add_argument("--quick", action="store_true", help="small sizes (CPU smoke check)")
     p.add_argument("--parts", default=None, help="comma-separated subset of physics,rollout,train,profile,seeds,"
-                   "paper,big (default: all but big); results are saved after each part")
+                   "paper,big (default: all); results are saved after each part")
+    p.add_argument("--compile-only", action="store_true",
+                   help="only compile each part's programs and write their compile seconds (fills the persistent "
+                   "compilation cache, JAX_COMPILATION_CACHE_DIR, for a later timed bench)")
+    p.add_argument("--compile-times", nargs="+", default=None, metavar="JSON",
+                   help="outputs of `--compile-only` benches on this machine: their cold compile times replace "
+                   "this process's (cache-loaded) JIT times in bench.json")
     p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("list", help="list the registered tasks, presets and paper experiments")

@@ -83,3 +83,48 @@ def test_first_nonfinite_names_the_earliest_diverged_seed_and_update():
     bad[2, 1] = np.nan  # seed 7 at update 12
     bad[1, 3] = np.inf  # seed 5 later, at update 14
     assert first_nonfinite(bad, [0, 5, 7], 10) == {"seed": 7, "update": 12}
+
+
+def test_compile_times_of_a_compile_only_bench_replace_the_cached_jit_times():
+    """`sppo bench --compile-times`: the cold compile of a `--compile-only` bench (run beside other jobs to fill the
+    compilation cache) replaces the cache-loaded first-call time in the run-time extrapolation and `jit_seconds`;
+    entries of another batch size or task are never matched."""
+    per = {"num_envs": 2048, "transitions_per_update": 50_000, "seconds_per_update": 2.0, "jit_s": 10.0,
+           "transitions_per_s": 25_000}
+    res = {"task": "crawler", "num_envs": 2048,
+           "physics": {"fast": [{"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 1.0},
+                                {"num_envs": 8192, "steps_per_s": 2e5, "jit_s": 1.0}], "paper": []},
+           "train": {"sppo": dict(per), "bodygen": dict(per)}, "train_big": {**per, "num_envs": 8192}}
+    compiled = [{"task": "crawler", "compile_only": True,
+                 "physics": {"fast": [{"num_envs": 8192, "compile_s": 7.0}]},
+                 "train": {"sppo": {"num_envs": 2048, "compile_s": 150.0}},
+                 "train_big": {"num_envs": 4096, "compile_s": 99.0}},  # another batch: not this entry
+                {"task": "stepper", "compile_only": True, "train": {"bodygen": {"num_envs": 2048, "compile_s": 1.0}}}]
+    assert bench.summarize(res)["jit_seconds_source"] == "first call in this process"
+    assert bench.merge_compile_times(res, compiled) == 2
+    assert res["physics"]["fast"][1]["compile_s"] == 7.0 and "compile_s" not in res["physics"]["fast"][0]
+    assert "compile_s" not in res["train"]["bodygen"] and "compile_s" not in res["train_big"]
+    out = bench.summarize(res)
+    assert out["jit_seconds"] == 150.0 and out["jit_seconds_source"].startswith("cold compile")
+    assert out["fast_run_seconds"] == 150.0 + 1000 * 2.0
+
+
+def test_bench_cli_rejects_compile_times_that_are_not_compile_only_results(tmp_path, capsys):
+    from experiments import cli
+
+    bad = tmp_path / "bench.json"
+    bad.write_text('{"task": "crawler", "compile_only": false}')
+    assert cli.main(["bench", "--quick", "--compile-times", str(bad), "--out", str(tmp_path / "b.json")]) == 2
+    assert "not the output of `sppo bench --compile-only`" in capsys.readouterr().err
+    assert cli.main(["bench", "--quick", "--compile-times", str(tmp_path / "missing.json"),
+                     "--out", str(tmp_path / "b.json")]) == 2
+    assert "cannot read" in capsys.readouterr().err
+
+
+def test_compile_only_bench_compiles_without_timing(tmp_path):
+    """The `--compile-only` branch (the GPU warm-up) on a tiny physics part: compile seconds, no rates."""
+    res = bench.run_bench(task="crawler", num_envs=[2], quick=True, parts=["physics"], log=lambda m: None,
+                          compile_only=True)
+    assert res["compile_only"] and "physics_steps_per_s" not in res
+    rows = res["physics"]["fast"] + res["physics"]["paper"]
+    assert len(rows) == 2 and all(r["compile_s"] > 0 and "steps_per_s" not in r for r in rows)
