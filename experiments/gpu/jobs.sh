@@ -4,6 +4,7 @@
 #   bash experiments/gpu/jobs.sh start M   # compile the bench programs (`sppo bench --compile-only`, five processes,
 #                                          # cold compile times kept) while crawler sppo + bodygen (3 vmapped seeds
 #                                          # each) train side by side, M min
+#   bash experiments/gpu/jobs.sh warm      # only the compile-only benches of `start` (WARM_TIMEOUT s at most each)
 #   bash experiments/gpu/jobs.sh bench     # `sppo bench` alone on the card, programs from the compile cache and the
 #                                          # cold compile times of `start` merged in: the numbers
 #   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes
@@ -39,16 +40,20 @@ pack() {
   done
   tail -n 3 "$OUT"/*.log
 }
+warm() {  # compile-only benches side by side, each its part list of WARM
+  mkdir -p /tmp/warm
+  # shellcheck disable=SC2086
+  for parts in ${WARM:-physics,rollout train seeds paper big}; do
+    timeout "${WARM_TIMEOUT:-900}" python3 -m experiments.cli bench $BENCH_ARGS --compile-only --parts "$parts" \
+      --out "/tmp/warm/${parts%%,*}.json" > "/tmp/warm/${parts%%,*}.log" 2>&1 &
+  done
+  wait
+}
 trap 'echo "jobs.sh: stopped, packing what there is"; pack; exit 124' TERM INT
 case "${1:-}" in
   start)
     minutes=${2:?minutes}
-    mkdir -p /tmp/warm
-    # shellcheck disable=SC2086
-    for parts in ${WARM:-physics,rollout train seeds paper big}; do
-      py bench $BENCH_ARGS --compile-only --parts "$parts" --out "/tmp/warm/${parts%%,*}.json" \
-        > "/tmp/warm/${parts%%,*}.log" 2>&1 &
-    done
+    warm &
     runs "$minutes"
     wait
     tar czf "$OUT/warm.tgz" -C /tmp warm  # compile times and logs (at most 8 files come back from $OUT)
@@ -56,11 +61,16 @@ case "${1:-}" in
     pack
     du -sh "$JAX_COMPILATION_CACHE_DIR"
     ;;
+  warm)  # the compile-only processes alone (then `bench`, when no runs share the call)
+    warm
+    tail -n 2 /tmp/warm/*.log
+    ;;
   bench)
     # shellcheck disable=SC2086
     compiled=(/tmp/warm/*.json)  # from `start` on this machine, if it is still the same one
     [ -e "${compiled[0]}" ] && compiled=(--compile-times "${compiled[@]}") || compiled=()
-    SPPO_TRACE_DIR=/tmp/trace py bench $BENCH_ARGS --task crawler "${compiled[@]}" \
+    SPPO_TRACE_DIR=/tmp/trace timeout "${BENCH_TIMEOUT:-3000}" python3 -m experiments.cli bench $BENCH_ARGS \
+      --task crawler "${compiled[@]}" \
       --out "$OUT/bench.json" 2>&1 | tee "$OUT/bench.log"
     ;;
   resume)
@@ -68,5 +78,5 @@ case "${1:-}" in
     wait
     pack
     ;;
-  *) echo "usage: $0 start MINUTES | bench | resume MINUTES" >&2; exit 2 ;;
+  *) echo "usage: $0 start MINUTES | warm | bench | resume MINUTES" >&2; exit 2 ;;
 esac
