@@ -282,7 +282,7 @@ def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> d
     return out
 
 
-PARTS = ("physics", "rollout", "train", "profile", "seeds", "paper", "big")
+PARTS = ("physics", "rollout", "train", "seeds", "paper", "profile", "big")  # the order they run in
 
 
 def bench_configs(small: bool, num_envs=None):
@@ -355,14 +355,6 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
             done(f"(c) train {m} (fast physics): {rate(r)}{jit(r)}"
                  + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update, CG iterations "
                                             f"{r['cg_iterations']:.1f}"))
-    if "profile" in parts and not compile_only:  # the train programs again: nothing new to compile
-        res["profile"] = {}
-        trace_dir = os.environ.get("SPPO_TRACE_DIR") or os.path.join("/tmp", "sppo-bench-trace")
-        for m in ("sppo", "bodygen"):
-            res["profile"][m] = p = profile_update(task, m, fast, trace_dir)
-            shares = ", ".join(f"{k} {v['s']:.3f} s" for k, v in list((p.get("by_scope") or {}).items())[:6])
-            done(f"(profile) {m}: wall {p['wall_s']:.3f} s, device kernels {p.get('kernel_s', 0):.3f} s in "
-                 f"{p.get('kernels', 0)} launches ({p.get('mean_kernel_us', 0):.1f} us each); {shares}")
     if "seeds" in parts:
         res["seeds7"] = r = train_rate(task, "sppo", fast, num_seeds=7, repeats=repeats, **co)
         done(f"(d) 7 seeds sppo: {rate(r)}{jit(r)}"
@@ -370,6 +362,17 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
     if "paper" in parts:
         res["train_paper_physics"] = r = train_rate(task, "sppo", paper, repeats=repeats, **co)
         done(f"(c) train sppo (paper RK4 physics): {rate(r)}{jit(r)}")
+    if "profile" in parts and not compile_only:  # the train programs again: nothing new to compile
+        res["profile"] = {}
+        trace_dir = os.environ.get("SPPO_TRACE_DIR") or os.path.join("/tmp", "sppo-bench-trace")
+        for m in ("sppo", "bodygen"):
+            try:
+                res["profile"][m] = p = profile_update(task, m, fast, trace_dir)
+            except Exception as e:  # noqa: BLE001 - a profiler failure must not cost the parts after it
+                res["profile"][m] = p = {"wall_s": float("nan"), "error": f"{type(e).__name__}: {e}"}
+            shares = ", ".join(f"{k} {v['s']:.3f} s" for k, v in list((p.get("by_scope") or {}).items())[:6])
+            done(f"(profile) {m}: wall {p['wall_s']:.3f} s, device kernels {p.get('kernel_s', 0):.3f} s in "
+                 f"{p.get('kernels', 0)} launches ({p.get('mean_kernel_us', 0):.1f} us each); {shares}")
     if "big" in parts:
         res["train_big"] = r = train_rate(task, "sppo", big, repeats=repeats, **co)
         done(f"(c) train sppo at {big['num_envs']} envs: {rate(r)}{jit(r)}")
