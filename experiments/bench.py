@@ -322,7 +322,8 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
     res = {"device": dev.device_kind, "platform": dev.platform, "task": task, "versions": _versions(),
            "host": platform.node(), "num_envs": batch["num_envs"], "parts": list(parts),
            "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)},
-           "compile_only": compile_only, "compilation_cache": jax.config.jax_compilation_cache_dir}
+           "compile_only": compile_only,
+           "compilation_cache": getattr(jax.config, "jax_compilation_cache_dir", None)}
     log(f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}"
         + (" (compile only)" if compile_only else ""))
 
