@@ -302,17 +302,20 @@ def bench_configs(small: bool, num_envs=None):
 
 
 def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=None, log=print,
-              save=None, compile_only: bool = False) -> dict:
+              save=None, compile_only: bool = False, methods=("sppo", "bodygen")) -> dict:
     """Measure ``parts`` (default: all) in order of cost; after each one ``save(res)`` is called with the results
     so far, so a run cut short by a time limit still leaves its numbers behind. ``compile_only``: only compile
     each part's programs and record ``compile_s`` (no timing, no profile): run beside other jobs to fill the
-    persistent compilation cache, then merge its compile times into the timed bench (`merge_compile_times`)."""
+    persistent compilation cache, then merge its compile times into the timed bench (`merge_compile_times`).
+    ``methods``: those of the train and profile parts."""
     import jax
 
     parts = tuple(parts or PARTS)
     unknown = set(parts) - set(PARTS)
     if unknown:
         raise KeyError(f"unknown bench part(s) {sorted(unknown)}; valid: {', '.join(PARTS)}")
+    if not methods or set(methods) - {"sppo", "bodygen"}:
+        raise KeyError(f"unknown bench method(s) in {list(methods)}; valid: sppo, bodygen")
     save = save or (lambda r: None)
     dev = jax.devices()[0]
     sizes, batch, fast, paper, big = bench_configs(quick or dev.platform == "cpu", num_envs)
@@ -351,7 +354,7 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
         done(f"(b) rollout (fast physics): {rate(r)}{jit(r)}")
     if "train" in parts:
         res["train"] = {}
-        for m in ("sppo", "bodygen"):
+        for m in methods:
             res["train"][m] = r = train_rate(task, m, fast, repeats=repeats, **co)
             done(f"(c) train {m} (fast physics): {rate(r)}{jit(r)}"
                  + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update, CG iterations "
@@ -366,7 +369,7 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
     if "profile" in parts and not compile_only:  # the train programs again: nothing new to compile
         res["profile"] = {}
         trace_dir = os.environ.get("SPPO_TRACE_DIR") or os.path.join("/tmp", "sppo-bench-trace")
-        for m in ("sppo", "bodygen"):
+        for m in methods:
             try:
                 res["profile"][m] = p = profile_update(task, m, fast, trace_dir)
             except Exception as e:  # noqa: BLE001 - a profiler failure must not cost the parts after it
@@ -478,8 +481,9 @@ def main(args, compiled: dict | None = None) -> int:
                 fh.write(markdown(res))
 
     parts = [p.strip() for p in args.parts.split(",")] if getattr(args, "parts", None) else None
+    methods = [m.strip() for m in args.methods.split(",")] if getattr(args, "methods", None) else ("sppo", "bodygen")
     res = run_bench(task=args.task, num_envs=args.num_envs, quick=args.quick, parts=parts, save=save,
-                    compile_only=compile_only)
+                    compile_only=compile_only, methods=methods)
     save(res)
     if compile_only:
         print(f"wrote {out}")

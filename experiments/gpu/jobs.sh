@@ -11,7 +11,7 @@
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
 # PRESET (fast), SEEDS (0-2), BENCH_ARGS (""), WARM (the compile-only bench processes, one comma-separated part list
-# each) and RUNS (/tmp/sppo-runs) override the defaults, e.g. for a CPU dry run of this script:
+# each, optionally /methods of the train part) and RUNS (/tmp/sppo-runs) override the defaults, e.g. for a CPU dry run of this script:
 #   PRESET=smoke SEEDS=0 BENCH_ARGS=--quick WARM="physics" OUT=/tmp/o JAX_COMPILATION_CACHE_DIR=/tmp/c \
 #   bash experiments/gpu/jobs.sh start 0.5
 # Every process gets a hard `timeout` two minutes past its budget (init + export), and the run folders are packed into $OUT
@@ -43,9 +43,11 @@ pack() {
 warm() {  # compile-only benches side by side, each its part list of WARM
   mkdir -p /tmp/warm
   # shellcheck disable=SC2086
-  for parts in ${WARM:-physics,rollout train seeds paper big}; do
+  for spec in ${WARM:-physics,rollout train/sppo train/bodygen seeds paper big}; do  # parts[/methods]
+    parts=${spec%%/*}; meth=(); name=${parts%%,*}
+    [ "$spec" != "$parts" ] && meth=(--methods "${spec#*/}") && name=$name-${spec#*/}
     timeout "${WARM_TIMEOUT:-900}" python3 -m experiments.cli bench $BENCH_ARGS --compile-only --parts "$parts" \
-      --out "/tmp/warm/${parts%%,*}.json" > "/tmp/warm/${parts%%,*}.log" 2>&1 &
+      "${meth[@]}" --out "/tmp/warm/$name.json" > "/tmp/warm/$name.log" 2>&1 &
   done
   wait
 }
