@@ -27,6 +27,7 @@ from typing import Any, Callable, NamedTuple
 
 import jax
 import jax.numpy as jnp
+from jax.flatten_util import ravel_pytree
 
 Params = Any  # a pytree of arrays
 Matvec = Callable[[Params], Params]
@@ -36,8 +37,8 @@ CURVATURES = ("fisher", "fisher_correct", "analytic")
 
 # ------------------------------------------------------------------------------------------- pytree helpers
 def tree_vdot(a: Params, b: Params) -> jax.Array:
-    """⟨a, b⟩ over all leaves."""
-    return sum(jnp.vdot(x, y) for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b)))
+    """⟨a, b⟩ over all leaves (one dot product of the flattened pytrees)."""
+    return jnp.vdot(ravel_pytree(a)[0], ravel_pytree(b)[0])
 
 
 def tree_norm(a: Params) -> jax.Array:
@@ -78,10 +79,19 @@ def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: flo
     Like the reference, the +1e-12 guards stall progress once pᵀAp ≲ 1e-12 (‖r‖ ≲ 1e-6 for unit-scale A): harmless at
     rtol = 1e-3 unless ‖b‖ itself is that small.
     """
+    # The iterates live in one flat vector (one fused kernel per dot product / axpy instead of one per parameter
+    # array); only A's products see the pytree.
+    b_tree = b
+    b, unravel = ravel_pytree(b_tree)
+    matvec_tree = matvec
+
+    def matvec(v):
+        return ravel_pytree(matvec_tree(unravel(v)))[0]
+
     b_norm = tree_norm(b)
     rr0 = tree_vdot(b, b)
     zero = jnp.zeros((), jnp.int32)
-    init = (zero, jax.tree.map(jnp.zeros_like, b), b, b, rr0, jnp.array(True), jnp.array(False))
+    init = (zero, jnp.zeros_like(b), b, b, rr0, jnp.array(True), jnp.array(False))
 
     def cond(state):
         k, *_, active, _ = state
@@ -106,7 +116,7 @@ def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: flo
         return (*state_new, active, curv)
 
     k, x, r, _, _, _, curv = jax.lax.while_loop(cond, body, init)
-    return x, CGInfo(k, tree_norm(r) / (b_norm + 1e-12), curv)
+    return unravel(x), CGInfo(k, tree_norm(r) / (b_norm + 1e-12), curv)
 
 
 # ------------------------------------------------------------------------------ curvature operators (§7.4)

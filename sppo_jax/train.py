@@ -14,6 +14,7 @@ import functools
 import jax
 import jax.numpy as jnp
 from flax import struct
+from jax.flatten_util import ravel_pytree
 
 import envs_mjx
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
@@ -41,13 +42,10 @@ class TrainState:
 
 
 def params_checksum(state: TrainState) -> jax.Array:
-    """A scalar fingerprint of all network parameters (sum of |p| weighted by position), for run comparison."""
-    leaves = jax.tree.leaves((state.leader, state.follower, state.critic))
-    tot = jnp.zeros((), jnp.float32)
-    for i, x in enumerate(leaves):
-        x = x.astype(jnp.float32).reshape(-1)
-        tot = tot + jnp.sum(jnp.abs(x) * (1.0 + (jnp.arange(x.shape[0]) % 7) / 7.0)) * (1.0 + i / len(leaves))
-    return tot
+    """A scalar fingerprint of all network parameters (sum of |p| weighted by position in the flattened
+    parameters), for run comparison. One fused reduction, not one per parameter array."""
+    flat = ravel_pytree((state.leader, state.follower, state.critic))[0].astype(jnp.float32)
+    return jnp.sum(jnp.abs(flat) * (1.0 + (jnp.arange(flat.shape[0]) % 7) / 7.0))
 
 
 @dataclasses.dataclass(frozen=True)

@@ -22,6 +22,7 @@ import jax
 import jax.numpy as jnp
 import optax
 from flax import struct
+from jax.flatten_util import ravel_pytree
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation
 from sppo_jax import networks as nets
@@ -73,7 +74,9 @@ class Learner:
     @classmethod
     def create(cls, config: TrainConfig, networks) -> "Learner":
         def opt(lr):
-            return optax.chain(optax.clip_by_global_norm(config.max_grad_norm), _adam(lr))
+            # On one flat vector (`optax.flatten`): the same elementwise Adam and global-norm clip as per leaf,
+            # but a few fused kernels per step instead of several per parameter array (~300 of them).
+            return optax.flatten(optax.chain(optax.clip_by_global_norm(config.max_grad_norm), _adam(lr)))
 
         return cls(config, networks, opt(config.policy_lr), opt(config.critic_lr))
 
@@ -83,8 +86,8 @@ class Learner:
         sub-network that a minibatch holds no states for (`bodygen_update`)."""
         if self.config.method == "bodygen":
             pol = {"skeleton": leader["skeleton"], "attribute": leader["attribute"], "control": follower["control"]}
-            return {"policy": {k: _adam(self.config.policy_lr).init(v) for k, v in pol.items()},
-                    "critic": {k: _adam(self.config.critic_lr).init(v) for k, v in critic.items()}}
+            return {"policy": {k: _adam(self.config.policy_lr).init(ravel_pytree(v)[0]) for k, v in pol.items()},
+                    "critic": {k: _adam(self.config.critic_lr).init(ravel_pytree(v)[0]) for k, v in critic.items()}}
         design_critic = {k: critic[k] for k in ("skeleton", "attribute")}
         return {"leader": self.policy_opt.init(leader), "follower": self.policy_opt.init(follower),
                 "design_critic": self.critic_opt.init(design_critic),
@@ -337,13 +340,16 @@ def design_first_minibatch(dperm, cperm, d_mask, c_mask, j, mb: int):
 def _stage_adam_step(lr, max_norm, grads: dict, states: dict, params: dict, present: dict):
     """One step of BodyGen's single Adam over stage sub-networks {name: params}: the gradients clipped jointly to
     global norm ``max_norm`` (spec §6.2), then each sub-network with ``present[name]`` takes its own Adam step
-    (own moments and step count); the others keep parameters and state (PyTorch Adam on `grad is None`)."""
-    grads, _ = optax.clip_by_global_norm(max_norm).update(grads, optax.EmptyState())
+    (own moments and step count); the others keep parameters and state (PyTorch Adam on `grad is None`).
+    Each sub-network's Adam runs on its parameters as one flat vector (as `optax.flatten`)."""
+    flat_g = {k: ravel_pytree(grads[k])[0] for k in params}
+    flat_g, _ = optax.clip_by_global_norm(max_norm).update(flat_g, optax.EmptyState())
     new_p, new_s = {}, {}
     for k in params:
-        upd, st = _adam(lr).update(grads[k], states[k], params[k])
+        flat_p, unravel = ravel_pytree(params[k])
+        upd, st = _adam(lr).update(flat_g[k], states[k], flat_p)
         on = present[k]
-        new_p[k] = jax.tree.map(lambda a, b: jnp.where(on, a, b), optax.apply_updates(params[k], upd), params[k])
+        new_p[k] = unravel(jnp.where(on, flat_p + upd, flat_p))
         new_s[k] = jax.tree.map(lambda a, b: jnp.where(on, a, b), st, states[k])
     return new_p, new_s
 
