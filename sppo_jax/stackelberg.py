@@ -81,17 +81,15 @@ def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: flo
     """
     # The iterates live in one flat vector (one fused kernel per dot product / axpy instead of one per parameter
     # array); only A's products see the pytree.
-    b_tree = b
-    b, unravel = ravel_pytree(b_tree)
-    matvec_tree = matvec
+    b_flat, unravel = ravel_pytree(b)
 
-    def matvec(v):
-        return ravel_pytree(matvec_tree(unravel(v)))[0]
+    def flat_matvec(v):
+        return ravel_pytree(matvec(unravel(v)))[0]
 
-    b_norm = tree_norm(b)
-    rr0 = tree_vdot(b, b)
+    b_norm = tree_norm(b_flat)
+    rr0 = tree_vdot(b_flat, b_flat)
     zero = jnp.zeros((), jnp.int32)
-    init = (zero, jnp.zeros_like(b), b, b, rr0, jnp.array(True), jnp.array(False))
+    init = (zero, jnp.zeros_like(b_flat), b_flat, b_flat, rr0, jnp.array(True), jnp.array(False))
 
     def cond(state):
         k, *_, active, _ = state
@@ -99,7 +97,7 @@ def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: flo
 
     def body(state):
         k, x, r, p, rr, active, curv = state
-        ap = matvec(p)
+        ap = flat_matvec(p)
         pap = tree_vdot(p, ap)
         ok = pap > 0  # False for NaN as well
         alpha = rr / (pap + 1e-12)
