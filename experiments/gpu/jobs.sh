@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The GPU jobs behind experiments/results/ (bench.json, crawler.*), as run on the lent one-GPU machine.
 # Usage (repository root, mujoco/mujoco-mjx importable, $OUT a folder for results):
-#   bash experiments/gpu/jobs.sh start M   # compile the bench programs (`sppo bench --compile-only`, five processes,
+#   bash experiments/gpu/jobs.sh start M   # compile the bench programs (`sppo bench --compile-only`, six processes,
 #                                          # cold compile times kept) while crawler sppo + bodygen (3 vmapped seeds
 #                                          # each) train side by side, M min
 #   bash experiments/gpu/jobs.sh warm      # only the compile-only benches of `start` (WARM_TIMEOUT s at most each)
@@ -11,7 +11,8 @@
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
 # PRESET (fast), SEEDS (0-2), BENCH_ARGS (""), WARM (the compile-only bench processes, one comma-separated part list
-# each, optionally /methods of the train part) and RUNS (/tmp/sppo-runs) override the defaults, e.g. for a CPU dry run of this script:
+# each, optionally /methods of the train part), WARM_TIMEOUT / BENCH_TIMEOUT (seconds) and RUNS (/tmp/sppo-runs)
+# override the defaults, e.g. for a CPU dry run of this script:
 #   PRESET=smoke SEEDS=0 BENCH_ARGS=--quick WARM="physics" OUT=/tmp/o JAX_COMPILATION_CACHE_DIR=/tmp/c \
 #   bash experiments/gpu/jobs.sh start 0.5
 # Every process gets a hard `timeout` two minutes past its budget (init + export), and the run folders are packed into $OUT
