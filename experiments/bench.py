@@ -166,20 +166,24 @@ MEASURED = (("physics", "fast"), ("physics", "paper"), ("rollout",), ("train", "
             ("seeds7",), ("train_paper_physics",), ("train_big",))  # the parts' entries that carry a jit time
 
 
+def _at(d, *path):
+    """``d[path[0]][path[1]]...``, or None where a key is missing."""
+    for k in path:
+        if not isinstance(d, dict) or k not in d:
+            return None
+        d = d[k]
+    return d
+
+
 def merge_compile_times(res: dict, compiled: list) -> int:
     """Copy ``compile_s`` from `--compile-only` bench results (same task and sizes) onto the matching measured
     entries of ``res``; returns how many were matched. Physics rows match by ``num_envs``."""
-    def get(d, path):
-        for k in path:
-            d = d.get(k) if isinstance(d, dict) else None
-        return d
-
     n = 0
     for c in compiled:
         if c.get("task") != res.get("task"):
             continue
         for path in MEASURED:
-            mine, theirs = get(res, path), get(c, path)
+            mine, theirs = _at(res, *path), _at(c, *path)
             if isinstance(mine, list) and isinstance(theirs, list):
                 by_size = {r["num_envs"]: r["compile_s"] for r in theirs if "compile_s" in r}
                 for r in mine:
@@ -386,12 +390,7 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
 def summarize(res: dict) -> dict:
     """The top-level keys of bench.json from the parts measured so far (None where a part is missing)."""
     def get(*path):
-        x = res
-        for k in path:
-            if not isinstance(x, dict) or k not in x:
-                return None
-            x = x[k]
-        return x
+        return _at(res, *path)
 
     def at_batch(rows):
         if not rows:
