@@ -7,6 +7,7 @@
 #   bash experiments/gpu/jobs.sh warm      # only the compile-only benches of `start` (WARM_TIMEOUT s at most each)
 #   bash experiments/gpu/jobs.sh bench     # `sppo bench` alone on the card, programs from the compile cache and the
 #                                          # cold compile times of `start` merged in: the numbers
+#   bash experiments/gpu/jobs.sh runs M    # only the two crawler runs of `start`, M min
 #   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
@@ -76,10 +77,15 @@ case "${1:-}" in
       --task crawler "${compiled[@]}" \
       --out "$OUT/bench.json" 2>&1 | tee "$OUT/bench.log"
     ;;
+  runs)  # the two crawler runs alone, M min (after `warm`/`bench` on the same machine)
+    runs "${2:?minutes}"
+    wait
+    pack
+    ;;
   resume)
     runs "${2:?minutes}" --resume
     wait
     pack
     ;;
-  *) echo "usage: $0 start MINUTES | warm | bench | resume MINUTES" >&2; exit 2 ;;
+  *) echo "usage: $0 start MINUTES | warm | bench | runs MINUTES | resume MINUTES" >&2; exit 2 ;;
 esac
