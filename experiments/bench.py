@@ -197,6 +197,44 @@ def merge_compile_times(res: dict, compiled: list) -> int:
     return n
 
 
+PART_KEYS = {"physics": "physics", "rollout": "rollout", "train": "train", "seeds": "seeds7",
+             "paper": "train_paper_physics", "profile": "profile", "big": "train_big"}  # part -> its result key
+SAME = ("device", "platform", "task", "host", "num_envs", "batch", "versions")  # what merged benches must share
+
+
+def merge_results(results: dict) -> dict:
+    """One bench result from several timed benches of one machine ({file name: result}, in the order run), e.g.
+    the parts of a bench that did not fit one GPU command. Parts measured twice: the later file's numbers; the
+    per-method tables (physics, train, profile) merge per entry. Refuses compile-only results and results of
+    another device, host, task, batch or software version (their numbers are not comparable)."""
+    if not results:
+        raise ValueError("nothing to merge")
+    names, rs = list(results), list(results.values())
+    for name, r in results.items():
+        if not isinstance(r, dict) or "device" not in r or r.get("compile_only", False):
+            raise ValueError(f"{name} is not the output of a timed `sppo bench`")
+        for k in SAME:
+            if r.get(k) != rs[0].get(k):
+                raise ValueError(f"{name} differs from {names[0]} in {k!r} ({r.get(k)!r} vs {rs[0].get(k)!r}): "
+                                 "only benches of one machine and one configuration merge")
+    out = {k: rs[0][k] for k in SAME + ("compile_only", "compilation_cache") if k in rs[0]}
+    for r in rs:
+        for k in PART_KEYS.values():
+            if k not in r:
+                continue
+            if k in ("physics", "train", "profile"):
+                out[k] = {**out.get(k, {}), **r[k]}
+            else:
+                out[k] = r[k]
+    out["parts"] = [p for p in PARTS if PART_KEYS[p] in out]  # the parts measured, not those asked for
+    mem = [r["peak_memory_bytes"] for r in rs if r.get("peak_memory_bytes") is not None]
+    out["peak_memory_bytes"] = max(mem) if mem else None
+    out["merged_from"] = [{"file": n, "parts": r.get("parts", []),
+                           "compile_times_from": r.get("compile_times_from", [])} for n, r in results.items()]
+    out.update(summarize(out))
+    return out
+
+
 SCOPES = ("rollout", "leader_minibatch", "cg", "follower_minibatch", "bodygen_minibatch", "learn")
 
 
@@ -461,7 +499,8 @@ def markdown(res: dict) -> str:
 
 
 def main(args, compiled: dict | None = None) -> int:
-    """`sppo bench`. ``compiled``: {file name: result of a `--compile-only` bench} whose compile times to merge."""
+    """`sppo bench`. ``compiled``: {file name: result of a `--compile-only` bench} whose compile times to merge;
+    ``args.merge``: {file name: timed bench result} to merge into one (`merge_results`) instead of measuring."""
     out = args.out
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     md = os.path.splitext(out)[0] + ".md"
@@ -479,6 +518,13 @@ def main(args, compiled: dict | None = None) -> int:
             with open(md, "w") as fh:
                 fh.write(markdown(res))
 
+    merged = getattr(args, "merge", None)
+    if merged:
+        res = merge_results(merged)
+        save(res)
+        print(markdown(res))
+        print(f"wrote {out} and {md}")
+        return 0
     parts = [p.strip() for p in args.parts.split(",")] if getattr(args, "parts", None) else None
     methods = [m.strip() for m in args.methods.split(",")] if getattr(args, "methods", None) else ("sppo", "bodygen")
     res = run_bench(task=args.task, num_envs=args.num_envs, quick=args.quick, parts=parts, save=save,

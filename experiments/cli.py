@@ -311,6 +311,23 @@ def cmd_bench(args) -> int:
             raise UsageError(f"--compile-times: {path} is not the output of `sppo bench --compile-only`")
     if compiled and args.compile_only:
         raise UsageError("--compile-times and --compile-only exclude each other")
+    if args.merge:
+        if compiled or args.compile_only:
+            raise UsageError("--merge measures nothing: it excludes --compile-only and --compile-times")
+        merged = {}
+        for path in args.merge:
+            try:
+                with open(path) as fh:
+                    merged[os.path.basename(path)] = json.load(fh)
+            except (OSError, json.JSONDecodeError) as e:
+                raise UsageError(f"--merge: cannot read {path} ({e})") from None
+        if len(merged) < len(args.merge):
+            raise UsageError("--merge: two files share a name; their provenance would be ambiguous")
+        args.merge = merged
+        try:
+            return bench.main(args)
+        except ValueError as e:
+            raise UsageError(f"--merge: {e}") from None
     return bench.main(args, compiled)
 
 
@@ -388,6 +405,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--compile-times", nargs="+", default=None, metavar="JSON",
                    help="outputs of `--compile-only` benches on this machine: their cold compile times replace "
                    "this process's (cache-loaded) JIT times in bench.json")
+    p.add_argument("--merge", nargs="+", default=None, metavar="JSON",
+                   help="measure nothing: merge timed bench.json files of one machine (e.g. the parts of a bench "
+                   "split over several GPU commands, in the order run) into --out, recomputing the summary")
     p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("list", help="list the registered tasks, presets and paper experiments")

@@ -4,6 +4,7 @@ top-level keys derived from the measured parts, the bench configs of both branch
 import math
 
 import numpy as np
+import pytest
 
 from experiments import bench
 from experiments.bench import bench_configs
@@ -128,3 +129,59 @@ def test_compile_only_bench_compiles_without_timing(tmp_path):
     assert res["compile_only"] and "physics_steps_per_s" not in res
     rows = res["physics"]["fast"] + res["physics"]["paper"]
     assert len(rows) == 2 and all(r["compile_s"] > 0 and "steps_per_s" not in r for r in rows)
+
+
+def _timed(parts, **kw):
+    base = {"device": "NVIDIA H100 80GB HBM3", "platform": "gpu", "task": "crawler", "host": "vm",
+            "num_envs": 2048, "batch": {"num_envs": 2048, "unroll_length": 25}, "versions": {"jax": "0.10.0"},
+            "compile_only": False, "parts": parts}
+    return {**base, **kw}
+
+
+def test_merged_benches_of_one_machine_give_the_summary_of_all_their_parts(tmp_path, capsys):
+    """`sppo bench --merge`: a bench split over several GPU commands (train in one, seeds + paper in the next)
+    becomes one bench.json whose ratios use numbers from both; a part measured twice keeps the later numbers."""
+    import json
+
+    from experiments import cli
+
+    per = lambda s: {"num_envs": 2048, "transitions_per_update": 51_200, "seconds_per_update": s,  # noqa: E731
+                     "jit_s": 50.0, "transitions_per_s": 51_200 / s}
+    first = _timed(["physics", "train"], physics={"fast": [{"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 7.0}]},
+                   train={"sppo": per(3.0), "bodygen": per(4.0)}, peak_memory_bytes=8e9)
+    second = _timed(["train", "seeds", "paper"], train={"sppo": per(2.0)}, seeds7=per(14.0),
+                    train_paper_physics=per(6.0), peak_memory_bytes=36e9)
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    a.write_text(json.dumps(first))
+    b.write_text(json.dumps(second))
+    out = tmp_path / "bench.json"
+    assert cli.main(["bench", "--merge", str(a), str(b), "--out", str(out)]) == 0
+    res = json.loads(out.read_text())
+    assert res["parts"] == ["physics", "train", "seeds", "paper"]
+    assert res["train"]["bodygen"]["seconds_per_update"] == 4.0  # from the first file
+    assert res["train"]["sppo"]["seconds_per_update"] == 2.0  # measured again in the second: the later one
+    assert res["seed7_time_ratio"] == 7.0 and res["sppo_over_bodygen"] == 0.5
+    assert res["peak_memory_bytes"] == 36e9
+    assert [m["file"] for m in res["merged_from"]] == ["a.json", "b.json"]
+    assert (tmp_path / "bench.md").read_text().count("7.00") == 1
+
+
+def test_bench_merge_refuses_results_of_another_machine_or_compile_only_ones(tmp_path, capsys):
+    import json
+
+    from experiments import bench as bench_mod, cli
+
+    a = tmp_path / "a.json"
+    a.write_text(json.dumps(_timed(["rollout"])))
+    other = tmp_path / "h200.json"
+    other.write_text(json.dumps(_timed(["train"], device="NVIDIA H200")))
+    assert cli.main(["bench", "--merge", str(a), str(other), "--out", str(tmp_path / "m.json")]) == 2
+    assert "differs from a.json in 'device'" in capsys.readouterr().err
+    co = tmp_path / "co.json"
+    co.write_text(json.dumps(_timed(["train"], compile_only=True)))
+    assert cli.main(["bench", "--merge", str(a), str(co), "--out", str(tmp_path / "m.json")]) == 2
+    assert "not the output of a timed" in capsys.readouterr().err
+    assert cli.main(["bench", "--merge", str(a), "--compile-only", "--out", str(tmp_path / "m.json")]) == 2
+    assert not (tmp_path / "m.json").exists()
+    with pytest.raises(ValueError, match="nothing to merge"):
+        bench_mod.merge_results({})
