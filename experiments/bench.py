@@ -17,6 +17,7 @@ import json
 import math
 import os
 import platform
+import re
 import time
 
 PAPER_TRANSITIONS = 50_000_000
@@ -238,9 +239,8 @@ def merge_results(results: dict) -> dict:
 SCOPES = ("rollout", "leader_minibatch", "cg", "follower_minibatch", "bodygen_minibatch", "learn")
 
 
-def _scope_of(event: dict) -> str:
-    """The innermost named scope of `sppo_jax` (train.update / updates.py) that a device event belongs to."""
-    text = " ".join(str(v) for v in (event.get("args") or {}).values()) + " " + event.get("name", "")
+def _scope_in(text: str) -> str:
+    """The innermost named scope of `sppo_jax` (train.update / updates.py) that ``text`` names, else "other"."""
     found = [s for s in SCOPES if s in text]
     if not found:
         return "other"
@@ -249,8 +249,34 @@ def _scope_of(event: dict) -> str:
     return min(found, key=order.get)
 
 
-def summarize_trace(trace: dict, wall_s: float, top: int = 25) -> dict:
-    """Device busy time per scope and the busiest kernels from a Perfetto/Chrome trace (jax.profiler)."""
+def _scope_of(event: dict, kernel_scopes: dict | None = None) -> str:
+    """The scope a device event belongs to: from its own metadata (an HLO op's name), else, for a kernel launched
+    inside a CUDA graph (whose events name only the command buffer), from the fusion it was generated from."""
+    scope = _scope_in(" ".join(str(v) for v in (event.get("args") or {}).values()) + " " + event.get("name", ""))
+    if scope == "other" and kernel_scopes:
+        return kernel_scopes.get(event.get("name", ""), "other")
+    return scope
+
+
+_HLO_OP = re.compile(r'^\s*(?:ROOT\s+)?%?([\w.\-]+)\s*=[^\n]*?metadata=\{[^}\n]*?op_name="([^"\n]*)"', re.M)
+
+
+def kernel_scopes(hlo_text: str) -> dict:
+    """{kernel name: scope} from a compiled module's optimised HLO (`jax.stages.Compiled.as_text()`): XLA names
+    a fusion's GPU kernel after the fusion instruction with '.'/'-' as '_' (``loop_add_fusion.39`` ->
+    ``loop_add_fusion_39``), and the instruction's metadata holds the JAX op name with its named scopes.
+    Library kernels (cuBLAS, cuSOLVER) keep their own names and stay unattributed."""
+    out = {}
+    for name, op_name in _HLO_OP.findall(hlo_text):
+        scope = _scope_in(op_name)
+        if scope != "other":
+            out[re.sub(r"[.\-]", "_", name)] = scope
+    return out
+
+
+def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | None = None) -> dict:
+    """Device busy time per scope and the busiest kernels from a Perfetto/Chrome trace (jax.profiler).
+    ``scopes``: `kernel_scopes` of the traced program, for kernels whose events carry no scope."""
     from collections import defaultdict
 
     events = trace.get("traceEvents", trace if isinstance(trace, list) else [])
@@ -272,7 +298,7 @@ def summarize_trace(trace: dict, wall_s: float, top: int = 25) -> dict:
     by_scope, by_name, by_scope_ops = (defaultdict(lambda: [0.0, 0]) for _ in range(3))
     for e in kernels:
         d = float(e.get("dur", 0.0)) * 1e-6
-        for table, key in ((by_scope, _scope_of(e)), (by_name, e.get("name", "?")[:80])):
+        for table, key in ((by_scope, _scope_of(e, scopes)), (by_name, e.get("name", "?")[:80])):
             table[key][0] += d
             table[key][1] += 1
     for e in ops:  # the HLO-op view of the same device time: its metadata carries the named scopes
@@ -305,6 +331,12 @@ def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> d
     fn = tr.jit_train_chunk_seeds
     st, _ = fn(st)
     _block(st)
+    scopes = {}
+    if jax.devices()[0].platform != "cpu":  # (the CPU trace has no kernels to attribute)
+        try:  # the program's HLO names the scope of each fusion kernel (from the compilation cache, if it is on)
+            scopes = kernel_scopes(fn.lower(st).compile().as_text())
+        except Exception:  # noqa: BLE001 - attribution is a help, the profile stands without it
+            pass
     d = os.path.join(trace_dir, method)
     opts = jax.profiler.ProfileOptions()
     opts.host_tracer_level = 0  # device activity only: the trace keeps at most ~1M events
@@ -319,8 +351,9 @@ def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> d
     if not files:
         return {"wall_s": wall, "error": f"no perfetto trace under {d}"}
     with gzip.open(files[-1], "rt") as fh:
-        out = summarize_trace(json.load(fh), wall)
+        out = summarize_trace(json.load(fh), wall, scopes=scopes)
     out["trace_file"] = files[-1]
+    out["hlo_kernels_with_scope"] = len(scopes)
     return out
 
 

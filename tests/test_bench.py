@@ -45,6 +45,42 @@ def test_trace_summary_counts_device_kernels_by_scope():
     assert s["by_scope_ops"]["follower_minibatch"]["ops"] == 1
 
 
+def test_kernels_inside_cuda_graphs_get_their_scope_from_the_compiled_hlo():
+    """On the GPU the update's kernels run in CUDA graphs and their events name only the command buffer; the
+    optimised HLO of the program names each fusion (= the kernel's name, '.' as '_') and its JAX scope."""
+    import jax
+    import jax.numpy as jnp
+
+    def f(x, w):
+        with jax.named_scope("follower_minibatch"):
+            a = jnp.tanh(x @ w).sum(0)
+        with jax.named_scope("learn"), jax.named_scope("cg"):
+            b = jnp.exp(x * 2.0).sum()
+        return a, b
+
+    hlo = jax.jit(f).lower(jnp.ones((8, 4)), jnp.ones((4, 4))).compile().as_text()
+    scopes = bench.kernel_scopes(hlo)
+    entry = hlo[hlo.index("ENTRY"):]
+    fusions = {ln.split("=")[0].strip().lstrip("%"): ln for ln in entry.splitlines() if " fusion(" in ln}
+    assert fusions, "the CPU compile fuses nothing: this test's premise changed"
+    for name, line in fusions.items():
+        want = "cg" if "/cg/" in line else "follower_minibatch"
+        assert scopes[name.replace(".", "_")] == want
+
+    meta = [{"ph": "M", "pid": 1, "name": "process_name", "args": {"name": "/device:GPU:0"}},
+            {"ph": "M", "pid": 1, "tid": 7, "name": "thread_name", "args": {"name": "Stream #14(Compute)"}}]
+    graph = lambda name, dur: {"ph": "X", "pid": 1, "tid": 7, "ts": 0, "dur": dur, "name": name,  # noqa: E731
+                               "args": {"hlo_op": "command_buffer_3", "hlo_module": "jit_train_chunk_seeds"}}
+    trace = {"traceEvents": meta + [graph("loop_add_fusion_39", 30.0), graph("gemm_fusion_dot_7", 20.0),
+                                    graph("sm90_xmma_gemm_f32f32", 5.0)]}
+    s = bench.summarize_trace(trace, wall_s=1e-4, scopes={"loop_add_fusion_39": "cg",
+                                                          "gemm_fusion_dot_7": "follower_minibatch"})
+    sc = s["by_scope"]
+    assert math.isclose(sc["cg"]["s"], 30e-6) and math.isclose(sc["follower_minibatch"]["s"], 20e-6)
+    assert sc["other"]["kernels"] == 1  # a library kernel: no fusion of that name
+    assert bench.summarize_trace(trace, wall_s=1e-4)["by_scope"]["other"]["kernels"] == 3
+
+
 def test_summarize_derives_the_issue_keys():
     per = {"transitions_per_update": 50_000, "seconds_per_update": 2.0, "jit_s": 100.0, "transitions_per_s": 25_000}
     res = {"num_envs": 2048,
