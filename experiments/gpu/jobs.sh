@@ -9,6 +9,11 @@
 #                                          # cold compile times of `start` merged in: the numbers
 #   bash experiments/gpu/jobs.sh runs M    # only the two crawler runs of `start`, M min
 #   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes
+# Measured on one H100 (experiments/results/perf_notes.md, session 4): six compiles side by side were each much
+# slower than one alone (the sppo program did not finish in 290 s beside five others; alone it took 89 s), so
+# `warm`/`start` cost more than they save. Prefer `bench` alone (it compiles one program at a time; with
+# BENCH_ARGS="--parts ..." split over several calls of one warm machine and joined by `sppo bench --merge`), and
+# `runs` / `resume` for the crawler runs.
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
 # PRESET (fast), SEEDS (0-2), BENCH_ARGS (""), WARM (the compile-only bench processes, one comma-separated part list
