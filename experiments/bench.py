@@ -230,7 +230,7 @@ def merge_results(results: dict) -> dict:
     out["parts"] = [p for p in PARTS if PART_KEYS[p] in out]  # the parts measured, not those asked for
     mem = [r["peak_memory_bytes"] for r in rs if r.get("peak_memory_bytes") is not None]
     out["peak_memory_bytes"] = max(mem) if mem else None
-    out["merged_from"] = [{"file": n, "parts": r.get("parts", []),
+    out["merged_from"] = [{"file": n, "parts": [p for p in PARTS if PART_KEYS[p] in r],
                            "compile_times_from": r.get("compile_times_from", [])} for n, r in results.items()]
     out.update(summarize(out))
     return out
@@ -520,6 +520,9 @@ def markdown(res: dict) -> str:
            f"batch: {res['batch'].get('num_envs')} envs x {res['batch'].get('unroll_length')} steps per update; "
            f"parts: {', '.join(res.get('parts', []))}", "", "| measure | value |", "|---|---|"]
     out += [f"| {a} | {b} |" for a, b in rows]
+    if res.get("merged_from"):
+        out.insert(3, "merged from (one machine, in the order run): " + "; ".join(
+            f"{m['file']} ({', '.join(m['parts'])})" for m in res["merged_from"]) + "\n")
     if "train_big" in res:
         tb = res["train_big"]
         out.append(f"| (c) train sppo at {tb['num_envs']} envs, transitions/s | {tb['transitions_per_s']:,.0f} |")

@@ -185,7 +185,7 @@ def test_merged_benches_of_one_machine_give_the_summary_of_all_their_parts(tmp_p
                      "jit_s": 50.0, "transitions_per_s": 51_200 / s}
     first = _timed(["physics", "train"], physics={"fast": [{"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 7.0}]},
                    train={"sppo": per(3.0), "bodygen": per(4.0)}, peak_memory_bytes=8e9)
-    second = _timed(["train", "seeds", "paper"], train={"sppo": per(2.0)}, seeds7=per(14.0),
+    second = _timed(["train", "seeds", "paper", "big"], train={"sppo": per(2.0)}, seeds7=per(14.0),
                     train_paper_physics=per(6.0), peak_memory_bytes=36e9)
     a, b = tmp_path / "a.json", tmp_path / "b.json"
     a.write_text(json.dumps(first))
@@ -199,6 +199,7 @@ def test_merged_benches_of_one_machine_give_the_summary_of_all_their_parts(tmp_p
     assert res["seed7_time_ratio"] == 7.0 and res["sppo_over_bodygen"] == 0.5
     assert res["peak_memory_bytes"] == 36e9
     assert [m["file"] for m in res["merged_from"]] == ["a.json", "b.json"]
+    assert res["merged_from"][1]["parts"] == ["train", "seeds", "paper"]  # measured, not asked for ("big")
     assert (tmp_path / "bench.md").read_text().count("7.00") == 1
 
 
