@@ -200,7 +200,8 @@ def merge_compile_times(res: dict, compiled: list) -> int:
 
 PART_KEYS = {"physics": "physics", "rollout": "rollout", "train": "train", "seeds": "seeds7",
              "paper": "train_paper_physics", "profile": "profile", "big": "train_big"}  # part -> its result key
-SAME = ("device", "platform", "task", "host", "num_envs", "batch", "versions")  # what merged benches must share
+SAME = ("device", "platform", "task", "host", "num_envs", "batch", "versions", "xla_flags",
+        "matmul_precision")  # what merged benches must share
 
 
 def merge_results(results: dict) -> dict:
@@ -401,7 +402,9 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
            "host": platform.node(), "num_envs": batch["num_envs"], "parts": list(parts),
            "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)},
            "compile_only": compile_only,
-           "compilation_cache": getattr(jax.config, "jax_compilation_cache_dir", None)}
+           "compilation_cache": getattr(jax.config, "jax_compilation_cache_dir", None),
+           "xla_flags": os.environ.get("XLA_FLAGS", ""),
+           "matmul_precision": str(jax.config.jax_default_matmul_precision)}
     log(f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}"
         + (" (compile only)" if compile_only else ""))
 
@@ -516,7 +519,11 @@ def markdown(res: dict) -> str:
          f(res.get("jit_seconds"))),
         ("(e) peak memory (GiB)", f(mem and mem / 2**30, "{:.2f}")),
     ]
-    out = [f"# sppo bench: {res['task']} on {res['device']}", "",
+    flags = " ".join(f for f in (res.get("xla_flags") or "").split() if "concurrency_optimized_scheduler" not in f)
+    prec = res.get("matmul_precision")
+    out = [f"# sppo bench: {res['task']} on {res['device']}"
+           + (f" (XLA_FLAGS {flags})" if flags else "") + (f" (matmul precision {prec})" if prec not in
+                                                            (None, "None") else ""), "",
            f"batch: {res['batch'].get('num_envs')} envs x {res['batch'].get('unroll_length')} steps per update; "
            f"parts: {', '.join(res.get('parts', []))}", "", "| measure | value |", "|---|---|"]
     out += [f"| {a} | {b} |" for a, b in rows]

@@ -214,6 +214,10 @@ def test_bench_merge_refuses_results_of_another_machine_or_compile_only_ones(tmp
     other.write_text(json.dumps(_timed(["train"], device="NVIDIA H200")))
     assert cli.main(["bench", "--merge", str(a), str(other), "--out", str(tmp_path / "m.json")]) == 2
     assert "differs from a.json in 'device'" in capsys.readouterr().err
+    cublas = tmp_path / "cublas.json"  # same card, other XLA flags: not comparable either
+    cublas.write_text(json.dumps(_timed(["train"], xla_flags="--xla_gpu_enable_triton_gemm=false")))
+    assert cli.main(["bench", "--merge", str(a), str(cublas), "--out", str(tmp_path / "m.json")]) == 2
+    assert "in 'xla_flags'" in capsys.readouterr().err
     co = tmp_path / "co.json"
     co.write_text(json.dumps(_timed(["train"], compile_only=True)))
     assert cli.main(["bench", "--merge", str(a), str(co), "--out", str(tmp_path / "m.json")]) == 2

@@ -9,6 +9,9 @@
 #                                          # cold compile times of `start` merged in: the numbers
 #   bash experiments/gpu/jobs.sh runs M    # only the two crawler runs of `start`, M min
 #   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes
+#   bash experiments/gpu/jobs.sh flags     # sppo's train part once per XLA setting of FLAGSETS (';'-separated XLA_FLAGS
+#                                          # additions; "precision=highest" = full-f32 matmuls instead of TF32),
+#                                          # FLAG_TIMEOUT s each: flags_N.json|md|log in $OUT/flags.tgz
 # Measured on one H100 (experiments/results/perf_notes.md, session 4): six compiles side by side were each much
 # slower than one alone (the sppo program did not finish in 290 s beside five others; alone it took 89 s), so
 # `warm`/`start` cost more than they save. Prefer `bench` alone (it compiles one program at a time; with
@@ -87,10 +90,23 @@ case "${1:-}" in
     wait
     pack
     ;;
+  flags)  # the sppo train part once per XLA setting, one process each (flags are read when jax starts)
+    IFS=';' read -r -a sets <<< "${FLAGSETS:-;--xla_gpu_enable_triton_gemm=false;--xla_gpu_enable_command_buffer=;precision=highest}"
+    i=0; mkdir -p /tmp/flags
+    for f in "${sets[@]}"; do
+      i=$((i + 1)); prec=()
+      if [ "$f" = "precision=highest" ]; then f=""; prec=(JAX_DEFAULT_MATMUL_PRECISION=highest); fi
+      # shellcheck disable=SC2086
+      env "${prec[@]}" XLA_FLAGS="${XLA_FLAGS:-} $f" timeout "${FLAG_TIMEOUT:-200}" python3 -m experiments.cli bench \
+        $BENCH_ARGS --parts train --methods sppo --out "/tmp/flags/flags_$i.json" > "/tmp/flags/flags_$i.log" 2>&1
+      echo "flags_$i [${prec[*]} $f]: $(grep -h 'train sppo' "/tmp/flags/flags_$i.log" || tail -n 1 "/tmp/flags/flags_$i.log")"
+      tar czf "$OUT/flags.tgz" -C /tmp flags  # after each setting: a stopped command still returns the finished ones
+    done
+    ;;
   resume)
     runs "${2:?minutes}" --resume
     wait
     pack
     ;;
-  *) echo "usage: $0 start MINUTES | warm | bench | runs MINUTES | resume MINUTES" >&2; exit 2 ;;
+  *) echo "usage: $0 start MINUTES | warm | bench | runs MINUTES | resume MINUTES | flags" >&2; exit 2 ;;
 esac
