@@ -297,16 +297,24 @@ def cmd_report(args) -> int:
     return 0
 
 
+def _bench_inputs(paths, flag: str) -> dict:
+    """{file name: parsed JSON} of bench result files named on the command line (``flag`` for the error)."""
+    out = {}
+    for path in paths or []:
+        try:
+            with open(path) as fh:
+                out[os.path.basename(path)] = json.load(fh)
+        except (OSError, json.JSONDecodeError) as e:
+            raise UsageError(f"{flag}: cannot read {path} ({e})") from None
+    return out
+
+
 def cmd_bench(args) -> int:
     from experiments import bench
 
-    compiled = {}
+    compiled = _bench_inputs(args.compile_times, "--compile-times")
     for path in args.compile_times or []:
-        try:
-            with open(path) as fh:
-                compiled[os.path.basename(path)] = c = json.load(fh)
-        except (OSError, json.JSONDecodeError) as e:
-            raise UsageError(f"--compile-times: cannot read {path} ({e})") from None
+        c = compiled[os.path.basename(path)]
         if not (isinstance(c, dict) and c.get("compile_only")):
             raise UsageError(f"--compile-times: {path} is not the output of `sppo bench --compile-only`")
     if compiled and args.compile_only:
@@ -314,13 +322,7 @@ def cmd_bench(args) -> int:
     if args.merge:
         if compiled or args.compile_only:
             raise UsageError("--merge measures nothing: it excludes --compile-only and --compile-times")
-        merged = {}
-        for path in args.merge:
-            try:
-                with open(path) as fh:
-                    merged[os.path.basename(path)] = json.load(fh)
-            except (OSError, json.JSONDecodeError) as e:
-                raise UsageError(f"--merge: cannot read {path} ({e})") from None
+        merged = _bench_inputs(args.merge, "--merge")
         if len(merged) < len(args.merge):
             raise UsageError("--merge: two files share a name; their provenance would be ambiguous")
         args.merge = merged
