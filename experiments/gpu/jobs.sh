@@ -19,7 +19,8 @@
 # `runs` / `resume` for the crawler runs.
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
-# PRESET (fast), SEEDS (0-2), BENCH_ARGS (""), WARM (the compile-only bench processes, one comma-separated part list
+# PRESET (fast), SEEDS (0-2), BENCH_ARGS (""), TRAIN_ARGS ("", more options of a new run, e.g.
+# "--set updates_per_chunk=5" for a finer --time-limit), WARM (the compile-only bench processes, one comma-separated part list
 # each, optionally /methods of the train part), WARM_TIMEOUT / BENCH_TIMEOUT (seconds) and RUNS (/tmp/sppo-runs)
 # override the defaults, e.g. for a CPU dry run of this script:
 #   PRESET=smoke SEEDS=0 BENCH_ARGS=--quick WARM="physics" OUT=/tmp/o JAX_COMPILATION_CACHE_DIR=/tmp/c \
@@ -29,12 +30,14 @@
 set -u
 : "${OUT:?set OUT}" "${JAX_COMPILATION_CACHE_DIR:?set JAX_COMPILATION_CACHE_DIR}"
 export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
-PRESET=${PRESET:-fast}; SEEDS=${SEEDS:-0-2}; BENCH_ARGS=${BENCH_ARGS:-}; RUNS=${RUNS:-/tmp/sppo-runs}
+PRESET=${PRESET:-fast}; SEEDS=${SEEDS:-0-2}; BENCH_ARGS=${BENCH_ARGS:-}; TRAIN_ARGS=${TRAIN_ARGS:-}
+RUNS=${RUNS:-/tmp/sppo-runs}
 py() { python3 -m experiments.cli "$@"; }
 train() {  # method minutes [--resume]
   local where
   if [ "${3:-}" = "--resume" ]; then where=(--resume "$RUNS/crawler-$1"); else
-    where=(crawler --method "$1" --preset "$PRESET" --seeds "$SEEDS" --out "$RUNS/crawler-$1" --force); fi
+    # shellcheck disable=SC2206
+    where=(crawler --method "$1" --preset "$PRESET" --seeds "$SEEDS" --out "$RUNS/crawler-$1" --force $TRAIN_ARGS); fi
   timeout "$(python3 -c "print(int(float('$2') * 60 + 120))")" python3 -m experiments.cli train "${where[@]}" \
     --checkpoint-every 20 --time-limit "$2"
 }
