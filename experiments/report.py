@@ -10,7 +10,7 @@ from collections import defaultdict
 
 import numpy as np
 
-from experiments.run import RunDir, RunError
+from experiments.run import RunDir, RunError, load_design
 
 # Paper Table 1 (mean, std over 7 seeds) -- spec/algorithm.md §10
 PAPER = {
@@ -30,7 +30,10 @@ THRESHOLDS = {"crawler": 9000.0, "stepper": 4500.0}
 def load_run(path: str) -> dict:
     rd = RunDir(path)
     meta = rd.read_config()
-    rows = rd.read_metrics()
+    # one row per (seed, update), the last written winning: a run resumed from a checkpoint older than its last
+    # logged update (a killed call) logs those updates again
+    rows = list({(r.get("seed", 0), r.get("update")): r for r in rd.read_metrics()}.values())
+    rows.sort(key=lambda r: (r.get("update") or 0, r.get("seed", 0)))
     if not rows:
         raise RunError(f"{path} has no metrics yet")
     summary = {}
@@ -39,6 +42,18 @@ def load_run(path: str) -> dict:
         with open(sp) as f:
             summary = json.load(f)
     return {"path": path, "meta": meta, "rows": rows, "summary": summary}
+
+
+_ENVS = {}
+
+
+def _draw_design(task: str, morph, path: str) -> None:
+    import envs_mjx
+    from envs_mjx import render
+
+    if task not in _ENVS:
+        _ENVS[task] = envs_mjx.make(task)
+    render.render_design_png(_ENVS[task], morph, path, width=480, height=360)
 
 
 def _per_seed(rows, key):
@@ -68,15 +83,17 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
         for r in rs:
             ev = _per_seed(r["rows"], "eval/episode_return")
             tr = _per_seed(r["rows"], "train/episode_return")
+            trained = _per_seed(r["rows"], "transitions")
             for seed in sorted(set(ev) | set(tr)):
                 curve = ev.get(seed) or tr.get(seed)
                 finals.append(curve[-1][1])
-                transitions.append(curve[-1][0])
+                transitions.append(max(t for t, _ in trained[seed]))  # trained, not up to the last evaluation
                 thr = THRESHOLDS.get(task)
                 hit = next((t for t, v in curve if thr is not None and v >= thr), None)
                 to_thr.append(hit)
-            if r["summary"].get("wall_clock_s") is not None:
-                walls.append(r["summary"]["wall_clock_s"])
+            wall = r["summary"].get("wall_clock_total_s", r["summary"].get("wall_clock_s"))  # all calls of a run
+            if wall is not None:
+                walls.append(wall)
         f = np.asarray(finals, float)
         results.setdefault(task, {})[method] = {
             "final_return": [float(x) for x in f], "mean": float(np.mean(f)) if f.size else None,
@@ -120,6 +137,18 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
         plt.close(fig)
         plots.append(p)
 
+    # the evolved design of every seed (designs/seed<N>.npz of the run, written at the end of each training call)
+    for (task, method), rs in sorted(groups.items()):
+        pics = []
+        for r in rs:
+            for seed in r["meta"].get("seeds", []):
+                src = os.path.join(r["path"], "designs", f"seed{seed}.npz")
+                if os.path.exists(src):
+                    dst = os.path.join(out_dir, f"{task}_{method}_seed{seed}.png")
+                    _draw_design(task, load_design(src), dst)
+                    pics.append(os.path.basename(dst))
+        results[task][method]["designs"] = pics
+
     def fmt(mu, sd):
         if mu is None:
             return "-"
@@ -156,6 +185,10 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
                         + ", ".join(f"{x:.1f}" for x in r["final_return"])
                         + f" | {r['transitions']:,} | {wall} | {hits} | {fmt(*pm) if pm else '-'} |")
         rows += ["", f"![{task}_curve.png]({task}_curve.png)", ""]
+        for m, r in sorted(res.items()):
+            if r.get("designs"):
+                rows += [f"Evolved designs, {m} (seeds in order):", "",
+                         " ".join(f"![{p}]({p})" for p in r["designs"]), ""]
         with open(os.path.join(out_dir, f"{task}.md"), "w") as f:
             f.write("\n".join(rows))
     md_path = os.path.join(out_dir, "results.md")

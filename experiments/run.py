@@ -222,6 +222,16 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     done_updates = 0
     last_eval = {}
     summary = {"seeds": seeds}
+    prev_wall = 0.0  # the wall-clock of the earlier calls of a resumed run
+    if resume and os.path.exists(os.path.join(run_dir, "summary.json")):
+        with open(os.path.join(run_dir, "summary.json")) as f:
+            try:
+                prev = json.load(f)
+                prev_wall = float(prev.get("wall_clock_total_s", prev.get("wall_clock_s", 0.0)))
+                summary["calls"] = int(prev.get("calls", 1)) + 1
+            except (json.JSONDecodeError, TypeError, ValueError):
+                log(f"[{cfg.task}/{cfg.method}] {run_dir}/summary.json is unreadable; wall_clock_total_s counts "
+                    "this call only")
     try:
         u = start
         while u < total:
@@ -238,7 +248,11 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             bad = first_nonfinite(checks, seeds, u - n_chunk)  # a diverged seed: stop before checkpointing it
             if bad:
                 summary["diverged"] = bad
-            evaluated = cfg.eval_interval and (u % cfg.eval_interval < n_chunk or u >= total)
+            # the next chunk is predicted to take as long as this one, except after the first (compile) chunk
+            nxt = dt if done_updates > n_chunk else 0.0
+            out_of_time = bool(time_limit_s) and u < total and time.time() - t_train + nxt > time_limit_s
+            # a time-limited stop is evaluated too, so the run's last evaluation is of its final state
+            evaluated = cfg.eval_interval and (u % cfg.eval_interval < n_chunk or u >= total or out_of_time)
             if evaluated:
                 ek = jax.vmap(lambda k: jax.random.fold_in(k, u))(keys)
                 ev = jax.device_get(trainer.jit_evaluate_seeds(state, ek))
@@ -269,14 +283,11 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
                           if last_eval else "")
                 log(f"[{cfg.task}/{cfg.method}] update {u:5d}/{total}  {rate:8.0f} transitions/s  "
                     f"train return {tr_ret:9.2f}{ev_txt}  ETA {_fmt_s(eta)}")
-            # the next chunk is predicted to take as long as this one, except after the first (compile) chunk
-            nxt = dt if done_updates > n_chunk else 0.0
             if "diverged" in summary:
                 d = summary["diverged"]
                 log(f"[{cfg.task}/{cfg.method}] seed {d['seed']}: parameters are not finite after update "
                     f"{d['update']}; stopping (the last checkpoint holds the state before)")
                 break
-            out_of_time = bool(time_limit_s) and u < total and time.time() - t_train + nxt > time_limit_s
             if (checkpoint_every and (u % checkpoint_every < n_chunk or u >= total)) or out_of_time:
                 ckpt.save(rd.ckpt_dir, u, state, {**meta, "update": u})
             if out_of_time:
@@ -290,7 +301,8 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             writer.close()
     wall = time.time() - t_train
     summary.update({
-        "updates": int(np.asarray(state.update)[0]), "wall_clock_s": wall, "init_s": init_s, "jit_s": jit_s,
+        "updates": int(np.asarray(state.update)[0]), "wall_clock_s": wall, "wall_clock_total_s": prev_wall + wall,
+        "calls": summary.get("calls", 1), "init_s": init_s, "jit_s": jit_s,
         "transitions_per_s": done_updates * trainer.transitions_per_update * len(seeds) / max(wall, 1e-9),
         "params_checksum": [float(x) for x in np.asarray(jax.vmap(params_checksum)(state))],
         "final_eval_return": [_clean(x) for x in
@@ -334,7 +346,8 @@ def load_run(path: str):
 
 
 def export_designs(trainer, state, seeds, out_dir: str) -> list:
-    """The deterministic design of every seed as MJCF + JSON (the PNG picture is made by `sppo export`)."""
+    """The deterministic design of every seed as MJCF + JSON + NPZ (the Morphology arrays, from which `sppo report`
+    draws the design's picture without the checkpoint; `sppo export` makes one from a checkpoint)."""
     import jax
 
     import morphologies as M
@@ -350,8 +363,23 @@ def export_designs(trainer, state, seeds, out_dir: str) -> list:
             f.write(M.to_mjcf(trainer.env.template, morph))
         with open(base + ".json", "w") as f:
             json.dump(design_json(trainer.env.template, morph), f, indent=2, default=_json_default)
+        np.savez(base + ".npz", **{k: np.asarray(getattr(morph, k)) for k in MORPH_FIELDS})
         paths.append(base)
     return paths
+
+
+MORPH_FIELDS = ("exists", "theta", "order", "next_order")
+
+
+def load_design(path: str):
+    """The Morphology saved by `export_designs` as ``seed<N>.npz``."""
+    import morphologies as M
+
+    try:
+        with np.load(path) as z:
+            return M.Morphology(**{k: z[k] for k in MORPH_FIELDS})
+    except (OSError, KeyError, ValueError) as e:
+        raise RunError(f"{path} is not a saved design ({e})") from None
 
 
 def design_json(template, morph) -> dict:

@@ -87,6 +87,8 @@ def test_eval_export_render_report(smoke_run, tmp_path):
     assert len(sppo["final_return"]) == 1 and sppo["transitions"] == 4 * 8 * 64 and sppo["wall_clock_s"] > 0
     assert task["paper"]["sppo"]["mean"] == 11047.90 and "smoke test" in (rep / "crawler.md").read_text()
     assert any(f.endswith(".png") for f in os.listdir(rep))
+    assert sppo["designs"] == ["crawler_sppo_seed0.png"] and (rep / "crawler_sppo_seed0.png").stat().st_size > 1000
+    assert "crawler_sppo_seed0.png" in (rep / "crawler.md").read_text()
 
 
 def test_resume_continues_bit_identically(smoke_run, tmp_path):
@@ -97,6 +99,8 @@ def test_resume_continues_bit_identically(smoke_run, tmp_path):
     assert main(["train", "crawler", *SMOKE, "--checkpoint-every", "2", "--time-limit", "1e-4", "--out", half]) == 0
     stopped = json.load(open(os.path.join(half, "summary.json")))
     assert stopped["stopped_early"] and stopped["updates"] == 1, stopped
+    first = [json.loads(x) for x in open(os.path.join(half, "metrics.jsonl"))]
+    assert "eval/episode_return" in first[-1], "a time-limited stop evaluates its final state"
     assert main(["train", "--resume", half, "--set", "num_updates=4", "--checkpoint-every", "2"]) == 0
     full = json.load(open(os.path.join(out, "summary.json")))
     resumed = json.load(open(os.path.join(half, "summary.json")))
@@ -105,6 +109,17 @@ def test_resume_continues_bit_identically(smoke_run, tmp_path):
     assert resumed["params_checksum"] == full["params_checksum"]
     rows = [json.loads(x) for x in open(os.path.join(half, "metrics.jsonl"))]
     assert [r["update"] for r in rows] == [1, 2, 3, 4]
+    # the wall-clock of a run is that of all its calls; `sppo report` reports it
+    assert resumed["calls"] == 2
+    assert resumed["wall_clock_total_s"] == pytest.approx(stopped["wall_clock_s"] + resumed["wall_clock_s"])
+    # a killed call's updates logged again after a resume from an older checkpoint: the report keeps the last
+    with open(os.path.join(half, "metrics.jsonl"), "a") as f:
+        f.write(json.dumps({**rows[-1], "eval/episode_return": 1234.5}) + "\n")
+    rep = tmp_path / "report"
+    assert main(["report", half, "--out", str(rep)]) == 0
+    sppo = json.load(open(rep / "crawler.json"))["methods"]["sppo"]
+    assert sppo["final_return"] == [1234.5] and sppo["transitions"] == 4 * 8 * 64
+    assert sppo["wall_clock_s"] == pytest.approx(resumed["wall_clock_total_s"])
 
 
 def _err(capsys, argv):
