@@ -108,27 +108,38 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
     plots = []
     for task in sorted({t for t, _ in groups}):
         fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
-        for (t, method), rs in sorted(groups.items()):
+        top = -math.inf
+        for k, ((t, method), rs) in enumerate(sorted(groups.items())):
             if t != task:
                 continue
-            curves = []
-            for r in rs:
-                ev = _per_seed(r["rows"], "eval/episode_return") or _per_seed(r["rows"], "train/episode_return")
-                curves.extend(ev.values())
-            if not curves:
-                continue
-            n = min(len(c) for c in curves)
-            xs = np.asarray([x for x, _ in curves[0][:n]], float)
-            ys = np.asarray([[y for _, y in c[:n]] for c in curves], float)
-            m, s = ys.mean(0), ys.std(0)
-            ax.plot(xs, m, label=f"{method} ({len(curves)} seeds)")
-            ax.fill_between(xs, m - s, m + s, alpha=0.2)
+            color = f"C{k}"
+            # evaluation (deterministic) as the solid line; the stochastic training episodes dashed
+            for key, style, what in (("eval/episode_return", "-", "eval"), ("train/episode_return", "--", "train")):
+                curves = []
+                for r in rs:
+                    curves.extend(_per_seed(r["rows"], key).values())
+                if not curves:
+                    continue
+                n = min(len(c) for c in curves)
+                xs = np.asarray([x for x, _ in curves[0][:n]], float)
+                ys = np.asarray([[y for _, y in c[:n]] for c in curves], float)
+                m, sd = np.nanmean(ys, 0), np.nanstd(ys, 0)
+                ax.plot(xs, m, style, color=color, label=f"{method} {what} ({len(curves)} seeds)")
+                ax.fill_between(xs, m - sd, m + sd, color=color, alpha=0.2 if what == "eval" else 0.08)
+                top = max(top, float(np.nanmax(m + sd)))
         paper = PAPER.get(task, {})
+        off_scale = []
         for method, (mu, _) in paper.items():
-            ax.axhline(mu, ls="--", lw=0.8, color="gray")
-            ax.text(ax.get_xlim()[0], mu, f" paper {method}", fontsize=7, va="bottom", color="gray")
+            if top > 0.2 * mu:  # the paper's level is drawn once ours are within sight of it
+                ax.axhline(mu, ls=":", lw=0.8, color="gray")
+                ax.text(ax.get_xlim()[0], mu, f" paper {method}", fontsize=7, va="bottom", color="gray")
+            else:
+                off_scale.append(f"{method} {mu:,.0f}")
+        if off_scale:
+            ax.text(0.02, 0.97, "paper (off this scale): " + ", ".join(off_scale), transform=ax.transAxes,
+                    fontsize=7, va="top", color="gray")
         ax.set_xlabel("transitions")
-        ax.set_ylabel("evaluation return")
+        ax.set_ylabel("episode return")
         ax.set_title(task)
         ax.legend(fontsize=8)
         fig.tight_layout()

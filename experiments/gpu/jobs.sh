@@ -7,7 +7,8 @@
 #   bash experiments/gpu/jobs.sh warm      # only the compile-only benches of `start` (WARM_TIMEOUT s at most each)
 #   bash experiments/gpu/jobs.sh bench     # `sppo bench` alone on the card, programs from the compile cache and the
 #                                          # cold compile times of `start` merged in: the numbers
-#   bash experiments/gpu/jobs.sh runs M    # only the two crawler runs of `start`, M min
+#   bash experiments/gpu/jobs.sh runs M    # only the two crawler runs of `start`: M/2 min each, one after the other
+#                                          # (+ ~1.5 min each for init, final eval and export)
 #   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes
 #   bash experiments/gpu/jobs.sh flags     # sppo's train part once per XLA setting of FLAGSETS (';'-separated XLA_FLAGS
 #                                          # additions; "precision=highest" = full-f32 matmuls instead of TF32),
@@ -17,6 +18,9 @@
 # `warm`/`start` cost more than they save. Prefer `bench` alone (it compiles one program at a time; with
 # BENCH_ARGS="--parts ..." split over several calls of one warm machine and joined by `sppo bench --merge`), and
 # `runs` / `resume` for the crawler runs.
+# On one H100 (80 GB) the two 3-seed crawler runs do not fit side by side (session 5: sppo's first chunk asked for a
+# 22.78 GiB block beside bodygen and died of RESOURCE_EXHAUSTED), so `runs`/`resume` train one method after the
+# other, half the minutes each; PARALLEL=1 trains them side by side (fine on a 141 GB H200, session 2).
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
 # PRESET (fast), SEEDS (0-2), BENCH_ARGS (""), TRAIN_ARGS ("", more options of a new run, e.g.
@@ -41,9 +45,16 @@ train() {  # method minutes [--resume]
   timeout "$(python3 -c "print(int(float('$2') * 60 + 120))")" python3 -m experiments.cli train "${where[@]}" \
     --checkpoint-every 20 --time-limit "$2"
 }
-runs() {  # minutes [--resume]
-  train sppo "$@" > "$OUT/run_sppo.log" 2>&1 &
-  train bodygen "$@" > "$OUT/run_bodygen.log" 2>&1 &
+runs() {  # minutes [--resume]: one method after the other, half the minutes each (PARALLEL=1: side by side)
+  if [ "${PARALLEL:-0}" = 1 ]; then
+    train sppo "$@" > "$OUT/run_sppo.log" 2>&1 &
+    train bodygen "$@" > "$OUT/run_bodygen.log" 2>&1 &
+    return
+  fi
+  local half rest=("${@:2}")
+  half=$(python3 -c "print(float('$1') / 2)")
+  ( train sppo "$half" "${rest[@]}" > "$OUT/run_sppo.log" 2>&1
+    train bodygen "$half" "${rest[@]}" > "$OUT/run_bodygen.log" 2>&1 ) &
 }
 pack() {
   for meth in sppo bodygen; do
