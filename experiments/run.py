@@ -15,10 +15,12 @@ import datetime
 import json
 import math
 import os
+import pickle
 import platform
 import subprocess
 import sys
 import time
+import zipfile
 
 import numpy as np
 
@@ -378,8 +380,8 @@ def load_design(path: str):
     try:
         with np.load(path) as z:
             return M.Morphology(**{k: z[k] for k in MORPH_FIELDS})
-    except (OSError, KeyError, ValueError) as e:
-        raise RunError(f"{path} is not a saved design ({e})") from None
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile, pickle.UnpicklingError) as e:
+        raise RunError(f"{path} is not a saved design ({type(e).__name__}: {e})") from None
 
 
 def design_json(template, morph) -> dict:

@@ -178,6 +178,10 @@ def test_bad_run_directories(capsys, smoke_run, tmp_path):
                 open(os.path.join(root, f), "wb").write(b"garbage")
     code, err = _err(capsys, ["eval", str(broken)])
     assert code == 2 and "cannot restore checkpoint" in err and "Traceback" not in err
+    # a corrupt saved design: `sppo report` names the file
+    (broken / "designs" / "seed0.npz").write_bytes(b"garbage")
+    code, err = _err(capsys, ["report", str(broken), "--out", str(tmp_path / "rep")])
+    assert code == 2 and "seed0.npz is not a saved design" in err and "Traceback" not in err, err
     # nothing is overwritten without --force
     code, err = _err(capsys, ["train", "crawler", "--out", out])
     assert code == 2 and "already holds a run" in err
