@@ -150,6 +150,8 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     over this many devices (default: all that jax sees; `sppo_jax.sharding`). ``time_limit_s``: stop before a
     chunk that would end past this many seconds of training (timed from the first chunk, compile included),
     checkpoint, and mark the summary ``stopped_early`` (a time-boxed GPU job or notebook; ``resume`` goes on).
+    A stopped run is evaluated at its last update. ``wall_clock_total_s`` in summary.json adds the earlier calls'
+    ``wall_clock_s`` (a call killed before writing its summary is not counted), ``calls`` counts them.
     """
     import jax
 
