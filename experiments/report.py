@@ -36,11 +36,7 @@ def load_run(path: str) -> dict:
     rows.sort(key=lambda r: (r.get("update") or 0, r.get("seed", 0)))
     if not rows:
         raise RunError(f"{path} has no metrics yet")
-    summary = {}
-    sp = os.path.join(path, "summary.json")
-    if os.path.exists(sp):
-        with open(sp) as f:
-            summary = json.load(f)
+    summary = rd.read_summary()
     return {"path": path, "meta": meta, "rows": rows, "summary": summary}
 
 

@@ -95,6 +95,20 @@ class RunDir:
         except json.JSONDecodeError as e:
             raise RunError(f"{self.config_path} is corrupt ({e})") from None
 
+    @property
+    def summary_path(self):
+        return os.path.join(self.path, "summary.json")
+
+    def read_summary(self) -> dict:
+        """The summary of the run's last training call ({} before the first one has finished)."""
+        if not os.path.exists(self.summary_path):
+            return {}
+        try:
+            with open(self.summary_path) as f:
+                return json.load(f)
+        except json.JSONDecodeError as e:
+            raise RunError(f"{self.summary_path} is corrupt ({e})") from None
+
     def read_metrics(self) -> list:
         if not os.path.exists(self.metrics_path):
             return []
@@ -227,15 +241,14 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     last_eval = {}
     summary = {"seeds": seeds}
     prev_wall = 0.0  # the wall-clock of the earlier calls of a resumed run
-    if resume and os.path.exists(os.path.join(run_dir, "summary.json")):
-        with open(os.path.join(run_dir, "summary.json")) as f:
-            try:
-                prev = json.load(f)
+    if resume:
+        try:
+            prev = rd.read_summary()
+            if prev:
                 prev_wall = float(prev.get("wall_clock_total_s", prev.get("wall_clock_s", 0.0)))
                 summary["calls"] = int(prev.get("calls", 1)) + 1
-            except (json.JSONDecodeError, TypeError, ValueError):
-                log(f"[{cfg.task}/{cfg.method}] {run_dir}/summary.json is unreadable; wall_clock_total_s counts "
-                    "this call only")
+        except (RunError, TypeError, ValueError, AttributeError):
+            log(f"[{cfg.task}/{cfg.method}] {rd.summary_path} is unreadable; wall_clock_total_s counts this call only")
     try:
         u = start
         while u < total:
@@ -314,7 +327,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     })
     if "diverged" not in summary:
         export_designs(trainer, state, seeds, os.path.join(run_dir, "designs"))
-    with open(os.path.join(run_dir, "summary.json"), "w") as f:
+    with open(rd.summary_path, "w") as f:
         json.dump(summary, f, indent=2, default=_json_default)
     if "diverged" in summary:
         d = summary["diverged"]
