@@ -6,6 +6,9 @@ Run directory layout:
   metrics.jsonl      one JSON object per update and seed
   tb/                TensorBoard events
   checkpoints/       orbax checkpoints of the full (seed-stacked) TrainState
+  learner.npz        the learner file of the latest checkpoint: parameters, normalisers, rng, counters (no optimiser
+                     moments, no rollout; `sppo_jax.checkpoint.save_learner`), small enough to keep in git and
+                     to resume from where the checkpoints are gone (with fresh Adam states and reset envs)
   designs/           the evaluated design per seed (MJCF, JSON) written at the end of training
 """
 
@@ -96,6 +99,56 @@ class RunDir:
             raise RunError(f"{self.config_path} is corrupt ({e})") from None
 
     @property
+    def learner_path(self):
+        return os.path.join(self.path, "learner.npz")
+
+    def resume_source(self) -> tuple[str, int]:
+        """("checkpoint" | "learner", update) of the latest saved state: the full checkpoint, unless only the learner
+        file exists or it is further on (the checkpoints of an earlier machine are gone)."""
+        from sppo_jax import checkpoint as ckpt
+
+        step = ckpt.latest_step(self.ckpt_dir)
+        if os.path.exists(self.learner_path):
+            try:
+                lupd = int(ckpt.read_learner_meta(self.learner_path)["update"])
+            except (ckpt.CheckpointError, KeyError, TypeError, ValueError) as e:
+                if step is None:
+                    raise RunError(f"{self.learner_path} is unreadable ({e})") from None
+                return "checkpoint", step
+            if step is None or lupd > step:
+                return "learner", lupd
+        if step is None:
+            raise RunError(f"{self.path} has no checkpoint and no learner.npz to resume from")
+        return "checkpoint", step
+
+    def restore(self, trainer, target, task: str, log=None):
+        """``target`` (a seed-stacked TrainState of this run) with the latest saved state in it: the full
+        checkpoint, or the learner file with fresh optimiser states (and the rollout carry of ``target``).
+        Returns (state, source, update)."""
+        import jax
+
+        from sppo_jax import checkpoint as ckpt
+
+        source, upd = self.resume_source()
+        try:
+            if source == "checkpoint":
+                saved_task = ckpt.read_meta(self.ckpt_dir, upd).get("task")
+                if saved_task != task:
+                    raise RunError(f"the checkpoint in {self.path} is for task {saved_task!r}, not {task!r}")
+                state, _ = ckpt.restore(self.ckpt_dir, target, upd)
+                return state, source, upd
+            state, lmeta = ckpt.load_learner(self.learner_path, target)
+        except ckpt.CheckpointError as e:
+            raise RunError(str(e)) from None
+        if lmeta.get("task") != task:
+            raise RunError(f"{self.learner_path} is for task {lmeta.get('task')!r}, not {task!r}")
+        opt = jax.jit(jax.vmap(trainer.learner.init_opt_states))(state.leader, state.follower, state.critic)
+        if log:
+            log(f"[{task}] resuming from {self.learner_path} at update {upd}: parameters, normalisers and rng; "
+                "fresh optimiser states and reset envs (as the reference's resume, spec §9.4)")
+        return state.replace(opt=opt), source, upd
+
+    @property
     def summary_path(self):
         return os.path.join(self.path, "summary.json")
 
@@ -166,6 +219,8 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     checkpoint, and mark the summary ``stopped_early`` (a time-boxed GPU job or notebook; ``resume`` goes on).
     A stopped run is evaluated at its last update. ``wall_clock_total_s`` in summary.json adds the earlier calls'
     ``wall_clock_s`` (a call killed before writing its summary is not counted), ``calls`` counts them.
+    Every checkpoint also writes ``learner.npz`` (`RunDir.restore`): a resume from it alone (the checkpoints were
+    on another machine) restarts Adam and the envs, and ``learner_resumes`` lists the updates where that happened.
     """
     import jax
 
@@ -208,17 +263,9 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds))
     t0 = time.time()
     state = trainer.init_seeds(keys)
+    source = None
     if resume:
-        step = ckpt.latest_step(rd.ckpt_dir)
-        if step is None:
-            raise RunError(f"{run_dir} has no checkpoint to resume from")
-        cmeta = ckpt.read_meta(rd.ckpt_dir, step)
-        if cmeta.get("task") != cfg.task:
-            raise RunError(f"the checkpoint in {run_dir} is for task {cmeta.get('task')!r}, not {cfg.task!r}")
-        try:
-            state, _ = ckpt.restore(rd.ckpt_dir, state, step)
-        except ckpt.CheckpointError as e:
-            raise RunError(str(e)) from None
+        state, source, _ = rd.restore(trainer, state, cfg.task, log=log)
     else:
         with open(rd.config_path, "w") as f:
             json.dump(meta, f, indent=2, default=_json_default)
@@ -247,8 +294,12 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             if prev:
                 prev_wall = float(prev.get("wall_clock_total_s", prev.get("wall_clock_s", 0.0)))
                 summary["calls"] = int(prev.get("calls", 1)) + 1
+                if prev.get("learner_resumes"):
+                    summary["learner_resumes"] = [int(x) for x in prev["learner_resumes"]]
         except (RunError, TypeError, ValueError, AttributeError):
             log(f"[{cfg.task}/{cfg.method}] {rd.summary_path} is unreadable; wall_clock_total_s counts this call only")
+    if source == "learner":  # the updates after which Adam and the envs were started afresh
+        summary["learner_resumes"] = summary.get("learner_resumes", []) + [start]
     try:
         u = start
         while u < total:
@@ -307,6 +358,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
                 break
             if (checkpoint_every and (u % checkpoint_every < n_chunk or u >= total)) or out_of_time:
                 ckpt.save(rd.ckpt_dir, u, state, {**meta, "update": u})
+                ckpt.save_learner(rd.learner_path, state, {**meta, "update": u})
             if out_of_time:
                 summary["stopped_early"] = True
                 log(f"[{cfg.task}/{cfg.method}] time limit: stopped after update {u}/{total}; continue with "
@@ -342,7 +394,6 @@ def load_run(path: str):
     import jax
     import numpy as np
 
-    from sppo_jax import checkpoint as ckpt
     from sppo_jax.config import ConfigError, TrainConfig
     from sppo_jax.train import make_train
 
@@ -353,12 +404,12 @@ def load_run(path: str):
         seeds = list(meta["seeds"])
     except (KeyError, TypeError, ConfigError) as e:
         raise RunError(f"{rd.config_path} does not hold a valid run config ({e})") from None
-    cmeta = ckpt.read_meta(rd.ckpt_dir)
-    if cmeta.get("task") != cfg.task:
-        raise RunError(f"the checkpoint in {path} is for task {cmeta.get('task')!r}, not {cfg.task!r}")
     trainer = make_train(cfg)
-    target = jax.eval_shape(trainer.init_seeds, jax.vmap(jax.random.PRNGKey)(np.asarray(seeds)))
-    state, _ = ckpt.restore(rd.ckpt_dir, target)
+    keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds))
+    source, _ = rd.resume_source()
+    # a checkpoint restores into shapes alone; a learner file into a real state (for the parts it does not hold)
+    target = jax.eval_shape(trainer.init_seeds, keys) if source == "checkpoint" else trainer.init_seeds(keys)
+    state, _, _ = rd.restore(trainer, target, cfg.task)
     return trainer, jax.device_put(state), seeds, meta
 
 

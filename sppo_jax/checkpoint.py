@@ -1,12 +1,18 @@
 """Checkpoints with orbax: the whole `TrainState` (parameters, every optimiser state, the three normalisers, the
 env states and episode records of the rollout, rng, update count) plus the run's config as JSON, so a resumed
 run continues exactly (on CPU bit-identically) where it stopped.
+
+A *learner file* (`save_learner`, one ``.npz``) keeps only what the reference's own checkpoints keep and a little
+more (spec §9.4): the network parameters, the three normalisers, rng and the counters, without the optimiser
+moments and the rollout (3 crawler seeds: 17 MB instead of ~3 GB). A run resumed from it starts with fresh Adam
+states and freshly reset envs, as the reference's resume does; it is what travels between GPU sessions.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import zipfile
 
 import jax
 import numpy as np
@@ -85,3 +91,55 @@ def restore(directory: str, target, step: int | None = None):
         k = jax.tree_util.keystr(p)
         leaves.append(flat[k] if k in flat else np.zeros(x.shape, x.dtype))
     return jax.tree_util.tree_unflatten(treedef, leaves), out["meta"]
+
+
+LEARNER_FIELDS = ("leader", "follower", "critic", "obs_norm", "design_ret_norm", "control_ret_norm", "rng", "update",
+                  "transitions")
+
+
+def save_learner(path: str, state, meta: dict) -> None:
+    """Write the `LEARNER_FIELDS` of ``state`` (a TrainState, seed-stacked or not) and ``meta`` (JSON) to ``path``
+    (.npz), atomically: a killed writer leaves the previous file."""
+    part = _flat({k: getattr(state, k) for k in LEARNER_FIELDS})
+    tmp = path + ".tmp.npz"
+    np.savez(tmp, **{f"a{i}": v for i, v in enumerate(part.values())},
+             __keys__=np.asarray(json.dumps(list(part))), __meta__=np.asarray(json.dumps(meta)))
+    os.replace(tmp, path)
+
+
+def read_learner_meta(path: str) -> dict:
+    try:
+        with np.load(path) as z:
+            return json.loads(str(z["__meta__"]))
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as e:
+        raise CheckpointError(f"{path} is not a learner file ({type(e).__name__}: {e})") from None
+
+
+def load_learner(path: str, target):
+    """Put the learner file's arrays into ``target`` (a TrainState of the same run, e.g. from ``trainer.init_seeds``;
+    its optimiser states and rollout carry are kept as they are). Returns (state, meta)."""
+    try:
+        with np.load(path) as z:
+            keys = json.loads(str(z["__keys__"]))
+            saved = {k: z[f"a{i}"] for i, k in enumerate(keys)}
+            meta = json.loads(str(z["__meta__"]))
+    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as e:
+        raise CheckpointError(f"{path} is not a learner file ({type(e).__name__}: {e})") from None
+    part = {k: getattr(target, k) for k in LEARNER_FIELDS}
+    paths, treedef = jax.tree_util.tree_flatten_with_path(part)
+    extra = set(saved) - {jax.tree_util.keystr(p) for p, _ in paths}
+    if extra:
+        raise CheckpointError(f"{path} does not match this run: it has {sorted(extra)[0]}, which the run has not")
+    leaves = []
+    for p, x in paths:
+        k = jax.tree_util.keystr(p)
+        if np.size(x) == 0:
+            leaves.append(x)
+            continue
+        if k not in saved:
+            raise CheckpointError(f"{path} does not match this run: it has no {k}")
+        if saved[k].shape != tuple(x.shape) or saved[k].dtype != x.dtype:
+            raise CheckpointError(f"{path} does not match this run: {k} is {saved[k].dtype}{list(saved[k].shape)}, "
+                                  f"the run needs {x.dtype}{list(x.shape)}")
+        leaves.append(saved[k])
+    return target.replace(**jax.tree_util.tree_unflatten(treedef, leaves)), meta

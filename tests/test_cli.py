@@ -122,6 +122,44 @@ def test_resume_continues_bit_identically(smoke_run, tmp_path):
     assert sppo["wall_clock_s"] == pytest.approx(resumed["wall_clock_total_s"])
 
 
+def test_resume_from_the_learner_file_alone(capsys, smoke_run, tmp_path):
+    """A run folder whose checkpoints stayed on another machine (a GPU session): `eval` and `--resume` start from
+    learner.npz, with the checkpoint's parameters, normalisers and rng, and fresh optimiser states."""
+    import jax
+
+    from experiments.run import RunDir, load_run
+    from sppo_jax import checkpoint as ckpt
+
+    out, _ = smoke_run
+    moved = tmp_path / "moved"
+    shutil.copytree(out, moved)
+    shutil.rmtree(moved / "checkpoints")
+    assert ckpt.read_learner_meta(str(moved / "learner.npz"))["update"] == 4
+    trainer, from_learner, seeds, _ = load_run(str(moved))
+    _, from_ckpt, _, _ = load_run(out)
+    assert RunDir(str(moved)).resume_source() == ("learner", 4) and RunDir(out).resume_source() == ("checkpoint", 4)
+    for f in ckpt.LEARNER_FIELDS:
+        for a, b in zip(jax.tree.leaves(getattr(from_learner, f)), jax.tree.leaves(getattr(from_ckpt, f))):
+            np.testing.assert_array_equal(a, b)
+    fresh = jax.vmap(trainer.learner.init_opt_states)(from_ckpt.leader, from_ckpt.follower, from_ckpt.critic)
+    for a, b in zip(jax.tree.leaves(from_learner.opt), jax.tree.leaves(fresh)):
+        np.testing.assert_array_equal(a, b)
+    assert any(np.any(np.asarray(x) != 0) for x in jax.tree.leaves(from_ckpt.opt)), "the checkpoint has moments"
+
+    assert main(["train", "--resume", str(moved), "--set", "num_updates=6", "--checkpoint-every", "2"]) == 0
+    summary = json.load(open(moved / "summary.json"))
+    assert summary["updates"] == 6 and summary["learner_resumes"] == [4] and summary["calls"] == 2
+    assert [json.loads(x)["update"] for x in open(moved / "metrics.jsonl")] == [1, 2, 3, 4, 5, 6]
+    assert ckpt.read_learner_meta(str(moved / "learner.npz"))["update"] == 6
+    assert RunDir(str(moved)).resume_source() == ("checkpoint", 6)  # a full checkpoint again, on this machine
+
+    # a corrupt learner file where no checkpoint is: a one-line error
+    shutil.rmtree(moved / "checkpoints")
+    (moved / "learner.npz").write_bytes(b"garbage")
+    code, err = _err(capsys, ["train", "--resume", str(moved), "--set", "num_updates=8"])
+    assert code == 2 and "learner.npz is unreadable" in err and "is not a learner file" in err, err
+
+
 def _err(capsys, argv):
     code = main(argv)
     err = capsys.readouterr().err.strip()

@@ -9,7 +9,9 @@
 #                                          # cold compile times of `start` merged in: the numbers
 #   bash experiments/gpu/jobs.sh runs M    # only the two crawler runs of `start`: M/2 min each, one after the other
 #                                          # (+ ~1.5 min each for init, final eval and export)
-#   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes
+#   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes; a run that is not in RUNS
+#                                          # (a new machine) starts from FROM/crawler-<method>/learner.npz (or its
+#                                          # .part* files, as `pack` brings them back), with fresh Adam and envs
 #   bash experiments/gpu/jobs.sh flags     # sppo's train part once per XLA setting of FLAGSETS (';'-separated XLA_FLAGS
 #                                          # additions; "precision=highest" = full-f32 matmuls instead of TF32),
 #                                          # FLAG_TIMEOUT s each: flags_N.json|md|log in $OUT/flags.tgz
@@ -23,18 +25,20 @@
 # other, half the minutes each; PARALLEL=1 trains them side by side (fine on a 141 GB H200, session 2).
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
-# PRESET (fast), SEEDS (0-2), BENCH_ARGS (""), TRAIN_ARGS ("", more options of a new run, e.g.
+# Before carrying .whl, `python3 experiments/gpu/slim_wheels.py .whl` (37 -> 15 MiB) leaves room for learner files.
+# METHODS ("sppo bodygen": which runs `runs`/`resume` train), FROM (""), PRESET (fast), SEEDS (0-2), BENCH_ARGS (""), TRAIN_ARGS ("", more options of a new run, e.g.
 # "--set updates_per_chunk=5" for a finer --time-limit), WARM (the compile-only bench processes, one comma-separated part list
 # each, optionally /methods of the train part), WARM_TIMEOUT / BENCH_TIMEOUT (seconds) and RUNS (/tmp/sppo-runs)
 # override the defaults, e.g. for a CPU dry run of this script:
 #   PRESET=smoke SEEDS=0 BENCH_ARGS=--quick WARM="physics" OUT=/tmp/o JAX_COMPILATION_CACHE_DIR=/tmp/c \
 #   bash experiments/gpu/jobs.sh start 0.5
 # Every process gets a hard `timeout` two minutes past its budget (init + export), and the run folders are packed into $OUT
-# (metrics, config, summary, designs; no checkpoints) even when the command itself is stopped.
+# (metrics, config, summary, designs; no checkpoints; learner.npz in parts) even when the command itself is stopped.
 set -u
 : "${OUT:?set OUT}" "${JAX_COMPILATION_CACHE_DIR:?set JAX_COMPILATION_CACHE_DIR}"
 export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
 PRESET=${PRESET:-fast}; SEEDS=${SEEDS:-0-2}; BENCH_ARGS=${BENCH_ARGS:-}; TRAIN_ARGS=${TRAIN_ARGS:-}
+METHODS=${METHODS:-sppo bodygen}
 RUNS=${RUNS:-/tmp/sppo-runs}
 py() { python3 -m experiments.cli "$@"; }
 train() {  # method minutes [--resume]
@@ -45,21 +49,36 @@ train() {  # method minutes [--resume]
   timeout "$(python3 -c "print(int(float('$2') * 60 + 120))")" python3 -m experiments.cli train "${where[@]}" \
     --checkpoint-every 20 --time-limit "$2"
 }
-runs() {  # minutes [--resume]: one method after the other, half the minutes each (PARALLEL=1: side by side)
+runs() {  # minutes [--resume]: the METHODS one after the other, the minutes split evenly (PARALLEL=1: side by side)
+  local -a meths; read -r -a meths <<< "$METHODS"
+  if [ "${2:-}" = "--resume" ]; then
+    for meth in "${meths[@]}"; do  # a run whose checkpoints were on another machine: start from its learner.npz
+      if [ ! -d "$RUNS/crawler-$meth" ] && [ -n "${FROM:-}" ] && [ -d "$FROM/crawler-$meth" ]; then
+        mkdir -p "$RUNS" && cp -r "$FROM/crawler-$meth" "$RUNS/"
+        if compgen -G "$RUNS/crawler-$meth/learner.npz.part*" > /dev/null; then
+          cat "$RUNS/crawler-$meth"/learner.npz.part* > "$RUNS/crawler-$meth/learner.npz"
+          rm -f "$RUNS/crawler-$meth"/learner.npz.part*
+        fi
+      fi
+    done
+  fi
   if [ "${PARALLEL:-0}" = 1 ]; then
-    train sppo "$@" > "$OUT/run_sppo.log" 2>&1 &
-    train bodygen "$@" > "$OUT/run_bodygen.log" 2>&1 &
+    for meth in "${meths[@]}"; do train "$meth" "$@" > "$OUT/run_$meth.log" 2>&1 & done
     return
   fi
-  local half rest=("${@:2}")
-  half=$(python3 -c "print(float('$1') / 2)")
-  ( train sppo "$half" "${rest[@]}" > "$OUT/run_sppo.log" 2>&1
-    train bodygen "$half" "${rest[@]}" > "$OUT/run_bodygen.log" 2>&1 ) &
+  local share rest=("${@:2}")
+  share=$(python3 -c "print(float('$1') / ${#meths[@]})")
+  ( for meth in "${meths[@]}"; do train "$meth" "$share" "${rest[@]}" > "$OUT/run_$meth.log" 2>&1; done ) &
 }
-pack() {
+pack() {  # each run folder without checkpoints and TensorBoard, and its learner.npz in parts of 15 MiB (a file comes
+  # back only up to 16 MiB): `cat crawler-M.learner.npz.part* > learner.npz` joins them
   for meth in sppo bodygen; do
     if [ -d "$RUNS/crawler-$meth" ]; then
-      tar czf "$OUT/crawler-$meth.tgz" -C "$RUNS" --exclude checkpoints --exclude tb "crawler-$meth"
+      tar czf "$OUT/crawler-$meth.tgz" -C "$RUNS" --exclude checkpoints --exclude tb --exclude 'learner.npz*' \
+        "crawler-$meth"
+      if [ -f "$RUNS/crawler-$meth/learner.npz" ]; then
+        split -b 15M -d "$RUNS/crawler-$meth/learner.npz" "$OUT/crawler-$meth.learner.npz.part"
+      fi
     fi
   done
   tail -n 3 "$OUT"/*.log
