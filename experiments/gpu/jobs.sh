@@ -26,9 +26,10 @@
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
 # Before carrying .whl, `python3 experiments/gpu/slim_wheels.py .whl` (37 -> 15 MiB) leaves room for learner files.
-# METHODS ("sppo bodygen": which runs `runs`/`resume` train), FROM (""), PRESET (fast), SEEDS (0-2), BENCH_ARGS (""), TRAIN_ARGS ("", more options of a new run, e.g.
-# "--set updates_per_chunk=5" for a finer --time-limit), WARM (the compile-only bench processes, one comma-separated part list
-# each, optionally /methods of the train part), WARM_TIMEOUT / BENCH_TIMEOUT (seconds) and RUNS (/tmp/sppo-runs)
+# METHODS ("sppo bodygen": the runs that `runs`/`resume` train), FROM (""), PRESET (fast), SEEDS (0-2),
+# BENCH_ARGS (""), TRAIN_ARGS ("", more options of a new run, e.g. "--set updates_per_chunk=5" for a finer
+# --time-limit), WARM (the compile-only bench processes, one comma-separated part list each, optionally /methods of
+# the train part), WARM_TIMEOUT / BENCH_TIMEOUT (seconds) and RUNS (/tmp/sppo-runs)
 # override the defaults, e.g. for a CPU dry run of this script:
 #   PRESET=smoke SEEDS=0 BENCH_ARGS=--quick WARM="physics" OUT=/tmp/o JAX_COMPILATION_CACHE_DIR=/tmp/c \
 #   bash experiments/gpu/jobs.sh start 0.5
@@ -55,9 +56,9 @@ runs() {  # minutes [--resume]: the METHODS one after the other, the minutes spl
     for meth in "${meths[@]}"; do  # a run whose checkpoints were on another machine: start from its learner.npz
       if [ ! -d "$RUNS/crawler-$meth" ] && [ -n "${FROM:-}" ] && [ -d "$FROM/crawler-$meth" ]; then
         mkdir -p "$RUNS" && cp -r "$FROM/crawler-$meth" "$RUNS/"
-        if compgen -G "$RUNS/crawler-$meth/learner.npz.part*" > /dev/null; then
-          cat "$RUNS/crawler-$meth"/learner.npz.part* > "$RUNS/crawler-$meth/learner.npz"
-          rm -f "$RUNS/crawler-$meth"/learner.npz.part*
+        if compgen -G "$RUNS/crawler-$meth/*learner.npz.part*" > /dev/null; then
+          cat "$RUNS/crawler-$meth"/*learner.npz.part* > "$RUNS/crawler-$meth/learner.npz"
+          rm -f "$RUNS/crawler-$meth"/*learner.npz.part*
         fi
       fi
     done
