@@ -91,13 +91,15 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
             if wall is not None:
                 walls.append(wall)
         f = np.asarray(finals, float)
+        # updates after which a run went on from its learner file alone (fresh Adam, reset envs; `RunDir.restore`)
+        resumes = sorted({int(u) for r in rs for u in r["summary"].get("learner_resumes", [])})
         results.setdefault(task, {})[method] = {
             "final_return": [float(x) for x in f], "mean": float(np.mean(f)) if f.size else None,
             "std": float(np.std(f)) if f.size else None, "seeds": int(f.size),
             "transitions": int(max(transitions)) if transitions else 0,
             "wall_clock_s": float(max(walls)) if walls else None,
             "transitions_to_threshold": to_thr, "threshold": THRESHOLDS.get(task),
-            "runs": [r["path"] for r in rs],
+            "runs": [r["path"] for r in rs], "learner_resumes": resumes,
         }
 
     # learning curves, one PNG per task
@@ -123,6 +125,8 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
                 ax.plot(xs, m, style, color=color, label=f"{method} {what} ({len(curves)} seeds)")
                 ax.fill_between(xs, m - sd, m + sd, color=color, alpha=0.2 if what == "eval" else 0.08)
                 top = max(top, float(np.nanmax(m + sd)))
+            for upd in results[task][method]["learner_resumes"]:  # where Adam and the envs started afresh
+                ax.axvline(upd * rs[0]["meta"].get("transitions_per_update", 0), ls=":", lw=0.8, color=color)
         paper = PAPER.get(task, {})
         off_scale = []
         for method, (mu, _) in paper.items():
@@ -191,6 +195,10 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
             rows.append(f"| {m} | {fmt(r['mean'], r['std'])} | {r['seeds']} | "
                         + ", ".join(f"{x:.1f}" for x in r["final_return"])
                         + f" | {r['transitions']:,} | {wall} | {hits} | {fmt(*pm) if pm else '-'} |")
+        for m, r in sorted(res.items()):
+            if r["learner_resumes"]:
+                rows += ["", f"{m}: resumed from its learner file (fresh Adam states, reset envs; dotted lines in the "
+                         f"curve) after update {', '.join(str(u) for u in r['learner_resumes'])}."]
         rows += ["", f"![{task}_curve.png]({task}_curve.png)", ""]
         for m, r in sorted(res.items()):
             if r.get("designs"):

@@ -152,6 +152,9 @@ def test_resume_from_the_learner_file_alone(capsys, smoke_run, tmp_path):
     assert [json.loads(x)["update"] for x in open(moved / "metrics.jsonl")] == [1, 2, 3, 4, 5, 6]
     assert ckpt.read_learner_meta(str(moved / "learner.npz"))["update"] == 6
     assert RunDir(str(moved)).resume_source() == ("checkpoint", 6)  # a full checkpoint again, on this machine
+    assert main(["report", str(moved), "--out", str(tmp_path / "rep")]) == 0  # the report says where
+    assert json.load(open(tmp_path / "rep" / "crawler.json"))["methods"]["sppo"]["learner_resumes"] == [4]
+    assert "after update 4" in (tmp_path / "rep" / "crawler.md").read_text()
 
     # a corrupt learner file where no checkpoint is: a one-line error
     shutil.rmtree(moved / "checkpoints")
