@@ -5,35 +5,21 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
-from flax import struct
 
 from sppo_jax import checkpoint as ckpt
 from sppo_jax.advantages import RunningNorm
-
-
-@struct.dataclass
-class _State:  # the TrainState fields a learner file touches, plus two it must leave alone
-    leader: dict
-    follower: dict
-    critic: dict
-    opt: dict
-    obs_norm: RunningNorm
-    design_ret_norm: RunningNorm
-    control_ret_norm: RunningNorm
-    carry: jax.Array
-    rng: jax.Array
-    update: jax.Array
-    transitions: jax.Array
+from sppo_jax.train import TrainState
 
 
 def _state(seed, width=4):
+    """A tiny TrainState (toy networks; the rollout carry an array: the learner file must leave it alone)."""
     k = jax.random.split(jax.random.PRNGKey(seed), 4)
     norm = RunningNorm(count=jnp.asarray(3.0 + seed), mean=jnp.full((5,), 0.1 * seed), var=jnp.ones((5,)))
-    return _State(leader={"w": jax.random.normal(k[0], (3, width)), "empty": jnp.zeros((0,))},
-                  follower={"w": jax.random.normal(k[1], (width,))}, critic={"v": jax.random.normal(k[2], (2, 2))},
-                  opt={"mu": jnp.full((7,), float(seed))}, obs_norm=norm, design_ret_norm=norm,
-                  control_ret_norm=norm, carry=jnp.full((6,), float(seed)), rng=k[3],
-                  update=jnp.asarray(10 * seed, jnp.int32), transitions=jnp.asarray(512.0 * seed))
+    return TrainState(leader={"w": jax.random.normal(k[0], (3, width)), "empty": jnp.zeros((0,))},
+                      follower={"w": jax.random.normal(k[1], (width,))}, critic={"v": jax.random.normal(k[2], (2, 2))},
+                      opt={"mu": jnp.full((7,), float(seed))}, obs_norm=norm, design_ret_norm=norm,
+                      control_ret_norm=norm, carry=jnp.full((6,), float(seed)), rng=k[3],
+                      update=jnp.asarray(10 * seed, jnp.int32), transitions=jnp.asarray(512.0 * seed))
 
 
 def test_round_trip_restores_the_learner_and_keeps_the_rest(tmp_path):
