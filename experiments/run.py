@@ -279,7 +279,6 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
 
     start = int(np.asarray(state.update)[0])
     total = cfg.num_updates
-    chunk = cfg.updates_per_chunk
     writer = _tb_writer(os.path.join(run_dir, "tb"))
     mfile = open(rd.metrics_path, "a")
     jit_s = None
