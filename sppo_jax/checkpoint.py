@@ -107,24 +107,26 @@ def save_learner(path: str, state, meta: dict) -> None:
     os.replace(tmp, path)
 
 
-def read_learner_meta(path: str) -> dict:
+def _read_learner(path: str, arrays: bool = True):
+    """(saved arrays by tree path or None, meta) of a learner file; a one-line CheckpointError if it is not one."""
     try:
-        with np.load(path) as z:
-            return json.loads(str(z["__meta__"]))
+        with np.load(path) as z:  # lazy: only the members asked for are read
+            meta = json.loads(str(z["__meta__"]))
+            if not arrays:
+                return None, meta
+            return {k: z[f"a{i}"] for i, k in enumerate(json.loads(str(z["__keys__"])))}, meta
     except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as e:
         raise CheckpointError(f"{path} is not a learner file ({type(e).__name__}: {e})") from None
+
+
+def read_learner_meta(path: str) -> dict:
+    return _read_learner(path, arrays=False)[1]
 
 
 def load_learner(path: str, target):
     """Put the learner file's arrays into ``target`` (a TrainState of the same run, e.g. from ``trainer.init_seeds``;
     its optimiser states and rollout carry are kept as they are). Returns (state, meta)."""
-    try:
-        with np.load(path) as z:
-            keys = json.loads(str(z["__keys__"]))
-            saved = {k: z[f"a{i}"] for i, k in enumerate(keys)}
-            meta = json.loads(str(z["__meta__"]))
-    except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile) as e:
-        raise CheckpointError(f"{path} is not a learner file ({type(e).__name__}: {e})") from None
+    saved, meta = _read_learner(path)
     part = {k: getattr(target, k) for k in LEARNER_FIELDS}
     paths, treedef = jax.tree_util.tree_flatten_with_path(part)
     extra = set(saved) - {jax.tree_util.keystr(p) for p, _ in paths}
