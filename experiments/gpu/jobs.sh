@@ -10,7 +10,7 @@
 #   bash experiments/gpu/jobs.sh runs M    # only the two crawler runs of `start`: M/2 min each, one after the other
 #                                          # (+ ~1.5 min each for init, final eval and export)
 #   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes; a run that is not in RUNS
-#                                          # (a new machine) starts from FROM/crawler-<method>/learner.npz (or its
+#                                          # (a new machine) starts from FROM/<task>-<method>/learner.npz (or its
 #                                          # .part* files, as `pack` brings them back), with fresh Adam and envs
 #   bash experiments/gpu/jobs.sh flags     # sppo's train part once per XLA setting of FLAGSETS (';'-separated XLA_FLAGS
 #                                          # additions; "precision=highest" = full-f32 matmuls instead of TF32),
@@ -26,7 +26,8 @@
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
 # Before carrying .whl, `python3 experiments/gpu/slim_wheels.py .whl` (37 -> 15 MiB) leaves room for learner files.
-# METHODS ("sppo bodygen": the runs that `runs`/`resume` train), FROM (""), PRESET (fast), SEEDS (0-2),
+# TASK (crawler; the runs' task, e.g. stepper (Stepper-Regular): run folders <task>-<method>), METHODS ("sppo bodygen":
+# the runs that `runs`/`resume` train), FROM (""), PRESET (fast), SEEDS (0-2),
 # BENCH_ARGS (""), TRAIN_ARGS ("", more options of a new run, e.g. "--set updates_per_chunk=5" for a finer
 # --time-limit), WARM (the compile-only bench processes, one comma-separated part list each, optionally /methods of
 # the train part), WARM_TIMEOUT / BENCH_TIMEOUT (seconds) and RUNS (/tmp/sppo-runs)
@@ -39,14 +40,14 @@ set -u
 : "${OUT:?set OUT}" "${JAX_COMPILATION_CACHE_DIR:?set JAX_COMPILATION_CACHE_DIR}"
 export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
 PRESET=${PRESET:-fast}; SEEDS=${SEEDS:-0-2}; BENCH_ARGS=${BENCH_ARGS:-}; TRAIN_ARGS=${TRAIN_ARGS:-}
-METHODS=${METHODS:-sppo bodygen}
+METHODS=${METHODS:-sppo bodygen}; TASK=${TASK:-crawler}
 RUNS=${RUNS:-/tmp/sppo-runs}
 py() { python3 -m experiments.cli "$@"; }
 train() {  # method minutes [--resume]
   local where
-  if [ "${3:-}" = "--resume" ]; then where=(--resume "$RUNS/crawler-$1"); else
+  if [ "${3:-}" = "--resume" ]; then where=(--resume "$RUNS/$TASK-$1"); else
     # shellcheck disable=SC2206
-    where=(crawler --method "$1" --preset "$PRESET" --seeds "$SEEDS" --out "$RUNS/crawler-$1" --force $TRAIN_ARGS); fi
+    where=("$TASK" --method "$1" --preset "$PRESET" --seeds "$SEEDS" --out "$RUNS/$TASK-$1" --force $TRAIN_ARGS); fi
   timeout "$(python3 -c "print(int(float('$2') * 60 + 120))")" python3 -m experiments.cli train "${where[@]}" \
     --checkpoint-every 20 --time-limit "$2"
 }
@@ -54,11 +55,11 @@ runs() {  # minutes [--resume]: the METHODS one after the other, the minutes spl
   local -a meths; read -r -a meths <<< "$METHODS"
   if [ "${2:-}" = "--resume" ]; then
     for meth in "${meths[@]}"; do  # a run whose checkpoints were on another machine: start from its learner.npz
-      if [ ! -d "$RUNS/crawler-$meth" ] && [ -n "${FROM:-}" ] && [ -d "$FROM/crawler-$meth" ]; then
-        mkdir -p "$RUNS" && cp -r "$FROM/crawler-$meth" "$RUNS/"
-        if compgen -G "$RUNS/crawler-$meth/*learner.npz.part*" > /dev/null; then
-          cat "$RUNS/crawler-$meth"/*learner.npz.part* > "$RUNS/crawler-$meth/learner.npz"
-          rm -f "$RUNS/crawler-$meth"/*learner.npz.part*
+      if [ ! -d "$RUNS/$TASK-$meth" ] && [ -n "${FROM:-}" ] && [ -d "$FROM/$TASK-$meth" ]; then
+        mkdir -p "$RUNS" && cp -r "$FROM/$TASK-$meth" "$RUNS/"
+        if compgen -G "$RUNS/$TASK-$meth/*learner.npz.part*" > /dev/null; then
+          cat "$RUNS/$TASK-$meth"/*learner.npz.part* > "$RUNS/$TASK-$meth/learner.npz"
+          rm -f "$RUNS/$TASK-$meth"/*learner.npz.part*
         fi
       fi
     done
@@ -72,13 +73,13 @@ runs() {  # minutes [--resume]: the METHODS one after the other, the minutes spl
   ( for meth in "${meths[@]}"; do train "$meth" "$share" "${rest[@]}" > "$OUT/run_$meth.log" 2>&1; done ) &
 }
 pack() {  # each run folder without checkpoints and TensorBoard, and its learner.npz in parts of 15 MiB (a file comes
-  # back only up to 16 MiB): `cat crawler-M.learner.npz.part* > learner.npz` joins them
+  # back only up to 16 MiB): `cat <task>-M.learner.npz.part* > learner.npz` joins them
   for meth in sppo bodygen; do
-    if [ -d "$RUNS/crawler-$meth" ]; then
-      tar czf "$OUT/crawler-$meth.tgz" -C "$RUNS" --exclude checkpoints --exclude tb --exclude 'learner.npz*' \
-        "crawler-$meth"
-      if [ -f "$RUNS/crawler-$meth/learner.npz" ]; then
-        split -b 15M -d "$RUNS/crawler-$meth/learner.npz" "$OUT/crawler-$meth.learner.npz.part"
+    if [ -d "$RUNS/$TASK-$meth" ]; then
+      tar czf "$OUT/$TASK-$meth.tgz" -C "$RUNS" --exclude checkpoints --exclude tb --exclude 'learner.npz*' \
+        "$TASK-$meth"
+      if [ -f "$RUNS/$TASK-$meth/learner.npz" ]; then
+        split -b 15M -d "$RUNS/$TASK-$meth/learner.npz" "$OUT/$TASK-$meth.learner.npz.part"
       fi
     fi
   done
@@ -116,7 +117,7 @@ case "${1:-}" in
     compiled=(/tmp/warm/*.json)  # from `start` on this machine, if it is still the same one
     [ -e "${compiled[0]}" ] && compiled=(--compile-times "${compiled[@]}") || compiled=()
     SPPO_TRACE_DIR=/tmp/trace timeout "${BENCH_TIMEOUT:-3000}" python3 -m experiments.cli bench $BENCH_ARGS \
-      --task crawler "${compiled[@]}" \
+      --task "$TASK" "${compiled[@]}" \
       --out "$OUT/bench.json" 2>&1 | tee "$OUT/bench.log"
     ;;
   runs)  # the two crawler runs alone, M min (after `warm`/`bench` on the same machine)
