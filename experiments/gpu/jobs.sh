@@ -26,16 +26,18 @@
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
 # Before carrying .whl, `python3 experiments/gpu/slim_wheels.py .whl` (37 -> 15 MiB) leaves room for learner files.
-# TASK (crawler; the runs' task, e.g. stepper (Stepper-Regular): run folders <task>-<method>), METHODS ("sppo bodygen":
-# the runs that `runs`/`resume` train), FROM (""), PRESET (fast), SEEDS (0-2),
+# TASK (crawler; the runs' task, e.g. stepper = Stepper-Regular; run folders <task>-<method>), METHODS
+# ("sppo bodygen": the runs that `runs`/`resume` train), FROM (""), PRESET (fast), SEEDS (0-2),
 # BENCH_ARGS (""), TRAIN_ARGS ("", more options of a new run, e.g. "--set updates_per_chunk=5" for a finer
 # --time-limit), WARM (the compile-only bench processes, one comma-separated part list each, optionally /methods of
-# the train part), WARM_TIMEOUT / BENCH_TIMEOUT (seconds) and RUNS (/tmp/sppo-runs)
+# the train part), WARM_TIMEOUT / BENCH_TIMEOUT (seconds), SLACK (120: seconds a training process may run past its
+# minutes, for init, compile, evaluation and export) and RUNS (/tmp/sppo-runs)
 # override the defaults, e.g. for a CPU dry run of this script:
 #   PRESET=smoke SEEDS=0 BENCH_ARGS=--quick WARM="physics" OUT=/tmp/o JAX_COMPILATION_CACHE_DIR=/tmp/c \
 #   bash experiments/gpu/jobs.sh start 0.5
-# Every process gets a hard `timeout` two minutes past its budget (init + export), and the run folders are packed into $OUT
-# (metrics, config, summary, designs; no checkpoints; learner.npz in parts) even when the command itself is stopped.
+# Every process gets a hard `timeout` SLACK seconds past its budget (init + export), and the run folders are packed
+# into $OUT (metrics, config, summary, designs; no checkpoints; learner.npz in parts) even when the command itself
+# is stopped. `start`, `runs` and `resume` exit non-zero (after packing) when a training run failed.
 set -u
 : "${OUT:?set OUT}" "${JAX_COMPILATION_CACHE_DIR:?set JAX_COMPILATION_CACHE_DIR}"
 export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
@@ -48,7 +50,7 @@ train() {  # method minutes [--resume]
   if [ "${3:-}" = "--resume" ]; then where=(--resume "$RUNS/$TASK-$1"); else
     # shellcheck disable=SC2206
     where=("$TASK" --method "$1" --preset "$PRESET" --seeds "$SEEDS" --out "$RUNS/$TASK-$1" --force $TRAIN_ARGS); fi
-  timeout "$(python3 -c "print(int(float('$2') * 60 + 120))")" python3 -m experiments.cli train "${where[@]}" \
+  timeout "$(python3 -c "print(int(float('$2') * 60 + ${SLACK:-120}))")" python3 -m experiments.cli train "${where[@]}" \
     --checkpoint-every 20 --time-limit "$2"
 }
 runs() {  # minutes [--resume]: the METHODS one after the other, the minutes split evenly (PARALLEL=1: side by side)
@@ -64,13 +66,23 @@ runs() {  # minutes [--resume]: the METHODS one after the other, the minutes spl
       fi
     done
   fi
+  RUN_PIDS=()
   if [ "${PARALLEL:-0}" = 1 ]; then
-    for meth in "${meths[@]}"; do train "$meth" "$@" > "$OUT/run_$meth.log" 2>&1 & done
+    for meth in "${meths[@]}"; do train "$meth" "$@" > "$OUT/run_$meth.log" 2>&1 & RUN_PIDS+=($!); done
     return
   fi
   local share rest=("${@:2}")
   share=$(python3 -c "print(float('$1') / ${#meths[@]})")
-  ( for meth in "${meths[@]}"; do train "$meth" "$share" "${rest[@]}" > "$OUT/run_$meth.log" 2>&1; done ) &
+  ( rc=0  # a failed run does not stop the next one; the status says that one failed
+    for meth in "${meths[@]}"; do train "$meth" "$share" "${rest[@]}" > "$OUT/run_$meth.log" 2>&1 || rc=1; done
+    exit $rc ) &
+  RUN_PIDS=($!)
+}
+wait_runs() {  # wait for the runs that `runs` started; non-zero when any of them failed (its log is in $OUT)
+  local rc=0 pid
+  for pid in "${RUN_PIDS[@]}"; do wait "$pid" || rc=1; done
+  [ $rc = 0 ] || echo "jobs.sh: a training run failed: see $OUT/run_*.log" >&2
+  return $rc
 }
 pack() {  # each run folder without checkpoints and TensorBoard, and its learner.npz in parts of 15 MiB (a file comes
   # back only up to 16 MiB): `cat <task>-M.learner.npz.part* > learner.npz` joins them
@@ -102,11 +114,13 @@ case "${1:-}" in
     minutes=${2:?minutes}
     warm &
     runs "$minutes"
+    wait_runs; rc=$?
     wait
     tar czf "$OUT/warm.tgz" -C /tmp warm  # compile times and logs (at most 8 files come back from $OUT)
     tail -n 2 /tmp/warm/*.log
     pack
     du -sh "$JAX_COMPILATION_CACHE_DIR"
+    exit $rc
     ;;
   warm)  # the compile-only processes alone (then `bench`, when no runs share the call)
     warm
@@ -120,10 +134,11 @@ case "${1:-}" in
       --task "$TASK" "${compiled[@]}" \
       --out "$OUT/bench.json" 2>&1 | tee "$OUT/bench.log"
     ;;
-  runs)  # the two crawler runs alone, M min (after `warm`/`bench` on the same machine)
+  runs)  # the runs alone, M min (after `warm`/`bench` on the same machine)
     runs "${2:?minutes}"
-    wait
+    wait_runs; rc=$?
     pack
+    exit $rc
     ;;
   flags)  # the sppo train part once per XLA setting, one process each (flags are read when jax starts)
     IFS=';' read -r -a sets <<< "${FLAGSETS:-;--xla_gpu_enable_triton_gemm=false;--xla_gpu_enable_command_buffer=;precision=highest}"
@@ -140,8 +155,9 @@ case "${1:-}" in
     ;;
   resume)
     runs "${2:?minutes}" --resume
-    wait
+    wait_runs; rc=$?
     pack
+    exit $rc
     ;;
   *) echo "usage: $0 start MINUTES | warm | bench | runs MINUTES | resume MINUTES | flags" >&2; exit 2 ;;
 esac
