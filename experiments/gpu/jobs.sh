@@ -7,9 +7,9 @@
 #   bash experiments/gpu/jobs.sh warm      # only the compile-only benches of `start` (WARM_TIMEOUT s at most each)
 #   bash experiments/gpu/jobs.sh bench     # `sppo bench` alone on the card, programs from the compile cache and the
 #                                          # cold compile times of `start` merged in: the numbers
-#   bash experiments/gpu/jobs.sh runs M    # only the two crawler runs of `start`: M/2 min each, one after the other
-#                                          # (+ ~1.5 min each for init, final eval and export)
-#   bash experiments/gpu/jobs.sh resume M  # continue both crawler runs for M more minutes; a run that is not in RUNS
+#   bash experiments/gpu/jobs.sh runs M    # only the runs of `start` (TASK's, one per METHODS): M/2 min each for two,
+#                                          # one after the other (+ ~1.5 min each for init, final eval and export)
+#   bash experiments/gpu/jobs.sh resume M  # continue those runs for M more minutes; a run that is not in RUNS
 #                                          # (a new machine) starts from FROM/<task>-<method>/learner.npz (or its
 #                                          # .part* files, as `pack` brings them back), with fresh Adam and envs
 #   bash experiments/gpu/jobs.sh flags     # sppo's train part once per XLA setting of FLAGSETS (';'-separated XLA_FLAGS
