@@ -22,7 +22,8 @@ def _jobs(tmp_path, name, *argv, expect_failure=False, **env):
     out.mkdir()
     environ = {**os.environ, "PATH": os.path.dirname(sys.executable) + os.pathsep + os.environ["PATH"],
                "OUT": str(out), "PRESET": "smoke", "SEEDS": "0", "METHODS": "sppo", "SLACK": "900",
-               "TRAIN_ARGS": "--set num_updates=4 --set eval_interval=2", **env}
+               "TRAIN_ARGS": "--set num_updates=4 --set eval_interval=2",
+               "JAX_COMPILATION_CACHE_DIR": os.environ.get("JAX_COMPILATION_CACHE_DIR", str(tmp_path / "jax")), **env}
     p = subprocess.run(["bash", "experiments/gpu/jobs.sh", *argv], cwd=ROOT, env=environ, capture_output=True,
                        text=True, timeout=1800)
     log = (out / "run_sppo.log").read_text() if (out / "run_sppo.log").exists() else ""
