@@ -45,7 +45,7 @@ def test_a_packed_run_continues_on_a_fresh_machine_from_the_returned_files(tmp_p
         names = tar.getnames()
         assert "crawler-sppo/metrics.jsonl" in names and "crawler-sppo/summary.json" in names
         assert not [n for n in names if "checkpoints" in n or "learner.npz" in n or "/tb" in n], names
-        committed = tmp_path / "committed"  # what a session commits: the folder, and its learner parts beside
+        committed = tmp_path / "committed"  # what a session keeps: the folder, and its learner parts beside
         tar.extractall(committed, **({"filter": "data"} if hasattr(tarfile, "data_filter") else {}))
     shutil.copy(out / "crawler-sppo.learner.npz.part00", committed / "crawler-sppo")
     (stopped,) = set(_updates(committed / "crawler-sppo"))
