@@ -45,9 +45,15 @@ def test_a_packed_run_continues_on_a_fresh_machine_from_the_returned_files(tmp_p
         names = tar.getnames()
         assert "crawler-sppo/metrics.jsonl" in names and "crawler-sppo/summary.json" in names
         assert not [n for n in names if "checkpoints" in n or "learner.npz" in n or "/tb" in n], names
-        committed = tmp_path / "committed"  # what a session keeps: the folder, and its learner parts beside
-        tar.extractall(committed, **({"filter": "data"} if hasattr(tarfile, "data_filter") else {}))
-    shutil.copy(out / "crawler-sppo.learner.npz.part00", committed / "crawler-sppo")
+    committed = tmp_path / "committed"  # what a session keeps (keep.sh): the folder, and its learner parts in it
+    (committed / "crawler-sppo").mkdir(parents=True)
+    (committed / "crawler-sppo" / "stale.learner.npz.part00").write_bytes(b"an older run's part")
+    kept = subprocess.run(["bash", "experiments/gpu/keep.sh", str(out), str(committed)], cwd=ROOT,
+                          capture_output=True, text=True)
+    assert kept.returncode == 0 and kept.stdout.startswith("crawler-sppo: {"), kept.stdout + kept.stderr
+    kept_files = os.listdir(committed / "crawler-sppo")
+    assert "crawler-sppo.learner.npz.part00" in kept_files and "metrics.jsonl" in kept_files
+    assert "stale.learner.npz.part00" not in kept_files, "the returned folder replaces the old one"
     (stopped,) = set(_updates(committed / "crawler-sppo"))
     assert 1 <= stopped < 4
     parts = (out / "crawler-sppo.learner.npz.part00").read_bytes()
@@ -63,6 +69,12 @@ def test_a_packed_run_continues_on_a_fresh_machine_from_the_returned_files(tmp_p
     updates = _updates(run2)
     assert updates[:stopped] == list(range(1, stopped + 1)) and updates[stopped] == stopped + 1
     assert (out2 / "crawler-sppo.tgz").exists() and (out2 / "crawler-sppo.learner.npz.part00").exists()
+    # a call that returned no learner parts: keep.sh keeps the run's records and says it cannot be continued
+    (out2 / "crawler-sppo.learner.npz.part00").unlink()
+    kept = subprocess.run(["bash", "experiments/gpu/keep.sh", str(out2), str(tmp_path / "kept2")], cwd=ROOT,
+                          capture_output=True, text=True)
+    assert kept.returncode == 1 and "without its learner parts" in kept.stderr, kept.stdout + kept.stderr
+    assert (tmp_path / "kept2" / "crawler-sppo" / "metrics.jsonl").exists()
 
     # a corrupt learner file: the run fails with its one-line error, the script says so in its exit status and
     # still packs what there is
