@@ -38,6 +38,8 @@
 # Every process gets a hard `timeout` SLACK seconds past its budget (init + export), and the run folders are packed
 # into $OUT (metrics, config, summary, designs; no checkpoints; learner.npz in parts) even when the command itself
 # is stopped. `start`, `runs` and `resume` exit non-zero (after packing) when a training run failed.
+# Back on the development machine, `experiments/gpu/keep.sh RETURNED DEST` keeps what a call returned (run folders
+# with their learner parts in them, for FROM=DEST); commit the parts too: only what is committed lasts a session.
 set -u
 : "${OUT:?set OUT}" "${JAX_COMPILATION_CACHE_DIR:?set JAX_COMPILATION_CACHE_DIR}"
 export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
