@@ -13,7 +13,7 @@ rc=0; found=0
 for tgz in "$src"/*.tgz; do
   [ -e "$tgz" ] || continue
   name=$(basename "$tgz" .tgz)
-  tar tzf "$tgz" | grep -q "^$name/summary.json$" || continue  # not a run (e.g. a bench or flags archive)
+  tar tzf "$tgz" "$name/summary.json" > /dev/null 2>&1 || continue  # not a run (e.g. a bench or flags archive)
   found=1
   tmp=$(mktemp -d)
   tar xzf "$tgz" -C "$tmp"
