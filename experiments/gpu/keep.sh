@@ -17,8 +17,7 @@ for tgz in "$src"/*.tgz; do
   found=1
   tmp=$(mktemp -d)
   tar xzf "$tgz" -C "$tmp"
-  old=$(mktemp -d)
-  [ -d "$dest/$name" ] && mv "$dest/$name" "$old/"
+  rm -rf "${dest:?}/$name"
   mv "$tmp/$name" "$dest/$name"
   if compgen -G "$src/$name.learner.npz.part*" > /dev/null; then
     cp "$src/$name".learner.npz.part* "$dest/$name/"
@@ -26,7 +25,7 @@ for tgz in "$src"/*.tgz; do
     echo "keep.sh: $name came back without its learner parts: it cannot be continued from $dest" >&2
     rc=1
   fi
-  rm -rf "$tmp" "$old"
+  rm -rf "$tmp"
   chmod -R u+w "$dest/$name"
   echo "$name: $(tr -d '\n' < "$dest/$name/summary.json")"
 done
