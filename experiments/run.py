@@ -10,10 +10,13 @@ Run directory layout:
                      moments, no rollout; `sppo_jax.checkpoint.save_learner`), small enough to keep in git and
                      to resume from where the checkpoints are gone (with fresh Adam states and reset envs)
   designs/           the evaluated design per seed (MJCF, JSON) written at the end of training
+  compile.jsonl      one line per training call: the programs it compiled (seconds, cache key and its parts) or
+                     loaded from the persistent compilation cache, per phase (`experiments.compile_log`)
 """
 
 from __future__ import annotations
 
+import contextlib
 import datetime
 import json
 import math
@@ -27,6 +30,7 @@ import zipfile
 
 import numpy as np
 
+from experiments import compile_log
 from sppo_jax.config import ConfigError, TrainConfig
 
 
@@ -82,6 +86,10 @@ class RunDir:
     @property
     def metrics_path(self):
         return os.path.join(self.path, "metrics.jsonl")
+
+    @property
+    def compile_log_path(self):
+        return os.path.join(self.path, "compile.jsonl")
 
     @property
     def ckpt_dir(self):
@@ -261,11 +269,22 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             "transitions_per_update": trainer.transitions_per_update, "num_devices": int(mesh.devices.size)}
 
     keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds))
+    compiles = contextlib.ExitStack()  # closed in the `finally` below
+    clog = compiles.enter_context(compile_log.capture())
+    clog.phase = "init"
     t0 = time.time()
-    state = trainer.init_seeds(keys)
+    try:
+        state = trainer.init_seeds(keys)
+    except BaseException:
+        compiles.close()
+        raise
     source = None
     if resume:
-        state, source, _ = rd.restore(trainer, state, cfg.task, log=log)
+        try:
+            state, source, _ = rd.restore(trainer, state, cfg.task, log=log)
+        except BaseException:
+            compiles.close()
+            raise
     else:
         with open(rd.config_path, "w") as f:
             json.dump(meta, f, indent=2, default=_json_default)
@@ -302,6 +321,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     try:
         u = start
         while u < total:
+            clog.phase = "first chunk" if jit_s is None else "later"
             tc = time.time()
             state, m = chunk_fn(state)
             m = jax.device_get(m)  # {key: [seeds, chunk]}
@@ -367,6 +387,8 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
         mfile.close()
         if writer is not None:
             writer.close()
+        compiles.close()
+        _record_compiles(rd, clog, summary.get("calls", 1), log, f"[{cfg.task}/{cfg.method}]")
     wall = time.time() - t_train
     summary.update({
         "updates": int(np.asarray(state.update)[0]), "wall_clock_s": wall, "wall_clock_total_s": prev_wall + wall,
@@ -385,6 +407,18 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
         raise RunError(f"training diverged: seed {d['seed']} has non-finite parameters after update {d['update']} "
                        f"(metrics up to there are in {rd.metrics_path})")
     return summary
+
+
+def _record_compiles(rd, clog, call: int, log, tag: str) -> None:
+    """Append this call's compile events (`experiments.compile_log`) to the run's ``compile.jsonl`` and print
+    one line per phase: which programs came from the persistent compilation cache and which were compiled."""
+    import jax
+
+    cache_dir = jax.config.jax_compilation_cache_dir or None
+    with open(rd.compile_log_path, "a") as f:
+        f.write(json.dumps({"call": call, "cache_dir": cache_dir, "events": clog.events}) + "\n")
+    for line in clog.lines() if cache_dir else ["the persistent compilation cache is off"]:
+        log(f"{tag} compile {line}")
 
 
 def load_run(path: str):

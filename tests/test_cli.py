@@ -112,6 +112,14 @@ def test_resume_continues_bit_identically(smoke_run, tmp_path):
     # the wall-clock of a run is that of all its calls; `sppo report` reports it
     assert resumed["calls"] == 2
     assert resumed["wall_clock_total_s"] == pytest.approx(stopped["wall_clock_s"] + resumed["wall_clock_s"])
+    # each call records what it compiled and what the persistent compilation cache gave it
+    calls = [json.loads(x) for x in open(os.path.join(half, "compile.jsonl"))]
+    assert [c["call"] for c in calls] == [1, 2]
+    if calls[1]["cache_dir"]:  # (the suite may run with SPPO_NO_COMPILE_CACHE=1: then nothing is recorded)
+        first, second = ([e for e in c["events"] if e["program"] == "jit_train_chunk_seeds"] for c in calls)
+        assert len(first) == 1 and first[0]["cache"] in ("hit", "compiled"), calls[0]
+        assert second == [{"phase": "first chunk", "program": "jit_train_chunk_seeds", "cache": "hit",
+                           "key": first[0]["key"]}], calls[1]
     # a killed call's updates logged again after a resume from an older checkpoint: the report keeps the last
     with open(os.path.join(half, "metrics.jsonl"), "a") as f:
         f.write(json.dumps({**rows[-1], "eval/episode_return": 1234.5}) + "\n")

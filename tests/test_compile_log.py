@@ -1,0 +1,83 @@
+"""`experiments.compile_log`: what a training call compiled and what came from the persistent compilation cache,
+read from jax's own compiler log (a real jax process here, so a change of jax's messages fails this test)."""
+
+import json
+import logging
+import os
+import subprocess
+import sys
+
+from experiments import compile_log
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+# one jitted program compiled with a cache that keeps everything (threshold 0 s): compiled, then a hit
+SCRIPT = """
+import json, sys
+import jax, jax.numpy as jnp
+jax.config.update("jax_compilation_cache_dir", sys.argv[1])
+jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
+from experiments import compile_log
+with compile_log.capture() as log:
+    log.phase = "step"
+    jax.jit(lambda x: jnp.sin(x) * 2.0 + x.sum())(jnp.ones(7)).block_until_ready()
+print(json.dumps(log.events))
+"""
+
+
+def _events(cache_dir):
+    p = subprocess.run([sys.executable, "-c", SCRIPT, str(cache_dir)], capture_output=True, text=True, cwd=ROOT,
+                       timeout=300)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return {e["program"]: e for e in json.loads(p.stdout.strip().splitlines()[-1])}
+
+
+def test_compiled_then_loaded_from_the_cache(tmp_path):
+    first = _events(tmp_path / "cache")["jit__lambda"]
+    assert first["cache"] == "compiled" and first["phase"] == "step" and first["seconds"] >= 0
+    assert first["written"] is True and "not_written" not in first
+    assert len(first["key"]) == 16
+    # the parts of the key, so that two calls with different keys show what changed
+    for part in ("computation", "jax_lib version", "backend version", "XLA flags", "compile_options"):
+        assert len(first["key_parts"][part]) == 16, first["key_parts"]
+    again = _events(tmp_path / "cache")["jit__lambda"]  # a new process: the program comes from the cache
+    assert again == {"phase": "step", "program": "jit__lambda", "cache": "hit", "key": first["key"]}
+    # another cache folder: compiled again, under another key, and the parts say why: jax writes the folder's
+    # XLA autotuning cache path into the compile options
+    other = _events(tmp_path / "other")["jit__lambda"]
+    assert other["cache"] == "compiled" and other["key"] != first["key"] and other["written"]
+    assert [k for k in first["key_parts"] if other["key_parts"][k] != first["key_parts"][k]] == ["compile_options"]
+
+
+def test_capture_restores_the_loggers_and_passes_warnings_on():
+    seen = []
+
+    class Keep(logging.Handler):
+        def emit(self, record):
+            seen.append(record.getMessage())
+
+    parent, compiler = logging.getLogger("jax._src"), logging.getLogger("jax._src.compiler")
+    keep = Keep(logging.DEBUG)
+    parent.addHandler(keep)
+    before = (compiler.level, compiler.propagate)
+    try:
+        with compile_log.capture() as log:
+            compiler.debug("Persistent compilation cache hit for 'jit_f' with key 'jit_f-%s'", "ab" * 32)
+            compiler.warning("Error reading persistent compilation cache entry for 'jit_f'")
+            log.phase = "later"  # a miss, compiled (2.5 s) and not written, as jax logs it when its cache is off
+            compiler.debug("PERSISTENT COMPILATION CACHE MISS for 'jit_g' with key 'jit_g-%s'", "cd" * 32)
+            compiler.debug("'jit_g' took at least 1.00 seconds to compile (2.50s)")
+            logging.getLogger("jax._src.compilation_cache").debug(
+                "Not writing persistent cache entry with key %r since cache is disabled/not initialized",
+                "jit_g-" + "cd" * 32)
+        assert log.events == [
+            {"phase": "start", "program": "jit_f", "cache": "hit", "key": "ab" * 8},
+            {"phase": "later", "program": "jit_g", "cache": "compiled", "seconds": 2.5, "key": "cd" * 8,
+             "key_parts": {}, "written": False, "not_written": "cache is disabled/not initialized"}]
+        assert log.lines() == ["start: jit_f from the cache", "later: jit_g compiled (2 s, key cdcdcdcdcdcdcdcd, "
+                               "not cached: cache is disabled/not initialized)"]
+        # the DEBUG message stayed with the log; the warning reached the handlers above, once
+        assert seen == ["Error reading persistent compilation cache entry for 'jit_f'"]
+        assert (compiler.level, compiler.propagate) == before and log not in compiler.handlers
+    finally:
+        parent.removeHandler(keep)
