@@ -269,55 +269,52 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             "transitions_per_update": trainer.transitions_per_update, "num_devices": int(mesh.devices.size)}
 
     keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds))
-    compiles = contextlib.ExitStack()  # closed in the `finally` below
+    compiles = contextlib.ExitStack()  # closed on a failure before the training loop, else in its `finally`
     clog = compiles.enter_context(compile_log.capture())
     clog.phase = "init"
-    t0 = time.time()
-    try:
+    try:  # until the loop's own try: a failure here uninstalls the compile log too
+        t0 = time.time()
         state = trainer.init_seeds(keys)
+        source = None
+        if resume:
+            state, source, _ = rd.restore(trainer, state, cfg.task, log=log)
+        else:
+            with open(rd.config_path, "w") as f:
+                json.dump(meta, f, indent=2, default=_json_default)
+        if mesh.devices.size > 1:
+            state = sharding.shard_state(state, cfg.num_envs, mesh)
+            chunk_fn = sharding.sharded_train_chunk(trainer, state, mesh)
+        else:
+            state = jax.device_put(state)
+            chunk_fn = trainer.jit_train_chunk_seeds
+        init_s = time.time() - t0
+
+        start = int(np.asarray(state.update)[0])
+        total = cfg.num_updates
+        writer = _tb_writer(os.path.join(run_dir, "tb"))
+        mfile = open(rd.metrics_path, "a")
+        jit_s = None
+        t_train = time.time()
+        done_updates = 0
+        last_eval = {}
+        summary = {"seeds": seeds}
+        prev_wall = 0.0  # the wall-clock of the earlier calls of a resumed run
+        if resume:
+            try:
+                prev = rd.read_summary()
+                if prev:
+                    prev_wall = float(prev.get("wall_clock_total_s", prev.get("wall_clock_s", 0.0)))
+                    summary["calls"] = int(prev.get("calls", 1)) + 1
+                    if prev.get("learner_resumes"):
+                        summary["learner_resumes"] = [int(x) for x in prev["learner_resumes"]]
+            except (RunError, TypeError, ValueError, AttributeError):
+                log(f"[{cfg.task}/{cfg.method}] {rd.summary_path} is unreadable; wall_clock_total_s counts this "
+                    "call only")
+        if source == "learner":  # the updates after which Adam and the envs were started afresh
+            summary["learner_resumes"] = summary.get("learner_resumes", []) + [start]
     except BaseException:
         compiles.close()
         raise
-    source = None
-    if resume:
-        try:
-            state, source, _ = rd.restore(trainer, state, cfg.task, log=log)
-        except BaseException:
-            compiles.close()
-            raise
-    else:
-        with open(rd.config_path, "w") as f:
-            json.dump(meta, f, indent=2, default=_json_default)
-    if mesh.devices.size > 1:
-        state = sharding.shard_state(state, cfg.num_envs, mesh)
-        chunk_fn = sharding.sharded_train_chunk(trainer, state, mesh)
-    else:
-        state = jax.device_put(state)
-        chunk_fn = trainer.jit_train_chunk_seeds
-    init_s = time.time() - t0
-
-    start = int(np.asarray(state.update)[0])
-    total = cfg.num_updates
-    writer = _tb_writer(os.path.join(run_dir, "tb"))
-    mfile = open(rd.metrics_path, "a")
-    jit_s = None
-    t_train = time.time()
-    done_updates = 0
-    last_eval = {}
-    summary = {"seeds": seeds}
-    prev_wall = 0.0  # the wall-clock of the earlier calls of a resumed run
-    if resume:
-        try:
-            prev = rd.read_summary()
-            if prev:
-                prev_wall = float(prev.get("wall_clock_total_s", prev.get("wall_clock_s", 0.0)))
-                summary["calls"] = int(prev.get("calls", 1)) + 1
-                if prev.get("learner_resumes"):
-                    summary["learner_resumes"] = [int(x) for x in prev["learner_resumes"]]
-        except (RunError, TypeError, ValueError, AttributeError):
-            log(f"[{cfg.task}/{cfg.method}] {rd.summary_path} is unreadable; wall_clock_total_s counts this call only")
-    if source == "learner":  # the updates after which Adam and the envs were started afresh
-        summary["learner_resumes"] = summary.get("learner_resumes", []) + [start]
     try:
         u = start
         while u < total:

@@ -98,6 +98,8 @@ pack() {  # each run folder without checkpoints and TensorBoard, and its learner
     fi
   done
   tail -n 3 "$OUT"/*.log
+  grep -h '\] compile ' "$OUT"/run_*.log 2> /dev/null  # what each run compiled and what came from the cache
+  return 0
 }
 warm() {  # compile-only benches side by side, each its part list of WARM
   mkdir -p /tmp/warm
