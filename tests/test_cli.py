@@ -189,6 +189,8 @@ def _err(capsys, argv):
     (["train", "crawler", "--set", "physics.gravity=1"], "unknown physics option"),
     (["train", "crawler", "--seeds", "3-x"], "bad seeds"),
     (["train", "crawler", "--time-limit", "0"], "--time-limit must be > 0"),
+    (["train", "crawler", "--preset", "fast", "--set", "num_updates=25"],
+     "num_updates (25) must be a multiple of updates_per_chunk (10)"),
     (["eval", "/nonexistent/run"], "does not exist"),
 ])
 def test_bad_input_is_one_line_and_exit_2(capsys, argv, message):
