@@ -3,11 +3,11 @@
 The GPU sessions' runs are continued call after call on one warm machine, where every training program should come
 from the compile cache after the first call; `perf_notes.md` (session 10) records a resumed sppo run that compiled
 again (220 s of a 6.3-minute call) while the bodygen run beside it loaded its programs. To see why next time, a
-call records, for every program the cache served or that took at least
-``jax_persistent_cache_min_compile_time_secs`` to compile, its name, the phase of the run, hit or compiled (with
-the seconds), the cache key and, for a compiled one, whether it was written to the cache and the hash of each part of
-the key (computation, jaxlib, backend, XLA flags, compile options, accelerator, ...): two calls whose keys differ
-show which part changed.
+call records, for every program the cache served, that took at least ``jax_persistent_cache_min_compile_time_secs``
+to compile, or that jax would not write for another reason (host callbacks), its name, the phase of the run, hit
+or compiled (with the seconds), the cache key and, for a compiled one, whether it was written to the cache and the
+hash of each part of the key (computation, jaxlib, backend, XLA flags, compile options, accelerator, ...): two
+calls whose keys differ show which part changed.
 
 The source is jax's own DEBUG log of the compiler (``jax._src.compiler``: cache hit / miss / compile time), of the
 cache (``jax._src.compilation_cache``: written or not) and of the key (``jax._src.cache_key``: the per-part
@@ -24,7 +24,7 @@ _LOGGERS = ("jax._src.compiler", "jax._src.compilation_cache", "jax._src.cache_k
 _HIT = re.compile(r"Persistent compilation cache hit for '([^']+)' with key '([^']+)'")
 _MISS = re.compile(r"PERSISTENT COMPILATION CACHE MISS for '([^']+)' with key '([^']+)'")
 _SLOW = re.compile(r"'([^']+)' took at least \S+ seconds to compile \(([0-9.]+)s\)")
-_SKIP = re.compile(r"Not writing persistent cache entry for '([^']+)'")
+_SKIP = re.compile(r"Not writing persistent cache entry for '([^']+)' because (.+)$")
 _PART = re.compile(r"get_cache_key hash of serialized (.+): ([0-9a-f]+)$")
 _WRITE = re.compile(r"Writing \S+ to persistent compilation cache with key '([^']+)'")
 _NO_WRITE = re.compile(r"Not writing persistent cache entry with key '([^']+)' since (.+)$")
@@ -61,8 +61,11 @@ class CompileLog(logging.Handler):
         elif m := _MISS.search(msg):
             self._missed[m[1]] = (_short(m[2]), self._parts)
             self._parts = {}
-        elif m := _SKIP.search(msg):  # compiled faster than the cache's threshold: not a program we list
-            self._missed.pop(m[1], None)
+        elif m := _SKIP.search(msg):
+            key, parts = self._missed.pop(m[1], (None, {}))
+            if not m[2].startswith("it took <"):  # (compiled faster than the cache's threshold: not listed)
+                self.events.append({"phase": self.phase, "program": m[1], "cache": "compiled", "seconds": None,
+                                    "key": key, "key_parts": parts, "written": False, "not_written": m[2]})
         elif m := _HIT.search(msg):
             self.events.append({"phase": self.phase, "program": m[1], "cache": "hit", "key": _short(m[2])})
             self._parts = {}
@@ -86,7 +89,8 @@ class CompileLog(logging.Handler):
         phases: dict[str, list[str]] = {}
         for e in self.events:
             what = (f"{e['program']} from the cache" if e["cache"] == "hit"
-                    else f"{e['program']} compiled ({e['seconds']:.0f} s, key {e['key']}"
+                    else f"{e['program']} compiled ("
+                         f"{'' if e['seconds'] is None else format(e['seconds'], '.0f') + ' s, '}key {e['key']}"
                          f"{'' if e.get('written', True) else ', not cached: ' + e.get('not_written', '?')})")
             phases.setdefault(e["phase"], []).append(what)
         return [f"{phase}: {', '.join(items)}" for phase, items in phases.items()]

@@ -70,12 +70,22 @@ def test_capture_restores_the_loggers_and_passes_warnings_on():
             logging.getLogger("jax._src.compilation_cache").debug(
                 "Not writing persistent cache entry with key %r since cache is disabled/not initialized",
                 "jit_g-" + "cd" * 32)
+            # a program with host callbacks is never written (jax says so before it logs the compile time)
+            compiler.debug("PERSISTENT COMPILATION CACHE MISS for 'jit_h' with key 'jit_h-%s'", "ef" * 32)
+            compiler.debug("Not writing persistent cache entry for 'jit_h' because it uses host callbacks "
+                           "(e.g. from jax.debug.print or breakpoint)")
+            compiler.debug("Not writing persistent cache entry for 'jit_small' because it took < 1.00 seconds")
         assert log.events == [
             {"phase": "start", "program": "jit_f", "cache": "hit", "key": "ab" * 8},
             {"phase": "later", "program": "jit_g", "cache": "compiled", "seconds": 2.5, "key": "cd" * 8,
-             "key_parts": {}, "written": False, "not_written": "cache is disabled/not initialized"}]
-        assert log.lines() == ["start: jit_f from the cache", "later: jit_g compiled (2 s, key cdcdcdcdcdcdcdcd, "
-                               "not cached: cache is disabled/not initialized)"]
+             "key_parts": {}, "written": False, "not_written": "cache is disabled/not initialized"},
+            {"phase": "later", "program": "jit_h", "cache": "compiled", "seconds": None, "key": "ef" * 8,
+             "key_parts": {}, "written": False,
+             "not_written": "it uses host callbacks (e.g. from jax.debug.print or breakpoint)"}]
+        assert log.lines() == ["start: jit_f from the cache",
+                               "later: jit_g compiled (2 s, key cdcdcdcdcdcdcdcd, not cached: cache is disabled/not "
+                               "initialized), jit_h compiled (key efefefefefefefef, not cached: it uses host callbacks "
+                               "(e.g. from jax.debug.print or breakpoint))"]
         # the DEBUG message stayed with the log; the warning reached the handlers above, once
         assert seen == ["Error reading persistent compilation cache entry for 'jit_f'"]
         assert (compiler.level, compiler.propagate) == before and log not in compiler.handlers
