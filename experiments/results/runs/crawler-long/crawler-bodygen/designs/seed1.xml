@@ -18,51 +18,46 @@
       <geom name="0_geom" type="sphere" pos="0 0 0" size="0.25"/>
       <body name="1" pos="0 0 0">
         <joint name="1_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-        <geom name="1_geom" type="capsule" fromto="-6.9780655141536967e-05 -8.2754466599638607e-05 -0 0.35270154548636778 0.4182767875479374 0" size="0.08172278288455366"/>
-        <body name="11" pos="0.35270154548636778 0.4182767875479374 0">
+        <geom name="1_geom" type="capsule" fromto="-2.7139453585601619e-08 -3.1693459912445161e-08 -0 0.35823347147745443 0.41834512739012031 0" size="0.083626233723785609"/>
+        <body name="11" pos="0.35823347147745443 0.41834512739012031 0">
           <joint name="11_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-          <geom name="11_geom" type="capsule" fromto="-3.1569855485496911e-05 -3.2553576223774274e-05 -0 0.40354904734520536 0.41612368731997251 0" size="0.082239217863110073"/>
-          <body name="111" pos="0.40354904734520536 0.41612368731997251 0">
-            <joint name="111_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-            <geom name="111_geom" type="capsule" fromto="-0.0021754393417688111 -0.0020083411881848434 -0 0.43298927769810636 0.39973084229343003 0" size="0.076842093514551846"/>
-          </body>
+          <geom name="11_geom" type="capsule" fromto="-1.2302374582913388e-05 -1.2454650659791181e-05 -0 0.39997000207931688 0.40492074247296672 0" size="0.082623747170048528"/>
+        </body>
+        <body name="21" pos="0.35823347147745443 0.41834512739012031 0">
+          <joint name="21_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
+          <geom name="21_geom" type="capsule" fromto="-0.00019876433595308348 -0.00019032865450815197 -0 0.41701479437324585 0.39931642838475856 0" size="0.08020786133794873"/>
         </body>
       </body>
       <body name="2" pos="0 0 0">
         <joint name="2_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 -0.70710678118654757 0" limited="true" range="-30 30"/>
-        <geom name="2_geom" type="capsule" fromto="3.1049361553223511e-05 -3.5058700889663333e-05 -0 -0.34826023536788464 0.39323035362892478 0" size="0.082792622801578258"/>
-        <body name="12" pos="-0.34826023536788464 0.39323035362892478 0">
-          <joint name="12_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 -0.70710678118654757 0" limited="true" range="-30 30"/>
-          <geom name="12_geom" type="capsule" fromto="7.6980139491065425e-05 -7.1355119050888353e-05 -0 -0.42321127073082343 0.39228677430729475 0" size="0.080704344514456794"/>
-        </body>
+        <geom name="2_geom" type="capsule" fromto="4.1370779171027375e-06 -4.2826856423409679e-06 -0 -0.36636603600686357 0.37926057804267455 0" size="0.082814399105242492"/>
       </body>
       <body name="3" pos="0 0 0">
         <joint name="3_joint" type="hinge" pos="0 0 0" axis="0.70710678118654757 -0.70710678118654757 0" limited="true" range="-30 30"/>
-        <geom name="3_geom" type="capsule" fromto="0.00037065480315223986 0.00037787402362450339 -0 -0.39811177597701269 -0.4058657741956786 0" size="0.083425576064690393"/>
+        <geom name="3_geom" type="capsule" fromto="0.00035475459119335706 0.00035898147376068809 -0 -0.40057456521901114 -0.40534739040203349 0" size="0.083508373716449175"/>
       </body>
       <body name="4" pos="0 0 0">
         <joint name="4_joint" type="hinge" pos="0 0 0" axis="0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-        <geom name="4_geom" type="capsule" fromto="-4.9077316305881875e-05 5.4928604783856404e-05 -0 0.386169927498488 -0.43221139466488545 0" size="0.083275598488062638"/>
-        <body name="14" pos="0.386169927498488 -0.43221139466488545 0">
+        <geom name="4_geom" type="capsule" fromto="-0.00013912179559441343 0.000149979341980002 -0 0.39610600192092582 -0.42701948511089682 0" size="0.083620736007562257"/>
+        <body name="14" pos="0.39610600192092582 -0.42701948511089682 0">
           <joint name="14_joint" type="hinge" pos="0 0 0" axis="0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-          <geom name="14_geom" type="capsule" fromto="-3.9354886434489216e-05 4.2979622950409528e-05 -0 0.38252753659478533 -0.41775979504757627 0" size="0.085012845565562406"/>
-          <body name="114" pos="0.38252753659478533 -0.41775979504757627 0">
+          <geom name="14_geom" type="capsule" fromto="-9.2403633441159803e-07 1.0368153545530729e-06 -0 0.37536601540370906 -0.42117959419398132 0" size="0.08604354974763545"/>
+          <body name="114" pos="0.37536601540370906 -0.42117959419398132 0">
             <joint name="114_joint" type="hinge" pos="0 0 0" axis="0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-            <geom name="114_geom" type="capsule" fromto="-0.00055625988074609327 0.00050328885933262184 -0 0.4589276105914013 -0.41522526007267546 0" size="0.070565439153080473"/>
+            <geom name="114_geom" type="capsule" fromto="-0.0010273134931700879 0.00094112481536851326 -0 0.46033160466277201 -0.42171109337781748 0" size="0.071165207112274045"/>
           </body>
         </body>
       </body>
     </body>
   </worldbody>
   <actuator>
-    <motor name="1_joint" joint="1_joint" gear="132.08884927334725"/>
-    <motor name="2_joint" joint="2_joint" gear="101.86205949761958"/>
-    <motor name="3_joint" joint="3_joint" gear="148.9395243561718"/>
-    <motor name="4_joint" joint="4_joint" gear="129.55908952767123"/>
-    <motor name="11_joint" joint="11_joint" gear="169.29596442212721"/>
-    <motor name="14_joint" joint="14_joint" gear="155.28818065634144"/>
-    <motor name="12_joint" joint="12_joint" gear="134.54697265081415"/>
-    <motor name="111_joint" joint="111_joint" gear="148.33241036060119"/>
-    <motor name="114_joint" joint="114_joint" gear="113.34531384024923"/>
+    <motor name="1_joint" joint="1_joint" gear="148.5425297057364"/>
+    <motor name="2_joint" joint="2_joint" gear="107.5375055385044"/>
+    <motor name="3_joint" joint="3_joint" gear="157.39530298031701"/>
+    <motor name="4_joint" joint="4_joint" gear="144.25331157607059"/>
+    <motor name="11_joint" joint="11_joint" gear="169.26538308791629"/>
+    <motor name="14_joint" joint="14_joint" gear="159.17481700720751"/>
+    <motor name="21_joint" joint="21_joint" gear="140.47085639736011"/>
+    <motor name="114_joint" joint="114_joint" gear="116.7637831087782"/>
   </actuator>
 </mujoco>
