@@ -61,6 +61,46 @@ def _per_seed(rows, key):
     return out
 
 
+def _last_at(rows, key, budget):
+    """Per seed: (transitions, value) of the last ``key`` logged at or before ``budget`` transitions."""
+    out = {}
+    for seed, curve in _per_seed(rows, key).items():
+        pts = [(t, v) for t, v in curve if t <= budget]
+        if pts:
+            out[seed] = pts[-1]
+    return out
+
+
+def _devices(run) -> tuple[list[str], int]:
+    """The devices a run trained on (in order of first use) and how many of its calls did not record theirs
+    (summaries from before ``devices``: only the first call's device, in config.json, is known)."""
+    per_call = run["summary"].get("devices")
+    if per_call is None:
+        per_call = [run["meta"].get("device")] + [None] * (int(run["summary"].get("calls", 1)) - 1)
+    known = list(dict.fromkeys(d for d in per_call if d))
+    return known, sum(d is None for d in per_call)
+
+
+def _common_budget(rs_by_method: dict) -> dict | None:
+    """Every method at the same number of transitions per seed: the shortest seed's run of any method. The final
+    evaluations of runs of unequal length are not comparable; these are (the last evaluation at or before the
+    budget, and the training return of the update that reached it)."""
+    if len(rs_by_method) < 2:
+        return None
+    budget = min(max(t for t, _ in curve) for rs in rs_by_method.values() for r in rs
+                 for curve in _per_seed(r["rows"], "transitions").values())
+    out = {}
+    for m, rs in sorted(rs_by_method.items()):
+        ev = [p for r in rs for _, p in sorted(_last_at(r["rows"], "eval/episode_return", budget).items())]
+        tr = [p for r in rs for _, p in sorted(_last_at(r["rows"], "train/episode_return", budget).items())]
+        e, t = np.asarray([v for _, v in ev], float), np.asarray([v for _, v in tr], float)
+        out[m] = {"eval_return": e.tolist(), "eval_transitions": [int(x) for x, _ in ev],
+                  "eval_mean": float(e.mean()) if e.size else None, "eval_std": float(e.std()) if e.size else None,
+                  "train_return": t.tolist(), "train_transitions": [int(x) for x, _ in tr],
+                  "train_mean": float(t.mean()) if t.size else None, "train_std": float(t.std()) if t.size else None}
+    return {"transitions": int(budget), "methods": out}
+
+
 def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
     import matplotlib
 
@@ -179,8 +219,18 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
     md += "\n\n" + "\n".join(f"![{os.path.basename(p)}]({os.path.basename(p)})" for p in plots) + "\n"
     # one <task>.json / <task>.md per task: our numbers, where they came from, the paper's beside them
     for task, res in sorted(results.items()):
-        devices = sorted({r["meta"].get("device") or "?" for (t, _), rs in groups.items() if t == task for r in rs})
-        per_task = {"task": task, "device": ", ".join(devices), "note": note, "methods": res,
+        task_runs = {m: rs for (t, m), rs in groups.items() if t == task}
+        devices, unrecorded = [], 0
+        for rs in task_runs.values():
+            for r in rs:
+                known, missing = _devices(r)
+                devices += [d for d in known if d not in devices]
+                unrecorded += missing
+        device = ", ".join(devices) or "?"
+        if unrecorded:
+            device += f"; the device of {unrecorded} later call(s) not recorded"
+        common = _common_budget(task_runs)
+        per_task = {"task": task, "device": device, "note": note, "methods": res, "common_budget": common,
                     "paper": {m: {"mean": mu, "std": sd} for m, (mu, sd) in PAPER.get(task, {}).items()}}
         with open(os.path.join(out_dir, f"{task}.json"), "w") as f:
             json.dump(per_task, f, indent=2)
@@ -199,6 +249,15 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
             if r["learner_resumes"]:
                 rows += ["", f"{m}: resumed from its learner file (fresh Adam states, reset envs; dotted lines in the "
                          f"curve) after update {', '.join(str(u) for u in r['learner_resumes'])}."]
+        if common:
+            rows += ["", f"At a common budget, {common['transitions']:,} transitions per seed (the shortest run's): "
+                     "the last evaluation at or before it (at transitions) and the training return there.", "",
+                     "| method | eval (mean ± std) | per seed (at transitions) | train return (mean ± std) |",
+                     "|---|---|---|---|"]
+            for m, c in common["methods"].items():
+                per = ", ".join(f"{v:.1f} ({t:,})" for v, t in zip(c["eval_return"], c["eval_transitions"]))
+                rows.append(f"| {m} | {fmt(c['eval_mean'], c['eval_std'])} | {per or '-'} | "
+                            f"{fmt(c['train_mean'], c['train_std'])} |")
         rows += ["", f"![{task}_curve.png]({task}_curve.png)", ""]
         for m, r in sorted(res.items()):
             if r.get("designs"):

@@ -226,7 +226,8 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     chunk that would end past this many seconds of training (timed from the first chunk, compile included),
     checkpoint, and mark the summary ``stopped_early`` (a time-boxed GPU job or notebook; ``resume`` goes on).
     A stopped run is evaluated at its last update. ``wall_clock_total_s`` in summary.json adds the earlier calls'
-    ``wall_clock_s`` (a call killed before writing its summary is not counted), ``calls`` counts them.
+    ``wall_clock_s`` (a call killed before writing its summary is not counted), ``calls`` counts them and
+    ``devices`` names each one's device (None where an older summary did not record it).
     Every checkpoint also writes ``learner.npz`` (`RunDir.restore`): a resume from it alone (the checkpoints were
     on another machine) restarts Adam and the envs, and ``learner_resumes`` lists the updates where that happened.
     """
@@ -299,6 +300,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
         last_eval = {}
         summary = {"seeds": seeds}
         prev_wall = 0.0  # the wall-clock of the earlier calls of a resumed run
+        devices = []  # the device of every earlier call (None: not recorded, a summary from before "devices")
         if resume:
             try:
                 prev = rd.read_summary()
@@ -307,9 +309,12 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
                     summary["calls"] = int(prev.get("calls", 1)) + 1
                     if prev.get("learner_resumes"):
                         summary["learner_resumes"] = [int(x) for x in prev["learner_resumes"]]
+                    devices = list(prev.get("devices") or
+                                   [rd.read_config().get("device")] + [None] * (summary["calls"] - 2))
             except (RunError, TypeError, ValueError, AttributeError):
                 log(f"[{cfg.task}/{cfg.method}] {rd.summary_path} is unreadable; wall_clock_total_s counts this "
                     "call only")
+        summary["devices"] = devices + [meta["device"]]  # a run continued on another machine lists both
         if source == "learner":  # the updates after which Adam and the envs were started afresh
             summary["learner_resumes"] = summary.get("learner_resumes", []) + [start]
     except BaseException:

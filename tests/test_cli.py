@@ -111,6 +111,7 @@ def test_resume_continues_bit_identically(smoke_run, tmp_path):
     assert [r["update"] for r in rows] == [1, 2, 3, 4]
     # the wall-clock of a run is that of all its calls; `sppo report` reports it
     assert resumed["calls"] == 2
+    assert len(stopped["devices"]) == 1 and resumed["devices"] == stopped["devices"] * 2  # each call's device
     assert resumed["wall_clock_total_s"] == pytest.approx(stopped["wall_clock_s"] + resumed["wall_clock_s"])
     # each call records what it compiled and what the persistent compilation cache gave it
     calls = [json.loads(x) for x in open(os.path.join(half, "compile.jsonl"))]
@@ -128,6 +129,35 @@ def test_resume_continues_bit_identically(smoke_run, tmp_path):
     sppo = json.load(open(rep / "crawler.json"))["methods"]["sppo"]
     assert sppo["final_return"] == [1234.5] and sppo["transitions"] == 4 * 8 * 64
     assert sppo["wall_clock_s"] == pytest.approx(resumed["wall_clock_total_s"])
+
+
+def test_report_compares_runs_of_unequal_length_at_a_common_budget(smoke_run, tmp_path):
+    """A second method's run stopped after 3 of the 4 updates (its records: the smoke run's, cut and relabelled):
+    the report puts both at 3 updates' transitions, the last evaluation at or before them (update 2) and the
+    training return there; a summary from before per-call devices is reported as such."""
+    out, _ = smoke_run
+    short = tmp_path / "short"
+    shutil.copytree(out, short, ignore=shutil.ignore_patterns("checkpoints", "tb"))
+    meta = json.load(open(short / "config.json"))
+    json.dump({**meta, "method": "bodygen"}, open(short / "config.json", "w"))
+    rows = [json.loads(x) for x in open(out + "/metrics.jsonl")]
+    with open(short / "metrics.jsonl", "w") as f:
+        f.writelines(json.dumps(r) + "\n" for r in rows[:3])
+    summary = json.load(open(short / "summary.json"))
+    summary.pop("devices")
+    json.dump({**summary, "calls": 2}, open(short / "summary.json", "w"))
+    assert main(["report", out, str(short), "--out", str(tmp_path / "rep")]) == 0
+    task = json.load(open(tmp_path / "rep" / "crawler.json"))
+    common = task["common_budget"]
+    assert common["transitions"] == 3 * 8 * 64
+    for m in ("sppo", "bodygen"):  # the same records up to update 3: the same numbers for both
+        c = common["methods"][m]
+        assert c["eval_transitions"] == [2 * 8 * 64] and c["eval_return"] == [rows[1]["eval/episode_return"]]
+        train = [r.get("train/episode_return") for r in rows[:3] if r.get("train/episode_return") is not None]
+        assert c["train_return"] == train[-1:]
+    assert task["methods"]["sppo"]["transitions"] == 4 * 8 * 64  # the final table keeps each run's own length
+    assert task["device"] == f"{meta['device']}; the device of 1 later call(s) not recorded"
+    assert "At a common budget, 1,536 transitions" in (tmp_path / "rep" / "crawler.md").read_text()
 
 
 def test_resume_from_the_learner_file_alone(capsys, smoke_run, tmp_path):
