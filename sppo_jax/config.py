@@ -118,6 +118,9 @@ class TrainConfig:
         for k in ("policy_lr", "critic_lr", "max_grad_norm", "cg_rtol"):
             if not getattr(self, k) > 0:
                 bad(f"{k} must be > 0 (got {getattr(self, k)})")
+        if self.leader_episodes_cap > self.num_envs:  # one finished-episode slot per env and update (train.py)
+            bad(f"leader_episodes_cap ({self.leader_episodes_cap}) must be <= num_envs ({self.num_envs}): at most one "
+                "finished episode per env and update reaches the leader")
         if self.num_updates % self.updates_per_chunk:  # a chunk is one compiled scan of updates_per_chunk updates
             bad(f"num_updates ({self.num_updates}) must be a multiple of updates_per_chunk ({self.updates_per_chunk}),"
                 f" else the last chunk would train past it")

@@ -221,6 +221,8 @@ def _err(capsys, argv):
     (["train", "crawler", "--time-limit", "0"], "--time-limit must be > 0"),
     (["train", "crawler", "--preset", "fast", "--set", "num_updates=25"],
      "num_updates (25) must be a multiple of updates_per_chunk (10)"),
+    (["train", "crawler", "--preset", "smoke", "--set", "leader_episodes_cap=64"],
+     "leader_episodes_cap (64) must be <= num_envs (8)"),
     (["eval", "/nonexistent/run"], "does not exist"),
 ])
 def test_bad_input_is_one_line_and_exit_2(capsys, argv, message):
