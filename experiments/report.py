@@ -10,7 +10,7 @@ from collections import defaultdict
 
 import numpy as np
 
-from experiments.run import RunDir, RunError, load_design
+from experiments.run import RunDir, RunError, call_devices, load_design
 
 # Paper Table 1 (mean, std over 7 seeds) -- spec/algorithm.md §10
 PAPER = {
@@ -72,11 +72,8 @@ def _last_at(rows, key, budget):
 
 
 def _devices(run) -> tuple[list[str], int]:
-    """The devices a run trained on (in order of first use) and how many of its calls did not record theirs
-    (summaries from before ``devices``: only the first call's device, in config.json, is known)."""
-    per_call = run["summary"].get("devices")
-    if per_call is None:
-        per_call = [run["meta"].get("device")] + [None] * (int(run["summary"].get("calls", 1)) - 1)
+    """The devices a run trained on (in order of first use) and how many of its calls did not record theirs."""
+    per_call = call_devices(run["summary"], run["meta"])
     known = list(dict.fromkeys(d for d in per_call if d))
     return known, sum(d is None for d in per_call)
 

@@ -204,6 +204,14 @@ def parse_seeds(spec: str | int | None) -> list:
     return out
 
 
+def call_devices(summary: dict, config: dict) -> list:
+    """The device of every training call of a run: ``devices`` of its summary, or for a summary from before it only
+    the first call's (config.json's ``device``) and None for each later call."""
+    if summary.get("devices") is not None:
+        return list(summary["devices"])
+    return [config.get("device")] + [None] * (int(summary.get("calls", 1)) - 1)
+
+
 def first_nonfinite(checksums, seeds, first_update: int) -> dict | None:
     """{"seed", "update"} of the earliest non-finite parameter checksum in a chunk's [seeds, updates] array
     (update numbers start after ``first_update``), or None when every seed's parameters are finite."""
@@ -309,8 +317,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
                     summary["calls"] = int(prev.get("calls", 1)) + 1
                     if prev.get("learner_resumes"):
                         summary["learner_resumes"] = [int(x) for x in prev["learner_resumes"]]
-                    devices = list(prev.get("devices") or
-                                   [rd.read_config().get("device")] + [None] * (summary["calls"] - 2))
+                    devices = call_devices(prev, rd.read_config())
             except (RunError, TypeError, ValueError, AttributeError):
                 log(f"[{cfg.task}/{cfg.method}] {rd.summary_path} is unreadable; wall_clock_total_s counts this "
                     "call only")
