@@ -172,12 +172,11 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
                 ax.text(ax.get_xlim()[0], mu, f" paper {method}", fontsize=7, va="bottom", color="gray")
             else:
                 off_scale.append(f"{method} {mu:,.0f}")
-        if off_scale:
-            ax.text(0.02, 0.97, "paper (off this scale): " + ", ".join(off_scale), transform=ax.transAxes,
-                    fontsize=7, va="top", color="gray")
         ax.set_xlabel("transitions")
         ax.set_ylabel("episode return")
         ax.set_title(task)
+        if off_scale:  # under the title, where it cannot cover a paper line's label or the legend
+            ax.set_title("paper (off this scale): " + ", ".join(off_scale), loc="right", fontsize=7, color="gray")
         ax.legend(fontsize=8)
         fig.tight_layout()
         p = os.path.join(out_dir, f"{task}_curve.png")

@@ -18,46 +18,51 @@
       <geom name="0_geom" type="sphere" pos="0 0 0" size="0.25"/>
       <body name="1" pos="0 0 0">
         <joint name="1_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-        <geom name="1_geom" type="capsule" fromto="-2.7139453585601619e-08 -3.1693459912445161e-08 -0 0.35823347147745443 0.41834512739012031 0" size="0.083626233723785609"/>
-        <body name="11" pos="0.35823347147745443 0.41834512739012031 0">
+        <geom name="1_geom" type="capsule" fromto="-2.9737000904788854e-05 -4.129117423746462e-05 -0 0.31544786783457046 0.43801366907502692 0" size="0.079978982023317324"/>
+        <body name="11" pos="0.31544786783457046 0.43801366907502692 0">
           <joint name="11_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-          <geom name="11_geom" type="capsule" fromto="-1.2302374582913388e-05 -1.2454650659791181e-05 -0 0.39997000207931688 0.40492074247296672 0" size="0.082623747170048528"/>
+          <geom name="11_geom" type="capsule" fromto="-0.00086899261696820565 -0.00093422835006400735 -0 0.37586382469588675 0.40408011982825975 0" size="0.080339366477029092"/>
+          <body name="111" pos="0.37586382469588675 0.40408011982825975 0">
+            <joint name="111_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
+            <geom name="111_geom" type="capsule" fromto="-0.0013814362898694301 -0.0013731267556216645 -0 0.41977050238729818 0.41724552357259026 0" size="0.073776909198836671"/>
+          </body>
         </body>
-        <body name="21" pos="0.35823347147745443 0.41834512739012031 0">
+        <body name="21" pos="0.31544786783457046 0.43801366907502692 0">
           <joint name="21_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-          <geom name="21_geom" type="capsule" fromto="-0.00019876433595308348 -0.00019032865450815197 -0 0.41701479437324585 0.39931642838475856 0" size="0.08020786133794873"/>
+          <geom name="21_geom" type="capsule" fromto="-0.00014655234570405925 -0.00015472968563659458 -0 0.38240876481787056 0.4037464407729956 0" size="0.076692755281584674"/>
         </body>
       </body>
       <body name="2" pos="0 0 0">
         <joint name="2_joint" type="hinge" pos="0 0 0" axis="-0.70710678118654757 -0.70710678118654757 0" limited="true" range="-30 30"/>
-        <geom name="2_geom" type="capsule" fromto="4.1370779171027375e-06 -4.2826856423409679e-06 -0 -0.36636603600686357 0.37926057804267455 0" size="0.082814399105242492"/>
+        <geom name="2_geom" type="capsule" fromto="0.00066718226393820809 -0.00058974185406011415 -0 -0.42999325170987618 0.38008357116670266 0" size="0.080350240185643504"/>
       </body>
       <body name="3" pos="0 0 0">
         <joint name="3_joint" type="hinge" pos="0 0 0" axis="0.70710678118654757 -0.70710678118654757 0" limited="true" range="-30 30"/>
-        <geom name="3_geom" type="capsule" fromto="0.00035475459119335706 0.00035898147376068809 -0 -0.40057456521901114 -0.40534739040203349 0" size="0.083508373716449175"/>
+        <geom name="3_geom" type="capsule" fromto="0.00053702273197406899 0.00051528669611998273 -0 -0.42306118276810745 -0.40593774927150877 0" size="0.081425870146146551"/>
       </body>
       <body name="4" pos="0 0 0">
         <joint name="4_joint" type="hinge" pos="0 0 0" axis="0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-        <geom name="4_geom" type="capsule" fromto="-0.00013912179559441343 0.000149979341980002 -0 0.39610600192092582 -0.42701948511089682 0" size="0.083620736007562257"/>
-        <body name="14" pos="0.39610600192092582 -0.42701948511089682 0">
+        <geom name="4_geom" type="capsule" fromto="-3.6805390712499115e-05 3.632651209094951e-05 -0 0.40150432729616548 -0.39628031431655336 0" size="0.081971226144374035"/>
+        <body name="14" pos="0.40150432729616548 -0.39628031431655336 0">
           <joint name="14_joint" type="hinge" pos="0 0 0" axis="0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-          <geom name="14_geom" type="capsule" fromto="-9.2403633441159803e-07 1.0368153545530729e-06 -0 0.37536601540370906 -0.42117959419398132 0" size="0.08604354974763545"/>
-          <body name="114" pos="0.37536601540370906 -0.42117959419398132 0">
+          <geom name="14_geom" type="capsule" fromto="-1.7228568826924262e-05 1.9773429575311258e-05 -0 0.36986981237687744 -0.42450390166119423 0" size="0.084349138112306432"/>
+          <body name="114" pos="0.36986981237687744 -0.42450390166119423 0">
             <joint name="114_joint" type="hinge" pos="0 0 0" axis="0.70710678118654757 0.70710678118654757 0" limited="true" range="-30 30"/>
-            <geom name="114_geom" type="capsule" fromto="-0.0010273134931700879 0.00094112481536851326 -0 0.46033160466277201 -0.42171109337781748 0" size="0.071165207112274045"/>
+            <geom name="114_geom" type="capsule" fromto="-0.00010390889427268551 9.6498234444052913e-05 -0 0.42620722347920648 -0.39581062680845686 0" size="0.070398238025453086"/>
           </body>
         </body>
       </body>
     </body>
   </worldbody>
   <actuator>
-    <motor name="1_joint" joint="1_joint" gear="148.5425297057364"/>
-    <motor name="2_joint" joint="2_joint" gear="107.5375055385044"/>
-    <motor name="3_joint" joint="3_joint" gear="157.39530298031701"/>
-    <motor name="4_joint" joint="4_joint" gear="144.25331157607059"/>
-    <motor name="11_joint" joint="11_joint" gear="169.26538308791629"/>
-    <motor name="14_joint" joint="14_joint" gear="159.17481700720751"/>
-    <motor name="21_joint" joint="21_joint" gear="140.47085639736011"/>
-    <motor name="114_joint" joint="114_joint" gear="116.7637831087782"/>
+    <motor name="1_joint" joint="1_joint" gear="142.30244664250108"/>
+    <motor name="2_joint" joint="2_joint" gear="96.049916258131901"/>
+    <motor name="3_joint" joint="3_joint" gear="126.66851802424588"/>
+    <motor name="4_joint" joint="4_joint" gear="138.01798017802156"/>
+    <motor name="14_joint" joint="14_joint" gear="153.37232653258206"/>
+    <motor name="11_joint" joint="11_joint" gear="151.80357120266893"/>
+    <motor name="21_joint" joint="21_joint" gear="150.12350231126965"/>
+    <motor name="114_joint" joint="114_joint" gear="110.25823519060418"/>
+    <motor name="111_joint" joint="111_joint" gear="165.88934805966483"/>
   </actuator>
 </mujoco>
