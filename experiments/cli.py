@@ -209,18 +209,27 @@ def cmd_eval(args) -> int:
     import jax
     import numpy as np
 
+    from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
+
     trainer, state, seeds, meta = _load_run(args.run)
     if args.episodes:
         trainer = dataclasses.replace(trainer, config=trainer.config.replace(eval_envs=args.episodes))
     keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds) + 10_000)
-    ev = jax.device_get(trainer.jit_evaluate_seeds(state, keys))
+    # which stages act deterministically: all (the paper's evaluation), or all but the sampled ones
+    det = {"none": True, "design": (CONTROL,), "control": (SKELETON, ATTRIBUTE), "all": False}[args.sample]
+    evaluate = trainer.jit_evaluate_seeds if det is True else trainer.jit_evaluate_seeds_with(det)
+    ev = jax.device_get(evaluate(state, keys))
     out = {"run": args.run, "task": trainer.config.task, "method": trainer.config.method,
            "update": int(np.asarray(state.update)[0]), "episodes_per_seed": trainer.config.eval_envs,
-           "seeds": seeds, **{k: [float(x) for x in np.asarray(v)] for k, v in ev.items()}}
+           "sampled": args.sample, "seeds": seeds, **{k: [float(x) for x in np.asarray(v)] for k, v in ev.items()}}
     r = np.asarray(ev["eval/episode_return"])
-    print(f"{trainer.config.task}/{trainer.config.method} update {out['update']}: eval return "
-          f"{np.nanmean(r):.2f} +- {np.nanstd(r):.2f} over seeds {seeds}")
-    with open(os.path.join(args.run, "eval.json"), "w") as f:
+    how = {"none": "", "design": " (sampled designs, mean controls)", "control": " (deterministic design, sampled "
+           "controls)", "all": " (sampled designs and controls)"}[args.sample]
+    print(f"{trainer.config.task}/{trainer.config.method} update {out['update']}: eval return{how} "
+          f"{np.nanmean(r):.2f} +- {np.nanstd(r):.2f} over seeds {seeds}; per seed "
+          + ", ".join(f"{x:.2f}" for x in r))
+    name = "eval.json" if args.sample == "none" else f"eval_sampled_{args.sample}.json"
+    with open(os.path.join(args.run, name), "w") as f:
         json.dump(out, f, indent=2)
     return 0
 
@@ -368,6 +377,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("eval", help="evaluate a run's latest checkpoint with deterministic actions")
     p.add_argument("run")
     p.add_argument("--episodes", type=int, default=0, help="episodes per seed (default: the run's eval_envs)")
+    p.add_argument("--sample", choices=("none", "design", "control", "all"), default="none",
+                   help="stages that sample their actions instead of acting deterministically: the leader's design "
+                        "actions, the follower's controls, or all (as in training); written to "
+                        "eval_sampled_<what>.json (default none: the paper's deterministic evaluation, eval.json)")
     p.set_defaults(func=cmd_eval)
 
     p = sub.add_parser("export", help="export the best seed's design: MJCF, JSON and a PNG picture")

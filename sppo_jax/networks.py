@@ -254,7 +254,7 @@ def log_prob(networks: Networks, leader_params, follower_params, obs: Observatio
 
 
 def sample_actions(networks: Networks, leader_params, follower_params, obs: Observation, key: jax.Array,
-                   deterministic: bool = False, stages: tuple = STAGES) -> tuple[Action, jax.Array]:
+                   deterministic: bool | tuple = False, stages: tuple = STAGES) -> tuple[Action, jax.Array]:
     """(Action, log π(a|s) [...]) for a batch of observations of possibly mixed stages (§1, §3.3).
 
     Each state gets its own stage's part of the Action; the other parts and padded nodes are 0 (as in the
@@ -262,7 +262,9 @@ def sample_actions(networks: Networks, leader_params, follower_params, obs: Obse
     vmapped rollout any env may be in any stage, so the default pays three policy passes per state. A caller that
     knows all states are control states passes ``stages=(CONTROL,)`` (leader_params may then be None); states of
     an omitted stage get a zero action and log-prob 0. The key is split per stage id, so the sample of a state does
-    not depend on ``stages``. ``deterministic`` (evaluation, §9.3): argmax ops, mean attributes, mean control.
+    not depend on ``stages``. ``deterministic`` (evaluation, §9.3): argmax ops, mean attributes, mean control;
+    a tuple of stage ids makes only those stages deterministic (e.g. ``(CONTROL,)``: sampled designs, mean
+    controls), and the sampled stages draw what they would draw with ``deterministic=False``.
     """
     graph, mask = (obs.nodes, obs.node_mask, obs.body_index), obs.node_mask
     keys = jax.random.split(key, len(STAGES))
@@ -272,14 +274,15 @@ def sample_actions(networks: Networks, leader_params, follower_params, obs: Obse
     logp = jnp.zeros(obs.stage.shape, networks.dtype)
     for s in stages:
         params = _stage_params(s, leader_params, follower_params)
+        det = s in deterministic if isinstance(deterministic, tuple) else bool(deterministic)
         if s == SKELETON:
             logits = skeleton_logits(networks, params, *graph)
-            a = jnp.argmax(logits, -1) if deterministic else jax.random.categorical(keys[s], logits)
+            a = jnp.argmax(logits, -1) if det else jax.random.categorical(keys[s], logits)
             a = a.astype(jnp.int32)
             lp, field = skeleton_log_prob(logits, a, mask), "skeleton"
         else:
             mean, log_std = (attribute_dist if s == ATTRIBUTE else control_dist)(networks, params, *graph)
-            a = mean if deterministic else mean + jnp.exp(log_std) * jax.random.normal(keys[s], mean.shape, mean.dtype)
+            a = mean if det else mean + jnp.exp(log_std) * jax.random.normal(keys[s], mean.shape, mean.dtype)
             lp, field = gaussian_log_prob(mean, log_std, a, mask), ("attributes" if s == ATTRIBUTE else "control")
         on = (obs.stage[..., None] == s) & mask
         parts[field] = jnp.where(on.reshape(on.shape + (1,) * (a.ndim - on.ndim)), a, 0)

@@ -256,17 +256,18 @@ class Trainer:
 
     # ----------------------------------------------------------------------------------------- evaluation
 
-    def evaluate(self, state: TrainState, key):
+    def evaluate(self, state: TrainState, key, deterministic: bool | tuple = True):
         """Deterministic evaluation (spec §9.3): ``eval_envs`` whole episodes from the initial body with argmax
         skeleton ops, mean attribute deltas and mean controls; returns the mean execution return and the
-        designed body of the first env."""
+        designed body of the first env. ``deterministic`` as in ``networks.sample_actions`` (a tuple of stage ids:
+        only those stages deterministic), for diagnosing the gap to the stochastic training episodes."""
         cfg = self.config
         n = cfg.eval_envs
         ev = dataclasses.replace(self, config=cfg.replace(num_envs=n))
         carry = ev._fresh_carry(key)
         carry, tr = unroll(self.env, self.learner.networks, state.leader, state.follower, state.obs_norm, carry,
                            jax.random.fold_in(key, 1), self.max_episode_steps, cfg.reward_shift, cfg.obs_clip,
-                           complete=True, deterministic=True)
+                           complete=True, deterministic=deterministic)
         fin = carry.finished
         ret = jnp.where(fin.valid, fin.raw_ret, jnp.nan)
         # the designed body: the morphology at the first control step of env 0
@@ -330,6 +331,10 @@ class Trainer:
     @functools.cached_property
     def jit_evaluate_seeds(self):
         return jax.jit(jax.vmap(lambda s, k: self.evaluate(s, k)[0]))
+
+    def jit_evaluate_seeds_with(self, deterministic: bool | tuple):
+        """``jit_evaluate_seeds`` with another ``deterministic`` (a new program per setting)."""
+        return jax.jit(jax.vmap(lambda s, k: self.evaluate(s, k, deterministic)[0]))
 
 
 def make_train(config: TrainConfig) -> Trainer:

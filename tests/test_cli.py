@@ -59,7 +59,12 @@ def test_eval_export_render_report(smoke_run, tmp_path):
     code, stdout, stderr = _sppo("eval", out, "--episodes", "2")
     assert code == 0, stderr[-3000:]
     ev = json.load(open(os.path.join(out, "eval.json")))
-    assert ev["update"] == 4 and np.isfinite(ev["eval/episode_return"][0])
+    assert ev["update"] == 4 and np.isfinite(ev["eval/episode_return"][0]) and ev["sampled"] == "none"
+    code, stdout, stderr = _sppo("eval", out, "--episodes", "2", "--sample", "design")  # sampled designs
+    assert code == 0 and "(sampled designs, mean controls)" in stdout, stderr[-3000:]
+    ev_s = json.load(open(os.path.join(out, "eval_sampled_design.json")))
+    assert ev_s["sampled"] == "design" and np.isfinite(ev_s["eval/episode_return"][0])
+    assert json.load(open(os.path.join(out, "eval.json"))) == ev, "the deterministic evaluation stays"
 
     exp = tmp_path / "export"
     code, stdout, stderr = _sppo("export", out, "--out", str(exp), "--width", "320", "--height", "240")

@@ -199,6 +199,16 @@ def test_sampling(nets, params):
     np.testing.assert_allclose(lp_c[2], lp[2], rtol=1e-6)
     np.testing.assert_array_equal(lp_c[:2], 0)
     assert np.all(np.asarray(ctrl.skeleton) == 0) and np.all(np.asarray(ctrl.attributes) == 0)
+    # deterministic in some stages only: those act as in the deterministic call, the others sample as stochastic
+    mixed, lp_m = sample(nets, leader, follower, obs, jax.random.key(4), (CONTROL,), nw.STAGES)
+    np.testing.assert_array_equal(mixed.skeleton, act.skeleton)
+    np.testing.assert_allclose(mixed.attributes, act.attributes, atol=1e-6)
+    np.testing.assert_allclose(mixed.control, np.where(on(CONTROL), out["ctrl"][0], 0), atol=1e-6)
+    np.testing.assert_allclose(lp_m[:2], lp[:2], rtol=1e-6)
+    np.testing.assert_allclose(lp_m, forward(nets, params, obs, mixed)["log_prob"], rtol=1e-5, atol=1e-5)
+    design_det, _ = sample(nets, leader, follower, obs, jax.random.key(4), (SKELETON, ATTRIBUTE), nw.STAGES)
+    np.testing.assert_array_equal(design_det.skeleton, np.where(on(SKELETON), np.argmax(out["logits"], -1), 0))
+    np.testing.assert_allclose(design_det.control, act.control, atol=1e-6)
 
 
 @functools.partial(jax.jit, static_argnums=0)
