@@ -215,16 +215,16 @@ def cmd_eval(args) -> int:
     if args.episodes:
         trainer = dataclasses.replace(trainer, config=trainer.config.replace(eval_envs=args.episodes))
     keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds) + 10_000)
-    # which stages act deterministically: all (the paper's evaluation), or all but the sampled ones
-    det = {"none": True, "design": (CONTROL,), "control": (SKELETON, ATTRIBUTE), "all": False}[args.sample]
+    # which stages act deterministically (all: the paper's evaluation, or all but the sampled ones), and the words
+    det, how = {"none": (True, ""), "design": ((CONTROL,), " (sampled designs, mean controls)"),
+                "control": ((SKELETON, ATTRIBUTE), " (deterministic design, sampled controls)"),
+                "all": (False, " (sampled designs and controls)")}[args.sample]
     evaluate = trainer.jit_evaluate_seeds if det is True else trainer.jit_evaluate_seeds_with(det)
     ev = jax.device_get(evaluate(state, keys))
     out = {"run": args.run, "task": trainer.config.task, "method": trainer.config.method,
            "update": int(np.asarray(state.update)[0]), "episodes_per_seed": trainer.config.eval_envs,
            "sampled": args.sample, "seeds": seeds, **{k: [float(x) for x in np.asarray(v)] for k, v in ev.items()}}
     r = np.asarray(ev["eval/episode_return"])
-    how = {"none": "", "design": " (sampled designs, mean controls)", "control": " (deterministic design, sampled "
-           "controls)", "all": " (sampled designs and controls)"}[args.sample]
     print(f"{trainer.config.task}/{trainer.config.method} update {out['update']}: eval return{how} "
           f"{np.nanmean(r):.2f} +- {np.nanstd(r):.2f} over seeds {seeds}; per seed "
           + ", ".join(f"{x:.2f}" for x in r))
