@@ -8,8 +8,10 @@ checkpoints between chunks (Brax/PureJaxRL style). Seeds are a `jax.vmap` over t
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import functools
+import json
 
 import jax
 import jax.numpy as jnp
@@ -252,7 +254,11 @@ class Trainer:
         return jax.jit(self.train_chunk_seeds, donate_argnums=0)
 
     def init_seeds(self, keys) -> TrainState:
-        return jax.jit(jax.vmap(self.init))(keys)
+        return self._jit_init_seeds(keys)
+
+    @functools.cached_property
+    def _jit_init_seeds(self):
+        return jax.jit(jax.vmap(self.init))
 
     # ----------------------------------------------------------------------------------------- evaluation
 
@@ -333,13 +339,41 @@ class Trainer:
         return jax.jit(jax.vmap(lambda s, k: self.evaluate(s, k)[0]))
 
     def jit_evaluate_seeds_with(self, deterministic: bool | tuple):
-        """``jit_evaluate_seeds`` with another ``deterministic`` (a new program per setting)."""
-        return jax.jit(jax.vmap(lambda s, k: self.evaluate(s, k, deterministic)[0]))
+        """``jit_evaluate_seeds`` with another ``deterministic`` (a program per setting, kept by the trainer)."""
+        cache = self.__dict__.setdefault("_evaluate_seeds_with", {})
+        if deterministic not in cache:
+            cache[deterministic] = jax.jit(jax.vmap(lambda s, k: self.evaluate(s, k, deterministic)[0]))
+        return cache[deterministic]
+
+
+_TRAINERS: "collections.OrderedDict[str, Trainer]" = collections.OrderedDict()
+_KEEP_TRAINERS = 4  # configs whose Trainer (and traced programs) a process keeps
+
+
+def _config_key(config: TrainConfig) -> str:
+    return json.dumps(config.to_dict(), sort_keys=True, default=repr)
 
 
 def make_train(config: TrainConfig) -> Trainer:
-    """Build the env, networks and optimisers of a run (validates the config)."""
+    """Build the env, networks and optimisers of a run (validates the config).
+
+    An equal config (by value, as given or as the Trainer completed it: ``episode_mode="complete"`` sets
+    ``unroll_length``) gives back the same Trainer, for the last few configs of the process. Its jitted programs
+    are then traced once, not again for a resumed run, an evaluation after training or a re-run notebook cell:
+    tracing the smoke preset's training and evaluation programs and loading them from the persistent compilation
+    cache takes about a minute on a 2-core CPU."""
     config.validate()
+    key = _config_key(config)
+    if key not in _TRAINERS:
+        trainer = _build_trainer(config)
+        _TRAINERS[key] = _TRAINERS[_config_key(trainer.config)] = trainer
+    _TRAINERS.move_to_end(key)
+    while len(_TRAINERS) > _KEEP_TRAINERS:
+        _TRAINERS.popitem(last=False)
+    return _TRAINERS[key]
+
+
+def _build_trainer(config: TrainConfig) -> Trainer:
     env = envs_mjx.make(config.task, physics=dict(config.physics) or None, **dict(config.env))
     networks = nets.make_networks(env.obs_spec, env.config.control_log_std)
     if config.episode_mode == "complete":

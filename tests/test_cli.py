@@ -54,30 +54,39 @@ def test_train_writes_a_complete_run_directory(smoke_run):
     mujoco.MjModel.from_xml_path(os.path.join(out, "designs", "seed0.xml"))
 
 
-def test_eval_export_render_report(smoke_run, tmp_path):
+def _main(capsys, argv):
+    """Run the CLI in this process (its programs stay traced for the next command); returns (exit code, stdout)."""
+    capsys.readouterr()
+    code = main(argv)
+    return code, capsys.readouterr().out
+
+
+def test_eval_export_render_report(capsys, smoke_run, tmp_path):
+    """eval, export and render in this process, as a notebook would call them; report in a subprocess (the
+    subprocess path of every command is the same `main`)."""
     out, _ = smoke_run
-    code, stdout, stderr = _sppo("eval", out, "--episodes", "2")
-    assert code == 0, stderr[-3000:]
+    code, stdout = _main(capsys, ["eval", out, "--episodes", "2"])
+    assert code == 0
     ev = json.load(open(os.path.join(out, "eval.json")))
     assert ev["update"] == 4 and np.isfinite(ev["eval/episode_return"][0]) and ev["sampled"] == "none"
-    code, stdout, stderr = _sppo("eval", out, "--episodes", "2", "--sample", "design")  # sampled designs
-    assert code == 0 and "(sampled designs, mean controls)" in stdout, stderr[-3000:]
+    code, stdout = _main(capsys, ["eval", out, "--episodes", "2", "--sample", "design"])  # sampled designs
+    assert code == 0 and "(sampled designs, mean controls)" in stdout, stdout
     ev_s = json.load(open(os.path.join(out, "eval_sampled_design.json")))
     assert ev_s["sampled"] == "design" and np.isfinite(ev_s["eval/episode_return"][0])
     assert json.load(open(os.path.join(out, "eval.json"))) == ev, "the deterministic evaluation stays"
 
     exp = tmp_path / "export"
-    code, stdout, stderr = _sppo("export", out, "--out", str(exp), "--width", "320", "--height", "240")
-    assert code == 0, stderr[-3000:]
+    code, stdout = _main(capsys, ["export", out, "--out", str(exp), "--width", "320", "--height", "240"])
+    assert code == 0
     m = mujoco.MjModel.from_xml_path(str(exp / "design.xml"))  # the exported MJCF loads in MuJoCo
     d = json.load(open(exp / "design.json"))
     assert d["task"] == "crawler" and d["num_bodies"] == len(d["bodies"]) and m.nbody >= d["num_bodies"]
     assert (exp / "design.png").stat().st_size > 1000
 
     video = tmp_path / "rollout.mp4"
-    code, stdout, stderr = _sppo("render", out, "--out", str(video), "--steps", "12", "--width", "160",
-                                 "--height", "120")
-    assert code == 0, stderr[-3000:]
+    code, stdout = _main(capsys, ["render", out, "--out", str(video), "--steps", "12", "--width", "160",
+                                  "--height", "120"])
+    assert code == 0
     frames = int(re.search(r"rendered (\d+) frames", stdout).group(1))
     assert 1 <= frames <= 12 and video.stat().st_size > 1000, stdout  # the episode may end before 12 steps
 
@@ -118,14 +127,15 @@ def test_resume_continues_bit_identically(smoke_run, tmp_path):
     assert resumed["calls"] == 2
     assert len(stopped["devices"]) == 1 and resumed["devices"] == stopped["devices"] * 2  # each call's device
     assert resumed["wall_clock_total_s"] == pytest.approx(stopped["wall_clock_s"] + resumed["wall_clock_s"])
-    # each call records what it compiled and what the persistent compilation cache gave it
+    # each call records what it compiled and what the persistent compilation cache gave it; the resume, in the
+    # same process with the same config, reuses the first call's trainer and its programs: nothing to load
+    # (a resume in a new process loads them from the cache: tests/test_gpu_jobs.py)
     calls = [json.loads(x) for x in open(os.path.join(half, "compile.jsonl"))]
     assert [c["call"] for c in calls] == [1, 2]
     if calls[1]["cache_dir"]:  # (the suite may run with SPPO_NO_COMPILE_CACHE=1: then nothing is recorded)
         first, second = ([e for e in c["events"] if e["program"] == "jit_train_chunk_seeds"] for c in calls)
         assert len(first) == 1 and first[0]["cache"] in ("hit", "compiled"), calls[0]
-        assert second == [{"phase": "first chunk", "program": "jit_train_chunk_seeds", "cache": "hit",
-                           "key": first[0]["key"]}], calls[1]
+        assert second == [], calls[1]
     # a killed call's updates logged again after a resume from an older checkpoint: the report keeps the last
     with open(os.path.join(half, "metrics.jsonl"), "a") as f:
         f.write(json.dumps({**rows[-1], "eval/episode_return": 1234.5}) + "\n")

@@ -14,14 +14,17 @@ pytestmark = pytest.mark.xdist_group("cli")  # the smoke preset's programs, comp
 
 @pytest.mark.timeout(1200)  # compile-bound: ~5-7 min on a busy 2-core CPU
 def test_smoke_run_learns(capsys):
-    cfg = TrainConfig(task="crawler", method="sppo", **presets.preset_overrides("smoke")).replace(num_updates=12)
+    # the config of tests/test_cli.py's smoke runs (4 updates, evaluated every 2; this test steps the trainer
+    # itself, 12 times): one process of the suite gets the same trainer back, its programs already traced
+    cfg = TrainConfig(task="crawler", method="sppo", **presets.preset_overrides("smoke")).replace(
+        num_updates=4, eval_interval=2)
     tr = make_train(cfg)
     st = tr.init_seeds(jax.vmap(jax.random.PRNGKey)(np.arange(1)))
     ev = lambda s: float(tr.jit_evaluate_seeds(s, jax.vmap(jax.random.PRNGKey)(np.arange(1) + 100))[  # noqa: E731
         "eval/episode_return"][0])
     start = ev(st)
     evals, train, checks = [], [], [float(jax.vmap(params_checksum)(st)[0])]
-    for u in range(cfg.num_updates):
+    for u in range(12):
         st, m = tr.jit_train_chunk_seeds(st)
         train.append(float(m["train/episode_return"][0, -1]))
         checks.append(float(m["params_checksum"][0, -1]))
@@ -35,3 +38,25 @@ def test_smoke_run_learns(capsys):
     late = np.mean(evals[len(evals) // 2:])
     assert late > start + 2.0, (start, evals)
     assert np.nanmean(train[-4:]) > np.nanmean(train[:2]) + 2.0, train
+
+
+def test_make_train_gives_back_the_trainer_of_an_equal_config():
+    """Equal configs (by value) share one Trainer and so its traced programs; another config gets its own, and a
+    process keeps the last few (`sppo_jax.train._KEEP_TRAINERS`)."""
+    from sppo_jax import train
+
+    def cfg(**kw):
+        return TrainConfig(task="glider-regular", num_envs=8, unroll_length=16, minibatch_size=32,
+                           leader_episodes_per_minibatch=4, follower_samples=2, eval_envs=1,
+                           env={"max_control_steps": 8}, **kw)
+
+    a = make_train(cfg(num_updates=2))
+    assert make_train(cfg(num_updates=2)) is a  # a distinct but equal config (its env dict too)
+    b = make_train(cfg(num_updates=3))
+    assert b is not a and b.config.num_updates == 3 and a.config.num_updates == 2
+    others = [make_train(cfg(num_updates=10 + i)) for i in range(train._KEEP_TRAINERS)]
+    assert make_train(cfg(num_updates=2)) is not a, "the oldest is dropped"
+    assert make_train(cfg(num_updates=10 + train._KEEP_TRAINERS - 1)) is others[-1]
+    # a complete-episode config: the Trainer sets unroll_length; the config it saves (config.json) finds it too
+    c = make_train(cfg(episode_mode="complete"))
+    assert c.config.unroll_length != 16 and make_train(c.config) is c
