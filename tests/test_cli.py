@@ -35,6 +35,15 @@ def smoke_run(tmp_path_factory):
     return out, stdout
 
 
+@pytest.fixture(scope="module")
+def stopped_run(tmp_path_factory):
+    """The smoke run stopped by --time-limit after its first update (checkpoint and learner file at update 1), in
+    this process; tests continue copies of it."""
+    out = str(tmp_path_factory.mktemp("runs") / "stopped")
+    assert main(["train", "crawler", *SMOKE, "--checkpoint-every", "2", "--time-limit", "1e-4", "--out", out]) == 0
+    return out
+
+
 @pytest.mark.timeout(1200)  # includes the smoke_run fixture: a cold compile of the smoke programs
 def test_train_writes_a_complete_run_directory(smoke_run):
     out, stdout = smoke_run
@@ -105,12 +114,12 @@ def test_eval_export_render_report(capsys, smoke_run, tmp_path):
     assert "crawler_sppo_seed0.png" in (rep / "crawler.md").read_text()
 
 
-def test_resume_continues_bit_identically(smoke_run, tmp_path):
+def test_resume_continues_bit_identically(smoke_run, stopped_run, tmp_path):
     """4 updates in one go vs a run stopped by --time-limit after its first update + resume to 4: the same
     parameters (CPU is deterministic)."""
     out, _ = smoke_run
     half = str(tmp_path / "half")
-    assert main(["train", "crawler", *SMOKE, "--checkpoint-every", "2", "--time-limit", "1e-4", "--out", half]) == 0
+    shutil.copytree(stopped_run, half)
     stopped = json.load(open(os.path.join(half, "summary.json")))
     assert stopped["stopped_early"] and stopped["updates"] == 1, stopped
     first = [json.loads(x) for x in open(os.path.join(half, "metrics.jsonl"))]
@@ -128,13 +137,14 @@ def test_resume_continues_bit_identically(smoke_run, tmp_path):
     assert len(stopped["devices"]) == 1 and resumed["devices"] == stopped["devices"] * 2  # each call's device
     assert resumed["wall_clock_total_s"] == pytest.approx(stopped["wall_clock_s"] + resumed["wall_clock_s"])
     # each call records what it compiled and what the persistent compilation cache gave it; the resume, in the
-    # same process with the same config, reuses the first call's trainer and its programs: nothing to load
-    # (a resume in a new process loads them from the cache: tests/test_gpu_jobs.py)
+    # same process with the same config, reuses the first call's trainer and its programs: nothing to load (the
+    # first call found them in the cache or in this process, after another test; a resume in a new process
+    # loads them from the cache: tests/test_gpu_jobs.py)
     calls = [json.loads(x) for x in open(os.path.join(half, "compile.jsonl"))]
     assert [c["call"] for c in calls] == [1, 2]
     if calls[1]["cache_dir"]:  # (the suite may run with SPPO_NO_COMPILE_CACHE=1: then nothing is recorded)
         first, second = ([e for e in c["events"] if e["program"] == "jit_train_chunk_seeds"] for c in calls)
-        assert len(first) == 1 and first[0]["cache"] in ("hit", "compiled"), calls[0]
+        assert len(first) <= 1 and all(e["cache"] in ("hit", "compiled") for e in first), calls[0]
         assert second == [], calls[1]
     # a killed call's updates logged again after a resume from an older checkpoint: the report keeps the last
     with open(os.path.join(half, "metrics.jsonl"), "a") as f:
@@ -175,7 +185,7 @@ def test_report_compares_runs_of_unequal_length_at_a_common_budget(smoke_run, tm
     assert "At a common budget, 1,536 transitions" in (tmp_path / "rep" / "crawler.md").read_text()
 
 
-def test_resume_from_the_learner_file_alone(capsys, smoke_run, tmp_path):
+def test_resume_from_the_learner_file_alone(capsys, stopped_run, tmp_path):
     """A run folder whose checkpoints stayed on another machine (a GPU session): `eval` and `--resume` start from
     learner.npz, with the checkpoint's parameters, normalisers and rng, and fresh optimiser states."""
     import jax
@@ -183,14 +193,14 @@ def test_resume_from_the_learner_file_alone(capsys, smoke_run, tmp_path):
     from experiments.run import RunDir, load_run
     from sppo_jax import checkpoint as ckpt
 
-    out, _ = smoke_run
+    out = stopped_run  # at update 1
     moved = tmp_path / "moved"
     shutil.copytree(out, moved)
     shutil.rmtree(moved / "checkpoints")
-    assert ckpt.read_learner_meta(str(moved / "learner.npz"))["update"] == 4
+    assert ckpt.read_learner_meta(str(moved / "learner.npz"))["update"] == 1
     trainer, from_learner, seeds, _ = load_run(str(moved))
     _, from_ckpt, _, _ = load_run(out)
-    assert RunDir(str(moved)).resume_source() == ("learner", 4) and RunDir(out).resume_source() == ("checkpoint", 4)
+    assert RunDir(str(moved)).resume_source() == ("learner", 1) and RunDir(out).resume_source() == ("checkpoint", 1)
     for f in ckpt.LEARNER_FIELDS:
         for a, b in zip(jax.tree.leaves(getattr(from_learner, f)), jax.tree.leaves(getattr(from_ckpt, f))):
             np.testing.assert_array_equal(a, b)
@@ -199,15 +209,15 @@ def test_resume_from_the_learner_file_alone(capsys, smoke_run, tmp_path):
         np.testing.assert_array_equal(a, b)
     assert any(np.any(np.asarray(x) != 0) for x in jax.tree.leaves(from_ckpt.opt)), "the checkpoint has moments"
 
-    assert main(["train", "--resume", str(moved), "--set", "num_updates=6", "--checkpoint-every", "2"]) == 0
+    assert main(["train", "--resume", str(moved), "--set", "num_updates=4", "--checkpoint-every", "2"]) == 0
     summary = json.load(open(moved / "summary.json"))
-    assert summary["updates"] == 6 and summary["learner_resumes"] == [4] and summary["calls"] == 2
-    assert [json.loads(x)["update"] for x in open(moved / "metrics.jsonl")] == [1, 2, 3, 4, 5, 6]
-    assert ckpt.read_learner_meta(str(moved / "learner.npz"))["update"] == 6
-    assert RunDir(str(moved)).resume_source() == ("checkpoint", 6)  # a full checkpoint again, on this machine
+    assert summary["updates"] == 4 and summary["learner_resumes"] == [1] and summary["calls"] == 2
+    assert [json.loads(x)["update"] for x in open(moved / "metrics.jsonl")] == [1, 2, 3, 4]
+    assert ckpt.read_learner_meta(str(moved / "learner.npz"))["update"] == 4
+    assert RunDir(str(moved)).resume_source() == ("checkpoint", 4)  # a full checkpoint again, on this machine
     assert main(["report", str(moved), "--out", str(tmp_path / "rep")]) == 0  # the report says where
-    assert json.load(open(tmp_path / "rep" / "crawler.json"))["methods"]["sppo"]["learner_resumes"] == [4]
-    assert "after update 4" in (tmp_path / "rep" / "crawler.md").read_text()
+    assert json.load(open(tmp_path / "rep" / "crawler.json"))["methods"]["sppo"]["learner_resumes"] == [1]
+    assert "after update 1" in (tmp_path / "rep" / "crawler.md").read_text()
 
     # a corrupt learner file where no checkpoint is: a one-line error
     shutil.rmtree(moved / "checkpoints")
