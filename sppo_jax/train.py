@@ -367,10 +367,13 @@ def make_train(config: TrainConfig) -> Trainer:
     if key not in _TRAINERS:
         trainer = _build_trainer(config)
         _TRAINERS[key] = _TRAINERS[_config_key(trainer.config)] = trainer
-    _TRAINERS.move_to_end(key)
-    while len(_TRAINERS) > _KEEP_TRAINERS:
+    trainer = _TRAINERS[key]
+    for k, t in list(_TRAINERS.items()):  # this trainer's keys (one or two) become the newest
+        if t is trainer:
+            _TRAINERS.move_to_end(k)
+    while len({id(t) for t in _TRAINERS.values()}) > _KEEP_TRAINERS:
         _TRAINERS.popitem(last=False)
-    return _TRAINERS[key]
+    return trainer
 
 
 def _build_trainer(config: TrainConfig) -> Trainer:

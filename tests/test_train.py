@@ -55,8 +55,13 @@ def test_make_train_gives_back_the_trainer_of_an_equal_config():
     b = make_train(cfg(num_updates=3))
     assert b is not a and b.config.num_updates == 3 and a.config.num_updates == 2
     others = [make_train(cfg(num_updates=10 + i)) for i in range(train._KEEP_TRAINERS)]
-    assert make_train(cfg(num_updates=2)) is not a, "the oldest is dropped"
+    a2 = make_train(cfg(num_updates=2))
+    assert a2 is not a, "the oldest is dropped"
     assert make_train(cfg(num_updates=10 + train._KEEP_TRAINERS - 1)) is others[-1]
     # a complete-episode config: the Trainer sets unroll_length; the config it saves (config.json) finds it too
     c = make_train(cfg(episode_mode="complete"))
     assert c.config.unroll_length != 16 and make_train(c.config) is c
+    # under two keys it counts as one kept trainer: the three before it stay (others[2], a2, others[-1])
+    kept = {id(t) for t in train._TRAINERS.values()}
+    assert len(kept) == train._KEEP_TRAINERS and len(train._TRAINERS) == train._KEEP_TRAINERS + 1
+    assert {id(others[2]), id(a2), id(others[-1]), id(c)} == kept
