@@ -306,6 +306,15 @@ def cmd_report(args) -> int:
     return 0
 
 
+def cmd_split(args) -> int:
+    from experiments.run import split_run
+
+    out = args.out or os.path.dirname(os.path.abspath(args.run))
+    for d in split_run(args.run, out, force=args.force):
+        print(f"split: {d} (continue it with `sppo train --resume {d}`)")
+    return 0
+
+
 def _bench_inputs(paths, flag: str) -> dict:
     """{file name: parsed JSON} of bench result files named on the command line (``flag`` for the error)."""
     out = {}
@@ -405,6 +414,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--note", default=None,
                    help="a provenance line written into every table (e.g. how far the runs got)")
     p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("split", help="split a multi-seed run into one run directory per seed (to continue the "
+                       "seeds one at a time where they do not fit in memory together)")
+    p.add_argument("run")
+    p.add_argument("--out", default=None, help="where the <run>-seed<N> directories go (default: beside the run)")
+    p.add_argument("--force", action="store_true", help="overwrite existing split directories")
+    p.set_defaults(func=cmd_split)
 
     p = sub.add_parser("bench", help="measure physics / rollout / training throughput on this device")
     p.add_argument("--task", default="crawler")

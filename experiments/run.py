@@ -212,6 +212,75 @@ def call_devices(summary: dict, config: dict) -> list:
     return [config.get("device")] + [None] * (int(summary.get("calls", 1)) - 1)
 
 
+SPLIT_SUMMARY_PER_SEED = ("params_checksum", "final_eval_return")  # summary lists with one entry per seed
+SPLIT_SUMMARY_DROPPED = ("transitions_per_s", "seeds")  # all seeds' rate together; the split sets its own seeds
+
+
+def split_run(path: str, out_dir: str, force: bool = False) -> list:
+    """Split the multi-seed run in ``path`` into one run directory per seed, ``out_dir/<name>-seed<N>``.
+
+    Each is a run of its own that `sppo train --resume` continues, e.g. where the seeds no longer fit in memory
+    together (vmapped seeds are independent: seed N of the split computes what seed N of the vmapped run would,
+    up to float reordering). It holds the run's config with ``seeds: [N]``, the seed's metrics, designs and
+    slice of ``learner.npz`` (so it resumes with fresh Adam states and reset envs, spec §9.4, as a run moved to
+    another machine), the compile log, and the summary with the seed's entries; ``split_from`` in config.json
+    names the source run, its seeds and the update. `sppo report` pools the splits of one method like seeds of
+    one run. The source is only read. Returns the new directories."""
+    from sppo_jax import checkpoint as ckpt
+
+    rd = RunDir(path)
+    meta = rd.read_config()
+    seeds = list(meta.get("seeds") or [])
+    if len(seeds) < 2:
+        raise RunError(f"{path} has seeds {seeds}: nothing to split")
+    source, upd = rd.resume_source()
+    if source != "learner" and not (os.path.exists(rd.learner_path)
+                                    and int(ckpt.read_learner_meta(rd.learner_path)["update"]) == upd):
+        raise RunError(f"{path}: learner.npz is missing or older than checkpoint {upd}; a split needs the learner "
+                       "file of the latest update")
+    arrays, lmeta = ckpt.read_learner(rd.learner_path)
+    for k, a in arrays.items():  # the file holds only non-empty arrays (`checkpoint._flat`)
+        if a.ndim == 0 or a.shape[0] != len(seeds):
+            raise RunError(f"{rd.learner_path}: {k} has shape {list(a.shape)}, not one entry per seed "
+                           f"({len(seeds)})")
+    summary = rd.read_summary()
+    rows = rd.read_metrics()
+    name = os.path.basename(os.path.normpath(path))
+    dests = [os.path.join(out_dir, f"{name}-seed{s}") for s in seeds]
+    for d in dests:
+        if os.path.isdir(d) and os.listdir(d) and not force:
+            raise RunError(f"{d} already holds a run; use --force to overwrite it")
+    import shutil
+
+    origin = {"run": name, "seeds": seeds, "update": upd}
+    for i, (seed, d) in enumerate(zip(seeds, dests)):
+        if os.path.isdir(d):
+            shutil.rmtree(d)
+        os.makedirs(os.path.join(d, "designs"))
+        one = RunDir(d)
+        with open(one.config_path, "w") as f:
+            json.dump({**meta, "seeds": [seed], "split_from": origin}, f, indent=2)
+        with open(one.metrics_path, "w") as f:
+            f.writelines(json.dumps(r) + "\n" for r in rows if r.get("seed", 0) == seed)
+        if summary:
+            s = {k: v for k, v in summary.items() if k not in SPLIT_SUMMARY_DROPPED}
+            for k in SPLIT_SUMMARY_PER_SEED:
+                if isinstance(s.get(k), list) and len(s[k]) == len(seeds):
+                    s[k] = [s[k][i]]
+            with open(one.summary_path, "w") as f:
+                json.dump({"seeds": [seed], **s}, f, indent=2)
+        part = {k: a[i:i + 1] for k, a in arrays.items()}
+        ckpt.write_learner_arrays(one.learner_path, part, {**lmeta, "seeds": [seed], "split_from": origin})
+        src_designs = os.path.join(path, "designs")
+        if os.path.isdir(src_designs):
+            for fn in sorted(os.listdir(src_designs)):
+                if os.path.splitext(fn)[0] == f"seed{seed}":
+                    shutil.copy2(os.path.join(src_designs, fn), os.path.join(d, "designs", fn))
+        if os.path.exists(rd.compile_log_path):
+            shutil.copy2(rd.compile_log_path, one.compile_log_path)
+    return dests
+
+
 def first_nonfinite(checksums, seeds, first_update: int) -> dict | None:
     """{"seed", "update"} of the earliest non-finite parameter checksum in a chunk's [seeds, updates] array
     (update numbers start after ``first_update``), or None when every seed's parameters are finite."""

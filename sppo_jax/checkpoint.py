@@ -100,11 +100,20 @@ LEARNER_FIELDS = ("leader", "follower", "critic", "obs_norm", "design_ret_norm",
 def save_learner(path: str, state, meta: dict) -> None:
     """Write the `LEARNER_FIELDS` of ``state`` (a TrainState, seed-stacked or not) and ``meta`` (JSON) to ``path``
     (.npz), atomically: a killed writer leaves the previous file."""
-    part = _flat({k: getattr(state, k) for k in LEARNER_FIELDS})
+    write_learner_arrays(path, _flat({k: getattr(state, k) for k in LEARNER_FIELDS}), meta)
+
+
+def write_learner_arrays(path: str, arrays: dict, meta: dict) -> None:
+    """A learner file of ``arrays`` ({tree path: array}, as `read_learner` gives them) and ``meta``, atomically."""
     tmp = path + ".tmp.npz"
-    np.savez(tmp, **{f"a{i}": v for i, v in enumerate(part.values())},
-             __keys__=np.asarray(json.dumps(list(part))), __meta__=np.asarray(json.dumps(meta)))
+    np.savez(tmp, **{f"a{i}": np.asarray(v) for i, v in enumerate(arrays.values())},
+             __keys__=np.asarray(json.dumps(list(arrays))), __meta__=np.asarray(json.dumps(meta)))
     os.replace(tmp, path)
+
+
+def read_learner(path: str) -> tuple[dict, dict]:
+    """({tree path: array}, meta) of a learner file, without a target state (e.g. to split its seeds)."""
+    return _read_learner(path)
 
 
 def _read_learner(path: str, arrays: bool = True):
