@@ -134,6 +134,7 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
             "final_return": [float(x) for x in f], "mean": float(np.mean(f)) if f.size else None,
             "std": float(np.std(f)) if f.size else None, "seeds": int(f.size),
             "transitions": int(max(transitions)) if transitions else 0,
+            "seed_transitions": [int(t) for t in transitions],  # per seed, in the order of final_return
             "wall_clock_s": float(max(walls)) if walls else None,
             "transitions_to_threshold": to_thr, "threshold": THRESHOLDS.get(task),
             "runs": [r["path"] for r in rs], "learner_resumes": resumes,
@@ -238,9 +239,11 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
             hits = ", ".join("-" if h is None else f"{h:,}" for h in r["transitions_to_threshold"])
             wall = "-" if r["wall_clock_s"] is None else f"{r['wall_clock_s']:.0f}"
             pm = PAPER.get(task, {}).get(m)
+            per = r["seed_transitions"]  # seeds trained for unequal lengths (e.g. splits continued apart): each one's
+            trained = f"{r['transitions']:,}" if len(set(per)) <= 1 else ", ".join(f"{t:,}" for t in per)
             rows.append(f"| {m} | {fmt(r['mean'], r['std'])} | {r['seeds']} | "
                         + ", ".join(f"{x:.1f}" for x in r["final_return"])
-                        + f" | {r['transitions']:,} | {wall} | {hits} | {fmt(*pm) if pm else '-'} |")
+                        + f" | {trained} | {wall} | {hits} | {fmt(*pm) if pm else '-'} |")
         for m, r in sorted(res.items()):
             if r["learner_resumes"]:
                 rows += ["", f"{m}: resumed from its learner file (fresh Adam states, reset envs; dotted lines in the "

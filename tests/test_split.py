@@ -64,7 +64,10 @@ def test_split_runs_continue_each_seed_as_the_vmapped_run(capsys, tmp_path):
     zero = tmp_path / "runs" / "glider-sppo-seed0"
     assert main(["report", str(zero), str(one), "--out", str(tmp_path / "rep")]) == 0
     rep = json.load(open(tmp_path / "rep" / "glider-regular.json"))["methods"]["sppo"]
-    assert rep["seeds"] == 2 and rep["transitions"] == 2 * TINY.num_envs * TINY.unroll_length
+    per_update = TINY.num_envs * TINY.unroll_length
+    assert rep["seeds"] == 2 and rep["transitions"] == 2 * per_update
+    assert rep["seed_transitions"] == [per_update, 2 * per_update]  # seed 0 left at update 1, seed 1 continued
+    assert f"| {per_update:,}, {2 * per_update:,} |" in (tmp_path / "rep" / "glider-regular.md").read_text()
 
     # bad input: a one-seed run, and splits that would be overwritten
     code = main(["split", str(one)])
