@@ -164,7 +164,8 @@ def run_seconds(per_update: dict) -> float:
 
 
 MEASURED = (("physics", "fast"), ("physics", "paper"), ("rollout",), ("train", "sppo"), ("train", "bodygen"),
-            ("seeds7",), ("train_paper_physics",), ("train_big",))  # the parts' entries that carry a jit time
+            ("seeds7",), ("train_paper_physics",), ("train_big", "sppo"),
+            ("train_big", "bodygen"))  # the parts' entries that carry a jit time
 
 
 def _at(d, *path):
@@ -224,7 +225,7 @@ def merge_results(results: dict) -> dict:
         for k in PART_KEYS.values():
             if k not in r:
                 continue
-            if k in ("physics", "train", "profile"):
+            if k in ("physics", "train", "profile", "train_big"):
                 out[k] = {**out.get(k, {}), **r[k]}
             else:
                 out[k] = r[k]
@@ -383,7 +384,7 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
     so far, so a run cut short by a time limit still leaves its numbers behind. ``compile_only``: only compile
     each part's programs and record ``compile_s`` (no timing, no profile): run beside other jobs to fill the
     persistent compilation cache, then merge its compile times into the timed bench (`merge_compile_times`).
-    ``methods``: those of the train and profile parts."""
+    ``methods``: those of the train, profile and big parts."""
     import jax
 
     parts = tuple(parts or PARTS)
@@ -455,9 +456,12 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
             shares = ", ".join(f"{k} {v['s']:.3f} s" for k, v in list((p.get("by_scope") or {}).items())[:6])
             done(f"(profile) {m}: wall {p['wall_s']:.3f} s, device kernels {p.get('kernel_s', 0):.3f} s in "
                  f"{p.get('kernels', 0)} launches ({p.get('mean_kernel_us', 0):.1f} us each); {shares}")
-    if "big" in parts:
-        res["train_big"] = r = train_rate(task, "sppo", big, repeats=repeats, **co)
-        done(f"(c) train sppo at {big['num_envs']} envs: {rate(r)}{jit(r)}")
+    if "big" in parts:  # (c) at a batch that fills the GPU: 4x the paper's envs and minibatch
+        res["train_big"] = {}
+        for m in methods:
+            res["train_big"][m] = r = train_rate(task, m, big, repeats=repeats, **co)
+            done(f"(c) train {m} at {big['num_envs']} envs (fast physics): {rate(r)}{jit(r)}"
+                 + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update"))
     return res
 
 
@@ -466,14 +470,18 @@ def summarize(res: dict) -> dict:
     def get(*path):
         return _at(res, *path)
 
-    def at_batch(rows):
+    def at_batch(rows, n=None):  # the row of n envs (default: the paper batch's, else the first row)
         if not rows:
             return None
+        if n is not None:
+            return next((r["steps_per_s"] for r in rows if r["num_envs"] == n), None)
         return next((r for r in rows if r["num_envs"] == res["num_envs"]), rows[0])["steps_per_s"]
 
     phys = at_batch(get("physics", "fast"))
     sppo, bodygen = get("train", "sppo"), get("train", "bodygen")
     seeds7, paper = get("seeds7"), get("train_paper_physics")
+    big = get("train_big") or {}
+    sppo_big, bodygen_big = big.get("sppo"), big.get("bodygen")
     ratio = lambda a, b: a / b if a is not None and b else None  # noqa: E731
     return {
         "physics_steps_per_s": phys,
@@ -486,6 +494,11 @@ def summarize(res: dict) -> dict:
         "seed7_time_ratio": ratio(seeds7 and seeds7["seconds_per_update"], sppo and sppo["seconds_per_update"]),
         "sppo_over_bodygen": ratio(sppo and sppo["seconds_per_update"], bodygen and bodygen["seconds_per_update"]),
         "sppo_fraction_of_physics": ratio(sppo and sppo["transitions_per_s"], phys),
+        "train_steps_per_s_big": {m: r["transitions_per_s"] for m, r in big.items()},
+        "sppo_over_bodygen_big": ratio(sppo_big and sppo_big["seconds_per_update"],
+                                       bodygen_big and bodygen_big["seconds_per_update"]),
+        "sppo_fraction_of_physics_big": ratio(sppo_big and sppo_big["transitions_per_s"],
+                                              sppo_big and at_batch(get("physics", "fast"), sppo_big["num_envs"])),
         "jit_seconds": sppo and sppo.get("compile_s", sppo["jit_s"]),
         "jit_seconds_source": sppo and ("cold compile (--compile-only bench)" if "compile_s" in sppo
                                         else "first call in this process"),
@@ -530,9 +543,12 @@ def markdown(res: dict) -> str:
     if res.get("merged_from"):
         out.insert(3, "merged from (one machine, in the order run): " + "; ".join(
             f"{m['file']} ({', '.join(m['parts'])})" for m in res["merged_from"]) + "\n")
-    if "train_big" in res:
-        tb = res["train_big"]
-        out.append(f"| (c) train sppo at {tb['num_envs']} envs, transitions/s | {tb['transitions_per_s']:,.0f} |")
+    for m, tb in (res.get("train_big") or {}).items():
+        out.append(f"| (c) train {m} at {tb['num_envs']} envs, transitions/s | {tb['transitions_per_s']:,.0f} |")
+    if res.get("sppo_over_bodygen_big") is not None:
+        out.append(f"| sppo / bodygen time per update at the big batch | {res['sppo_over_bodygen_big']:.2f} |")
+    if res.get("sppo_fraction_of_physics_big") is not None:
+        out.append(f"| sppo / raw physics throughput at the big batch | {res['sppo_fraction_of_physics_big']:.2f} |")
     out.append("")
     for name, rs in (res.get("physics") or {}).items():
         out.append(f"physics {name}: " + ", ".join(

@@ -131,16 +131,16 @@ def test_compile_times_of_a_compile_only_bench_replace_the_cached_jit_times():
     res = {"task": "crawler", "num_envs": 2048,
            "physics": {"fast": [{"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 1.0},
                                 {"num_envs": 8192, "steps_per_s": 2e5, "jit_s": 1.0}], "paper": []},
-           "train": {"sppo": dict(per), "bodygen": dict(per)}, "train_big": {**per, "num_envs": 8192}}
+           "train": {"sppo": dict(per), "bodygen": dict(per)}, "train_big": {"sppo": {**per, "num_envs": 8192}}}
     compiled = [{"task": "crawler", "compile_only": True,
                  "physics": {"fast": [{"num_envs": 8192, "compile_s": 7.0}]},
                  "train": {"sppo": {"num_envs": 2048, "compile_s": 150.0}},
-                 "train_big": {"num_envs": 4096, "compile_s": 99.0}},  # another batch: not this entry
+                 "train_big": {"sppo": {"num_envs": 4096, "compile_s": 99.0}}},  # another batch: not this entry
                 {"task": "stepper", "compile_only": True, "train": {"bodygen": {"num_envs": 2048, "compile_s": 1.0}}}]
     assert bench.summarize(res)["jit_seconds_source"] == "first call in this process"
     assert bench.merge_compile_times(res, compiled) == 2
     assert res["physics"]["fast"][1]["compile_s"] == 7.0 and "compile_s" not in res["physics"]["fast"][0]
-    assert "compile_s" not in res["train"]["bodygen"] and "compile_s" not in res["train_big"]
+    assert "compile_s" not in res["train"]["bodygen"] and "compile_s" not in res["train_big"]["sppo"]
     out = bench.summarize(res)
     assert out["jit_seconds"] == 150.0 and out["jit_seconds_source"].startswith("cold compile")
     assert out["fast_run_seconds"] == 150.0 + 1000 * 2.0
@@ -201,6 +201,33 @@ def test_merged_benches_of_one_machine_give_the_summary_of_all_their_parts(tmp_p
     assert [m["file"] for m in res["merged_from"]] == ["a.json", "b.json"]
     assert res["merged_from"][1]["parts"] == ["train", "seeds", "paper"]  # measured, not asked for ("big")
     assert (tmp_path / "bench.md").read_text().count("7.00") == 1
+
+
+def test_the_big_batch_part_of_each_method_merges_per_method_and_gives_its_own_ratios(tmp_path):
+    """`--parts big`: sppo and bodygen at 4x the paper batch, each its own entry; merged from two calls (sppo in
+    one, bodygen in the next) the summary has both rates, their time ratio and sppo's share of the raw physics
+    rate at that batch (the physics row of 8192 envs, not the paper batch's)."""
+    import json
+
+    from experiments import bench as bench_mod, cli
+
+    per = lambda s: {"num_envs": 8192, "transitions_per_update": 204_800, "seconds_per_update": s,  # noqa: E731
+                     "jit_s": 90.0, "transitions_per_s": 204_800 / s}
+    phys = {"fast": [{"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 7.0},
+                     {"num_envs": 8192, "steps_per_s": 2.048e5, "jit_s": 7.0}]}
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    a.write_text(json.dumps(_timed(["physics", "big"], physics=phys, train_big={"sppo": per(4.0)})))
+    b.write_text(json.dumps(_timed(["big"], train_big={"bodygen": per(3.2)})))
+    out = tmp_path / "bench.json"
+    assert cli.main(["bench", "--merge", str(a), str(b), "--out", str(out)]) == 0
+    res = json.loads(out.read_text())
+    assert set(res["train_big"]) == {"sppo", "bodygen"}
+    assert res["train_steps_per_s_big"] == {"sppo": 51_200.0, "bodygen": 64_000.0}
+    assert res["sppo_over_bodygen_big"] == 1.25
+    assert res["sppo_fraction_of_physics_big"] == 0.25  # 51,200 / 204,800: the 8192-env physics row
+    md = (tmp_path / "bench.md").read_text()
+    assert "train bodygen at 8192 envs, transitions/s | 64,000" in md and "big batch | 1.25" in md
+    assert bench_mod.summarize(_timed(["big"], train_big={"sppo": per(4.0)}))["sppo_fraction_of_physics_big"] is None
 
 
 def test_bench_merge_refuses_results_of_another_machine_or_compile_only_ones(tmp_path, capsys):
