@@ -205,13 +205,28 @@ def _load_run(path):
     return load_run(path)
 
 
+def _engine(trainer) -> dict:
+    """The engine options that set a run's physics (integrator, solver and line-search iterations)."""
+    ph = trainer.env.template.physics
+    return {"integrator": ph.integrator, "solver_iterations": ph.solver_iterations, "ls_iterations": ph.ls_iterations}
+
+
 def cmd_eval(args) -> int:
     import jax
     import numpy as np
 
     from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
 
+    from experiments.presets import physics_of
+    from sppo_jax.train import make_train
+
+    try:
+        physics = None if args.physics is None else physics_of(args.physics)
+    except KeyError as e:
+        raise UsageError(str(e).strip("'\"")) from None
     trainer, state, seeds, meta = _load_run(args.run)
+    if physics is not None:  # the same learner in other physics: a fresh Trainer (evaluation resets the envs)
+        trainer = make_train(trainer.config.replace(physics=physics))
     if args.episodes:
         trainer = dataclasses.replace(trainer, config=trainer.config.replace(eval_envs=args.episodes))
     keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds) + 10_000)
@@ -223,12 +238,17 @@ def cmd_eval(args) -> int:
     ev = jax.device_get(evaluate(state, keys))
     out = {"run": args.run, "task": trainer.config.task, "method": trainer.config.method,
            "update": int(np.asarray(state.update)[0]), "episodes_per_seed": trainer.config.eval_envs,
-           "sampled": args.sample, "seeds": seeds, **{k: [float(x) for x in np.asarray(v)] for k, v in ev.items()}}
+           "sampled": args.sample, "physics": _engine(trainer),
+           "trained_physics": meta["config"].get("physics") or {}, "seeds": seeds,
+           **{k: [float(x) for x in np.asarray(v)] for k, v in ev.items()}}
     r = np.asarray(ev["eval/episode_return"])
+    if args.physics is not None:
+        how += f" in {args.physics} physics"
     print(f"{trainer.config.task}/{trainer.config.method} update {out['update']}: eval return{how} "
           f"{np.nanmean(r):.2f} +- {np.nanstd(r):.2f} over seeds {seeds}; per seed "
           + ", ".join(f"{x:.2f}" for x in r))
-    name = "eval.json" if args.sample == "none" else f"eval_sampled_{args.sample}.json"
+    name = "eval" + ("" if args.sample == "none" else f"_sampled_{args.sample}") \
+        + ("" if args.physics is None else f"_physics_{args.physics}") + ".json"
     with open(os.path.join(args.run, name), "w") as f:
         json.dump(out, f, indent=2)
     return 0
@@ -390,6 +410,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="stages that sample their actions instead of acting deterministically: the leader's design "
                         "actions, the follower's controls, or all (as in training); written to "
                         "eval_sampled_<what>.json (default none: the paper's deterministic evaluation, eval.json)")
+    p.add_argument("--physics", default=None, metavar="PRESET",
+                   help="evaluate in another preset's physics (paper: the template's own, RK4 as the reference; "
+                        "fast or smoke: Euler, 4 solver iterations), e.g. a policy trained with fast physics in the "
+                        "faithful one; adds _physics_<PRESET> to the file name")
     p.set_defaults(func=cmd_eval)
 
     p = sub.add_parser("export", help="export the best seed's design: MJCF, JSON and a PNG picture")

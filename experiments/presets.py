@@ -72,3 +72,8 @@ def preset_overrides(name: str) -> dict:
     if name not in PRESETS:
         raise KeyError(f"unknown preset {name!r}; valid: {', '.join(PRESETS)}")
     return dict(PRESETS[name][1])
+
+
+def physics_of(name: str) -> dict:
+    """The physics overrides of preset ``name`` ({} for the presets that keep the template's own, RK4 physics)."""
+    return dict(preset_overrides(name).get("physics", {}))

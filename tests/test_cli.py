@@ -83,6 +83,16 @@ def test_eval_export_render_report(capsys, smoke_run, tmp_path):
     ev_s = json.load(open(os.path.join(out, "eval_sampled_design.json")))
     assert ev_s["sampled"] == "design" and np.isfinite(ev_s["eval/episode_return"][0])
     assert json.load(open(os.path.join(out, "eval.json"))) == ev, "the deterministic evaluation stays"
+    # the same learner in other physics: the smoke run trained with Euler; `fast` is the same engine, `paper` RK4
+    code, stdout = _main(capsys, ["eval", out, "--episodes", "2", "--physics", "fast"])
+    ev_f = json.load(open(os.path.join(out, "eval_physics_fast.json")))
+    assert code == 0 and " in fast physics" in stdout and ev_f["eval/episode_return"] == ev["eval/episode_return"]
+    code, stdout = _main(capsys, ["eval", out, "--episodes", "2", "--physics", "paper"])
+    ev_p = json.load(open(os.path.join(out, "eval_physics_paper.json")))
+    assert code == 0 and ev_p["physics"] == {"integrator": "RK4", "solver_iterations": 10, "ls_iterations": 10}
+    assert ev_p["trained_physics"]["integrator"] == "Euler" and ev["physics"]["integrator"] == "Euler"
+    assert np.isfinite(ev_p["eval/episode_return"][0])
+    assert ev_p["eval/episode_return"] != ev["eval/episode_return"], "RK4 steps the same actions elsewhere"
 
     exp = tmp_path / "export"
     code, stdout = _main(capsys, ["export", out, "--out", str(exp), "--width", "320", "--height", "240"])
@@ -249,6 +259,7 @@ def _err(capsys, argv):
     (["train", "crawler", "--preset", "smoke", "--set", "leader_episodes_cap=64"],
      "leader_episodes_cap (64) must be <= num_envs (8)"),
     (["eval", "/nonexistent/run"], "does not exist"),
+    (["eval", "/nonexistent/run", "--physics", "rk5"], "unknown preset 'rk5'"),
 ])
 def test_bad_input_is_one_line_and_exit_2(capsys, argv, message):
     code, err = _err(capsys, argv)
