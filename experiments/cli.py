@@ -207,8 +207,9 @@ def _load_run(path):
 
 def _engine(trainer) -> dict:
     """The engine options that set a run's physics (integrator, solver and line-search iterations)."""
-    ph = trainer.env.template.physics
-    return {"integrator": ph.integrator, "solver_iterations": ph.solver_iterations, "ls_iterations": ph.ls_iterations}
+    from experiments.presets import ENGINE_OPTIONS
+
+    return {k: getattr(trainer.env.template.physics, k) for k in ENGINE_OPTIONS}
 
 
 def cmd_eval(args) -> int:
@@ -220,13 +221,14 @@ def cmd_eval(args) -> int:
     from experiments.presets import physics_of
     from sppo_jax.train import make_train
 
-    try:
-        physics = None if args.physics is None else physics_of(args.physics)
-    except KeyError as e:
-        raise UsageError(str(e).strip("'\"")) from None
+    if args.physics is not None:
+        try:
+            physics_of(args.physics)
+        except KeyError as e:
+            raise UsageError(str(e).strip("'\"")) from None
     trainer, state, seeds, meta = _load_run(args.run)
-    if physics is not None:  # the same learner in other physics: a fresh Trainer (evaluation resets the envs)
-        trainer = make_train(trainer.config.replace(physics=physics))
+    if args.physics is not None:  # the same learner in other physics: a fresh Trainer (evaluation resets the envs)
+        trainer = make_train(trainer.config.replace(physics=physics_of(args.physics, trainer.config.physics)))
     if args.episodes:
         trainer = dataclasses.replace(trainer, config=trainer.config.replace(eval_envs=args.episodes))
     keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds) + 10_000)
@@ -411,9 +413,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "actions, the follower's controls, or all (as in training); written to "
                         "eval_sampled_<what>.json (default none: the paper's deterministic evaluation, eval.json)")
     p.add_argument("--physics", default=None, metavar="PRESET",
-                   help="evaluate in another preset's physics (paper: the template's own, RK4 as the reference; "
-                        "fast or smoke: Euler, 4 solver iterations), e.g. a policy trained with fast physics in the "
-                        "faithful one; adds _physics_<PRESET> to the file name")
+                   help="evaluate in another preset's engine (paper: the template's own, RK4 as the reference; "
+                        "fast or smoke: Euler, 4 solver iterations; the run's other physics overrides stay), e.g. a "
+                        "policy trained with fast physics in the faithful one; adds _physics_<PRESET> to the file name")
     p.set_defaults(func=cmd_eval)
 
     p = sub.add_parser("export", help="export the best seed's design: MJCF, JSON and a PNG picture")

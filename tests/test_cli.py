@@ -318,3 +318,15 @@ def test_version_and_list(capsys):
     for name in ("crawler", "stepper-hard", "pusher", "smoke", "paper", "gpu", "fast", "experiment:lambda-sweep",
                  "experiment:clip-sweep", "experiment:horizon", "experiment:sid-only", "experiment:main-table"):
         assert name in out, name
+
+
+def test_eval_physics_swaps_the_engine_and_keeps_the_runs_other_physics():
+    """`sppo eval --physics P`: the preset's engine options replace the run's, its other overrides stay."""
+    from experiments.presets import physics_of
+
+    trained = {"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4, "geom_margin": 0.02}
+    assert physics_of("paper", trained) == {"geom_margin": 0.02}  # the template's own RK4 10/10
+    assert physics_of("fast", {"geom_margin": 0.02}) == {**trained}
+    assert physics_of("fast") == {"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}
+    with pytest.raises(KeyError, match="unknown preset 'rk5'"):
+        physics_of("rk5")
