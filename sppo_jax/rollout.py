@@ -1,12 +1,20 @@
-"""Rollout: a `lax.scan` of policy + env over ``unroll_length`` steps for ``num_envs`` envs, and the per-env
-episode records that hand whole episodes to the leader (DESIGN.md "Episodes that outlive a batch").
+"""Rollout: policy + env stepped in every env, and the two ways an update's episodes reach the leader
+(docs/batch-layouts.md).
 
-Every env carries the record of its current episode: its design transitions (observation, action, behaviour
-log-prob; num_skeleton_steps + 1 of them), the running sum of its (shifted) control rewards -- the design
-return of spec/algorithm.md §5 step 4 -- and a reservoir of ``follower_samples x num_epochs`` of its control
-transitions (the reference's episode planner, §7.1: distinct samples when the episode has enough, with
-replacement otherwise). On ``done`` the record moves to the env's "finished" slot, from which the next update
-takes its leader batch. Control transitions of the unroll form the follower batch.
+- The reference sampler (``share`` set): every env starts from the initial body and runs whole episodes with the
+  current policy, back to back, until it holds ``share`` transitions, finishes the episode it is in, then idles
+  (its steps are masked out, ``valid`` False). The leader's episodes are then read off the batch itself
+  (`sppo_jax.episodes`).
+- Lagged records (``records`` True, ``share`` None): envs run continuously with auto-reset, and every env carries
+  the record of its current episode: its design transitions (observation, action, behaviour log-prob), the update
+  that sampled its design, the running sum of its (shifted) control rewards -- the design return of the paper's
+  BodyGen-style credit assignment -- and a reservoir of ``follower_samples x num_epochs`` of its control
+  transitions (the reference's episode planner: distinct samples when the episode has enough, with replacement
+  otherwise). On ``done`` the record moves to the env's "finished" slot, from which the next update takes its
+  leader batch.
+
+Both loops step with ``fold_in(key, t)``, so a `lax.while_loop` that stops once every env idles (``loop="while"``)
+and a `lax.scan` over the whole static buffer (``loop="scan"``) give the same transitions.
 """
 
 from __future__ import annotations
@@ -24,24 +32,25 @@ class Transition:
     """One env step (time-major [T, B] when stacked). ``obs`` is the raw observation the action was taken in."""
 
     obs: Observation
-    control: jax.Array  # float [N], the control action (zeros in design steps)
+    action: Action  # all three parts; only the stage's part is non-zero
     logp: jax.Array  # behaviour log-prob of the stage's action
     reward: jax.Array  # env reward + reward_shift in control steps (0 in design steps)
     raw_reward: jax.Array  # env reward
     done: jax.Array
     terminated: jax.Array
     truncated: jax.Array
-    valid: jax.Array  # counts for this batch (False for idle envs in "complete" mode)
+    valid: jax.Array  # counts for this batch (False for an env that idles, reference sampler)
 
 
 @struct.dataclass
 class EpisodeRecord:
-    """One episode as the leader update needs it (per env; [B] when stacked)."""
+    """One episode as the lagged leader update needs it (per env; [B] when stacked)."""
 
     design_obs: Observation  # [T_d, N, ...] raw observations of the design steps
     design_action: Action  # [T_d, ...] (skeleton ops and attribute deltas)
     design_logp: jax.Array  # [T_d] behaviour log-probs
     design_count: jax.Array  # design steps recorded
+    born: jax.Array  # int32: the update whose policy sampled the design
     ret: jax.Array  # undiscounted sum of (shifted) control rewards so far
     raw_ret: jax.Array  # the same without the reward shift (logged execution return)
     length: jax.Array  # control steps so far
@@ -70,6 +79,7 @@ def empty_record(obs: Observation, control_dim_like: jax.Array, num_design: int,
                              control=jnp.zeros((num_design, n), f)),
         design_logp=jnp.zeros((num_design,), f),
         design_count=jnp.zeros((), jnp.int32),
+        born=jnp.zeros((), jnp.int32),
         ret=zero, raw_ret=zero, length=jnp.zeros((), jnp.int32),
         sample_obs=jax.tree.map(lambda x: tile(x, num_samples), obs),
         sample_control=jnp.zeros((num_samples, n), f),
@@ -82,8 +92,9 @@ def empty_record(obs: Observation, control_dim_like: jax.Array, num_design: int,
 
 
 def record_step(rec: EpisodeRecord, obs: Observation, action: Action, logp, reward, raw_reward, src, key,
-                num_design: int) -> EpisodeRecord:
-    """Add one transition of this env to its current record (design step or control step)."""
+                num_design: int, update=0) -> EpisodeRecord:
+    """Add one transition of this env to its current record (design step or control step); ``update`` is the
+    index of the update running the policy (kept as the record's ``born`` at its first design step)."""
     is_design = obs.stage != CONTROL
     # design transition t = design_count
     i = jnp.minimum(rec.design_count, num_design - 1)
@@ -103,6 +114,7 @@ def record_step(rec: EpisodeRecord, obs: Observation, action: Action, logp, rewa
     return rec.replace(
         design_obs=design_obs, design_action=design_action, design_logp=design_logp,
         design_count=rec.design_count + is_design.astype(jnp.int32),
+        born=jnp.where(is_design & (rec.design_count == 0), jnp.asarray(update, jnp.int32), rec.born),
         ret=rec.ret + jnp.where(is_design, 0.0, reward),
         raw_ret=rec.raw_ret + jnp.where(is_design, 0.0, raw_reward),
         length=rec.length + (~is_design).astype(jnp.int32),
@@ -138,19 +150,23 @@ def finish_record(rec: EpisodeRecord, key, num_design: int) -> EpisodeRecord:
 @struct.dataclass
 class RolloutCarry:
     env_state: object  # envs_mjx State [B]
-    record: EpisodeRecord  # current episodes [B]
-    finished: EpisodeRecord  # last finished episode per env [B]
-    alive: jax.Array  # [B] ("complete" mode: the env's first episode is still running)
+    record: EpisodeRecord | None  # current episodes [B] (lagged records; None for the reference sampler)
+    finished: EpisodeRecord | None  # last finished episode per env [B]
+    alive: jax.Array  # [B] the env still collects transitions for this update
+    count: jax.Array  # [B] int32 transitions the env collected in this update
     trunc_obs: Observation  # [B, K] final observations of truncated episodes in this unroll
     trunc_count: jax.Array  # [B]
     dropped: jax.Array  # finished episodes overwritten before an update could use them
 
 
 def unroll(env, networks, leader_params, follower_params, obs_norm, carry: RolloutCarry, key, num_steps: int,
-           reward_shift: float, obs_clip: float, complete: bool, deterministic: bool = False):
-    """Run ``num_steps`` steps of the stochastic policy in every env (observations normalised with the frozen
-    ``obs_norm``). Returns (carry, Transition [T, B])."""
-    num_design = carry.record.design_logp.shape[-1]
+           reward_shift: float, obs_clip: float, share: int | None = None, update=0, deterministic=False,
+           loop: str = "scan"):
+    """Run up to ``num_steps`` steps of the policy in every env (observations normalised with the frozen
+    ``obs_norm``). ``share``: the reference sampler's per-env transition budget (None: envs never idle).
+    ``update`` labels the designs sampled now (lagged records). ``loop="while"`` stops as soon as every env
+    idles; the steps it skips stay ``valid`` False. Returns (carry, Transition [num_steps, B])."""
+    num_design = None if carry.record is None else carry.record.design_logp.shape[-1]
     b = carry.alive.shape[0]
     k_trunc = carry.trunc_obs.stage.shape[1]  # truncated episodes an env can finish in one unroll
 
@@ -158,25 +174,19 @@ def unroll(env, networks, leader_params, follower_params, obs_norm, carry: Rollo
         nobs = obs.replace(nodes=obs_norm.normalize(obs.nodes, clip=obs_clip))
         return nets.sample_actions(networks, leader_params, follower_params, nobs, k, deterministic=deterministic)
 
-    def body(c: RolloutCarry, xs):
-        t, k = xs
-        k_act, k_rec, k_fin = jax.random.split(k, 3)
+    def body(c: RolloutCarry, t):
+        k_act, k_rec, k_fin = jax.random.split(jax.random.fold_in(key, t), 3)
         obs = c.env_state.obs
         action, logp = policy(obs, k_act)
         state = jax.vmap(env.step)(c.env_state, action)
         shifted = state.reward + jnp.where(obs.stage == CONTROL, reward_shift, 0.0)
-        src = (t * b + jnp.arange(b)).astype(jnp.int32)
         valid = c.alive
-        rec = jax.vmap(record_step, in_axes=(0, 0, 0, 0, 0, 0, 0, 0, None))(
-            c.record, obs, action, logp, shifted, state.reward, src, jax.random.split(k_rec, b), num_design)
         done = state.done
-        fin = jax.vmap(finish_record, in_axes=(0, 0, None))(rec, jax.random.split(k_fin, b), num_design)
-        use = done & valid
-        dropped = c.dropped + jnp.sum(use & c.finished.valid)
-        finished = jax.tree.map(lambda n, o: jnp.where(_bcast(use, n), n, o), fin, c.finished)
-        fresh = jax.tree.map(lambda x: jnp.zeros_like(x), rec)
-        fresh = fresh.replace(sample_src=-jnp.ones_like(rec.sample_src))
-        rec = jax.tree.map(lambda n, o: jnp.where(_bcast(done, n), n, o), fresh, rec)
+        count = c.count + valid.astype(jnp.int32)
+        new = c.replace(env_state=state, count=count)
+        if c.record is not None:
+            new = _advance_records(new, c, obs, action, logp, shifted, state.reward, done & valid, t * b, k_rec,
+                                   k_fin, num_design, update)
         # final observations of truncated episodes, for bootstrapping
         slot = jnp.minimum(c.trunc_count, k_trunc - 1)
         put = state.truncated & valid
@@ -184,17 +194,52 @@ def unroll(env, networks, leader_params, follower_params, obs_norm, carry: Rollo
         def write(buf, x):
             return jnp.where(_bcast(put, buf), buf.at[jnp.arange(b), slot].set(x), buf)
 
-        trunc_obs = jax.tree.map(write, c.trunc_obs, state.final_obs)
-        trunc_count = c.trunc_count + put.astype(jnp.int32)
-        alive = c.alive & ~done if complete else c.alive
-        tr = Transition(obs=obs, control=action.control, logp=logp, reward=shifted, raw_reward=state.reward,
-                        done=done, terminated=state.terminated, truncated=state.truncated, valid=valid)
-        new = RolloutCarry(env_state=state, record=rec, finished=finished, alive=alive, trunc_obs=trunc_obs,
-                           trunc_count=trunc_count, dropped=dropped)
+        new = new.replace(trunc_obs=jax.tree.map(write, c.trunc_obs, state.final_obs),
+                          trunc_count=c.trunc_count + put.astype(jnp.int32))
+        if share is not None:  # the reference sampler: idle once the share is full and the episode is over
+            new = new.replace(alive=c.alive & ~(done & (count >= share)))
+        tr = Transition(obs=obs, action=action, logp=logp, reward=shifted, raw_reward=state.reward, done=done,
+                        terminated=state.terminated, truncated=state.truncated, valid=valid)
         return new, tr
 
-    keys = jax.random.split(key, num_steps)
-    return jax.lax.scan(body, carry, (jnp.arange(num_steps), keys))
+    if loop == "scan":
+        return jax.lax.scan(body, carry, jnp.arange(num_steps))
+    if loop != "while":
+        raise ValueError(f"unknown loop {loop!r}; valid: scan, while")
+    # The buffer starts as copies of a real (but invalid) transition, so that skipped slots hold finite values.
+    shape = jax.eval_shape(body, carry, 0)[1]
+    first = jax.tree.map(lambda s, x: jnp.zeros(s.shape, s.dtype), shape, shape)
+    first = first.replace(obs=carry.env_state.obs)
+    buf = jax.tree.map(lambda x: jnp.broadcast_to(x, (num_steps,) + x.shape), first)
+
+    def cond(x):
+        t, c, _ = x
+        return (t < num_steps) & jnp.any(c.alive)
+
+    def step(x):
+        t, c, buf = x
+        c, tr = body(c, t)
+        return t + 1, c, jax.tree.map(lambda bf, v: bf.at[t].set(v), buf, tr)
+
+    _, carry, buf = jax.lax.while_loop(cond, step, (jnp.zeros((), jnp.int32), carry, buf))
+    return carry, buf
+
+
+def _advance_records(new: RolloutCarry, c: RolloutCarry, obs, action, logp, shifted, raw, finished_now, src0,
+                     k_rec, k_fin, num_design, update) -> RolloutCarry:
+    """Lagged records: add this step to every env's current record; move finished ones to the finished slot."""
+    b = c.alive.shape[0]
+    src = (src0 + jnp.arange(b)).astype(jnp.int32)
+    rec = jax.vmap(record_step, in_axes=(0, 0, 0, 0, 0, 0, 0, 0, None, None))(
+        c.record, obs, action, logp, shifted, raw, src, jax.random.split(k_rec, b), num_design, update)
+    fin = jax.vmap(finish_record, in_axes=(0, 0, None))(rec, jax.random.split(k_fin, b), num_design)
+    dropped = c.dropped + jnp.sum(finished_now & c.finished.valid)
+    finished = jax.tree.map(lambda n, o: jnp.where(_bcast(finished_now, n), n, o), fin, c.finished)
+    fresh = jax.tree.map(lambda x: jnp.zeros_like(x), rec)
+    fresh = fresh.replace(sample_src=-jnp.ones_like(rec.sample_src))
+    done = new.env_state.done
+    rec = jax.tree.map(lambda n, o: jnp.where(_bcast(done, n), n, o), fresh, rec)
+    return new.replace(record=rec, finished=finished, dropped=dropped)
 
 
 def _bcast(mask, x):

@@ -44,18 +44,25 @@ class FollowerBatch:
 
 @struct.dataclass
 class LeaderBatch:
-    """[E] finished episodes: T_d design transitions each and S = m x epochs follower samples."""
+    """[E] finished episodes: T_d design transitions each and S = m x epochs follower samples, given as indices
+    into ``samples`` (the follower batch itself for the reference sampler, the records' reservoirs when lagged)."""
 
     design_obs: Observation  # [E, T_d]
     design_action: Action  # [E, T_d]
     design_old_logp: jax.Array  # [E, T_d]
     design_adv: jax.Array  # [E, T_d] standardised
     design_target: jax.Array  # [E, T_d] normalised design return
-    sample_obs: Observation  # [E, S]
-    sample_control: jax.Array  # [E, S, N]
-    sample_old_logp: jax.Array  # [E, S]
-    sample_adv: jax.Array  # [E, S]
+    samples: FollowerBatch  # [M] control transitions
+    sample_idx: jax.Array  # [E, S] int32 into ``samples``; block k of m columns for optimisation epoch k
     mask: jax.Array  # [E]
+
+    def pad_one(self) -> "LeaderBatch":
+        """One more (invalid) episode slot at index E, for minibatches that run past the last episode; the
+        sample store is shared, not copied."""
+        pad = lambda x: jnp.concatenate([x, jnp.zeros_like(x[:1])])  # noqa: E731
+        per_episode = {k: jax.tree.map(pad, getattr(self, k)) for k in (
+            "design_obs", "design_action", "design_old_logp", "design_adv", "design_target", "sample_idx", "mask")}
+        return self.replace(**per_episode)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -184,15 +191,13 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     dcrit, opt_dc = _apply(learner.critic_opt, g, opt["design_critic"], dcrit)
 
     # (b) the leader step with the epoch's block of m paired follower samples
-    def block(x):
-        return jax.lax.dynamic_slice_in_dim(x[idx], epoch * m, m, axis=1)
-
-    obs_f = jax.tree.map(block, lb.sample_obs)
-    ctrl_f = block(lb.sample_control)
+    sidx = jax.lax.dynamic_slice_in_dim(lb.sample_idx[idx], epoch * m, m, axis=1)  # [E_b, m]
+    obs_f = _take(lb.samples.obs, sidx)
+    ctrl_f = lb.samples.control[sidx]
     f_mask = jnp.broadcast_to(ep_mask[:, None], (idx.shape[0], m))
     batch = sb.StackelbergBatch(
         leader_old_logp=lb.design_old_logp[idx], leader_adv=lb.design_adv[idx], leader_mask=d_mask,
-        follower_old_logp=block(lb.sample_old_logp), follower_adv=block(lb.sample_adv), follower_mask=f_mask,
+        follower_old_logp=lb.samples.old_logp[sidx], follower_adv=lb.samples.adv[sidx], follower_mask=f_mask,
         episode_mask=ep_mask)
     flat_obs_f = _flat2(obs_f)
 
@@ -219,12 +224,12 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     return (leader, follower, critic), opt, sm
 
 
-def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx, active):
+def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx):
     """One follower minibatch of control transitions: control-critic step + clipped PPO step (spec §6.1)."""
     cfg = learner.config
     leader, follower, critic = params
     obs = _take(fb.obs, idx)
-    mask = fb.mask[idx] & active
+    mask = fb.mask[idx]
 
     def critic_loss(cc):
         v = nets.stage_value(learner.networks, cc, CONTROL, *_graph(obs))
@@ -239,12 +244,9 @@ def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx, a
         return sb.ppo_loss(lp, fb.old_logp[idx], fb.adv[idx], mask, cfg.clip), lp
 
     (ploss, lp), g = jax.value_and_grad(policy_loss, has_aux=True)(follower)
-    new_f, opt_f = _apply(learner.policy_opt, g, opt["follower"], follower)
-    # inactive (beyond the batch's whole minibatches): keep everything as it was
-    keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(active, a, b), new, old)  # noqa: E731
-    follower = keep(new_f, follower)
-    critic = {**critic, "control": keep(new_cc["control"], critic["control"])}
-    opt = {**opt, "follower": keep(opt_f, opt["follower"]), "control_critic": keep(opt_cc, opt["control_critic"])}
+    follower, opt_f = _apply(learner.policy_opt, g, opt["follower"], follower)
+    critic = {**critic, "control": new_cc["control"]}
+    opt = {**opt, "follower": opt_f, "control_critic": opt_cc}
     met = {"follower_ppo_loss": ploss, "control_value_loss": vloss, "follower_grad_norm": optax.global_norm(g),
            **{f"follower_ppo_{k}": v for k, v in sb.ratio_metrics(lp, fb.old_logp[idx], mask, cfg.clip).items()}}
     return (leader, follower, critic), opt, met
@@ -267,38 +269,29 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         k_ep, k_f = jax.random.split(ek)
         ep_perm = _valid_first_perm(k_ep, lb.mask)
         ep_perm = jnp.concatenate([ep_perm, jnp.full((n_l * per - e_cap,), e_cap, ep_perm.dtype)])
-        # pad index e_cap -> an invalid episode slot (mask False); extend the batch by one empty slot
-        lbp = jax.tree.map(lambda x: jnp.concatenate([x, jnp.zeros_like(x[:1])]), lb)
+        lbp = lb.pad_one()  # pad index e_cap -> an invalid episode slot (mask False)
 
         def leader_step(c, j):
-            p, o = c
             idx = jax.lax.dynamic_slice_in_dim(ep_perm, j * per, per)
-            run = jnp.any(lbp.mask[idx])
 
-            def go(args):
-                with jax.named_scope("leader_minibatch"):
-                    p2, o2, m2 = _leader_minibatch(learner, args[0], args[1], lbp, idx, k, num_skel)
-                if learner.seed_axis is None:
-                    return p2, o2, m2
-                # another seed's episodes brought this seed here: an empty minibatch must change nothing
-                keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(run, a, b), new, old)  # noqa: E731
-                zero = lambda x: jnp.where(run, x, jnp.zeros_like(x))  # noqa: E731
-                return keep(p2, args[0]), keep(o2, args[1]), jax.tree.map(zero, m2)
+            @jax.named_scope("leader_minibatch")
+            def step(p, o):
+                return _leader_minibatch(learner, p, o, lbp, idx, k, num_skel)
 
-            def skip(args):
-                return args[0], args[1], _zero_like_metrics(lambda a: go(a)[2], args)
-
-            p, o, met = jax.lax.cond(_any_seed(learner, run), go, skip, (p, o))
+            p, o, met = _run_if(learner, jnp.any(lbp.mask[idx]), step, *c)
             return (p, o), met
 
         (params, opt), lmet = jax.lax.scan(leader_step, (params, opt), jnp.arange(n_l))
         perm = _valid_first_perm(k_f, fb.mask)
 
         def follower_step(c, j):
-            p, o = c
             idx = jax.lax.dynamic_slice_in_dim(perm, j * mb, mb)
-            with jax.named_scope("follower_minibatch"):
-                p, o, met = _follower_minibatch(learner, p, o, fb, idx, j < n_valid_f)
+
+            @jax.named_scope("follower_minibatch")
+            def step(p, o):
+                return _follower_minibatch(learner, p, o, fb, idx)
+
+            p, o, met = _run_if(learner, j < n_valid_f, step, *c)  # beyond the whole minibatches: skipped
             return (p, o), met
 
         (params, opt), fmet = jax.lax.scan(follower_step, (params, opt), jnp.arange(n_f))
@@ -315,6 +308,24 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
     met["leader_episodes"] = jnp.sum(lb.mask).astype(jnp.float32)
     met["follower_minibatches"] = n_valid_f.astype(jnp.float32)
     return params, opt, met
+
+
+def _run_if(learner: Learner, run, step, params, opt):
+    """``step(params, opt) -> (params, opt, metrics)`` where ``run`` holds, else params and opt unchanged and zero
+    metrics, as a `lax.cond`: a skipped minibatch (an empty leader minibatch, a follower or BodyGen minibatch past
+    the batch's whole minibatches) costs nothing. Under the named seed axis the branch runs when any seed needs it,
+    and a seed that does not keeps its parameters and optimiser state (an Adam step on zero gradients would not)."""
+    def go(args):
+        p2, o2, m2 = step(*args)
+        if learner.seed_axis is None:
+            return p2, o2, m2
+        keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(run, a, b), new, old)  # noqa: E731
+        return keep(p2, args[0]), keep(o2, args[1]), jax.tree.map(lambda x: jnp.where(run, x, jnp.zeros_like(x)), m2)
+
+    def skip(args):
+        return args[0], args[1], _zero_like_metrics(lambda a: step(*a)[2], args)
+
+    return jax.lax.cond(_any_seed(learner, run), go, skip, (params, opt))
 
 
 def _zero_like_metrics(fn, args):
@@ -380,11 +391,9 @@ def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderB
         cperm = _valid_first_perm(kc, fb.mask)
 
         @jax.named_scope("bodygen_minibatch")
-        def step(c, j):
-            (leader, follower, critic), o = c
-            active = j < n_valid
+        def minibatch(j, params, o):
+            leader, follower, critic = params
             in_d, di, ci, dm, cm = design_first_minibatch(dperm, cperm, d_mask, fb.mask, j, mb)
-            dm, cm = dm & active, cm & active
             obs_d, obs_c = _take(d_obs, di), _take(fb.obs, ci)
             has_design = jnp.any(dm)
 
@@ -437,13 +446,16 @@ def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderB
             new_pol, o_p = _stage_adam_step(cfg.policy_lr, cfg.max_grad_norm, g_pol, o["policy"], pol, present)
             new_critic, o_c = _stage_adam_step(cfg.critic_lr, cfg.max_grad_norm, gc, o["critic"], critic, present)
             new_leader = {"skeleton": new_pol["skeleton"], "attribute": new_pol["attribute"]}
-            keep = lambda a, b: jax.tree.map(lambda x, y: jnp.where(active, x, y), a, b)  # noqa: E731
-            params = keep((new_leader, {"control": new_pol["control"]}, new_critic), (leader, follower, critic))
-            o = keep({"policy": o_p, "critic": o_c}, o)
+            params = (new_leader, {"control": new_pol["control"]}, new_critic)
+            o = {"policy": o_p, "critic": o_c}
             met = {"bodygen_ppo_loss": ploss, "value_loss": vloss, "policy_grad_norm": optax.global_norm(gp),
                    **{f"ppo_{k}": v for k, v in sb.ratio_metrics(lp, old, mask, cfg.clip).items()},
                    "design_in_minibatch": jnp.sum(dm).astype(net.dtype)}
-            return (params, o), met
+            return params, o, met
+
+        def step(c, j):  # beyond the whole minibatches: skipped
+            p, o, met = _run_if(learner, j < n_valid, lambda p, o: minibatch(j, p, o), *c)
+            return (p, o), met
 
         (params, opt), met = jax.lax.scan(step, (params, opt), jnp.arange(n_mb))
         act = (jnp.arange(n_mb) < n_valid).astype(jnp.float32)

@@ -194,8 +194,8 @@ def _tiny_learner(method, seed):
     from sppo_jax.config import TrainConfig
     from sppo_jax.train import make_train
 
-    cfg = TrainConfig(task="crawler", method=method, num_envs=2, unroll_length=8, num_epochs=2, minibatch_size=16,
-                      leader_episodes_per_minibatch=4, follower_samples=2, env={"max_control_steps": 20})
+    cfg = TrainConfig(task="crawler", method=method, episode_mode="lagged", num_envs=2, unroll_length=8, num_epochs=2,
+                      minibatch_size=16, leader_episodes_per_minibatch=4, follower_samples=2, env={"max_control_steps": 20})
     tr = make_train(cfg)
     st = tr.init(jax.random.PRNGKey(0))
     one = jax.tree.map(lambda x: x[0], st.carry.env_state.obs)
@@ -209,6 +209,17 @@ def _tiny_learner(method, seed):
                            stage=jnp.full(shape, stage, jnp.int32))
 
     return tr, st, rng, obs
+
+
+def _sample_store(obs, control, old_logp, adv):
+    """LeaderBatch fields for [E, S] follower samples: a flat store of them and the indices into it."""
+    from sppo_jax.updates import FollowerBatch
+
+    e, s = old_logp.shape
+    flat = lambda x: x.reshape((-1,) + x.shape[2:])  # noqa: E731
+    store = FollowerBatch(obs=jax.tree.map(flat, obs), control=flat(control), old_logp=flat(old_logp), adv=flat(adv),
+                          target=jnp.zeros(e * s), mask=jnp.ones(e * s, bool))
+    return {"samples": store, "sample_idx": jnp.arange(e * s, dtype=jnp.int32).reshape(e, s)}
 
 
 @pytest.mark.parametrize("method", ["sppo", "bodygen"])
@@ -243,8 +254,8 @@ def test_vmapped_seeds_with_uniform_conds_match_each_seed_alone(method):
         lb = LeaderBatch(design_obs=d_obs, design_action=act,
                          design_old_logp=_design_logp(learner, st.leader, d_obs, act, num_skel) + 0.01,
                          design_adv=jnp.asarray(rng.normal(size=(e, t_d))),
-                         design_target=jnp.asarray(rng.normal(size=(e, t_d))), sample_obs=s_obs,
-                         sample_control=s_ctrl, sample_old_logp=s_lp, sample_adv=jnp.asarray(rng.normal(size=(e, s))),
+                         design_target=jnp.asarray(rng.normal(size=(e, t_d))),
+                         **_sample_store(s_obs, s_ctrl, s_lp, jnp.asarray(rng.normal(size=(e, s)))),
                          mask=jnp.full((e,), has_episodes))
         return fb, lb
 
@@ -295,8 +306,8 @@ def test_bodygen_steps_only_the_stage_networks_present_in_a_minibatch():
     fb = FollowerBatch(obs=obs((m_slots,), CONTROL), control=0.3 * normal(m_slots, n), old_logp=normal(m_slots),
                        adv=normal(m_slots), target=normal(m_slots), mask=jnp.ones(m_slots, bool))
     lb = LeaderBatch(design_obs=d_obs, design_action=act, design_old_logp=normal(e, t_d), design_adv=normal(e, t_d),
-                     design_target=normal(e, t_d), sample_obs=obs((e, s), CONTROL), sample_control=normal(e, s, n),
-                     sample_old_logp=normal(e, s), sample_adv=normal(e, s),
+                     design_target=normal(e, t_d),
+                     **_sample_store(obs((e, s), CONTROL), normal(e, s, n), normal(e, s), normal(e, s)),
                      mask=jnp.asarray([True, True, False, False]))
     update = jax.jit(functools.partial(bodygen_update, tr.learner, num_skel=num_skel))
     (leader, follower, critic), opt, met = update((st.leader, st.follower, st.critic), st.opt, fb, lb,

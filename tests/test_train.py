@@ -46,7 +46,7 @@ def test_make_train_gives_back_the_trainer_of_an_equal_config():
     from sppo_jax import train
 
     def cfg(**kw):
-        return TrainConfig(task="glider-regular", num_envs=8, unroll_length=16, minibatch_size=32,
+        return TrainConfig(task="glider-regular", episode_mode="lagged", num_envs=8, unroll_length=16, minibatch_size=32,
                            leader_episodes_per_minibatch=4, follower_samples=2, eval_envs=1,
                            env={"max_control_steps": 8}, **kw)
 
@@ -58,10 +58,11 @@ def test_make_train_gives_back_the_trainer_of_an_equal_config():
     a2 = make_train(cfg(num_updates=2))
     assert a2 is not a, "the oldest is dropped"
     assert make_train(cfg(num_updates=10 + train._KEEP_TRAINERS - 1)) is others[-1]
-    # a complete-episode config: the Trainer sets unroll_length; the config it saves (config.json) finds it too
-    c = make_train(cfg(episode_mode="complete"))
-    assert c.config.unroll_length != 16 and make_train(c.config) is c
-    # under two keys it counts as one kept trainer: the three before it stay (others[2], a2, others[-1])
     kept = {id(t) for t in train._TRAINERS.values()}
-    assert len(kept) == train._KEEP_TRAINERS and len(train._TRAINERS) == train._KEEP_TRAINERS + 1
-    assert {id(others[2]), id(a2), id(others[-1]), id(c)} == kept
+    assert len(kept) == len(train._TRAINERS) == train._KEEP_TRAINERS
+    assert {id(others[2]), id(others[3]), id(a2)} <= kept
+
+
+def test_saved_complete_episode_config_loads_as_the_reference_sampler_with_one_episode_per_env():
+    cfg = TrainConfig.from_dict({"task": "crawler", "episode_mode": "complete", "num_envs": 16})
+    assert cfg.episode_mode == "reference" and cfg.env_share == 1
