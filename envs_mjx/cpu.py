@@ -123,8 +123,10 @@ class CPUEnv:
             mujoco.mj_step(self.model, self.data)
         qp1, qv1 = self.padded_state()
         self.control_step += 1
-        reward, terms = tasks.reward_terms(np, cfg, self.env.pm, self.env.dt, qp0, qp1, ctrl[1:], ex[1:])
-        terminated = bool(tasks.is_terminated(np, cfg, qp1, qv1))
+        theta = np.asarray(self.morph.theta, np.float64)
+        reward, terms = tasks.reward_terms(np, cfg, self.env.pm, self.env.dt, qp0, qp1, ctrl[1:], ex[1:], theta,
+                                           self.control_step)
+        terminated = bool(tasks.is_terminated(np, cfg, qp1, qv1, theta, self.control_step))
         truncated = (not terminated) and self.control_step >= cfg.max_control_steps
         if terminated and not (np.isfinite(qp1).all() and np.isfinite(qv1).all()):
             reward, terms = 0.0, {k: 0.0 for k in terms}

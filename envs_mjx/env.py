@@ -243,8 +243,10 @@ class CoDesignEnv:
         d0 = state.data.replace(ctrl=ctrl)
         d1 = jax.lax.fori_loop(0, self.frame_skip, lambda _, d: mjx.step(m, d), d0)
         mask = state.morph.exists[1:]
-        reward, terms = tasks.reward_terms(jnp, cfg, self.pm, self.dt, d0.qpos, d1.qpos, control[1:], mask)
-        failed = tasks.is_terminated(jnp, cfg, d1.qpos, d1.qvel)
+        theta = state.morph.theta
+        k = state.control_step + 1
+        reward, terms = tasks.reward_terms(jnp, cfg, self.pm, self.dt, d0.qpos, d1.qpos, control[1:], mask, theta, k)
+        failed = tasks.is_terminated(jnp, cfg, d1.qpos, d1.qvel, theta, k)
         return fields, d1, reward, terms, failed
 
     def _observe(self, morph: M.Morphology, qpos, qvel, stage) -> Observation:

@@ -50,6 +50,8 @@ def _registry() -> dict:
     walker = dict(body="walker", min_height=0.7, max_height=2.0, max_angle=60.0)
     ant = dict(ctrl_cost_weight=1e-4, reset_noise=0.1, init_height=0.4, control_log_std=-0.5)
     tasks = {
+        "known-optimum": dict(template="known-optimum", body="optimum", max_control_steps=20, ctrl_cost_weight=1e-3,
+                              reset_noise=0.1),
         "cheetah": dict(template="cheetah", **hopper),
         "crawler": dict(template="crawler", body="ant", min_height=0.0, max_height=2.0, max_angle=60.0, **ant),
         "swimmer": dict(template="swimmer", body="swimmer", ctrl_cost_weight=1e-4, reset_noise=0.1),
@@ -67,17 +69,40 @@ def _registry() -> dict:
 
 TASK_CONFIGS = _registry()
 
-SIM_DIMS = {"hopper": 5, "walker": 5, "gap": 6, "swimmer": 4, "ant": 13, "stair": 13, "pusher": 17}
+SIM_DIMS = {"hopper": 5, "walker": 5, "gap": 6, "swimmer": 4, "optimum": 4, "ant": 13, "stair": 13, "pusher": 17}
 
 
-# ---------------------------------------------------------------------------------------------- root state
+# ------------------------------------------------------------------------------------------ known optimum
+# A co-design task whose best design is known in closed form, for checking that a design learner learns
+# (docs/batch-layouts.md). Its one design parameter is u = sin(theta * pi / 2) in [-1, 1] of limb L1's capsule
+# size (physical size lo + (u + 1)(hi - lo) / 2, lo/hi the size bounds). The body lives L(u) = L_max (1 - u) / 2
+# control steps (L_max = max_control_steps; the episode ends after step ceil(L), at least 1) and earns 1 + u per
+# step of life (the last step its fraction of it): a trap in which designs that live longer earn less per step.
+# The return is (1 + u) L(u) = L_max (1 - u^2) / 2, largest at u = 0, a size halfway between the bounds. The
+# skeleton, the other attributes and the controls (beyond a small control cost) do not matter.
+OPTIMUM_NODE, OPTIMUM_ATTR = 1, 3  # limb L1, the "size" column of the design vector
+
+
+def optimum_design_value(xp, theta):
+    """u in [-1, 1]: the sin-mapped design parameter of the known-optimum task."""
+    return xp.sin(theta[OPTIMUM_NODE, OPTIMUM_ATTR] * (np.pi / 2))
+
+
+def optimum_lifetime(cfg: TaskConfig, u):
+    """L(u): the control steps a known-optimum body lives (a real number; its last step counts in part)."""
+    return cfg.max_control_steps * (1.0 - u) / 2.0
+
+
+def optimum_return(cfg: TaskConfig, u):
+    """The episode return of design u without control cost: the objective the leader should maximise."""
+    return (1.0 + u) * optimum_lifetime(cfg, np.asarray(u, np.float64))
 
 
 def root_position(xp, cfg: TaskConfig, qpos):
     """World (x, y, z) of the root body origin (what the reference's get_body_com returns)."""
     if cfg.body in ("ant", "stair", "pusher"):
         return qpos[0:3]
-    if cfg.body == "swimmer":
+    if cfg.body in ("swimmer", "optimum"):
         return xp.stack([qpos[0], qpos[1], xp.zeros_like(qpos[0])])
     return xp.stack([qpos[0], xp.zeros_like(qpos[0]), qpos[1]])  # planar xz: qpos[1] is absolute z
 
@@ -109,7 +134,7 @@ def sim_features(xp, cfg: TaskConfig, template: Template, pm: PaddedModel, qpos,
             phase = x - xp.trunc(x)
             feats = xp.concatenate([xp.full((n, 1), phase, qpos.dtype), feats], axis=1)
         return feats
-    if b == "swimmer":
+    if b in ("swimmer", "optimum"):
         root = xp.stack([qpos[2], v[2], v[1], v[0]])
         other = xp.stack([hinge_q, hinge_v, z, z], axis=1)
         return xp.where(is_root[:, None], root[None, :], other)
@@ -141,8 +166,11 @@ def cube_position(xp, pm: PaddedModel, qpos):
 # ---------------------------------------------------------------------------------- reward and termination
 
 
-def reward_terms(xp, cfg: TaskConfig, pm: PaddedModel, dt: float, qpos_before, qpos_after, ctrl, ctrl_mask):
-    """Per-term execution reward (spec/environments.md §8); returns (total, dict of terms)."""
+def reward_terms(xp, cfg: TaskConfig, pm: PaddedModel, dt: float, qpos_before, qpos_after, ctrl, ctrl_mask,
+                 theta=None, control_step=None):
+    """Per-term execution reward (spec/environments.md §8); returns (total, dict of terms). ``theta`` [N, 5] (the
+    body's design vector) and ``control_step`` (control steps taken, this one included) are read by the
+    known-optimum task only."""
     p0 = root_position(xp, cfg, qpos_before)
     p1 = root_position(xp, cfg, qpos_after)
     terms = {}
@@ -154,6 +182,12 @@ def reward_terms(xp, cfg: TaskConfig, pm: PaddedModel, dt: float, qpos_before, q
         terms["cube_forward"] = (c1[0] - c0[0]) / dt
         terms["cube_lateral"] = -cfg.lateral_weight * xp.abs(c1[1] - c0[1]) / dt
         terms["proximity"] = cfg.proximity_weight / (1.0 + xp.sqrt(xp.sum((c1 - p1) ** 2)))
+    elif cfg.body == "optimum":
+        terms["design"] = xp.zeros(())
+        if theta is not None:
+            u = optimum_design_value(xp, theta)
+            alive = xp.clip(optimum_lifetime(cfg, u) - (control_step - 1), 0.0, 1.0)
+            terms["design"] = (1.0 + u) * alive
     else:
         terms["forward"] = (p1[0] - p0[0]) / dt
     if cfg.ctrl_cost_weight:
@@ -162,14 +196,17 @@ def reward_terms(xp, cfg: TaskConfig, pm: PaddedModel, dt: float, qpos_before, q
     return total, terms
 
 
-def is_terminated(xp, cfg: TaskConfig, qpos, qvel):
-    """Physical failure after the step (spec/environments.md §8), or a non-finite state."""
+def is_terminated(xp, cfg: TaskConfig, qpos, qvel, theta=None, control_step=None):
+    """Physical failure after the step (spec/environments.md §8), or a non-finite state; for the known-optimum
+    task, the end of the body's lifetime (``control_step``: control steps taken, this one included)."""
     bad = ~(xp.all(xp.isfinite(qpos)) & xp.all(xp.isfinite(qvel)))
     if cfg.body in ("ant", "stair", "pusher"):
         z = qpos[2]
         angle = tilt_degrees(xp, qpos[3:7])
     elif cfg.body == "swimmer":
         return bad
+    elif cfg.body == "optimum":
+        return bad | (control_step >= optimum_lifetime(cfg, optimum_design_value(xp, theta)))
     else:
         z = qpos[1]
         angle = xp.abs(xp.degrees(qpos[2]))

@@ -111,23 +111,24 @@ def rollout_rate(task: str, overrides: dict, repeats: int = 3, compile_only: boo
     st = jax.tree.map(lambda x: x[0], st)
     cfg = tr.config
 
-    def roll(carry, key):
-        return unroll(tr.env, tr.learner.networks, st.leader, st.follower, st.obs_norm, carry, key,
-                      tr.unroll_length, cfg.reward_shift, cfg.obs_clip, cfg.episode_mode == "complete")[0]
+    def roll(state, key):
+        carry, batch = tr._collect(state, *jax.random.split(key))
+        return state.replace(carry=carry), jax.numpy.sum(batch.valid)
 
     fn = jax.jit(roll, donate_argnums=0)
-    carry = st.carry
     if compile_only:
-        return {"num_envs": cfg.num_envs, "compile_s": _compile_s(fn, carry, jax.random.PRNGKey(0))}
+        return {"num_envs": cfg.num_envs, "compile_s": _compile_s(fn, st, jax.random.PRNGKey(0))}
     t0 = time.perf_counter()
-    carry = _block(fn(carry, jax.random.PRNGKey(0)))
+    st, _ = _block(fn(st, jax.random.PRNGKey(0)))
     jit = time.perf_counter() - t0
     t0 = time.perf_counter()
+    collected = 0
     for r in range(repeats):
-        carry = fn(carry, jax.random.PRNGKey(r + 1))
-    _block(carry)
+        st, n = fn(st, jax.random.PRNGKey(r + 1))
+        collected += int(n)
     dt = (time.perf_counter() - t0) / repeats
-    return {"num_envs": cfg.num_envs, "transitions_per_s": tr.transitions_per_update / dt, "jit_s": jit}
+    return {"num_envs": cfg.num_envs, "episode_mode": cfg.episode_mode, "rollout_loop": cfg.rollout_loop,
+            "seconds_per_rollout": dt, "transitions_per_s": collected / repeats / dt, "jit_s": jit}
 
 
 def train_rate(task: str, method: str, overrides: dict, num_seeds: int = 1, repeats: int = 3,
@@ -150,9 +151,10 @@ def train_rate(task: str, method: str, overrides: dict, num_seeds: int = 1, repe
     import numpy as np
 
     cg = np.asarray(m.get("update/cg_iterations", np.zeros(1)))
-    return {"method": method, "num_envs": tr.config.num_envs, "unroll_length": tr.unroll_length,
-            "num_seeds": num_seeds, "transitions_per_update": tr.transitions_per_update,
-            "seconds_per_update": dt, "transitions_per_s": tr.transitions_per_update * num_seeds / dt,
+    per_update = float(np.mean(np.asarray(m["train/valid_transitions"])))  # per seed (reference: varies)
+    return {"method": method, "episode_mode": tr.config.episode_mode, "num_envs": tr.config.num_envs,
+            "unroll_length": tr.unroll_length, "num_seeds": num_seeds, "transitions_per_update": per_update,
+            "seconds_per_update": dt, "transitions_per_s": per_update * num_seeds / dt,
             "jit_s": jit, "cg_iterations": float(cg.mean())}
 
 
@@ -200,7 +202,8 @@ def merge_compile_times(res: dict, compiled: list) -> int:
 
 
 PART_KEYS = {"physics": "physics", "rollout": "rollout", "train": "train", "seeds": "seeds7",
-             "paper": "train_paper_physics", "profile": "profile", "big": "train_big"}  # part -> its result key
+             "paper": "train_paper_physics", "reference": "reference", "profile": "profile",
+             "big": "train_big"}  # part -> its result key
 SAME = ("device", "platform", "task", "host", "num_envs", "batch", "versions", "xla_flags",
         "matmul_precision")  # what merged benches must share
 
@@ -359,16 +362,30 @@ def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> d
     return out
 
 
-PARTS = ("physics", "rollout", "train", "seeds", "paper", "profile", "big")  # the order they run in
+PARTS = ("physics", "rollout", "train", "seeds", "paper", "reference", "profile", "big")  # the order they run in
+
+
+def reference_config(small: bool) -> dict:
+    """The reference sampler at the `paper` preset's batch (64 envs, >= 50,000 transitions per update) with the
+    fast physics; on a CPU the smoke preset's episodes and a >= 512-transition batch of 8 envs."""
+    from experiments import presets
+
+    cfg = {**presets.preset_overrides("paper"), "physics": dict(presets.PRESETS["fast"][1]["physics"])}
+    if small:
+        smoke = presets.preset_overrides("smoke")
+        cfg.update({k: smoke[k] for k in ("num_epochs", "minibatch_size", "leader_episodes_per_minibatch", "env",
+                                          "physics")}, num_envs=8, min_batch_size=512)
+    return cfg
 
 
 def bench_configs(small: bool, num_envs=None):
     """(physics batch sizes, batch overrides, fast-physics, paper-physics and 4x-batch `TrainConfig` overrides):
-    the smoke batch when ``small`` (CPU), else the `gpu` preset's ~51k transitions per update."""
+    the smoke batch when ``small`` (CPU), else the `fast-lagged` preset's 2048 envs x 25 steps (~51k transitions
+    per update; the reference sampler has its own part, `reference_config`)."""
     from experiments import presets
     from sppo_jax.config import TrainConfig
 
-    name = "smoke" if small else "gpu"
+    name = "smoke" if small else "fast-lagged"  # the throughput parts keep one batch: 2048 envs x 25 steps
     batch = {k: v for k, v in presets.preset_overrides(name).items() if k != "physics"}
     sizes = list(num_envs or ([8] if small else [2048, 8192]))
     fast = {**batch, "physics": dict(presets.PRESETS["fast"][1]["physics"])}
@@ -445,6 +462,16 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
     if "paper" in parts:
         res["train_paper_physics"] = r = train_rate(task, "sppo", paper, repeats=repeats, **co)
         done(f"(c) train sppo (paper RK4 physics): {rate(r)}{jit(r)}")
+    if "reference" in parts:  # the reference sampler: its rollout loops, and 1 vs 7 vmapped seeds
+        ref = reference_config(quick or dev.platform == "cpu")
+        res["reference"] = out = {"rollout": {}}
+        for loop in ("while", "scan"):
+            out["rollout"][loop] = r = rollout_rate(task, {**ref, "rollout_loop": loop}, repeats=repeats, **co)
+            done(f"(ref) rollout, {loop} loop: {rate(r)}{jit(r)}")
+        for n in (1, 7):
+            out[f"seeds{n}"] = r = train_rate(task, "sppo", ref, num_seeds=n, repeats=repeats, **co)
+            done(f"(ref) {n} seed(s) sppo: {rate(r)}{jit(r)}"
+                 + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update"))
     if "profile" in parts and not compile_only:  # the train programs again: nothing new to compile
         res["profile"] = {}
         trace_dir = os.environ.get("SPPO_TRACE_DIR") or os.path.join("/tmp", "sppo-bench-trace")
@@ -499,6 +526,12 @@ def summarize(res: dict) -> dict:
                                        bodygen_big and bodygen_big["seconds_per_update"]),
         "sppo_fraction_of_physics_big": ratio(sppo_big and sppo_big["transitions_per_s"],
                                               sppo_big and at_batch(get("physics", "fast"), sppo_big["num_envs"])),
+        "reference_seconds_per_update": {f"{n}_seeds": get("reference", f"seeds{n}", "seconds_per_update")
+                                         for n in (1, 7)},
+        "reference_seed7_time_ratio": ratio(get("reference", "seeds7", "seconds_per_update"),
+                                            get("reference", "seeds1", "seconds_per_update")),
+        "reference_rollout_seconds": {loop: get("reference", "rollout", loop, "seconds_per_rollout")
+                                      for loop in ("while", "scan")},
         "jit_seconds": sppo and sppo.get("compile_s", sppo["jit_s"]),
         "jit_seconds_source": sppo and ("cold compile (--compile-only bench)" if "compile_s" in sppo
                                         else "first call in this process"),
@@ -549,6 +582,14 @@ def markdown(res: dict) -> str:
         out.append(f"| sppo / bodygen time per update at the big batch | {res['sppo_over_bodygen_big']:.2f} |")
     if res.get("sppo_fraction_of_physics_big") is not None:
         out.append(f"| sppo / raw physics throughput at the big batch | {res['sppo_fraction_of_physics_big']:.2f} |")
+    ref = res.get("reference") or {}
+    for n in (1, 7):
+        if f"seeds{n}" in ref:
+            r = ref[f"seeds{n}"]
+            out.append(f"| reference sampler, {n} seed(s), {r['num_envs']} envs each: s/update "
+                       f"({r['transitions_per_update']:,.0f} transitions per seed) | {r['seconds_per_update']:.3f} |")
+    for loop, r in (ref.get("rollout") or {}).items():
+        out.append(f"| reference sampler rollout, {loop} loop (s) | {r['seconds_per_rollout']:.3f} |")
     out.append("")
     for name, rs in (res.get("physics") or {}).items():
         out.append(f"physics {name}: " + ", ".join(

@@ -454,7 +454,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="experiments/results/bench.json")
     p.add_argument("--quick", action="store_true", help="small sizes (CPU smoke check)")
     p.add_argument("--parts", default=None, help="comma-separated subset of physics,rollout,train,seeds,paper,"
-                   "profile,big (default: all, in this order); results are saved after each part")
+                   "reference,profile,big (default: all, in this order); results are saved after each part")
     p.add_argument("--methods", default=None, help="methods of the train, profile and big parts (default sppo,bodygen)")
     p.add_argument("--compile-only", action="store_true",
                    help="only compile each part's programs and write their compile seconds (fills the persistent "

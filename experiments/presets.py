@@ -12,33 +12,49 @@ import math
 PAPER_TASKS = ("crawler", "cheetah", "swimmer", "walker-hard", "glider-hard", "terraincrosser", "pusher",
                "stepper", "stepper-hard")
 
+_FAST_PHYSICS = {"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}
+
 PRESETS = {
     "smoke": (
         "minutes on a laptop CPU: 8 envs, 100-step episodes, Euler physics, 10 small updates, larger steps",
         dict(num_envs=8, unroll_length=64, episode_mode="lagged", num_updates=10, num_epochs=2,
              minibatch_size=256, leader_episodes_per_minibatch=8, eval_envs=2, eval_interval=5,
              policy_lr=1e-3, critic_lr=1e-3,  # 512-transition batches: larger steps so a few updates show learning
-             env={"max_control_steps": 100}, physics={"integrator": "Euler", "solver_iterations": 4,
-                                                       "ls_iterations": 4}),
+             env={"max_control_steps": 100}, physics=dict(_FAST_PHYSICS)),
+    ),
+    "sanity": (
+        "the leader's CPU feedback loop (task known-optimum): reference sampler, 16 envs, >= 512 transitions per "
+        "update, 40 updates, a larger leader step",
+        dict(episode_mode="reference", num_envs=16, min_batch_size=512, num_updates=40, num_epochs=10,
+             minibatch_size=128, leader_episodes_per_minibatch=32, eval_envs=4, eval_interval=5,
+             policy_lr=2e-4, critic_lr=1e-3),
     ),
     "paper": (
-        "the paper's setting: ~50k transitions per update (64 envs x 782 steps), 1000 updates, RK4 physics",
-        dict(num_envs=64, unroll_length=782, episode_mode="lagged", num_updates=1000, eval_interval=10),
-    ),
-    "paper-complete": (
-        "the reference's batch exactly: every update 64 whole on-policy episodes from the initial body",
-        dict(num_envs=64, episode_mode="complete", num_updates=1000, eval_interval=10),
+        "the paper's batch: the reference sampler, 64 envs collecting >= 50,000 transitions of whole on-policy "
+        "episodes per update, 1000 updates, RK4 physics",
+        dict(episode_mode="reference", num_envs=64, min_batch_size=50_000, num_updates=1000, eval_interval=10),
     ),
     "gpu": (
-        "one GPU: 2048 envs x 25 steps (~51k transitions per update), 1000 updates, RK4 physics",
-        dict(num_envs=2048, unroll_length=25, episode_mode="lagged", num_updates=1000, updates_per_chunk=10,
+        "one GPU: the paper's batch (reference sampler, 64 envs per seed), updates in chunks of 10; fill the GPU "
+        "with vmapped seeds (--seeds 0-6)",
+        dict(episode_mode="reference", num_envs=64, min_batch_size=50_000, num_updates=1000, updates_per_chunk=10,
              eval_interval=10, eval_envs=16),
     ),
     "fast": (
-        "the gpu batch with fast physics (Euler, 4 solver iterations)",
-        dict(num_envs=2048, unroll_length=25, episode_mode="lagged", num_updates=1000, updates_per_chunk=10,
-             eval_interval=10, eval_envs=16,
-             physics={"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}),
+        "the gpu preset with fast physics (Euler, 4 solver iterations)",
+        dict(episode_mode="reference", num_envs=64, min_batch_size=50_000, num_updates=1000, updates_per_chunk=10,
+             eval_interval=10, eval_envs=16, physics=dict(_FAST_PHYSICS)),
+    ),
+    "fast-lagged": (
+        "lagged records, 2048 envs x 25 steps (~51k transitions per update), fast physics: a stale, length-mixed "
+        "leader batch (docs/batch-layouts.md), kept for comparison",
+        dict(episode_mode="lagged", num_envs=2048, unroll_length=25, num_updates=1000, updates_per_chunk=10,
+             eval_interval=10, eval_envs=16, physics=dict(_FAST_PHYSICS)),
+    ),
+    "fast-lagged-is": (
+        "fast-lagged with the leader's data reweighted to the current leader (truncated importance weights)",
+        dict(episode_mode="lagged-is", num_envs=2048, unroll_length=25, num_updates=1000, updates_per_chunk=10,
+             eval_interval=10, eval_envs=16, physics=dict(_FAST_PHYSICS)),
     ),
 }
 

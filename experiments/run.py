@@ -153,7 +153,7 @@ class RunDir:
         opt = jax.jit(jax.vmap(trainer.learner.init_opt_states))(state.leader, state.follower, state.critic)
         if log:
             log(f"[{task}] resuming from {self.learner_path} at update {upd}: parameters, normalisers and rng; "
-                "fresh optimiser states and reset envs (as the reference's resume, spec §9.4)")
+                "fresh optimiser states and envs (as the reference's resume, spec §9.4)")
         return state.replace(opt=opt), source, upd
 
     @property
@@ -291,6 +291,17 @@ def first_nonfinite(checksums, seeds, first_update: int) -> dict | None:
     return {"seed": seeds[int(np.argmax(bad[:, j]))], "update": first_update + j + 1}
 
 
+def pipeline_refill(trainer, start: int, total: int) -> list | None:
+    """[first, last] updates after a resume at ``start`` whose leader batches hold only episodes begun after it:
+    lagged envs restart from the initial body, and an episode of the longest kind needs
+    ceil(max_episode_steps / unroll_length) updates to finish. None for the reference sampler, whose every update
+    starts from the initial body anyway."""
+    if not trainer.config.lagged:
+        return None
+    k = math.ceil(trainer.max_episode_steps / trainer.unroll_length)
+    return [start + 1, min(start + k, total)] if start < total else None
+
+
 def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = False, force: bool = False,
               checkpoint_every: int = 10, progress: bool = True, devices: int | None = None,
               time_limit_s: float | None = None, log=print) -> dict:
@@ -374,6 +385,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
         jit_s = None
         t_train = time.time()
         done_updates = 0
+        done_transitions = 0.0  # collected in this call, all seeds
         last_eval = {}
         summary = {"seeds": seeds}
         prev_wall = 0.0  # the wall-clock of the earlier calls of a resumed run
@@ -386,6 +398,8 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
                     summary["calls"] = int(prev.get("calls", 1)) + 1
                     if prev.get("learner_resumes"):
                         summary["learner_resumes"] = [int(x) for x in prev["learner_resumes"]]
+                    if prev.get("pipeline_refill"):
+                        summary["pipeline_refill"] = [[int(a), int(b)] for a, b in prev["pipeline_refill"]]
                     devices = call_devices(prev, rd.read_config())
             except (RunError, TypeError, ValueError, AttributeError):
                 log(f"[{cfg.task}/{cfg.method}] {rd.summary_path} is unreadable; wall_clock_total_s counts this "
@@ -393,6 +407,12 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
         summary["devices"] = devices + [meta["device"]]  # a run continued on another machine lists both
         if source == "learner":  # the updates after which Adam and the envs were started afresh
             summary["learner_resumes"] = summary.get("learner_resumes", []) + [start]
+            refill = pipeline_refill(trainer, start, total)
+            if refill:
+                summary["pipeline_refill"] = summary.get("pipeline_refill", []) + [refill]
+                log(f"[{cfg.task}/{cfg.method}] warning: the envs restart from the initial body, so updates "
+                    f"{refill[0]}-{refill[1]} see only episodes that began after the resume (length-truncated "
+                    "leader batches, listed in summary.json as pipeline_refill); a full checkpoint keeps the envs")
     except BaseException:
         compiles.close()
         raise
@@ -422,13 +442,14 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
                 ek = jax.vmap(lambda k: jax.random.fold_in(k, u))(keys)
                 ev = jax.device_get(trainer.jit_evaluate_seeds(state, ek))
                 last_eval = ev
+            collected = float(np.sum(np.asarray(m["train/valid_transitions"])))  # this chunk, all seeds
+            done_transitions += collected
             for si, seed in enumerate(seeds):
                 for j in range(n_chunk):
                     upd = u - n_chunk + j + 1
                     rec = {"update": upd, "seed": seed,
-                           "transitions": upd * trainer.transitions_per_update,
-                           "time/chunk_s": dt, "time/transitions_per_s": n_chunk * trainer.transitions_per_update
-                           * len(seeds) / dt}
+                           "transitions": float(np.asarray(m["train/transitions"])[si, j]),
+                           "time/chunk_s": dt, "time/transitions_per_s": collected / dt}
                     rec.update({k: _clean(v[si, j]) for k, v in m.items()})
                     if evaluated and j == n_chunk - 1:
                         rec.update({k: _clean(v[si]) for k, v in ev.items()})
@@ -440,7 +461,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             mfile.flush()
             if progress:
                 el = time.time() - t_train
-                rate = done_updates * trainer.transitions_per_update * len(seeds) / max(el, 1e-9)
+                rate = done_transitions / max(el, 1e-9)
                 eta = (total - u) * el / max(done_updates, 1)
                 tr_ret = np.nanmean(np.asarray(m["train/episode_return"])[:, -1]) if np.isfinite(
                     np.asarray(m["train/episode_return"])[:, -1]).any() else float("nan")
@@ -471,7 +492,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     summary.update({
         "updates": int(np.asarray(state.update)[0]), "wall_clock_s": wall, "wall_clock_total_s": prev_wall + wall,
         "calls": summary.get("calls", 1), "init_s": init_s, "jit_s": jit_s,
-        "transitions_per_s": done_updates * trainer.transitions_per_update * len(seeds) / max(wall, 1e-9),
+        "transitions_per_s": done_transitions / max(wall, 1e-9),
         "params_checksum": [float(x) for x in np.asarray(jax.vmap(params_checksum)(state))],
         "final_eval_return": [_clean(x) for x in
                               np.asarray(last_eval.get("eval/episode_return", [np.nan] * len(seeds)))],

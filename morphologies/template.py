@@ -276,6 +276,10 @@ SWIMMER = BodySpec(
     limb_range=(-100.0, 100.0), limb_size=0.08, limb_gear=150.0, limb_friction=None,
 )
 
+# The known-optimum task's body (envs_mjx.tasks): a two-capsule swimmer-type chain moving in the horizontal plane
+# without fluid or contacts, so that the physics is cheap and the design alone sets the reward.
+OPTIMUM = dataclasses.replace(SWIMMER, root_offset=(0.0, -0.5, 0.0), limb_offsets=((0.0, -0.5, 0.0),))
+
 _PLANAR = Physics(  # hopper.xml / walker.xml / gap.xml
     timestep=0.002, geom_condim=1, geom_density=1000.0, geom_friction=(1.0, 0.005, 0.0001),
     geom_margin=0.001, geom_solimp=(0.8, 0.8, 0.01), geom_solref=(0.02, 1.0),
@@ -288,6 +292,8 @@ _SWIM = Physics(
     geom_density=1000.0, geom_friction=(1.0, 0.005, 0.0001), geom_margin=0.001, fluid_density=4000.0,
     fluid_viscosity=0.1, floor="none", floor_z=-0.1,
 )
+
+_OPT = dataclasses.replace(_SWIM, integrator="Euler", fluid_density=0.0, fluid_viscosity=0.0)
 
 _B2D = {"offset": (-0.5, 0.5), "size": (0.03, 0.08), "ext_start": (0.0, 0.5), "gear": (20.0, 400.0)}
 _B3D = {"offset": (-0.5, 0.5), "size": (0.03, 0.10), "ext_start": (0.0, 0.2), "gear": (20.0, 400.0)}
@@ -317,6 +323,8 @@ def _task_table() -> dict:
                              no_root_offset=True, index_base=5, bounds=_B3D, world="stairs-hard")
     t["pusher"] = dict(body=ANT, physics=_ANT, max_depth=4, max_children=2, offset_type="xy",
                        no_root_offset=True, index_base=5, bounds=_B3D, world="pusher")
+    t["known-optimum"] = dict(body=OPTIMUM, physics=_OPT, max_depth=3, max_children=1, offset_type="xy",
+                              no_root_offset=False, index_base=4, bounds=_BSWIM, world="swimmer")
     return t
 
 

@@ -28,12 +28,13 @@ class RunningNorm:
         return cls(count=jnp.zeros((), dtype), mean=jnp.zeros((dim,), dtype), var=jnp.zeros((dim,), dtype))
 
     def update(self, x: jax.Array, mask: jax.Array) -> "RunningNorm":
-        """Merge the rows ``x`` [M, d] where ``mask`` [M] into the statistics (weight n_old / (n_old + m))."""
-        w = mask.astype(x.dtype)[:, None]
-        m = jnp.sum(w)
+        """Merge the rows ``x`` [M, d] where ``mask`` [M] into the statistics (weight n_old / (n_old + m)); the
+        other rows never reach a sum, whatever they hold."""
+        on = mask[:, None]
+        m = jnp.sum(mask.astype(x.dtype))
         safe_m = jnp.maximum(m, 1.0)
-        mean_x = jnp.sum(x * w, axis=0) / safe_m
-        var_x = jnp.sum(((x - mean_x) ** 2) * w, axis=0) / safe_m
+        mean_x = jnp.sum(jnp.where(on, x, 0.0), axis=0) / safe_m
+        var_x = jnp.sum(jnp.where(on, (x - mean_x) ** 2, 0.0), axis=0) / safe_m
         total = self.count + m
         a = self.count / jnp.maximum(total, 1.0)
         var = a * self.var + (1 - a) * var_x + a * (1 - a) * (mean_x - self.mean) ** 2
@@ -83,9 +84,8 @@ def gae(reward, value, next_value, terminated, done, valid, gamma: float, lam: f
 
 def standardize(x, mask):
     """(x - mean) / std over the masked entries, unbiased std, no epsilon (spec §5 step 6; guarded for n < 2)."""
-    w = mask.astype(x.dtype)
-    n = jnp.sum(w)
-    mean = jnp.sum(x * w) / jnp.maximum(n, 1.0)
-    var = jnp.sum(((x - mean) ** 2) * w) / jnp.maximum(n - 1.0, 1.0)
+    n = jnp.sum(mask.astype(x.dtype))
+    mean = jnp.sum(jnp.where(mask, x, 0.0)) / jnp.maximum(n, 1.0)
+    var = jnp.sum(jnp.where(mask, (x - mean) ** 2, 0.0)) / jnp.maximum(n - 1.0, 1.0)
     std = jnp.sqrt(var)
     return jnp.where(mask, (x - mean) / jnp.where(std > 0, std, 1.0), 0.0)

@@ -199,11 +199,16 @@ class Trainer:
 
     def update(self, state: TrainState):
         """One iteration (spec §9.1 steps 1-2): sample, normalise, advantages, update. Returns (state, metrics)."""
-        cfg = self.config
-        rng, k_reset, k_roll, k_plan, k_upd = jax.random.split(state.rng, 5)
+        rng, k_reset, k_roll, k_learn = jax.random.split(state.rng, 4)
         with jax.named_scope("rollout"):  # scope names label the device profile (sppo bench --parts profile)
             carry, tr = self._collect(state, k_reset, k_roll)
+        return self.learn(state.replace(rng=rng), carry, tr, k_learn)
 
+    def learn(self, state: TrainState, carry: RolloutCarry, tr, key):
+        """Everything of an iteration after the rollout ``tr`` [T, B]: normalisers, values, advantages, the
+        leader's episodes and the sppo/bodygen update. Steps with ``valid`` False take part in nothing."""
+        cfg = self.config
+        k_plan, k_upd = jax.random.split(key)
         # 1. observation normaliser: all node rows of all states of this batch (spec §2, §5.4)
         rows = tr.obs.nodes.reshape(-1, tr.obs.nodes.shape[-1])
         row_mask = (tr.obs.node_mask & tr.valid[..., None]).reshape(-1)
@@ -228,7 +233,7 @@ class Trainer:
 
         n_valid = jnp.sum(tr.valid)
         new = state.replace(leader=leader, follower=follower, critic=critic, opt=opt, obs_norm=obs_norm,
-                            design_ret_norm=design_ret_norm, control_ret_norm=control_ret_norm, carry=carry, rng=rng,
+                            design_ret_norm=design_ret_norm, control_ret_norm=control_ret_norm, carry=carry,
                             update=state.update + 1, transitions=state.transitions + n_valid.astype(jnp.float32))
         metrics = {
             **{f"update/{k}": v for k, v in umet.items()}, **lmet,

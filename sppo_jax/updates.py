@@ -111,8 +111,7 @@ def _apply(opt, grads, opt_state, params):
 
 
 def _masked_mean(x, mask):
-    m = mask.astype(x.dtype)
-    return jnp.sum(x * m) / jnp.maximum(jnp.sum(m), 1.0)
+    return jnp.sum(jnp.where(mask, x, 0.0)) / jnp.maximum(jnp.sum(mask.astype(x.dtype)), 1.0)
 
 
 def _valid_first_perm(key, mask):

@@ -219,9 +219,13 @@ def test_resume_from_the_learner_file_alone(capsys, stopped_run, tmp_path):
         np.testing.assert_array_equal(a, b)
     assert any(np.any(np.asarray(x) != 0) for x in jax.tree.leaves(from_ckpt.opt)), "the checkpoint has moments"
 
+    capsys.readouterr()
     assert main(["train", "--resume", str(moved), "--set", "num_updates=4", "--checkpoint-every", "2"]) == 0
     summary = json.load(open(moved / "summary.json"))
     assert summary["updates"] == 4 and summary["learner_resumes"] == [1] and summary["calls"] == 2
+    # the smoke preset's lagged envs restart: a 106-step episode needs 2 updates of 64 steps to reach the leader
+    assert summary["pipeline_refill"] == [[2, 3]]
+    assert "warning: the envs restart from the initial body, so updates 2-3" in capsys.readouterr().out
     assert [json.loads(x)["update"] for x in open(moved / "metrics.jsonl")] == [1, 2, 3, 4]
     assert ckpt.read_learner_meta(str(moved / "learner.npz"))["update"] == 4
     assert RunDir(str(moved)).resume_source() == ("checkpoint", 4)  # a full checkpoint again, on this machine

@@ -11,7 +11,7 @@ import morphologies as M
 from envs_mjx.cpu import CPUEnv
 
 # per-node feature widths of spec/environments.md §5 (by task family)
-WIDTHS = {"cheetah": 14, "crawler": 22, "glider": 13, "walker": 14, "swimmer": 13, "terraincrosser": 15,
+WIDTHS = {"known": 12, "cheetah": 14, "crawler": 22, "glider": 13, "walker": 14, "swimmer": 13, "terraincrosser": 15,
           "stepper": 22, "pusher": 26}
 
 # MJX vs CPU MuJoCo: max |reward difference| over the first control steps of a random designed body.
