@@ -13,7 +13,7 @@ from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, Ob
 
 
 def names() -> tuple:
-    """The registered task names (the paper's 13 configs)."""
+    """The registered task names: known-optimum (the leader check of docs/batch-layouts.md), then the paper's 13."""
     return tuple(TASK_CONFIGS)
 
 

@@ -102,10 +102,8 @@ def _trainer(task, method, overrides, num_seeds=1):
 
 
 def rollout_rate(task: str, overrides: dict, repeats: int = 3, compile_only: bool = False) -> dict:
-    """(b) transitions/s of policy + env over one unroll."""
+    """(b) transitions/s of policy + env over one update's rollout (`Trainer._collect`)."""
     import jax
-
-    from sppo_jax.rollout import unroll
 
     tr, st = _trainer(task, "sppo", overrides)
     st = jax.tree.map(lambda x: x[0], st)

@@ -194,8 +194,9 @@ def _tiny_learner(method, seed):
     from sppo_jax.config import TrainConfig
     from sppo_jax.train import make_train
 
-    cfg = TrainConfig(task="crawler", method=method, episode_mode="lagged", num_envs=2, unroll_length=8, num_epochs=2,
-                      minibatch_size=16, leader_episodes_per_minibatch=4, follower_samples=2, env={"max_control_steps": 20})
+    cfg = TrainConfig(task="crawler", method=method, episode_mode="lagged", num_envs=2, unroll_length=8,
+                      num_epochs=2, minibatch_size=16, leader_episodes_per_minibatch=4, follower_samples=2,
+                      env={"max_control_steps": 20})
     tr = make_train(cfg)
     st = tr.init(jax.random.PRNGKey(0))
     one = jax.tree.map(lambda x: x[0], st.carry.env_state.obs)

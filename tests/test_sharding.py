@@ -17,7 +17,8 @@ from sppo_jax.config import TrainConfig
 from sppo_jax.train import make_train
 
 assert jax.device_count() == 4, jax.devices()
-cfg = TrainConfig(task="glider-regular", method="sppo", episode_mode="lagged", num_envs=8, unroll_length=16, num_updates=2, num_epochs=1,
+cfg = TrainConfig(task="glider-regular", method="sppo", episode_mode="lagged", num_envs=8, unroll_length=16,
+                  num_updates=2, num_epochs=1,
                   minibatch_size=32, leader_episodes_per_minibatch=4, follower_samples=2, eval_envs=1,
                   env={"max_control_steps": 8}, physics={"integrator": "Euler", "solver_iterations": 4,
                                                          "ls_iterations": 4})

@@ -12,7 +12,8 @@ from experiments.run import RunDir, train_run
 from sppo_jax import checkpoint as ckpt
 from sppo_jax.config import TrainConfig
 
-TINY = TrainConfig(task="glider-regular", method="sppo", episode_mode="lagged", num_envs=8, unroll_length=16, num_updates=2, num_epochs=1,
+TINY = TrainConfig(task="glider-regular", method="sppo", episode_mode="lagged", num_envs=8, unroll_length=16,
+                   num_updates=2, num_epochs=1,
                    minibatch_size=32, leader_episodes_per_minibatch=4, follower_samples=2, eval_envs=1,
                    eval_interval=1, env={"max_control_steps": 8},
                    physics={"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4})

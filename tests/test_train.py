@@ -46,8 +46,8 @@ def test_make_train_gives_back_the_trainer_of_an_equal_config():
     from sppo_jax import train
 
     def cfg(**kw):
-        return TrainConfig(task="glider-regular", episode_mode="lagged", num_envs=8, unroll_length=16, minibatch_size=32,
-                           leader_episodes_per_minibatch=4, follower_samples=2, eval_envs=1,
+        return TrainConfig(task="glider-regular", episode_mode="lagged", num_envs=8, unroll_length=16,
+                           minibatch_size=32, leader_episodes_per_minibatch=4, follower_samples=2, eval_envs=1,
                            env={"max_control_steps": 8}, **kw)
 
     a = make_train(cfg(num_updates=2))
