@@ -75,12 +75,15 @@ def summarise(result: dict) -> dict:
     first = [int(np.argmax(at[:, s])) if at[:, s].any() else None for s in range(u.shape[1])]
     last = u[-10:]
     stay = [bool(at[-10:, s].all()) for s in range(u.shape[1])]
+    episodes = np.asarray([r["leader/episodes"] for r in result["rows"][1:]])  # [updates, seeds]
     age = np.asarray([r.get("leader/age_mean", [np.nan] * u.shape[1]) for r in result["rows"][1:]])
     corr = np.asarray([r.get("leader/age_adv_corr", [np.nan] * u.shape[1]) for r in result["rows"][1:]])
     return {"mode": result["mode"], "first_update_at_optimum": first, "stays_last_10": stay,
             "u_last10_mean": np.mean(last, axis=0).round(3).tolist(),
             "u_last10_absmax": np.max(np.abs(last), axis=0).round(3).tolist(),
             "eval_return_last10": np.mean([r["eval_return"] for r in result["rows"][-10:]], axis=0).round(2).tolist(),
+            "updates_with_leader_data": np.sum(episodes > 0, axis=0).tolist(),
+            "leader_episodes": np.sum(episodes, axis=0).astype(int).tolist(),
             "age_mean": float(np.nanmean(age)), "age_adv_corr": float(np.nanmean(corr)) if np.isfinite(corr).any()
             else None, "wall_s": round(result["wall_s"], 1)}
 
@@ -91,12 +94,13 @@ def markdown(summaries: list, meta: dict) -> str:
              f"Optimum u = 0 (return {meta['best_return']:.1f}); initial u = {meta['u0']:+.3f}. "
              f"\"At the optimum\": |u| <= {TOL} for the deterministic design.", "",
              "| layout | first update at the optimum (per seed) | stays there, last 10 | u, last 10 (mean) | "
-             "eval return, last 10 | mean leader age | age/advantage corr. | wall (s) |",
-             "|---|---|---|---|---|---|---|---|"]
+             "eval return, last 10 | updates with leader data | episodes to the leader | mean leader age | "
+             "age/advantage corr. |", "|---|---|---|---|---|---|---|---|---|"]
     for s in summaries:
         corr = "n/a" if s["age_adv_corr"] is None else f"{s['age_adv_corr']:+.2f}"
         lines.append(f"| {s['mode']} | {s['first_update_at_optimum']} | {s['stays_last_10']} | {s['u_last10_mean']} "
-                     f"| {s['eval_return_last10']} | {s['age_mean']:.2f} | {corr} | {s['wall_s']} |")
+                     f"| {s['eval_return_last10']} | {s['updates_with_leader_data']} | {s['leader_episodes']} "
+                     f"| {s['age_mean']:.2f} | {corr} |")
     return "\n".join(lines) + "\n"
 
 
