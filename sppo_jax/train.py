@@ -20,9 +20,9 @@ from jax.flatten_util import ravel_pytree
 
 import envs_mjx
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
+from sppo_jax import episodes
 from sppo_jax import networks as nets
 from sppo_jax.advantages import RunningNorm, gae, standardize
-from sppo_jax import episodes
 from sppo_jax.config import TrainConfig
 from sppo_jax.rollout import RolloutCarry, empty_record, unroll
 from sppo_jax.updates import (FollowerBatch, LeaderBatch, Learner, _control_logp, _design_logp, _design_values,
