@@ -123,14 +123,23 @@ class CPUEnv:
             mujoco.mj_step(self.model, self.data)
         qp1, qv1 = self.padded_state()
         self.control_step += 1
-        theta = np.asarray(self.morph.theta, np.float64)
-        reward, terms = tasks.reward_terms(np, cfg, self.env.pm, self.env.dt, qp0, qp1, ctrl[1:], ex[1:], theta,
-                                           self.control_step)
-        terminated = bool(tasks.is_terminated(np, cfg, qp1, qv1, theta, self.control_step))
+        reward, terminated, terms = self.score(qp0, qp1, qv1, ctrl, self.control_step)
         truncated = (not terminated) and self.control_step >= cfg.max_control_steps
+        return self._obs(qp1, qv1), reward, terminated, truncated, terms
+
+    def score(self, qp0, qp1, qv1, ctrl, control_step):
+        """(reward, terminated, reward terms) of the control step ``control_step`` (1-based) from padded-layout
+        states before (``qp0``) and after (``qp1``, ``qv1``) it, for the current body: the very formulas of
+        ``envs_mjx.tasks``, so that states simulated elsewhere (another engine) are scored as the env scores."""
+        ex = np.asarray(self.morph.exists)
+        theta = np.asarray(self.morph.theta, np.float64)
+        ctrl = np.asarray(ctrl, np.float64)
+        reward, terms = tasks.reward_terms(np, self.cfg, self.env.pm, self.env.dt, qp0, qp1, ctrl[1:], ex[1:],
+                                           theta, control_step)
+        terminated = bool(tasks.is_terminated(np, self.cfg, qp1, qv1, theta, control_step))
         if terminated and not (np.isfinite(qp1).all() and np.isfinite(qv1).all()):
             reward, terms = 0.0, {k: 0.0 for k in terms}
-        return self._obs(qp1, qv1), float(reward), terminated, truncated, {k: float(v) for k, v in terms.items()}
+        return float(reward), terminated, {k: float(v) for k, v in terms.items()}
 
     def _execution_start(self):
         """Noise on the body's dofs, ant height, terraincrosser lift (spec/environments.md §6)."""

@@ -15,6 +15,7 @@ import functools
 
 import jax
 import jax.numpy as jnp
+import mujoco
 import numpy as np
 from mujoco import mjx
 
@@ -50,12 +51,17 @@ class CoDesignEnv:
         self._noise_v_fixed[self.pm.root_dof] = True
         self._noise_v_fixed[self.pm.cube_dof] = True
         self._has_terrain = template.world in worlds.TERRAIN_WINDOW
-        # MJX box-contact margin workaround (see _place_terrain): MuJoCo >= 3 pairs take the SUM of both geoms'
-        # margins (CPU and MJX alike); the robot's geoms all carry the template's margin.
+        # MJX box-contact margin workaround (see _boxes): MuJoCo >= 3 pairs take the SUM of both geoms' margins
+        # (CPU and MJX alike); the robot's geoms all carry the template's margin, the world's 0 (worlds.py).
+        mj = self.pm.mj_model
         robot_margin = float(template.physics.geom_margin)
-        box_margin = np.asarray(self.pm.mj_model.geom_margin[self.pm.terrain_geoms], np.float64)
+        box_margin = np.asarray(mj.geom_margin[self.pm.terrain_geoms], np.float64)
         self._terrain_inflate = robot_margin + box_margin  # the pair margin CPU MuJoCo applies
         self._terrain_margin = np.full(box_margin.shape, -robot_margin)  # pair margin 0 in MJX
+        cube = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_GEOM, "cube_geom")
+        self._cube_geom = np.asarray([cube] if cube >= 0 else [], np.int32)  # the Pusher's cube, a box too
+        self._cube_size = np.asarray(mj.geom_size[self._cube_geom], np.float64) + (
+            robot_margin + mj.geom_margin[self._cube_geom])[:, None]
 
     # ------------------------------------------------------------------------------------------ public API
 
@@ -141,6 +147,23 @@ class CoDesignEnv:
                               truncated=truncated, metrics=metrics, rng=rng)
         return _select(done, fresh, new)
 
+    def open_loop(self, control, key: jax.Array):
+        """The initial body (no design edits) driven by a fixed control sequence ``control`` [K, N]: per control
+        step the reward and whether the episode terminated there (both [K]; steps after the first termination
+        belong to the auto-reset episode's design stage). Pure; jit it. The engine checks of
+        ``tests/test_contact_reference.py`` and ``tools/contact_reference.py`` use it."""
+        design = self.config.num_skeleton_steps + 1
+        za = self.zero_action()
+        control = jnp.asarray(control, za.control.dtype)
+        steps = jnp.concatenate([jnp.zeros((design,) + control.shape[1:], control.dtype), control])
+
+        def body(st, c):  # one step in one loop body: the step is compiled once
+            st = self.step(st, za.replace(control=c))
+            return st, (st.reward, st.terminated)
+
+        reward, terminated = jax.lax.scan(body, self.reset(key), steps)[1]
+        return reward[design:], terminated[design:]
+
     # ------------------------------------------------------------------------------------------- internals
 
     def _initial_fields(self) -> dict:
@@ -181,6 +204,9 @@ class CoDesignEnv:
             qpos = qpos.at[2].set(cfg.init_height)
         if self._has_terrain:
             fields = self._place_terrain(fields, qpos)
+        if self._cube_geom.size:
+            margin = jnp.full(self._cube_geom.shape, -float(self.template.physics.geom_margin))
+            fields = self._boxes(fields, self._cube_geom, jnp.asarray(self._cube_size), margin)
         data = mjx.make_data(self.model).replace(qpos=qpos, qvel=qvel)
         if cfg.lift_until_free:
             data = self._lift_until_free(fields, data)
@@ -207,7 +233,13 @@ class CoDesignEnv:
         return jax.lax.while_loop(cond, body, (data, 0))[0]
 
     def _place_terrain(self, fields: dict, qpos) -> dict:
-        """Move the window of terrain boxes under the robot (morphologies.worlds).
+        """Move the window of terrain boxes under the robot (morphologies.worlds), as MJX boxes (``_boxes``)."""
+        pos, quat, size = worlds.terrain_window(jnp, self.template.world, qpos[0])
+        return self._boxes(fields, self.pm.terrain_geoms, size + self._terrain_inflate[:, None],
+                           jnp.asarray(self._terrain_margin), pos, quat)
+
+    def _boxes(self, fields: dict, g, size, margin, pos=None, quat=None) -> dict:
+        """Box geoms ``g`` with half-sizes ``size`` (inflated by the pair margin) and margin ``margin``.
 
         MJX's box collisions (capsule/sphere vs box) ignore the contact margin: they report a contact only once
         the geoms overlap, and then with ``dist - includemargin`` as if already ``includemargin`` deep, where
@@ -217,19 +249,18 @@ class CoDesignEnv:
         the margin, 1-2 mm / 1-2 cm). Measured on TerrainCrosser: the first box contact differed by ~5e-2 in
         reward without this (MJX missed a contact at dist 1e-4 < margin 2e-3).
         """
-        pos, quat, size = worlds.terrain_window(jnp, self.template.world, qpos[0])
-        size = size + self._terrain_inflate[:, None]
-        g = self.pm.terrain_geoms
         out = dict(fields)
-        out["geom_pos"] = fields["geom_pos"].at[g].set(pos.astype(fields["geom_pos"].dtype))
-        out["geom_quat"] = fields["geom_quat"].at[g].set(quat.astype(fields["geom_quat"].dtype))
-        out["geom_size"] = fields["geom_size"].at[g].set(size.astype(fields["geom_size"].dtype))
-        out["geom_rbound"] = fields["geom_rbound"].at[g].set(jnp.sqrt(jnp.sum(size**2, axis=1)).astype(
-            fields["geom_rbound"].dtype))
-        aabb = jnp.concatenate([jnp.zeros_like(size), size], axis=1)
-        out["geom_aabb"] = fields["geom_aabb"].at[g].set(aabb.astype(fields["geom_aabb"].dtype))
-        out["geom_margin"] = fields["geom_margin"].at[g].set(
-            jnp.asarray(self._terrain_margin, fields["geom_margin"].dtype))
+
+        def put(name, value):
+            out[name] = fields[name].at[g].set(jnp.asarray(value, fields[name].dtype))
+
+        if pos is not None:
+            put("geom_pos", pos)
+            put("geom_quat", quat)
+        put("geom_size", size)
+        put("geom_rbound", jnp.sqrt(jnp.sum(size**2, axis=1)))
+        put("geom_aabb", jnp.concatenate([jnp.zeros_like(size), size], axis=1))
+        put("geom_margin", margin)
         return out
 
     def _control_step(self, state: State, control):

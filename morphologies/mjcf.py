@@ -24,13 +24,16 @@ def padded_node_name(i: int) -> str:
     return f"node{i}"
 
 
-def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool = False) -> str:
+def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool = False,
+            whole_terrain: bool = False) -> str:
     """The body as an MJCF string.
 
     ``padded=False`` (default): only the existing nodes, children in creation order, bodies named as in the
     reference ("0", "1", "21", ...), joints "<body>_joint", motors named after their joint.
     ``padded=True``: every template node (absent ones too, with their clone geometry), bodies "node<i>" in
     template order, so MuJoCo body id = node + 1. This is the model MJX batches over.
+    ``whole_terrain``: every box of a terrain course, static, instead of the window that the env moves along
+    with the robot (``morphologies.worlds.floor_xml``): for a viewer, or for another engine.
     """
     if morph is None and padded:  # plain numpy: this also runs while a jitted caller is being traced
         theta = np.asarray(template.theta0, np.float64)
@@ -80,7 +83,7 @@ def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool
     w(worlds.assets_xml(template))
     w("  <worldbody>")
     w('    <light directional="true" pos="0 0 10" dir="0 0 -1" diffuse="0.8 0.8 0.8"/>')
-    w(worlds.floor_xml(template))
+    w(worlds.floor_xml(template, whole_terrain))
 
     def body_xml(i: int, indent: str) -> None:
         name = names[i]

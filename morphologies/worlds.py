@@ -171,7 +171,24 @@ def assets_xml(template: Template) -> str:
     )
 
 
-def floor_xml(template: Template) -> str:
+# World geoms (floor, terrain boxes, the Pusher cube) carry margin 0. MuJoCo 2.x (the paper's engine) gives a geom
+# pair the larger of its two margins, MuJoCo 3.x (CPU and MJX) their sum; the reference's world geoms inherit the
+# robot's default margin, and every robot geom has that one margin, so with 0 on the world side both engines give
+# every robot-world pair the robot's margin (0.01 m for the ant family, 0.001 m for the planar tasks). Robot geoms
+# never collide with each other (conaffinity 0), so no pair has two non-zero margins.
+WORLD_MARGIN = 0.0
+# The Pusher's cube starts 0.2 m further forward than in pusher.xml (rear face at x = 0.4, not 0.2). In the
+# reference's start state the two +x legs reach 0.28 m into the cube; MuJoCo 2.x's capsule-box test reports a
+# capsule whose segment lies inside a box at the capsule's radius (0.08 m deep), so the reference robot is pushed
+# back softly, where MuJoCo 3.x (CPU and MJX) reports the true 0.28 m and flings it. Starting the cube 0.28 - 0.08
+# m forward gives MuJoCo 3.x the depth that 2.x reports (tests/test_envs.py, docs/contacts.md).
+PUSHER_CUBE_SHIFT = 0.2
+
+
+def floor_xml(template: Template, whole_terrain: bool = False) -> str:
+    """The floor plane and the terrain boxes: the ``TERRAIN_WINDOW`` boxes placed around x = 0 (the model MJX
+    batches and the env moves), or with ``whole_terrain`` every box of the course, static (for a viewer or
+    another engine)."""
     ph = template.physics
     world = template.world
     if world == "swimmer":  # nothing collides with the swimmer's floor (conaffinity 0)
@@ -181,13 +198,20 @@ def floor_xml(template: Template) -> str:
     parts = []
     if world != "gap":  # the gap course has no plane: off the terrain the robot falls
         parts.append(f'    <geom name="floor" type="plane" pos="0 0 0" size="200 200 0.125" conaffinity="1" '
-                     f'condim="3"{fr} material="grid"/>')
+                     f'condim="3" margin="{WORLD_MARGIN:g}"{fr} material="grid"/>')
     if world in TERRAIN_WINDOW:
-        pos, quat, size = terrain_window(np, world, 0.0)
-        for k in range(TERRAIN_WINDOW[world]):
+        if whole_terrain:
+            boxes = terrain_boxes(world)
+            half_y = terrain_profile(world)[2]
+            pos, quat = boxes[:, 2:5], boxes[:, 5:9]
+            size = np.stack([boxes[:, 9], np.full(len(boxes), half_y), boxes[:, 10]], axis=1)
+        else:
+            pos, quat, size = terrain_window(np, world, 0.0)
+        for k in range(len(pos)):
             parts.append(
                 f'    <geom name="terrain{k}" type="box" pos="{_f(pos[k])}" quat="{_f(quat[k])}" '
-                f'size="{_f(size[k])}" conaffinity="1" condim="3"{fr} rgba="0.45 0.45 0.5 1"/>'
+                f'size="{_f(size[k])}" conaffinity="1" condim="3" margin="{WORLD_MARGIN:g}"{fr} '
+                'rgba="0.45 0.45 0.5 1"/>'
             )
     return "\n".join(parts)
 
@@ -196,12 +220,13 @@ def extra_bodies_xml(template: Template) -> str:
     if template.world != "pusher":
         return ""
     # spec/environments.md §2.5: 2 m, 8 kg, frictionless box on x/y slides; frame origin at floor level
+    x = 1.2 + PUSHER_CUBE_SHIFT
     return (
         '    <body name="cube" pos="0 0 0">\n'
         '      <joint name="cube_slide" type="slide" axis="1 0 0" limited="true" range="0 200" damping="5"/>\n'
         '      <joint name="cube_slide2" type="slide" axis="0 1 0" limited="true" range="-100 100" damping="5"/>\n'
-        '      <geom name="cube_geom" type="box" pos="1.2 0 1.02" size="1 1 1" density="1" friction="0 0 0" '
-        'contype="1" conaffinity="1" condim="3" rgba="0.3 0.5 0.9 1"/>\n'
+        f'      <geom name="cube_geom" type="box" pos="{x:.17g} 0 1.02" size="1 1 1" density="1" friction="0 0 0" '
+        f'contype="1" conaffinity="1" condim="3" margin="{WORLD_MARGIN:g}" rgba="0.3 0.5 0.9 1"/>\n'
         "    </body>"
     )
 
