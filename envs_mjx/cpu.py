@@ -79,6 +79,14 @@ class CPUEnv:
             q[2] = self.cfg.init_height
         return self._obs(q, np.zeros(self.env.pm.mj_model.nv))
 
+    def start_initial_body(self):
+        """Take the design steps with zero actions: the task's initial body at its execution start (the noise of
+        ``reset_noise`` drawn); returns the observation."""
+        n = self.template.num_nodes
+        for _ in range(self.cfg.num_skeleton_steps):
+            self.step(skeleton=np.zeros(n, np.int32))
+        return self.step(attributes=np.zeros((n, M.NUM_ATTRS)))[0]
+
     def _obs(self, qpos_p, qvel_p):
         sim = tasks.sim_features(np, self.cfg, self.template, self.env.pm, qpos_p, qvel_p)
         ex = np.asarray(self.morph.exists)

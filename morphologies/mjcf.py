@@ -35,6 +35,8 @@ def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool
     ``whole_terrain``: every box of a terrain course, static, instead of the window that the env moves along
     with the robot (``morphologies.worlds.floor_xml``): for a viewer, or for another engine.
     """
+    if padded and whole_terrain:
+        raise ValueError("whole_terrain is for a standalone body: the padded model keeps the env's terrain window")
     if morph is None and padded:  # plain numpy: this also runs while a jitted caller is being traced
         theta = np.asarray(template.theta0, np.float64)
     else:
@@ -140,7 +142,7 @@ def _root_joints(template: Template) -> list:
             f'<joint name="0_joint" type="hinge" pos="0 0 0" axis="0 0 1" {arm}/>',
         ]
     if kind == "ant":
-        return [f'<joint name="0_joint" type="free" armature="0" damping="0" limited="false"/>']
+        return ['<joint name="0_joint" type="free" armature="0" damping="0" limited="false"/>']
     raise ValueError(f"unknown body kind {kind!r}")
 
 

@@ -160,10 +160,8 @@ REFERENCE = {
 def _zero_control_episode(task):
     env = envs_mjx.make(task, reset_noise=0.0)
     cpu = CPUEnv(env, seed=0)
+    cpu.start_initial_body()
     n = env.num_nodes
-    for _ in range(env.config.num_skeleton_steps):
-        cpu.step(skeleton=np.zeros(n, np.int32))
-    cpu.step(attributes=np.zeros((n, M.NUM_ATTRS)))
     ret = 0.0
     for k in range(env.config.max_control_steps):
         _, r, term, trunc, _ = cpu.step(control=np.zeros(n))
@@ -196,10 +194,7 @@ def test_pusher_starts_at_mujoco_2_depth_and_is_pushed_back():
     with jax.enable_x64(True):
         env = envs_mjx.make("pusher", reset_noise=0.0)
         cpu = CPUEnv(env, seed=0)
-        n = env.num_nodes
-        for _ in range(env.config.num_skeleton_steps):
-            cpu.step(skeleton=np.zeros(n, np.int32))
-        cpu.step(attributes=np.zeros((n, M.NUM_ATTRS)))
+        cpu.start_initial_body()
         cube = mujoco.mj_name2id(cpu.model, mujoco.mjtObj.mjOBJ_GEOM, "cube_geom")
         con = cpu.data.contact[:cpu.data.ncon]
         depth = max(-c.dist for c in con if cube in (c.geom1, c.geom2))
@@ -219,10 +214,8 @@ def test_cpu_path_matches_mujoco_2_over_the_whole_fixture(task):
     with jax.enable_x64(True):
         env = envs_mjx.make(task, reset_noise=0.0)
         cpu = CPUEnv(env, seed=0)
+        cpu.start_initial_body()
         n = env.num_nodes
-        for _ in range(env.config.num_skeleton_steps):
-            cpu.step(skeleton=np.zeros(n, np.int32))
-        cpu.step(attributes=np.zeros((n, M.NUM_ATTRS)))
         ref = MUJOCO2["tasks"][task]
         control = _fixture_control(len(ref["rewards"]), n)
         rewards, end = [], None

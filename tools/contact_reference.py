@@ -58,10 +58,7 @@ def execution_start(task: str):
     """(env, CPU env at its execution start, concrete qpos, qvel) of the task's initial body without noise."""
     env = envs_mjx.make(task, reset_noise=0.0)
     cpu = CPUEnv(env, seed=0)
-    n = env.num_nodes
-    for _ in range(env.config.num_skeleton_steps):
-        cpu.step(skeleton=np.zeros(n, np.int32))
-    cpu.step(attributes=np.zeros((n, M.NUM_ATTRS)))
+    cpu.start_initial_body()
     return env, cpu, cpu.data.qpos.copy(), cpu.data.qvel.copy()
 
 
@@ -155,8 +152,9 @@ def terrain_check(site: str, steps: int = 300) -> dict:
     for name, c in controls.items():
         (rb, eb), (rh, eh) = (score(cpu, *states[f"{w}-{name}"], c, q0) for w in ("boxes", "hfield"))
         m = min(len(rb), len(rh))
-        out[name] = {"steps": steps, "boxes_return": float(np.sum(rb)), "hfield_return": float(np.sum(rh)), "boxes_end": eb,
-                     "hfield_end": eh, "max_reward_diff": float(np.max(np.abs(np.subtract(rb[:m], rh[:m]))))}
+        out[name] = {"steps": steps, "boxes_return": float(np.sum(rb)), "hfield_return": float(np.sum(rh)),
+                     "boxes_end": eb, "hfield_end": eh,
+                     "max_reward_diff": float(np.max(np.abs(np.subtract(rb[:m], rh[:m]))))}
         print(f"[terraincrosser, {name} control] MuJoCo 2.3.3 boxes vs heightfield: {out[name]}", flush=True)
     return out
 

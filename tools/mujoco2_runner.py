@@ -7,10 +7,11 @@ project (whose packages import MuJoCo 3 and MJX).
     python tools/mujoco2_runner.py IN.npz OUT.npz
 
 IN holds, per case ``c``: ``c/xml`` (MJCF text), ``c/qpos``, ``c/qvel`` (the execution start), ``c/ctrl``
-[K, nu] (one row per control step), ``c/frame_skip`` and optionally ``c/hfield`` (the heightfield data, values in
-[0, 1], of a model that declares one: MuJoCo reads it from a PNG otherwise). OUT holds ``c/qpos`` [K, nq], ``c/qvel`` [K, nv]: the
-state after each control step. Solver settings are the reference XMLs' (none set: MuJoCo 2's defaults, 100
-iterations, tolerance 1e-8) and the midphase is disabled, as in the paper's MuJoCo 2.1.0, which had none.
+[K, nu] (one row per control step), ``c/frame_skip`` and optionally ``c/hfield`` (the heightfield data, values
+in [0, 1], of a model that declares one: MuJoCo reads it from a PNG otherwise). OUT holds ``c/qpos`` [K, nq] and
+``c/qvel`` [K, nv]: the state after each control step. Solver settings are the reference XMLs' (none set:
+MuJoCo 2's defaults, 100 iterations, tolerance 1e-8) and the midphase is disabled, as in the paper's MuJoCo
+2.1.0, which had none.
 """
 
 import re
