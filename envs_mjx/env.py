@@ -147,23 +147,6 @@ class CoDesignEnv:
                               truncated=truncated, metrics=metrics, rng=rng)
         return _select(done, fresh, new)
 
-    def open_loop(self, control, key: jax.Array):
-        """The initial body (no design edits) driven by a fixed control sequence ``control`` [K, N]: per control
-        step the reward and whether the episode terminated there (both [K]; steps after the first termination
-        belong to the auto-reset episode's design stage). Pure; jit it. The engine checks of
-        ``tests/test_contact_reference.py`` and ``tools/contact_reference.py`` use it."""
-        design = self.config.num_skeleton_steps + 1
-        za = self.zero_action()
-        control = jnp.asarray(control, za.control.dtype)
-        steps = jnp.concatenate([jnp.zeros((design,) + control.shape[1:], control.dtype), control])
-
-        def body(st, c):  # one step in one loop body: the step is compiled once
-            st = self.step(st, za.replace(control=c))
-            return st, (st.reward, st.terminated)
-
-        reward, terminated = jax.lax.scan(body, self.reset(key), steps)[1]
-        return reward[design:], terminated[design:]
-
     # ------------------------------------------------------------------------------------------- internals
 
     def _initial_fields(self) -> dict:

@@ -70,6 +70,7 @@ def _main(capsys, argv):
     return code, capsys.readouterr().out
 
 
+@pytest.mark.timeout(1200)  # four evaluation programs (deterministic, sampled, Euler, RK4) compile here
 def test_eval_export_render_report(capsys, smoke_run, tmp_path):
     """eval, export and render in this process, as a notebook would call them; report in a subprocess (the
     subprocess path of every command is the same `main`)."""

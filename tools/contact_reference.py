@@ -4,7 +4,7 @@ Each task's initial body (no reset noise, no design edits), exported with ``to_m
 as static boxes), is driven by one fixed open-loop control (``fixed_control``) for up to ``HORIZON`` control steps
 in MuJoCo 2.3.3 (midphase disabled and its default solver settings, as in the reference XMLs under the paper's
 MuJoCo 2.1), in a separate process (``tools/mujoco2_runner.py``); the states it returns are scored by the env's
-own reward and termination formulas (``CPUEnv.score``). Written once; ``tests/test_contact_reference.py`` only
+own reward and termination formulas (``CPUEnv.score``). Written once; ``tests/test_envs.py`` only
 reads the numbers.
 
     pip install --target /tmp/mujoco2 mujoco==2.3.3
@@ -159,6 +159,23 @@ def terrain_check(site: str, steps: int = 300) -> dict:
     return out
 
 
+def mjx_open_loop(env, control, key):
+    """(rewards [K], terminated [K]) of the MJX env's initial body (zero design actions) under ``control`` [K, N];
+    after a termination the env's auto-reset episode is in its design stage. One env step in one scan body, so
+    the step compiles once."""
+    design = env.config.num_skeleton_steps + 1
+    za = env.zero_action()
+    control = jax.numpy.asarray(control, za.control.dtype)
+    steps = jax.numpy.concatenate([jax.numpy.zeros((design,) + control.shape[1:], control.dtype), control])
+
+    def body(st, c):
+        st = env.step(st, za.replace(control=c))
+        return st, (st.reward, st.terminated)
+
+    reward, terminated = jax.lax.scan(body, env.reset(key), steps)[1]
+    return reward[design:], terminated[design:]
+
+
 def project_engines(task: str, steps: int) -> dict:
     """Rewards and termination step of the project's engines on the fixture's body and control."""
     env, cpu, _, _ = execution_start(task)
@@ -175,7 +192,7 @@ def project_engines(task: str, steps: int) -> dict:
     for name, physics, x64 in (("mjx-f64", None, True), ("mjx-f32", None, False), ("mjx-f32-fast", FAST, False)):
         with jax.enable_x64(x64):
             e = envs_mjx.make(task, reset_noise=0.0, **({"physics": physics} if physics else {}))
-            r, t = jax.jit(e.open_loop)(control, jax.random.PRNGKey(0))
+            r, t = jax.jit(lambda c, k: mjx_open_loop(e, c, k))(control, jax.random.PRNGKey(0))
             r, t = np.asarray(r, np.float64), np.asarray(t)
         end = int(np.argmax(t)) + 1 if t.any() else None
         res[name] = (list(r[:end] if end else r), end)
