@@ -28,6 +28,7 @@ def _fixture_control(steps, num_nodes):
     k = np.arange(1, steps + 1)[:, None]
     return c["amplitude"] * np.sin(2 * np.pi * k / c["period"] + c["phase"] * np.arange(num_nodes)[None, :])
 
+
 # per-node feature widths of spec/environments.md §5 (by task family)
 WIDTHS = {"known": 12, "cheetah": 14, "crawler": 22, "glider": 13, "walker": 14, "swimmer": 13, "terraincrosser": 15,
           "stepper": 22, "pusher": 26}
