@@ -1,14 +1,18 @@
-"""`sppo bench`: throughput on whatever device jax sees, JIT time reported separately (issue "GPU performance").
+"""`sppo bench`: throughput on whatever device jax sees, with the JIT time reported separately.
 
-Measures, for one task:
-  (a) physics   env steps/s of the padded batch, random actions, no networks (the ceiling)
-  (b) rollout   transitions/s of policy + env (`sppo_jax.rollout.unroll`)
-  (c) train     transitions/s of the whole jitted update (rollout + advantages + update) for bodygen and sppo,
-                at the paper's ~50k transitions per update and at a larger batch
-  (d) seeds     time per update of 7 vmapped seeds / 1 seed
-  (e) memory    peak device memory
+Measures, for one task (parts, in the order they run):
+  (a) physics    env steps/s of the padded batch, random actions, no networks (the ceiling)
+  (b) rollout    transitions/s of policy + env over one update's rollout
+  (c) train      transitions/s of the whole jitted update (rollout + advantages + update) for bodygen and sppo at
+                 the paper's ~50k transitions per update (`paper`: the same in the reference's RK4 physics,
+                 `big`: at 4x the envs and minibatch)
+  (d) seeds      time per update of 7 vmapped seeds / 1 seed
+      reference  the reference sampler (whole episodes): its rollout loops and 1 vs 7 vmapped seeds
+  (e) memory     peak device memory
 and extrapolates the wall-clock of a 50M-transition run (faithful RK4 physics and the fast preset) from the
-measured time per update plus the measured JIT time. Writes bench.json and bench.md.
+measured time per update plus the measured JIT time. Writes bench.json and bench.md into the output folder
+(`runs/bench/` unless told otherwise). What the numbers mean, and the measured ones: docs/performance.md. The
+per-scope device profile of one update is a developer tool, `tools/profile_trace.py`.
 """
 
 from __future__ import annotations
@@ -17,7 +21,6 @@ import json
 import math
 import os
 import platform
-import re
 import time
 
 PAPER_TRANSITIONS = 50_000_000
@@ -88,7 +91,8 @@ def physics_rate(task: str, num_envs: int, physics: dict, steps: int = 100, repe
     return {"num_envs": num_envs, "steps_per_s": num_envs * steps / dt, "jit_s": jit}
 
 
-def _trainer(task, method, overrides, num_seeds=1):
+def bench_trainer(task, method, overrides, num_seeds=1):
+    """(Trainer, initial state of ``num_seeds`` seeds) for ``method`` with ``overrides``, one update per call."""
     import jax
     import numpy as np
 
@@ -105,7 +109,7 @@ def rollout_rate(task: str, overrides: dict, repeats: int = 3, compile_only: boo
     """(b) transitions/s of policy + env over one update's rollout (`Trainer._collect`)."""
     import jax
 
-    tr, st = _trainer(task, "sppo", overrides)
+    tr, st = bench_trainer(task, "sppo", overrides)
     st = jax.tree.map(lambda x: x[0], st)
     cfg = tr.config
 
@@ -132,7 +136,7 @@ def rollout_rate(task: str, overrides: dict, repeats: int = 3, compile_only: boo
 def train_rate(task: str, method: str, overrides: dict, num_seeds: int = 1, repeats: int = 3,
                compile_only: bool = False) -> dict:
     """(c)/(d) seconds per update of the whole jitted iteration (seeds vmapped), after one warm-up call."""
-    tr, st = _trainer(task, method, overrides, num_seeds)
+    tr, st = bench_trainer(task, method, overrides, num_seeds)
     fn = tr.jit_train_chunk_seeds
     if compile_only:
         return {"method": method, "num_envs": tr.config.num_envs, "num_seeds": num_seeds,
@@ -200,8 +204,7 @@ def merge_compile_times(res: dict, compiled: list) -> int:
 
 
 PART_KEYS = {"physics": "physics", "rollout": "rollout", "train": "train", "seeds": "seeds7",
-             "paper": "train_paper_physics", "reference": "reference", "profile": "profile",
-             "big": "train_big"}  # part -> its result key
+             "paper": "train_paper_physics", "reference": "reference", "big": "train_big"}  # part -> its result key
 SAME = ("device", "platform", "task", "host", "num_envs", "batch", "versions", "xla_flags",
         "matmul_precision")  # what merged benches must share
 
@@ -209,7 +212,7 @@ SAME = ("device", "platform", "task", "host", "num_envs", "batch", "versions", "
 def merge_results(results: dict) -> dict:
     """One bench result from several timed benches of one machine ({file name: result}, in the order run), e.g.
     the parts of a bench that did not fit one GPU command. Parts measured twice: the later file's numbers; the
-    per-method tables (physics, train, profile) merge per entry. Refuses compile-only results and results of
+    per-method tables (physics, train, big) merge per entry. Refuses compile-only results and results of
     another device, host, task, batch or software version (their numbers are not comparable)."""
     if not results:
         raise ValueError("nothing to merge")
@@ -226,7 +229,7 @@ def merge_results(results: dict) -> dict:
         for k in PART_KEYS.values():
             if k not in r:
                 continue
-            if k in ("physics", "train", "profile", "train_big"):
+            if k in ("physics", "train", "train_big"):
                 out[k] = {**out.get(k, {}), **r[k]}
             else:
                 out[k] = r[k]
@@ -239,128 +242,7 @@ def merge_results(results: dict) -> dict:
     return out
 
 
-SCOPES = ("rollout", "leader_minibatch", "cg", "follower_minibatch", "bodygen_minibatch", "learn")
-
-
-def _scope_in(text: str) -> str:
-    """The innermost named scope of `sppo_jax` (train.update / updates.py) that ``text`` names, else "other"."""
-    found = [s for s in SCOPES if s in text]
-    if not found:
-        return "other"
-    order = {"cg": 0, "leader_minibatch": 1, "follower_minibatch": 1, "bodygen_minibatch": 1, "rollout": 1,
-             "learn": 2}
-    return min(found, key=order.get)
-
-
-def _scope_of(event: dict, kernel_scopes: dict | None = None) -> str:
-    """The scope a device event belongs to: from its own metadata (an HLO op's name), else, for a kernel launched
-    inside a CUDA graph (whose events name only the command buffer), from the fusion it was generated from."""
-    scope = _scope_in(" ".join(str(v) for v in (event.get("args") or {}).values()) + " " + event.get("name", ""))
-    if scope == "other" and kernel_scopes:
-        return kernel_scopes.get(event.get("name", ""), "other")
-    return scope
-
-
-_HLO_OP = re.compile(r'^\s*(?:ROOT\s+)?%?([\w.\-]+)\s*=[^\n]*?metadata=\{[^}\n]*?op_name="([^"\n]*)"', re.M)
-
-
-def kernel_scopes(hlo_text: str) -> dict:
-    """{kernel name: scope} from a compiled module's optimised HLO (`jax.stages.Compiled.as_text()`): XLA names
-    a fusion's GPU kernel after the fusion instruction with '.'/'-' as '_' (``loop_add_fusion.39`` ->
-    ``loop_add_fusion_39``), and the instruction's metadata holds the JAX op name with its named scopes.
-    Library kernels (cuBLAS, cuSOLVER) keep their own names and stay unattributed."""
-    out = {}
-    for name, op_name in _HLO_OP.findall(hlo_text):
-        scope = _scope_in(op_name)
-        if scope != "other":
-            out[re.sub(r"[.\-]", "_", name)] = scope
-    return out
-
-
-def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | None = None) -> dict:
-    """Device busy time per scope and the busiest kernels from a Perfetto/Chrome trace (jax.profiler).
-    ``scopes``: `kernel_scopes` of the traced program, for kernels whose events carry no scope."""
-    from collections import defaultdict
-
-    events = trace.get("traceEvents", trace if isinstance(trace, list) else [])
-    pname = {e["pid"]: e.get("args", {}).get("name", "") for e in events
-             if e.get("ph") == "M" and e.get("name") == "process_name"}
-    tname = {(e["pid"], e.get("tid")): e.get("args", {}).get("name", "") for e in events
-             if e.get("ph") == "M" and e.get("name") == "thread_name"}
-    dev = {p for p, n in pname.items() if "/device:gpu" in n.lower() or "/device:tpu" in n.lower()}
-    per_thread = defaultdict(lambda: [0.0, 0])
-    for e in events:
-        if e.get("ph") == "X" and e.get("pid") in dev:
-            t = per_thread[f"{pname[e['pid']]} | {tname.get((e['pid'], e.get('tid')), '')}"]
-            t[0] += float(e.get("dur", 0.0)) * 1e-6
-            t[1] += 1
-    kernels = [e for e in events if e.get("ph") == "X" and e.get("pid") in dev
-               and "stream" in tname.get((e["pid"], e.get("tid")), "").lower()]
-    ops = [e for e in events if e.get("ph") == "X" and e.get("pid") in dev
-           and "xla ops" in tname.get((e["pid"], e.get("tid")), "").lower()]
-    by_scope, by_name, by_scope_ops = (defaultdict(lambda: [0.0, 0]) for _ in range(3))
-    for e in kernels:
-        d = float(e.get("dur", 0.0)) * 1e-6
-        for table, key in ((by_scope, _scope_of(e, scopes)), (by_name, e.get("name", "?")[:80])):
-            table[key][0] += d
-            table[key][1] += 1
-    for e in ops:  # the HLO-op view of the same device time: its metadata carries the named scopes
-        t = by_scope_ops[_scope_of(e)]
-        t[0] += float(e.get("dur", 0.0)) * 1e-6
-        t[1] += 1
-    busy = sum(v[0] for v in by_scope.values())
-    return {"wall_s": wall_s, "kernel_s": busy, "kernels": len(kernels),
-            "busy_fraction": busy / wall_s if wall_s else None,
-            "mean_kernel_us": 1e6 * busy / max(len(kernels), 1),
-            "threads": {k: {"s": v[0], "events": v[1]} for k, v in per_thread.items()},
-            "example_args": [{k: str(v)[:300] for k, v in list((e.get("args") or {}).items())[:6]}
-                             for e in kernels[:2] + ops[:2]],
-            "by_scope_ops": {k: {"s": v[0], "ops": v[1]} for k, v in sorted(by_scope_ops.items(),
-                                                                             key=lambda x: -x[1][0])},
-            "by_scope": {k: {"s": v[0], "kernels": v[1]} for k, v in sorted(by_scope.items(), key=lambda x: -x[1][0])},
-            "top_kernels": [{"name": k, "s": v[0], "count": v[1]}
-                            for k, v in sorted(by_name.items(), key=lambda x: -x[1][0])[:top]]}
-
-
-def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> dict:
-    """One whole update (rollout + learning) under `jax.profiler`, after a warm-up call; returns
-    `summarize_trace` of it (device kernels only, so on CPU there is nothing to count)."""
-    import glob
-    import gzip
-
-    import jax
-
-    tr, st = _trainer(task, method, overrides)
-    fn = tr.jit_train_chunk_seeds
-    st, _ = fn(st)
-    _block(st)
-    scopes = {}
-    if jax.devices()[0].platform != "cpu":  # (the CPU trace has no kernels to attribute)
-        try:  # the program's HLO names the scope of each fusion kernel (from the compilation cache, if it is on)
-            scopes = kernel_scopes(fn.lower(st).compile().as_text())
-        except Exception:  # noqa: BLE001 - attribution is a help, the profile stands without it
-            pass
-    d = os.path.join(trace_dir, method)
-    opts = jax.profiler.ProfileOptions()
-    opts.host_tracer_level = 0  # device activity only: the trace keeps at most ~1M events
-    opts.python_tracer_level = 0
-    jax.profiler.start_trace(d, create_perfetto_trace=True, profiler_options=opts)
-    t0 = time.perf_counter()
-    st, _ = fn(st)
-    _block(st)
-    wall = time.perf_counter() - t0
-    jax.profiler.stop_trace()
-    files = sorted(glob.glob(os.path.join(d, "**", "perfetto_trace.json.gz"), recursive=True))
-    if not files:
-        return {"wall_s": wall, "error": f"no perfetto trace under {d}"}
-    with gzip.open(files[-1], "rt") as fh:
-        out = summarize_trace(json.load(fh), wall, scopes=scopes)
-    out["trace_file"] = files[-1]
-    out["hlo_kernels_with_scope"] = len(scopes)
-    return out
-
-
-PARTS = ("physics", "rollout", "train", "seeds", "paper", "reference", "profile", "big")  # the order they run in
+PARTS = ("physics", "rollout", "train", "seeds", "paper", "reference", "big")  # the order they run in
 
 
 def reference_config(small: bool) -> dict:
@@ -397,9 +279,9 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
               save=None, compile_only: bool = False, methods=("sppo", "bodygen")) -> dict:
     """Measure ``parts`` (default: all) in order of cost; after each one ``save(res)`` is called with the results
     so far, so a run cut short by a time limit still leaves its numbers behind. ``compile_only``: only compile
-    each part's programs and record ``compile_s`` (no timing, no profile): run beside other jobs to fill the
+    each part's programs and record ``compile_s`` (no timing): run beside other jobs to fill the
     persistent compilation cache, then merge its compile times into the timed bench (`merge_compile_times`).
-    ``methods``: those of the train, profile and big parts."""
+    ``methods``: those of the train and big parts."""
     import jax
 
     parts = tuple(parts or PARTS)
@@ -470,17 +352,6 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
             out[f"seeds{n}"] = r = train_rate(task, "sppo", ref, num_seeds=n, repeats=repeats, **co)
             done(f"(ref) {n} seed(s) sppo: {rate(r)}{jit(r)}"
                  + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update"))
-    if "profile" in parts and not compile_only:  # the train programs again: nothing new to compile
-        res["profile"] = {}
-        trace_dir = os.environ.get("SPPO_TRACE_DIR") or os.path.join("/tmp", "sppo-bench-trace")
-        for m in methods:
-            try:
-                res["profile"][m] = p = profile_update(task, m, fast, trace_dir)
-            except Exception as e:  # noqa: BLE001 - a profiler failure must not cost the parts after it
-                res["profile"][m] = p = {"wall_s": float("nan"), "error": f"{type(e).__name__}: {e}"}
-            shares = ", ".join(f"{k} {v['s']:.3f} s" for k, v in list((p.get("by_scope") or {}).items())[:6])
-            done(f"(profile) {m}: wall {p['wall_s']:.3f} s, device kernels {p.get('kernel_s', 0):.3f} s in "
-                 f"{p.get('kernels', 0)} launches ({p.get('mean_kernel_us', 0):.1f} us each); {shares}")
     if "big" in parts:  # (c) at a batch that fills the GPU: 4x the paper's envs and minibatch
         res["train_big"] = {}
         for m in methods:
@@ -596,12 +467,18 @@ def markdown(res: dict) -> str:
     return "\n".join(out)
 
 
+def output_paths(out: str) -> tuple[str, str]:
+    """(json, markdown) paths for ``--out``: a folder gets ``bench.json`` and ``bench.md``; a ``.json`` file
+    name (e.g. one of several compile-only benches) gets its ``.md`` beside it."""
+    js = out if out.endswith(".json") else os.path.join(out, "bench.json")
+    return js, os.path.splitext(js)[0] + ".md"
+
+
 def main(args, compiled: dict | None = None) -> int:
     """`sppo bench`. ``compiled``: {file name: result of a `--compile-only` bench} whose compile times to merge;
     ``args.merge``: {file name: timed bench result} to merge into one (`merge_results`) instead of measuring."""
-    out = args.out
+    out, md = output_paths(args.out)
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
-    md = os.path.splitext(out)[0] + ".md"
     compile_only = bool(getattr(args, "compile_only", False))
     names, compiled = list(compiled or {}), list((compiled or {}).values())
 

@@ -451,11 +451,12 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="measure physics / rollout / training throughput on this device")
     p.add_argument("--task", default="crawler")
     p.add_argument("--num-envs", type=int, nargs="+", default=None)
-    p.add_argument("--out", default="experiments/results/bench.json")
+    p.add_argument("--out", default=os.path.join("runs", "bench"),
+                   help="folder for bench.json and bench.md (default runs/bench), or a .json file name")
     p.add_argument("--quick", action="store_true", help="small sizes (CPU smoke check)")
     p.add_argument("--parts", default=None, help="comma-separated subset of physics,rollout,train,seeds,paper,"
-                   "reference,profile,big (default: all, in this order); results are saved after each part")
-    p.add_argument("--methods", default=None, help="methods of the train, profile and big parts (default sppo,bodygen)")
+                   "reference,big (default: all, in this order); results are saved after each part")
+    p.add_argument("--methods", default=None, help="methods of the train and big parts (default sppo,bodygen)")
     p.add_argument("--compile-only", action="store_true",
                    help="only compile each part's programs and write their compile seconds (fills the persistent "
                    "compilation cache, JAX_COMPILATION_CACHE_DIR, for a later timed bench)")

@@ -1,84 +1,15 @@
-"""`sppo bench` and run bookkeeping that needs no device: the trace summary (device time per named scope), the
-top-level keys derived from the measured parts, the bench configs of both branches, divergence detection."""
+"""`sppo bench` and run bookkeeping that needs no device: the top-level keys derived from the measured parts, the
+bench configs of both branches, compile-time and result merging, the output folder, divergence detection."""
 
+import json
 import math
+import os
 
 import numpy as np
 import pytest
 
 from experiments import bench
 from experiments.bench import bench_configs
-
-
-def _trace():
-    meta = [
-        {"ph": "M", "pid": 1, "name": "process_name", "args": {"name": "/device:GPU:0"}},
-        {"ph": "M", "pid": 1, "tid": 7, "name": "thread_name", "args": {"name": "Stream #13(Compute)"}},
-        {"ph": "M", "pid": 1, "tid": 8, "name": "thread_name", "args": {"name": "XLA Ops"}},
-        {"ph": "M", "pid": 2, "name": "process_name", "args": {"name": "/host:CPU"}},
-        {"ph": "M", "pid": 2, "tid": 9, "name": "thread_name", "args": {"name": "python"}},
-    ]
-    k = lambda name, dur, scope, tid=7, pid=1: {"ph": "X", "pid": pid, "tid": tid, "ts": 0, "dur": dur,  # noqa
-                                               "name": name, "args": {"tf_op": f"jit(train_chunk)/{scope}/dot"}}
-    ev = [k("gemm_a", 300.0, "while/body/learn/follower_minibatch"),
-          k("gemm_a", 100.0, "while/body/learn/leader_minibatch/cg/while/body"),
-          k("fusion_1", 50.0, "while/body/rollout/while/body"),
-          k("fusion_2", 50.0, "learn/leader_minibatch"),
-          k("copy", 25.0, "somewhere"),
-          k("fusion.9", 400.0, "learn/follower_minibatch", tid=8),  # an HLO-op event: not a kernel
-          k("host_work", 1e6, "learn", tid=9, pid=2)]  # host events are never device time
-    return {"traceEvents": meta + ev}
-
-
-def test_trace_summary_counts_device_kernels_by_scope():
-    s = bench.summarize_trace(_trace(), wall_s=0.001)
-    assert s["kernels"] == 5
-    assert math.isclose(s["kernel_s"], 525e-6)
-    assert math.isclose(s["busy_fraction"], 0.525)
-    sc = s["by_scope"]
-    assert math.isclose(sc["follower_minibatch"]["s"], 300e-6)
-    assert math.isclose(sc["cg"]["s"], 100e-6)  # the innermost scope wins over leader_minibatch / learn
-    assert math.isclose(sc["leader_minibatch"]["s"], 50e-6) and sc["rollout"]["kernels"] == 1
-    assert math.isclose(sc["other"]["s"], 25e-6)
-    top = s["top_kernels"][0]
-    assert top["name"] == "gemm_a" and top["count"] == 2 and math.isclose(top["s"], 400e-6)
-    assert s["by_scope_ops"]["follower_minibatch"]["ops"] == 1
-
-
-def test_kernels_inside_cuda_graphs_get_their_scope_from_the_compiled_hlo():
-    """On the GPU the update's kernels run in CUDA graphs and their events name only the command buffer; the
-    optimised HLO of the program names each fusion (= the kernel's name, '.' as '_') and its JAX scope."""
-    import jax
-    import jax.numpy as jnp
-
-    def f(x, w):
-        with jax.named_scope("follower_minibatch"):
-            a = jnp.tanh(x @ w).sum(0)
-        with jax.named_scope("learn"), jax.named_scope("cg"):
-            b = jnp.exp(x * 2.0).sum()
-        return a, b
-
-    hlo = jax.jit(f).lower(jnp.ones((8, 4)), jnp.ones((4, 4))).compile().as_text()
-    scopes = bench.kernel_scopes(hlo)
-    entry = hlo[hlo.index("ENTRY"):]
-    fusions = {ln.split("=")[0].strip().lstrip("%"): ln for ln in entry.splitlines() if " fusion(" in ln}
-    assert fusions, "the CPU compile fuses nothing: this test's premise changed"
-    for name, line in fusions.items():
-        want = "cg" if "/cg/" in line else "follower_minibatch"
-        assert scopes[name.replace(".", "_")] == want
-
-    meta = [{"ph": "M", "pid": 1, "name": "process_name", "args": {"name": "/device:GPU:0"}},
-            {"ph": "M", "pid": 1, "tid": 7, "name": "thread_name", "args": {"name": "Stream #14(Compute)"}}]
-    graph = lambda name, dur: {"ph": "X", "pid": 1, "tid": 7, "ts": 0, "dur": dur, "name": name,  # noqa: E731
-                               "args": {"hlo_op": "command_buffer_3", "hlo_module": "jit_train_chunk_seeds"}}
-    trace = {"traceEvents": meta + [graph("loop_add_fusion_39", 30.0), graph("gemm_fusion_dot_7", 20.0),
-                                    graph("sm90_xmma_gemm_f32f32", 5.0)]}
-    s = bench.summarize_trace(trace, wall_s=1e-4, scopes={"loop_add_fusion_39": "cg",
-                                                          "gemm_fusion_dot_7": "follower_minibatch"})
-    sc = s["by_scope"]
-    assert math.isclose(sc["cg"]["s"], 30e-6) and math.isclose(sc["follower_minibatch"]["s"], 20e-6)
-    assert sc["other"]["kernels"] == 1  # a library kernel: no fusion of that name
-    assert bench.summarize_trace(trace, wall_s=1e-4)["by_scope"]["other"]["kernels"] == 3
 
 
 def test_summarize_derives_the_issue_keys():
@@ -177,8 +108,6 @@ def _timed(parts, **kw):
 def test_merged_benches_of_one_machine_give_the_summary_of_all_their_parts(tmp_path, capsys):
     """`sppo bench --merge`: a bench split over several GPU commands (train in one, seeds + paper in the next)
     becomes one bench.json whose ratios use numbers from both; a part measured twice keeps the later numbers."""
-    import json
-
     from experiments import cli
 
     per = lambda s: {"num_envs": 2048, "transitions_per_update": 51_200, "seconds_per_update": s,  # noqa: E731
@@ -207,9 +136,8 @@ def test_the_big_batch_part_of_each_method_merges_per_method_and_gives_its_own_r
     """`--parts big`: sppo and bodygen at 4x the paper batch, each its own entry; merged from two calls (sppo in
     one, bodygen in the next) the summary has both rates, their time ratio and sppo's share of the raw physics
     rate at that batch (the physics row of 8192 envs, not the paper batch's)."""
-    import json
-
-    from experiments import bench as bench_mod, cli
+    from experiments import bench as bench_mod
+    from experiments import cli
 
     per = lambda s: {"num_envs": 8192, "transitions_per_update": 204_800, "seconds_per_update": s,  # noqa: E731
                      "jit_s": 90.0, "transitions_per_s": 204_800 / s}
@@ -231,9 +159,8 @@ def test_the_big_batch_part_of_each_method_merges_per_method_and_gives_its_own_r
 
 
 def test_bench_merge_refuses_results_of_another_machine_or_compile_only_ones(tmp_path, capsys):
-    import json
-
-    from experiments import bench as bench_mod, cli
+    from experiments import bench as bench_mod
+    from experiments import cli
 
     a = tmp_path / "a.json"
     a.write_text(json.dumps(_timed(["rollout"])))
@@ -253,3 +180,20 @@ def test_bench_merge_refuses_results_of_another_machine_or_compile_only_ones(tmp
     assert not (tmp_path / "m.json").exists()
     with pytest.raises(ValueError, match="nothing to merge"):
         bench_mod.merge_results({})
+
+
+def test_bench_writes_into_the_folder_it_is_given_and_by_default_outside_the_source_tree(tmp_path):
+    """`--out DIR` gets DIR/bench.json and DIR/bench.md; a `.json` name keeps its `.md` beside it; the default
+    folder is the git-ignored `runs/bench`."""
+    from experiments import cli
+
+    assert cli.build_parser().parse_args(["bench"]).out == "runs/bench"
+    assert bench.output_paths("runs/bench") == ("runs/bench/bench.json", "runs/bench/bench.md")
+    assert bench.output_paths("/tmp/warm/physics.json") == ("/tmp/warm/physics.json", "/tmp/warm/physics.md")
+    a = tmp_path / "a.json"
+    a.write_text(json.dumps(_timed(["rollout"], rollout={"num_envs": 2048, "transitions_per_s": 1e5,
+                                                         "jit_s": 7.0})))
+    out = tmp_path / "some" / "folder"
+    assert cli.main(["bench", "--merge", str(a), "--out", str(out)]) == 0
+    assert sorted(os.listdir(out)) == ["bench.json", "bench.md"]
+    assert json.loads((out / "bench.json").read_text())["rollout_steps_per_s"] == 1e5

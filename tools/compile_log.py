@@ -1,24 +1,34 @@
-"""Which programs a training call compiled and which it loaded from JAX's persistent compilation cache.
+"""Which programs a process compiled and which it loaded from JAX's persistent compilation cache.
 
-The GPU sessions' runs are continued call after call on one warm machine, where every training program should come
-from the compile cache after the first call; `perf_notes.md` (session 10) records a resumed sppo run that compiled
-again (220 s of a 6.3-minute call) while the bodygen run beside it loaded its programs. To see why next time, a
-call records, for every program the cache served, that took at least ``jax_persistent_cache_min_compile_time_secs``
-to compile, or that jax would not write for another reason (host callbacks), its name, the phase of the run, hit
-or compiled (with the seconds), the cache key and, for a compiled one, whether it was written to the cache and the
-hash of each part of the key (computation, jaxlib, backend, XLA flags, compile options, accelerator, ...): two
-calls whose keys differ show which part changed.
+A training run continued call after call on one warm machine should load every program from the compile cache
+after the first call; when one compiles again instead, this log says why. For every program the cache served,
+that took at least ``jax_persistent_cache_min_compile_time_secs`` to compile, or that jax would not write for
+another reason (host callbacks), it records the program's name, the phase of the run, hit or compiled (with the
+seconds), the cache key and, for a compiled one, whether it was written to the cache and the hash of each part of
+the key (computation, jaxlib, backend, XLA flags, compile options, accelerator, ...): two calls whose keys differ
+show which part changed.
 
 The source is jax's own DEBUG log of the compiler (``jax._src.compiler``: cache hit / miss / compile time), of the
 cache (``jax._src.compilation_cache``: written or not) and of the key (``jax._src.cache_key``: the per-part
-hashes); nothing is recorded when the persistent cache is off.
+hashes); those messages are jax's private text, so a jax upgrade may change them (tools/tests/test_compile_log.py
+runs a real jax process to notice). Nothing is recorded when the persistent cache is off.
+
+Use it around any command, e.g. a resumed training call:
+
+    python tools/compile_log.py --out runs/RUN/compile.jsonl -m experiments.cli train --resume runs/RUN
+
+or in code: ``with compile_log.capture() as log: ...; log.events``.
 """
 
 from __future__ import annotations
 
+import argparse
 import contextlib
+import json
 import logging
 import re
+import runpy
+import sys
 
 _LOGGERS = ("jax._src.compiler", "jax._src.compilation_cache", "jax._src.cache_key")
 _HIT = re.compile(r"Persistent compilation cache hit for '([^']+)' with key '([^']+)'")
@@ -117,3 +127,40 @@ def capture():
             lg.removeHandler(log)
             lg.setLevel(level)
             lg.propagate = propagate
+
+
+def main(argv=None) -> int:
+    """Run a Python script or ``-m module`` (with its arguments) under `capture`; print one line per phase and
+    append the events, one JSON object per line, to ``--out``. Returns the command's exit status."""
+    p = argparse.ArgumentParser(description="what a Python command compiled and what came from jax's cache")
+    p.add_argument("--out", default=None, help="append the events here as JSON lines (default: print only)")
+    p.add_argument("command", nargs=argparse.REMAINDER, help="SCRIPT [ARGS...] or -m MODULE [ARGS...]")
+    args = p.parse_args(argv)
+    cmd = args.command
+    if not cmd or (cmd[0] == "-m" and len(cmd) < 2):
+        p.error("give a script or -m MODULE to run")
+    code = 0
+    saved = sys.argv
+    with capture() as log:
+        try:
+            if cmd[0] == "-m":
+                sys.argv = cmd[1:]
+                runpy.run_module(cmd[1], run_name="__main__", alter_sys=True)
+            else:
+                sys.argv = cmd
+                runpy.run_path(cmd[0], run_name="__main__")
+        except SystemExit as e:  # the command's own exit: its status is ours, the log is still written
+            code = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+        finally:
+            sys.argv = saved
+    for line in log.lines():
+        print(f"[compile] {line}", file=sys.stderr)
+    if args.out:
+        with open(args.out, "a") as fh:
+            for e in log.events:
+                fh.write(json.dumps(e) + "\n")
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

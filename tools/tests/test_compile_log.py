@@ -1,4 +1,4 @@
-"""`experiments.compile_log`: what a training call compiled and what came from the persistent compilation cache,
+"""`tools/compile_log.py`: what a training call compiled and what came from the persistent compilation cache,
 read from jax's own compiler log (a real jax process here, so a change of jax's messages fails this test)."""
 
 import json
@@ -7,9 +7,9 @@ import os
 import subprocess
 import sys
 
-from experiments import compile_log
+import compile_log
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TOOLS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 # one jitted program compiled with a cache that keeps everything (threshold 0 s): compiled, then a hit
 SCRIPT = """
@@ -17,7 +17,7 @@ import json, sys
 import jax, jax.numpy as jnp
 jax.config.update("jax_compilation_cache_dir", sys.argv[1])
 jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
-from experiments import compile_log
+import compile_log
 with compile_log.capture() as log:
     log.phase = "step"
     jax.jit(lambda x: jnp.sin(x) * 2.0 + x.sum())(jnp.ones(7)).block_until_ready()
@@ -26,7 +26,7 @@ print(json.dumps(log.events))
 
 
 def _events(cache_dir):
-    p = subprocess.run([sys.executable, "-c", SCRIPT, str(cache_dir)], capture_output=True, text=True, cwd=ROOT,
+    p = subprocess.run([sys.executable, "-c", SCRIPT, str(cache_dir)], capture_output=True, text=True, cwd=TOOLS,
                        timeout=300)
     assert p.returncode == 0, p.stderr[-3000:]
     return {e["program"]: e for e in json.loads(p.stdout.strip().splitlines()[-1])}
@@ -91,3 +91,19 @@ def test_capture_restores_the_loggers_and_passes_warnings_on():
         assert (compiler.level, compiler.propagate) == before and log not in compiler.handlers
     finally:
         parent.removeHandler(keep)
+
+
+def test_the_command_line_runs_a_script_and_appends_its_events(tmp_path):
+    """`python tools/compile_log.py --out FILE SCRIPT ARGS`: the script runs as __main__ with its own arguments and
+    exit status, and what it compiled lands in FILE as JSON lines."""
+    script = tmp_path / "job.py"
+    script.write_text("import sys\n" + SCRIPT.split("with compile_log")[0].replace("import compile_log\n", "")
+                      + "jax.jit(lambda x: jnp.cos(x) + 3.0)(jnp.ones(5)).block_until_ready()\nsys.exit(3)\n")
+    out = tmp_path / "compile.jsonl"
+    p = subprocess.run([sys.executable, os.path.join(TOOLS, "compile_log.py"), "--out", str(out), str(script),
+                        str(tmp_path / "cache")], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 3, p.stderr[-3000:]
+    events = [json.loads(x) for x in out.read_text().splitlines()]
+    lam = [e for e in events if e["program"] == "jit__lambda"]
+    assert len(lam) == 1 and lam[0]["cache"] == "compiled" and lam[0]["phase"] == "start"
+    assert "[compile] start: " in p.stderr and "jit__lambda compiled" in p.stderr

@@ -1,0 +1,14 @@
+"""Test configuration of the tools' tests: the tools folder and the repository root are importable (the tools are
+scripts, not an installed package), and the runtime is configured before jax is imported, as in tests/."""
+
+import os
+import sys
+
+TOOLS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+for path in (TOOLS, os.path.dirname(TOOLS)):
+    if path not in sys.path:
+        sys.path.insert(0, path)
+
+from morphologies._runtime import configure  # noqa: E402
+
+configure()
