@@ -1,31 +1,32 @@
 #!/usr/bin/env bash
-# The GPU jobs behind experiments/results/ (bench.json, crawler.*), as run on the lent one-GPU machine.
+# The GPU jobs behind experiments/results/ (bench.*, crawler.*), as run on a lent one-GPU machine.
 # Usage (repository root, mujoco/mujoco-mjx importable, $OUT a folder for results):
-#   bash experiments/gpu/jobs.sh start M   # compile the bench programs (`sppo bench --compile-only`, six processes,
-#                                          # cold compile times kept) while crawler sppo + bodygen (3 vmapped seeds
-#                                          # each) train side by side, M min
-#   bash experiments/gpu/jobs.sh warm      # only the compile-only benches of `start` (WARM_TIMEOUT s at most each)
-#   bash experiments/gpu/jobs.sh bench     # `sppo bench` alone on the card, programs from the compile cache and the
-#                                          # cold compile times of `start` merged in: the numbers
-#   bash experiments/gpu/jobs.sh runs M    # only the runs of `start` (TASK's, one per METHODS): M/2 min each for two,
-#                                          # one after the other (+ ~1.5 min each for init, final eval and export)
-#   bash experiments/gpu/jobs.sh resume M  # continue those runs for M more minutes; a run that is not in RUNS
-#                                          # (a new machine) starts from FROM/<task>-<method>/learner.npz (or its
-#                                          # .part* files, as `pack` brings them back), with fresh Adam and envs
-#   bash experiments/gpu/jobs.sh flags     # sppo's train part once per XLA setting of FLAGSETS (';'-separated XLA_FLAGS
-#                                          # additions; "precision=highest" = full-f32 matmuls instead of TF32),
-#                                          # FLAG_TIMEOUT s each: flags_N.json|md|log in $OUT/flags.tgz
-# Measured on one H100 (experiments/results/perf_notes.md, session 4): six compiles side by side were each much
-# slower than one alone (the sppo program did not finish in 290 s beside five others; alone it took 89 s), so
-# `warm`/`start` cost more than they save. Prefer `bench` alone (it compiles one program at a time; with
-# BENCH_ARGS="--parts ..." split over several calls of one warm machine and joined by `sppo bench --merge`), and
-# `runs` / `resume` for the crawler runs.
-# On one H100 (80 GB) the two 3-seed crawler runs do not fit side by side (session 5: sppo's first chunk asked for a
-# 22.78 GiB block beside bodygen and died of RESOURCE_EXHAUSTED), so `runs`/`resume` train one method after the
-# other, half the minutes each; PARALLEL=1 trains them side by side (fine on a 141 GB H200, session 2).
+#   bash tools/gpu/jobs.sh start M   # compile the bench programs (`sppo bench --compile-only`, six processes, cold
+#                                    # compile times kept) while crawler sppo + bodygen (3 vmapped seeds each)
+#                                    # train side by side, M min
+#   bash tools/gpu/jobs.sh warm      # only the compile-only benches of `start` (WARM_TIMEOUT s at most each)
+#   bash tools/gpu/jobs.sh bench     # `sppo bench` alone on the card, programs from the compile cache and the cold
+#                                    # compile times of `start` merged in: the numbers
+#   bash tools/gpu/jobs.sh profile   # tools/profile_trace.py: one update per method under the profiler, the device
+#                                    # time per named scope in $OUT/profile.json (PROFILE_TIMEOUT s at most)
+#   bash tools/gpu/jobs.sh runs M    # only the runs of `start` (TASK's, one per METHODS): M/2 min each for two, one
+#                                    # after the other (+ ~1.5 min each for init, final eval and export)
+#   bash tools/gpu/jobs.sh resume M  # continue those runs for M more minutes; a run that is not in RUNS (a new
+#                                    # machine) starts from FROM/<task>-<method>/learner.npz (or its .part* files,
+#                                    # as `pack` brings them back), with fresh Adam and envs
+#   bash tools/gpu/jobs.sh flags     # sppo's train part once per XLA setting of FLAGSETS (';'-separated XLA_FLAGS
+#                                    # additions; "precision=highest" = full-f32 matmuls instead of TF32),
+#                                    # FLAG_TIMEOUT s each: flags_N.json|md|log in $OUT/flags.tgz
+# Measured on one H100: six compiles side by side were each much slower than one alone (the sppo program did not
+# finish in 290 s beside five others; alone it took 89 s), so `warm`/`start` cost more than they save. Prefer `bench`
+# alone (it compiles one program at a time; with BENCH_ARGS="--parts ..." split over several calls of one warm
+# machine and joined by `sppo bench --merge`), and `runs` / `resume` for the crawler runs.
+# On one H100 (80 GB) the two 3-seed crawler runs do not fit side by side (sppo's first chunk asked for a 22.78 GiB
+# block beside bodygen and died of RESOURCE_EXHAUSTED), so `runs`/`resume` train one method after the other, half
+# the minutes each; PARALLEL=1 trains them side by side (fine on a 141 GB H200).
 # JAX_COMPILATION_CACHE_DIR must name one folder for all of them, so `bench` loads what `start` compiled.
 # Every process allocates device memory as it needs it (no preallocation), so seven of them share one card.
-# Before carrying .whl, `python3 experiments/gpu/slim_wheels.py .whl` (37 -> 15 MiB) leaves room for learner files.
+# Before carrying .whl, `python3 tools/gpu/slim_wheels.py .whl` (37 -> 15 MiB) leaves room for learner files.
 # TASK (crawler; the runs' task, e.g. stepper = Stepper-Regular; run folders <task>-<method>), METHODS
 # ("sppo bodygen": the runs that `runs`/`resume` train), FROM (""), PRESET (fast), SEEDS (0-2),
 # BENCH_ARGS (""), TRAIN_ARGS ("", more options of a new run, e.g. "--set updates_per_chunk=5" for a finer
@@ -34,12 +35,13 @@
 # minutes, for init, compile, evaluation and export) and RUNS (/tmp/sppo-runs)
 # override the defaults, e.g. for a CPU dry run of this script:
 #   PRESET=smoke SEEDS=0 BENCH_ARGS=--quick WARM="physics" OUT=/tmp/o JAX_COMPILATION_CACHE_DIR=/tmp/c \
-#   bash experiments/gpu/jobs.sh start 0.5
+#   bash tools/gpu/jobs.sh start 0.5
 # Every process gets a hard `timeout` SLACK seconds past its budget (init + export), and the run folders are packed
 # into $OUT (metrics, config, summary, designs; no checkpoints; learner.npz in parts) even when the command itself
 # is stopped. `start`, `runs` and `resume` exit non-zero (after packing) when a training run failed.
-# Back on the development machine, `experiments/gpu/keep.sh RETURNED DEST` keeps what a call returned (run folders
-# with their learner parts in them, for FROM=DEST); commit the parts too: only what is committed lasts a session.
+# Back on the development machine, `tools/gpu/keep.sh RETURNED runs/<name>` keeps what a call returned (run folders
+# with their learner parts in them, for FROM=runs/<name>). That resume state lives in the git-ignored runs/, never
+# in the source tree (experiments/results/README.md, the resume-state policy).
 set -u
 : "${OUT:?set OUT}" "${JAX_COMPILATION_CACHE_DIR:?set JAX_COMPILATION_CACHE_DIR}"
 export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
@@ -134,9 +136,13 @@ case "${1:-}" in
     # shellcheck disable=SC2086
     compiled=(/tmp/warm/*.json)  # from `start` on this machine, if it is still the same one
     [ -e "${compiled[0]}" ] && compiled=(--compile-times "${compiled[@]}") || compiled=()
-    SPPO_TRACE_DIR=/tmp/trace timeout "${BENCH_TIMEOUT:-3000}" python3 -m experiments.cli bench $BENCH_ARGS \
+    timeout "${BENCH_TIMEOUT:-3000}" python3 -m experiments.cli bench $BENCH_ARGS \
       --task "$TASK" "${compiled[@]}" \
       --out "$OUT/bench.json" 2>&1 | tee "$OUT/bench.log"
+    ;;
+  profile)  # the per-scope device profile of one update per method (the programs of `bench`'s train part)
+    PYTHONPATH=".${PYTHONPATH:+:$PYTHONPATH}" timeout "${PROFILE_TIMEOUT:-900}" python3 tools/profile_trace.py --task "$TASK" \
+      --methods "${METHODS// /,}" --trace-dir /tmp/trace --out "$OUT/profile.json" 2>&1 | tee "$OUT/profile.log"
     ;;
   runs)  # the runs alone, M min (after `warm`/`bench` on the same machine)
     runs "${2:?minutes}"
@@ -163,5 +169,5 @@ case "${1:-}" in
     pack
     exit $rc
     ;;
-  *) echo "usage: $0 start MINUTES | warm | bench | runs MINUTES | resume MINUTES | flags" >&2; exit 2 ;;
+  *) echo "usage: $0 start MINUTES | warm | bench | profile | runs MINUTES | resume MINUTES | flags" >&2; exit 2 ;;
 esac

@@ -2,7 +2,7 @@
 # Keep what a GPU call of jobs.sh returned: each <task>-<method>.tgz in RETURNED (the call's files) replaces the run
 # folder of that name in DEST, and its learner parts (<task>-<method>.learner.npz.part*) go beside them in that folder,
 # where `FROM=DEST jobs.sh resume M` on the next machine joins them. Run on the development machine:
-#   bash experiments/gpu/keep.sh RETURNED experiments/results/runs/crawler-long
+#   bash tools/gpu/keep.sh RETURNED runs/crawler-long
 # The returned folder replaces the old one whole, old learner parts included (they would not match its metrics): a
 # run that came back without learner parts cannot be continued, which this says, exiting non-zero. Prints each kept
 # run's summary.

@@ -3,7 +3,7 @@ by dropping what training never imports: MuJoCo Studio and its GUI libraries (``
 wheel's 27 MB) and MJX's test models (``mujoco/mjx/test_data/``, 6.5 of 7.3 MB). A call carries 64 MiB in all, so
 this leaves room for a run's learner state (``learner.npz``, 17 MB for 3 crawler seeds) beside the wheels.
 
-    python3 experiments/gpu/slim_wheels.py .whl
+    python3 tools/gpu/slim_wheels.py .whl
 
 Rewrites each matching wheel in place (its RECORD without the dropped files); running it again changes nothing.
 """
