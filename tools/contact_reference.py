@@ -9,7 +9,7 @@ reads the numbers.
 
     pip install --target /tmp/mujoco2 mujoco==2.3.3
     python tools/contact_reference.py --mujoco2 /tmp/mujoco2              # writes tests/data/mujoco2_reference.json
-    python tools/contact_reference.py --mujoco2 /tmp/mujoco2 --compare    # + experiments/results/contact_reference.*
+    python tools/contact_reference.py --mujoco2 /tmp/mujoco2 --compare    # + runs/contact_reference.*
 
 ``--compare`` also runs the project's engines on the same bodies and controls (CPU MuJoCo 3.17, MJX in float64
 and float32 with the tasks' RK4 physics, and MJX float32 with the ``fast`` preset's Euler / 4 iterations) and
@@ -246,7 +246,8 @@ def main(argv=None):
     p.add_argument("--tasks", default=",".join(envs_mjx.names()), help="comma-separated (default: all)")
     p.add_argument("--out", default=FIXTURE)
     p.add_argument("--compare", action="store_true", help="also compare the project's engines with it")
-    p.add_argument("--results", default=os.path.join(ROOT, "experiments", "results", "contact_reference"))
+    p.add_argument("--results", default=os.path.join("runs", "contact_reference"),
+                   help="<results>.json|md of --compare (experiments/results/contact_reference is the curated copy)")
     a = p.parse_args(argv)
     jax.config.update("jax_enable_x64", True)  # float64 bodies, as the tests build them (the designs' theta)
     fixture = make_fixture(a.mujoco2, a.tasks.split(","))
@@ -254,6 +255,7 @@ def main(argv=None):
     with open(a.out, "w") as f:
         json.dump(fixture, f, indent=1)
     if a.compare:
+        os.makedirs(os.path.dirname(os.path.abspath(a.results)), exist_ok=True)
         write_comparison(compare(fixture), terrain_check(a.mujoco2), fixture["mujoco"], a.results)
 
 

@@ -1,7 +1,7 @@
 """Train each batch layout on the known-optimum task and record whether its leader finds the best design.
 
     python tools/leader_sanity.py --modes reference lagged lagged-is --lagged-envs 64 512 --updates 30 \
-        --seeds 0-1 --out experiments/results/leader_sanity
+        --seeds 0-1 --out runs/leader_sanity
 
 For every layout: the deterministic design's parameter u after every update (the optimum is u = 0, return
 L_max / 2; envs_mjx.tasks), the deterministic return, and the leader diagnostics (age, age/advantage correlation,
@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import time
 
@@ -120,7 +121,8 @@ def main(argv=None):
                    help="envs of the lagged layouts (each at the same transitions per update)")
     p.add_argument("--merge", nargs="+", default=None, metavar="JSON",
                    help="train nothing: join the runs of earlier outputs (same updates and seeds) into --out")
-    p.add_argument("--out", default="experiments/results/leader_sanity")
+    p.add_argument("--out", default="runs/leader_sanity", help="<out>.json|md (default runs/leader_sanity; "
+                   "experiments/results/leader_sanity is the curated copy)")
     a = p.parse_args(argv)
     seeds = parse_seeds(a.seeds)
     if a.merge:
@@ -134,6 +136,7 @@ def main(argv=None):
             "best_return": float(tasks.optimum_return(env.config, 0.0)),
             "u0": float(np.sin(env.template.theta0[1, 3] * np.pi / 2))}
     summaries = [summarise(r) for r in results]
+    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     with open(a.out + ".json", "w") as f:
         json.dump({"meta": meta, "summaries": summaries, "runs": results}, f, indent=1)
     with open(a.out + ".md", "w") as f:
