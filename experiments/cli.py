@@ -57,11 +57,12 @@ def _parse_value(text: str):
 
 
 def apply_overrides(base: dict, sets: list) -> dict:
-    """``key=value`` overrides onto a TrainConfig dict; ``env.K`` / ``physics.K`` go into the nested dicts."""
+    """``key=value`` overrides onto a TrainConfig dict; ``env.K`` / ``physics.K`` go into the nested overrides
+    (`TrainConfig` validates the option names and values)."""
     from sppo_jax.config import TrainConfig
 
     fields = {f.name for f in dataclasses.fields(TrainConfig)}
-    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in base.items()}
+    out = dict(base)
     for item in sets or []:
         key, eq, value = item.partition("=")
         key = key.strip()
@@ -70,8 +71,8 @@ def apply_overrides(base: dict, sets: list) -> dict:
         val = _parse_value(value)
         head, dot, rest = key.partition(".")
         if dot and head in ("env", "physics"):
-            out.setdefault(head, {})
-            out[head] = {**out[head], rest: val}
+            prev = out.get(head) or {}
+            out[head] = {**(prev.as_dict() if hasattr(prev, "as_dict") else prev), rest: val}
             continue
         key = ALIASES.get(key, key)
         if key not in fields:
@@ -92,32 +93,9 @@ def _config_from_args(args, task: str, method: str, extra: dict | None = None):
     d = {**base, **(extra or {}), "task": task, "method": method}
     d = apply_overrides(d, args.set)
     try:
-        cfg = TrainConfig(**d)
-        cfg.validate()
+        return TrainConfig(**d)
     except (TypeError, ConfigError) as e:
         raise UsageError(str(e)) from None
-    _check_env_options(cfg)
-    return cfg
-
-
-def _check_env_options(cfg):
-    import envs_mjx
-    from morphologies.template import Physics
-
-    if cfg.task not in envs_mjx.names():
-        raise UsageError(f"unknown task {cfg.task!r}; valid tasks: {', '.join(envs_mjx.names())}")
-    valid_env = {f.name for f in dataclasses.fields(envs_mjx.TaskConfig)} - {"name", "template", "body"}
-    bad = set(cfg.env) - valid_env
-    if bad:
-        raise UsageError(f"unknown env option(s) {sorted(bad)}; valid: {', '.join(sorted(valid_env))}")
-    valid_ph = {f.name for f in dataclasses.fields(Physics)}
-    bad = set(cfg.physics) - valid_ph
-    if bad:
-        raise UsageError(f"unknown physics option(s) {sorted(bad)}; valid: {', '.join(sorted(valid_ph))}")
-    for k in ("num_skeleton_steps", "max_control_steps"):
-        if k in cfg.env and (not isinstance(cfg.env[k], int) or cfg.env[k] < (0 if k == "num_skeleton_steps" else 1)):
-            raise UsageError(f"env.{k} must be a {'non-negative' if k == 'num_skeleton_steps' else 'positive'} "
-                             f"integer (got {cfg.env[k]!r})")
 
 
 # ------------------------------------------------------------------------------------------------- commands

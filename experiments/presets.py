@@ -93,9 +93,10 @@ def preset_overrides(name: str) -> dict:
 ENGINE_OPTIONS = ("integrator", "solver_iterations", "ls_iterations")  # the physics options the presets set
 
 
-def physics_of(name: str, trained: dict | None = None) -> dict:
+def physics_of(name: str, trained=None) -> dict:
     """The physics overrides of preset ``name`` ({} for the presets that keep the template's own, RK4 physics).
-    With ``trained`` (a run's own overrides): those, less their engine options, plus the preset's; what `sppo eval
-    --physics` evaluates a run in."""
-    kept = {k: v for k, v in (trained or {}).items() if k not in ENGINE_OPTIONS}
+    With ``trained`` (a run's own overrides: a `PhysicsOverrides` or a dict): those, less their engine options,
+    plus the preset's; what `sppo eval --physics` evaluates a run in."""
+    trained = trained.as_dict() if hasattr(trained, "as_dict") else dict(trained or {})
+    kept = {k: v for k, v in trained.items() if k not in ENGINE_OPTIONS}
     return {**kept, **preset_overrides(name).get("physics", {})}

@@ -346,7 +346,6 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
 
             shutil.rmtree(run_dir)
         os.makedirs(run_dir, exist_ok=True)
-    config.validate()
     if mesh.devices.size > 1 and config.num_envs % mesh.devices.size:
         raise ConfigError(f"num_envs ({config.num_envs}) must be divisible by the number of devices "
                           f"({mesh.devices.size}); pick --devices or num_envs accordingly")

@@ -1,24 +1,179 @@
-"""Training configuration: every hyper-parameter of spec/algorithm.md §10, plus the batch layout of this code base."""
+"""Training configuration: every hyper-parameter of the reference (docs/algorithm.md, hyper-parameters), the batch
+layout of this code base (docs/batch-layouts.md) and typed env/physics overrides; frozen, hashable, validated once.
+
+Every optional limit or feature is off when it is ``None``; no other value means "off".
+"""
 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
+import types
+import typing
 from typing import Any
 
 METHODS = ("sppo", "bodygen", "ppo-decoupled")
 EPISODE_MODES = ("reference", "lagged", "lagged-is")
 ROLLOUT_LOOPS = ("while", "scan")
 CURVATURES = ("fisher", "fisher_correct", "analytic")
+INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")  # MuJoCo's
+FLOORS = ("plane", "none", "terrain")
 
 
 class ConfigError(ValueError):
     """An invalid configuration value (reported to CLI users as a one-line error)."""
 
 
+def _bad(msg: str):
+    raise ConfigError(msg)
+
+
+_WHAT = {float: "a number", int: "an integer", bool: "a boolean (true or false)", str: "a string",
+         tuple: "a list of numbers"}
+
+
+def _check_type(where: str, value, base: type, optional: bool):
+    """One-line error unless ``value`` is a ``base`` (an int also passes for float; a bool never passes for a
+    number) or, where allowed, None. Returns the value in canonical form (float for floats, tuple for tuples)."""
+    if value is None:
+        if optional:
+            return None
+        _bad(f"{where} must be {_WHAT[base]}, not none")
+    if base is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if base is int and isinstance(value, int) and not isinstance(value, bool):
+        return value
+    if base is tuple and isinstance(value, (tuple, list)) and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) for x in value):
+        return tuple(float(x) for x in value)
+    if base in (bool, str) and isinstance(value, base):
+        return value
+    _bad(f"{where} must be {_WHAT[base]}{' or none' if optional else ''} (got {value!r})")
+
+
+@functools.lru_cache(maxsize=None)
+def _field_types(cls) -> dict[str, tuple[type, bool]]:
+    """name -> (base type, None allowed) from the dataclass's annotations."""
+    hints = typing.get_type_hints(cls)
+    out = {}
+    for f in dataclasses.fields(cls):
+        tp = hints[f.name]
+        args = typing.get_args(tp) if isinstance(tp, types.UnionType) or typing.get_origin(tp) is typing.Union else ()
+        base = next(a for a in args if a is not type(None)) if args else tp
+        out[f.name] = (typing.get_origin(base) or base, type(None) in args)
+    return out
+
+
+class _Overrides:
+    """Typed overrides of another dataclass's fields: every field defaults to None, "keep the task's own value",
+    so a config names only what it changes. `as_dict` gives the set ones, the keyword arguments of the builder."""
+
+    prefix = ""
+
+    def __post_init__(self):
+        for name, (base, _) in _field_types(type(self)).items():
+            object.__setattr__(self, name, _check_type(f"{self.prefix}.{name}", getattr(self, name), base, True))
+        self._check_values()
+
+    def _check_values(self):
+        pass
+
+    def as_dict(self) -> dict[str, Any]:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if getattr(self, f.name) is not None}
+
+    @classmethod
+    def of(cls, value):
+        """``value`` (an instance, a dict of option -> value, or None) as an instance; unknown options raise."""
+        if isinstance(value, cls):
+            return value
+        if value is None:
+            return cls()
+        if not isinstance(value, dict):
+            _bad(f"{cls.prefix} must be a mapping of {cls.prefix} options (got {value!r})")
+        valid = [f.name for f in dataclasses.fields(cls)]
+        unknown = sorted(set(value) - set(valid))
+        if unknown:
+            _bad(f"unknown {cls.prefix} option(s) {unknown}; valid: {', '.join(valid)}")
+        return cls(**value)
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvOverrides(_Overrides):
+    """The task settings a run may replace: the fields of `envs_mjx.TaskConfig` except its identity (``name``,
+    ``template``, ``body``); docs/environments.md gives each task's own values. The termination limits keep the
+    env's own spelling of "no limit" (-inf / inf), since None here keeps the task's limit."""
+
+    prefix = "env"
+
+    num_skeleton_steps: int | None = None  # T^stru, the leader's horizon (the horizon ablation varies it)
+    max_control_steps: int | None = None
+    ctrl_cost_weight: float | None = None
+    reset_noise: float | None = None
+    min_height: float | None = None
+    max_height: float | None = None
+    max_angle: float | None = None
+    init_height: float | None = None
+    lift_until_free: bool | None = None
+    lateral_weight: float | None = None
+    proximity_weight: float | None = None
+    control_log_std: float | None = None
+
+    def _check_values(self):
+        if self.num_skeleton_steps is not None and self.num_skeleton_steps < 0:
+            _bad(f"env.num_skeleton_steps must be a non-negative integer (got {self.num_skeleton_steps})")
+        if self.max_control_steps is not None and self.max_control_steps < 1:
+            _bad(f"env.max_control_steps must be a positive integer (got {self.max_control_steps})")
+        for k in ("ctrl_cost_weight", "reset_noise"):
+            if getattr(self, k) is not None and not getattr(self, k) >= 0:
+                _bad(f"env.{k} must be >= 0 (got {getattr(self, k)})")
+
+
+@dataclasses.dataclass(frozen=True)
+class PhysicsOverrides(_Overrides):
+    """The engine options a run may replace: the fields of `morphologies.template.Physics` (docs/physics.md).
+    The presets set the engine options (integrator, solver and line-search iterations); the MJCF defaults
+    (friction, margins, densities, ...) are overridable too."""
+
+    prefix = "physics"
+
+    integrator: str | None = None
+    solver_iterations: int | None = None
+    ls_iterations: int | None = None
+    timestep: float | None = None
+    frame_skip: int | None = None
+    joint_armature: float | None = None
+    joint_damping: float | None = None
+    joint_limited: bool | None = None
+    geom_condim: int | None = None
+    geom_density: float | None = None
+    geom_friction: tuple | None = None
+    geom_margin: float | None = None
+    geom_solimp: tuple | None = None
+    geom_solref: tuple | None = None
+    fluid_density: float | None = None
+    fluid_viscosity: float | None = None
+    floor: str | None = None
+    floor_friction: tuple | None = None
+    floor_z: float | None = None
+
+    def _check_values(self):
+        if self.integrator is not None and self.integrator not in INTEGRATORS:
+            _bad(f"unknown physics.integrator {self.integrator!r}; valid: {', '.join(INTEGRATORS)}")
+        if self.floor is not None and self.floor not in FLOORS:
+            _bad(f"unknown physics.floor {self.floor!r}; valid: {', '.join(FLOORS)}")
+        for k in ("solver_iterations", "ls_iterations", "frame_skip", "geom_condim"):
+            if getattr(self, k) is not None and getattr(self, k) < 1:
+                _bad(f"physics.{k} must be an integer >= 1 (got {getattr(self, k)})")
+        if self.timestep is not None and not self.timestep > 0:
+            _bad(f"physics.timestep must be > 0 (got {self.timestep})")
+
+
 @dataclasses.dataclass(frozen=True)
 class TrainConfig:
-    """All settings of one run. Defaults are the paper's / reference code's (spec/algorithm.md §10).
+    """All settings of one run; construction validates them (`ConfigError`, one line). Frozen and hashable:
+    equal settings give equal, equally hashed configs, so a config can key caches and be a static jit argument.
+    Defaults are the paper's / reference code's (docs/algorithm.md, hyper-parameters).
 
     Batch layout (``episode_mode``, docs/batch-layouts.md); design and control steps both count as transitions:
       - "reference" (the paper's batch): every update, each of the ``num_envs`` envs runs whole episodes from the
@@ -33,24 +188,27 @@ class TrainConfig:
         importance weight min(leader_is_clip, pi_now(design) / pi_behaviour(design)) from the stored behaviour
         log-probs scales its design advantages and its paired follower samples' advantages; episodes older than
         ``leader_max_age`` updates (None: no cap) are dropped.
+
+    ``damping`` is the Fisher damping lambda of the leader's CG solve (docs/algorithm.md, the leader's CG solve);
+    inf is its limit, no Stackelberg term (what method ``ppo-decoupled`` trains), not an "off" switch.
     """
 
     task: str = "crawler"
     method: str = "sppo"
     seed: int = 0
-    env: dict = dataclasses.field(default_factory=dict)  # envs_mjx.make overrides (TaskConfig fields)
-    physics: dict = dataclasses.field(default_factory=dict)  # template physics overrides
+    env: EnvOverrides = EnvOverrides()  # task settings replaced (a dict of them is accepted)
+    physics: PhysicsOverrides = PhysicsOverrides()  # template engine options replaced (a dict is accepted)
 
     # batch
     episode_mode: str = "reference"
     num_envs: int = 64
-    min_batch_size: int = 50_000  # reference sampler: at least this many transitions per update (spec §9.2)
+    min_batch_size: int = 50_000  # reference sampler: at least this many transitions per update
     rollout_loop: str = "while"  # reference sampler: "while" (stop once all envs idle) or "scan" (static length)
     unroll_length: int = 782  # lagged modes: steps per env and update (~50k transitions with 64 envs)
     num_updates: int = 1000
     updates_per_chunk: int = 1  # updates per jitted call between host-side logging/checkpoints
 
-    # PPO (spec §5-6)
+    # PPO (docs/algorithm.md, the follower's PPO step)
     gamma: float = 0.995
     gae_lambda: float = 0.95
     clip: float | None = 0.2  # None: no PPO clipping in any surrogate (the paper's SID-only ablation)
@@ -62,23 +220,34 @@ class TrainConfig:
     reward_shift: float = 0.0
     obs_clip: float = 10.0
 
-    # Stackelberg leader step (spec §7)
+    # Stackelberg leader step (docs/algorithm.md, the leader's implicit gradient)
     follower_samples: int = 6  # m per episode per optimisation epoch
     leader_episodes_per_minibatch: int = 342  # ceil(2048 / 6)
-    leader_episodes_cap: int = 0  # lagged modes: episode slots of a leader batch; 0: min(num_envs, 3 minibatches)
+    leader_episodes_cap: int | None = None  # lagged modes: episode slots of a leader batch; None: min(num_envs,
+    #                                         3 minibatches)
     leader_is_clip: float = 1.0  # lagged-is: truncation of the leader's importance weight
     leader_max_age: int | None = None  # lagged-is: drop episodes whose design is older (updates); None: no cap
-    damping: float = 5.0  # lambda; inf = no Stackelberg term (ppo-decoupled)
+    damping: float = 5.0  # lambda; inf: no Stackelberg term (ppo-decoupled)
     cg_max_iters: int = 20
     cg_rtol: float = 1e-3
     cg_atol: float = 1e-8
-    gradient_ratio_limit: float = 1.0
-    s_gradient_limit: float = -1.0
+    gradient_ratio_limit: float | None = 1.0  # cap on |Stackelberg term| / |surrogate gradient|; None: no cap
+    s_gradient_limit: float | None = None  # element-wise clamp of the Stackelberg term; None: no clamp
     curvature: str = "fisher"
 
-    # evaluation (spec §9.3): deterministic episodes from the initial body
+    # evaluation (docs/algorithm.md, evaluation): deterministic episodes from the initial body
     eval_envs: int = 8
-    eval_interval: int = 1  # evaluate every this many updates (0: never)
+    eval_interval: int | None = 1  # evaluate every this many updates; None: never
+
+    def __post_init__(self):
+        object.__setattr__(self, "env", EnvOverrides.of(self.env))
+        object.__setattr__(self, "physics", PhysicsOverrides.of(self.physics))
+        types_ = _field_types(type(self))
+        for name, (base, optional) in types_.items():
+            if base in (EnvOverrides, PhysicsOverrides):
+                continue
+            object.__setattr__(self, name, _check_type(name, getattr(self, name), base, optional))
+        self.validate()
 
     def replace(self, **kw) -> "TrainConfig":
         return dataclasses.replace(self, **kw)
@@ -101,68 +270,84 @@ class TrainConfig:
     @property
     def lagged_leader_capacity(self) -> int:
         """Lagged modes: static number of episode slots in a leader batch (finished episodes beyond are dropped)."""
-        if self.leader_episodes_cap:
+        if self.leader_episodes_cap is not None:
             return self.leader_episodes_cap
         return min(self.num_envs, 3 * self.leader_episodes_per_minibatch)
 
     @property
     def effective_damping(self) -> float:
-        return math.inf if self.method == "ppo-decoupled" else float(self.damping)
+        return math.inf if self.method == "ppo-decoupled" else self.damping
+
+    # ---------------------------------------------------------------------------------------- validation
 
     def validate(self) -> "TrainConfig":
-        """Raise `ConfigError` with a one-line message on any invalid value; return self."""
-        def bad(msg):
-            raise ConfigError(msg)
+        """Raise `ConfigError` with a one-line message naming the first invalid field and its valid values; return
+        self. Construction calls it, so every `TrainConfig` in existence is valid."""
+        import envs_mjx
 
-        if self.method not in METHODS:
-            bad(f"unknown method {self.method!r}; valid: {', '.join(METHODS)}")
-        if self.episode_mode not in EPISODE_MODES:
-            bad(f"unknown episode_mode {self.episode_mode!r}; valid: {', '.join(EPISODE_MODES)}")
-        if self.rollout_loop not in ROLLOUT_LOOPS:
-            bad(f"unknown rollout_loop {self.rollout_loop!r}; valid: {', '.join(ROLLOUT_LOOPS)}")
-        if self.curvature not in CURVATURES:
-            bad(f"unknown curvature {self.curvature!r}; valid: {', '.join(CURVATURES)}")
+        for k, valid in (("method", METHODS), ("episode_mode", EPISODE_MODES), ("rollout_loop", ROLLOUT_LOOPS),
+                         ("curvature", CURVATURES), ("task", envs_mjx.names())):
+            if getattr(self, k) not in valid:
+                _bad(f"unknown {k} {getattr(self, k)!r}; valid{' tasks' if k == 'task' else ''}: {', '.join(valid)}")
         for k in ("num_envs", "min_batch_size", "unroll_length", "num_updates", "updates_per_chunk", "num_epochs",
-                  "minibatch_size", "follower_samples", "leader_episodes_per_minibatch", "cg_max_iters"):
-            if int(getattr(self, k)) < 1:
-                bad(f"{k} must be >= 1 (got {getattr(self, k)})")
-        for k in ("eval_envs", "eval_interval", "leader_episodes_cap"):
-            if int(getattr(self, k)) < 0:
-                bad(f"{k} must be >= 0 (got {getattr(self, k)})")
-        if not (0.0 <= self.gamma <= 1.0) or not (0.0 <= self.gae_lambda <= 1.0):
-            bad("gamma and gae_lambda must lie in [0, 1]")
-        if self.clip is not None and not self.clip > 0:
-            bad(f"clip must be > 0 or none (got {self.clip})")
+                  "minibatch_size", "follower_samples", "leader_episodes_per_minibatch", "cg_max_iters",
+                  "eval_envs"):
+            if getattr(self, k) < 1:
+                _bad(f"{k} must be >= 1 (got {getattr(self, k)})")
+        for k, low, what in (("eval_interval", 1, "never evaluate"), ("leader_max_age", 0, "no age cap"),
+                             ("leader_episodes_cap", 1, "min(num_envs, 3 leader minibatches)")):
+            if getattr(self, k) is not None and getattr(self, k) < low:
+                _bad(f"{k} must be an integer >= {low}, or none: {what} (got {getattr(self, k)})")
+        for k in ("gamma", "gae_lambda"):
+            if not 0.0 <= getattr(self, k) <= 1.0:
+                _bad(f"{k} must lie in [0, 1] (got {getattr(self, k)})")
+        for k, what in (("clip", "no PPO clipping"), ("gradient_ratio_limit", "no ratio cap"),
+                        ("s_gradient_limit", "no clamp")):
+            if getattr(self, k) is not None and not 0 < getattr(self, k) < math.inf:
+                _bad(f"{k} must be > 0 and finite, or none: {what} (got {getattr(self, k)})")
         if not self.damping >= 0:
-            bad(f"damping (lambda) must be >= 0 (got {self.damping})")
-        for k in ("policy_lr", "critic_lr", "max_grad_norm", "cg_rtol", "leader_is_clip"):
+            _bad(f"damping (lambda) must be >= 0, inf for no Stackelberg term (got {self.damping})")
+        for k in ("policy_lr", "critic_lr", "max_grad_norm", "cg_rtol", "leader_is_clip", "obs_clip"):
             if not getattr(self, k) > 0:
-                bad(f"{k} must be > 0 (got {getattr(self, k)})")
-        if self.leader_max_age is not None and int(self.leader_max_age) < 0:
-            bad(f"leader_max_age must be >= 0 or none (got {self.leader_max_age})")
-        if self.leader_episodes_cap and not self.lagged:
-            bad("leader_episodes_cap applies to the lagged modes only: the reference sampler's leader batch holds "
-                "every episode of the update")
-        if self.leader_episodes_cap > self.num_envs:  # one finished-episode slot per env and update (train.py)
-            bad(f"leader_episodes_cap ({self.leader_episodes_cap}) must be <= num_envs ({self.num_envs}): at most one "
-                "finished episode per env and update reaches the leader")
+                _bad(f"{k} must be > 0 (got {getattr(self, k)})")
+        if not self.cg_atol >= 0:
+            _bad(f"cg_atol must be >= 0 (got {self.cg_atol})")
+        if self.leader_episodes_cap is not None and not self.lagged:
+            _bad("leader_episodes_cap applies to the lagged modes only: the reference sampler's leader batch holds "
+                 "every episode of the update")
+        if (self.leader_episodes_cap or 0) > self.num_envs:  # one finished-episode slot per env and update
+            _bad(f"leader_episodes_cap ({self.leader_episodes_cap}) must be <= num_envs ({self.num_envs}): at most "
+                 "one finished episode per env and update reaches the leader")
         if self.num_updates % self.updates_per_chunk:  # a chunk is one compiled scan of updates_per_chunk updates
-            bad(f"num_updates ({self.num_updates}) must be a multiple of updates_per_chunk ({self.updates_per_chunk}),"
-                f" else the last chunk would train past it")
+            _bad(f"num_updates ({self.num_updates}) must be a multiple of updates_per_chunk ({self.updates_per_chunk})"
+                 f", else the last chunk would train past it")
         return self
 
+    # ---------------------------------------------------------------------------------------- config.json
+
     def to_dict(self) -> dict[str, Any]:
-        d = dataclasses.asdict(self)
+        """The JSON form of config.json: plain values, env/physics as dicts of the options set, inf as "inf"."""
+        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        d["env"], d["physics"] = self.env.as_dict(), self.physics.as_dict()
         d["damping"] = "inf" if math.isinf(self.damping) else self.damping
         return d
 
     @classmethod
     def from_dict(cls, d: dict) -> "TrainConfig":
+        """A config from `to_dict`'s form, also as written by earlier versions: episode_mode "complete" (one whole
+        episode per env), and "off" spelt 0 (leader_episodes_cap, eval_interval) or <= 0 (gradient_ratio_limit,
+        s_gradient_limit), which read as None."""
         d = dict(d)
         if d.get("episode_mode") == "complete":  # one whole episode per env: the reference sampler with share 1
             d.update(episode_mode="reference", min_batch_size=d.get("num_envs", cls.num_envs))
         if d.get("damping") == "inf":
             d["damping"] = math.inf
+        for k in ("leader_episodes_cap", "eval_interval"):
+            if d.get(k) == 0:
+                d[k] = None
+        for k in ("gradient_ratio_limit", "s_gradient_limit"):
+            if isinstance(d.get(k), (int, float)) and d[k] <= 0:
+                d[k] = None
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = set(d) - known
         if unknown:

@@ -8,10 +8,8 @@ checkpoints between chunks (Brax/PureJaxRL style). Seeds are a `jax.vmap` over t
 
 from __future__ import annotations
 
-import collections
 import dataclasses
 import functools
-import json
 
 import jax
 import jax.numpy as jnp
@@ -481,36 +479,22 @@ class Trainer:
         return cache[deterministic]
 
 
-_TRAINERS: "collections.OrderedDict[str, Trainer]" = collections.OrderedDict()
 _KEEP_TRAINERS = 4  # configs whose Trainer (and traced programs) a process keeps
 
 
-def _config_key(config: TrainConfig) -> str:
-    return json.dumps(config.to_dict(), sort_keys=True, default=repr)
-
-
+@functools.lru_cache(maxsize=_KEEP_TRAINERS)
 def make_train(config: TrainConfig) -> Trainer:
-    """Build the env, networks and optimisers of a run (validates the config).
+    """Build the env, networks and optimisers of a run.
 
-    An equal config (by value) gives back the same Trainer, for the last few configs of the process. Its jitted programs
-    are then traced once, not again for a resumed run, an evaluation after training or a re-run notebook cell:
-    tracing the smoke preset's training and evaluation programs and loading them from the persistent compilation
-    cache takes about a minute on a 2-core CPU."""
-    config.validate()
-    key = _config_key(config)
-    if key not in _TRAINERS:
-        trainer = _build_trainer(config)
-        _TRAINERS[key] = _TRAINERS[_config_key(trainer.config)] = trainer
-    trainer = _TRAINERS[key]
-    for k, t in list(_TRAINERS.items()):  # this trainer's keys (one or two) become the newest
-        if t is trainer:
-            _TRAINERS.move_to_end(k)
-    while len({id(t) for t in _TRAINERS.values()}) > _KEEP_TRAINERS:
-        _TRAINERS.popitem(last=False)
-    return trainer
+    The config is hashable, so an equal config (by value) gives back the same Trainer, for the last
+    `_KEEP_TRAINERS` configs of the process (`functools.lru_cache`). Its jitted programs are then traced once, not
+    again for a resumed run, an evaluation after training or a re-run notebook cell: tracing the smoke preset's
+    training and evaluation programs and loading them from the persistent compilation cache takes about a minute
+    on a 2-core CPU."""
+    return _build_trainer(config)
 
 
 def _build_trainer(config: TrainConfig) -> Trainer:
-    env = envs_mjx.make(config.task, physics=dict(config.physics) or None, **dict(config.env))
+    env = envs_mjx.make(config.task, physics=config.physics.as_dict() or None, **config.env.as_dict())
     networks = nets.make_networks(env.obs_spec, env.config.control_log_std)
     return Trainer(config=config, env=env, learner=Learner.create(config, networks))

@@ -213,8 +213,9 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
 
     g_lead, sm = sb.implicit_leader_gradient(
         leader, follower, batch, leader_logp, follower_logp, follower_dist, clip=cfg.clip,
-        damping=cfg.effective_damping, gradient_ratio_limit=cfg.gradient_ratio_limit,
-        s_gradient_limit=cfg.s_gradient_limit, curvature=cfg.curvature, cg_max_iters=cfg.cg_max_iters,
+        damping=cfg.effective_damping, curvature=cfg.curvature, cg_max_iters=cfg.cg_max_iters,
+        gradient_ratio_limit=-1.0 if cfg.gradient_ratio_limit is None else cfg.gradient_ratio_limit,  # <= 0: off
+        s_gradient_limit=-1.0 if cfg.s_gradient_limit is None else cfg.s_gradient_limit,
         cg_rtol=cfg.cg_rtol, cg_atol=cfg.cg_atol)
     leader, opt_l = _apply(learner.policy_opt, g_lead, opt["leader"], leader)
     critic = {**critic, **dcrit}
