@@ -42,7 +42,7 @@ def test_smoke_run_learns(capsys):
 
 def test_make_train_gives_back_the_trainer_of_an_equal_config():
     """Equal configs (by value) share one Trainer and so its traced programs; another config gets its own, and a
-    process keeps the last few (`sppo_jax.train._KEEP_TRAINERS`)."""
+    process keeps the last few (`sppo_jax.train._KEEP_TRAINERS`, an lru_cache keyed on the hashable config)."""
     from sppo_jax import train
 
     def cfg(**kw):
@@ -51,16 +51,16 @@ def test_make_train_gives_back_the_trainer_of_an_equal_config():
                            env={"max_control_steps": 8}, **kw)
 
     a = make_train(cfg(num_updates=2))
-    assert make_train(cfg(num_updates=2)) is a  # a distinct but equal config (its env dict too)
+    assert make_train(cfg(num_updates=2)) is a  # a distinct but equal config (its env overrides too)
     b = make_train(cfg(num_updates=3))
     assert b is not a and b.config.num_updates == 3 and a.config.num_updates == 2
     others = [make_train(cfg(num_updates=10 + i)) for i in range(train._KEEP_TRAINERS)]
     a2 = make_train(cfg(num_updates=2))
     assert a2 is not a, "the oldest is dropped"
     assert make_train(cfg(num_updates=10 + train._KEEP_TRAINERS - 1)) is others[-1]
-    kept = {id(t) for t in train._TRAINERS.values()}
-    assert len(kept) == len(train._TRAINERS) == train._KEEP_TRAINERS
-    assert {id(others[2]), id(others[3]), id(a2)} <= kept
+    assert make_train.cache_info().currsize == train._KEEP_TRAINERS
+    for t in (others[2], others[3], a2):
+        assert make_train(t.config) is t
 
 
 def test_saved_complete_episode_config_loads_as_the_reference_sampler_with_one_episode_per_env():
