@@ -310,6 +310,8 @@ class TrainConfig:
         for k in ("policy_lr", "critic_lr", "max_grad_norm", "cg_rtol", "leader_is_clip", "obs_clip"):
             if not getattr(self, k) > 0:
                 _bad(f"{k} must be > 0 (got {getattr(self, k)})")
+        if not math.isfinite(self.reward_shift):
+            _bad(f"reward_shift must be finite (got {self.reward_shift})")
         if not self.cg_atol >= 0:
             _bad(f"cg_atol must be >= 0 (got {self.cg_atol})")
         if self.leader_episodes_cap is not None and not self.lagged:
