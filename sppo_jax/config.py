@@ -1,5 +1,6 @@
 """Training configuration: every hyper-parameter of the reference (docs/algorithm.md, hyper-parameters), the batch
-layout of this code base (docs/batch-layouts.md) and typed env/physics overrides; frozen, hashable, validated once.
+layout of this code base (docs/batch-layouts.md) and typed env/physics overrides; frozen, hashable, and validated
+on construction.
 
 Every optional limit or feature is off when it is ``None``; no other value means "off".
 """
