@@ -1,15 +1,14 @@
-"""The phase-separated co-design environments (skeleton -> attribute -> control) in MuJoCo MJX."""
+"""The phase-separated co-design environments (skeleton -> attribute -> control) in MuJoCo MJX.
 
-from morphologies._runtime import configure as _configure_runtime
+Importing changes no process state; on CPU call ``sppo_jax.configure()`` before jax starts (docs/physics.md).
+"""
 
-_configure_runtime()
+import dataclasses
 
-import dataclasses  # noqa: E402
-
-import morphologies as _M  # noqa: E402
-from envs_mjx.env import CoDesignEnv  # noqa: E402
-from envs_mjx.tasks import TASK_CONFIGS, TaskConfig  # noqa: E402
-from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec, State  # noqa: E402
+import morphologies as _M
+from envs_mjx.env import CoDesignEnv
+from envs_mjx.tasks import TASK_CONFIGS, TaskConfig
+from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec, State
 
 
 def names() -> tuple:

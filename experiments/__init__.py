@@ -1,5 +1,4 @@
-"""The ``sppo`` experiment launcher: CLI, presets for the paper's experiments, benchmarks and reports."""
+"""The ``sppo`` experiment launcher: CLI, presets for the paper's experiments, benchmarks and reports.
 
-from morphologies._runtime import configure as _configure_runtime
-
-_configure_runtime()
+Importing changes no process state: ``experiments.cli.main`` calls ``sppo_jax.configure()`` first.
+"""

@@ -19,10 +19,6 @@ import os
 import sys
 import time
 
-from morphologies._runtime import configure
-
-configure()  # before anything imports jax or mujoco
-
 
 class UsageError(Exception):
     """Bad input from the user: reported as one line and exit code 2, never a traceback."""
@@ -473,6 +469,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    import sppo_jax
+
+    sppo_jax.configure()  # before anything imports jax or mujoco
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

@@ -1,12 +1,11 @@
-"""Padded body templates, the morphology pytree, design edits, MJCF export and morphology -> MJX fields."""
+"""Padded body templates, the morphology pytree, design edits, MJCF export and morphology -> MJX fields.
 
-from morphologies._runtime import configure as _configure_runtime
+Importing changes no process state; on CPU call ``sppo_jax.configure()`` before jax starts (docs/physics.md).
+"""
 
-_configure_runtime()
-
-from morphologies.fields import FIELDS, apply_fields, mjx_model, padded_model, to_model_fields  # noqa: E402
-from morphologies.mjcf import ConcreteBody, to_mjcf  # noqa: E402
-from morphologies.morphology import (  # noqa: E402
+from morphologies.fields import FIELDS, apply_fields, mjx_model, padded_model, to_model_fields
+from morphologies.mjcf import ConcreteBody, to_mjcf
+from morphologies.morphology import (
     ADD,
     NOOP,
     REMOVE,
@@ -21,7 +20,7 @@ from morphologies.morphology import (  # noqa: E402
     physical_params,
     random_morphology,
 )
-from morphologies.template import ATTR_NAMES, NUM_ATTRS, TASKS, Template, get_template  # noqa: E402
+from morphologies.template import ATTR_NAMES, NUM_ATTRS, TASKS, Template, get_template
 
 __all__ = [
     "ADD", "ATTR_NAMES", "ConcreteBody", "FIELDS", "Morphology", "NOOP", "NUM_ATTRS", "REMOVE", "TASKS",

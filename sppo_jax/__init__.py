@@ -1,7 +1,11 @@
-"""Stackelberg PPO and the BodyGen baseline: networks, rollout, advantages, updates and the jitted train loop."""
+"""Stackelberg PPO and the BodyGen baseline: networks, rollout, advantages, updates and the jitted train loop.
 
-from morphologies._runtime import configure as _configure_runtime
+Importing changes no process state; call ``sppo_jax.configure()`` before jax starts (on CPU batched MJX needs
+its XLA flag, docs/physics.md).
+"""
 
-_configure_runtime()
+from sppo_jax._runtime import configure
 
 __version__ = "0.1.0"
+
+__all__ = ["configure"]

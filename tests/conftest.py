@@ -1,5 +1,5 @@
-"""Test configuration: the XLA CPU flag is set before jax is imported by any test module."""
+"""Test configuration: the XLA CPU flag, MUJOCO_GL and the compile cache are set before any test module imports jax."""
 
-from morphologies._runtime import configure
+import sppo_jax
 
-configure()
+sppo_jax.configure()

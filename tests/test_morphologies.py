@@ -396,3 +396,46 @@ def test_padded_mjx_vs_cpu_mujoco_short_horizon(task, capsys):
             print(f"\n[{task}] MJX vs CPU MuJoCo root error after 1/10/40/100 physics steps: "
                   f"{errs[0]:.1e} / {errs[9]:.1e} / {errs[39]:.1e} / {errs[-1]:.1e}")
         assert errs[9] < 1e-4 and errs[39] < 1e-2
+
+
+# ---------------------------------------------------------------------------------------------- process state
+
+_SETTINGS = ("XLA_FLAGS", "MUJOCO_GL", "PYOPENGL_PLATFORM", "JAX_COMPILATION_CACHE_DIR", "SPPO_NO_COMPILE_CACHE")
+
+
+def _fresh_python(code: str, tmp_path):
+    """Run ``code`` in a new interpreter whose environment holds none of the settings `configure` makes."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k not in _SETTINGS}
+    env["XDG_CACHE_HOME"] = str(tmp_path)
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    return subprocess.run([sys.executable, "-c", code], cwd=root, env=env, capture_output=True, text=True,
+                          timeout=300)
+
+
+def test_imports_change_no_process_state_and_configure_sets_it(tmp_path):
+    code = (
+        "import os, sys\n"
+        "before = dict(os.environ)\n"
+        "import sppo_jax, experiments, experiments.cli\n"
+        "assert 'mujoco' not in sys.modules and 'jax' not in sys.modules, 'import sppo_jax starts nothing'\n"
+        "import morphologies, envs_mjx\n"
+        "assert dict(os.environ) == before, set(os.environ.items()) ^ set(before.items())\n"
+        "sppo_jax.configure()\n"
+        "assert sppo_jax._runtime.CPU_DEADLOCK_FLAG in os.environ['XLA_FLAGS'].split()\n"
+        "assert os.environ['JAX_COMPILATION_CACHE_DIR'].startswith(os.environ['XDG_CACHE_HOME'])\n"
+        "print('ok')\n"
+    )
+    r = _fresh_python(code, tmp_path)
+    assert r.returncode == 0 and r.stdout.strip().endswith("ok"), r.stdout + r.stderr
+    assert "warning" not in r.stderr
+
+
+def test_configure_warns_once_jax_started(tmp_path):
+    code = "import jax, sppo_jax\njax.devices()\nsppo_jax.configure()\n"
+    r = _fresh_python(code, tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "jax started before XLA_FLAGS could be set" in r.stderr

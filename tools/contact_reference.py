@@ -36,6 +36,7 @@ import jax  # noqa: E402
 
 import envs_mjx  # noqa: E402
 import morphologies as M  # noqa: E402
+import sppo_jax  # noqa: E402
 from envs_mjx.cpu import CPUEnv  # noqa: E402
 from morphologies import worlds  # noqa: E402
 
@@ -241,6 +242,7 @@ def write_comparison(rows: dict, terrain: dict, version: str, path: str) -> None
 
 
 def main(argv=None):
+    sppo_jax.configure()
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--mujoco2", required=True, help="a folder holding mujoco==2.3.3 (pip install --target DIR)")
     p.add_argument("--tasks", default=",".join(envs_mjx.names()), help="comma-separated (default: all)")

@@ -105,9 +105,9 @@ def markdown(summaries: list, meta: dict) -> str:
 
 
 def main(argv=None):
-    from morphologies._runtime import configure
+    import sppo_jax
 
-    configure()
+    sppo_jax.configure()
     import envs_mjx
     from envs_mjx import tasks
     from experiments.run import parse_seeds

@@ -1,10 +1,15 @@
-"""Process-wide runtime settings that must be in place before jax starts (spec/mjx.md §0)."""
+"""Process-wide settings that must be in place before jax and mujoco start: one explicit `configure()`.
+
+Importing the packages changes no process state; entry points (the ``sppo`` CLI, the tests, the notebook, the
+tools) call `configure()` first, and so should a library user on CPU (docs/physics.md, the CPU deadlock flag).
+"""
 
 import os
 import sys
 
 # Batched MJX on a small CPU can deadlock: two LAPACK Cholesky custom calls wait on one exhausted
-# intra-op thread pool. Turning off the concurrency-optimised scheduler avoids it (spec/mjx.md §0).
+# intra-op thread pool. Turning off the concurrency-optimised scheduler avoids it (docs/physics.md, the CPU
+# deadlock flag).
 CPU_DEADLOCK_FLAG = "--xla_cpu_enable_concurrency_optimized_scheduler=false"
 
 
@@ -104,7 +109,10 @@ def quiet_mjx_import() -> None:
 
 
 def configure() -> None:
-    """Everything a process of this project sets before jax / mujoco start."""
+    """Everything a process of this project sets before jax / mujoco start: the XLA CPU deadlock flag
+    (`configure_xla`), a headless ``MUJOCO_GL`` (`configure_mujoco_gl`) and the persistent compile cache
+    (`configure_compile_cache`), each leaving what the user set alone; then ``mujoco.mjx`` is imported quietly.
+    Call it first, before anything imports jax or mujoco; it warns if jax's backend has already started."""
     configure_xla()
     configure_mujoco_gl()
     configure_compile_cache()
