@@ -60,6 +60,11 @@ def _joint(m, name):
     return mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)
 
 
+def in_contact(data: mujoco.MjData) -> bool:
+    """Whether any contact of the last collision pass lies within its margin (a robot geom touches the ground)."""
+    return any(data.contact[k].dist < data.contact[k].includemargin for k in range(data.ncon))
+
+
 class CPUEnv:
     """One env of a task on CPU MuJoCo (not batched, not jitted; numpy in, numpy out)."""
 
@@ -74,10 +79,7 @@ class CPUEnv:
         self.morph = M.initial_morphology(self.template)
         self.stage, self.design_step, self.control_step = SKELETON, 0, 0
         self.body = self.model = self.data = None
-        q = self.env._qpos0.copy()
-        if self.cfg.init_height is not None:
-            q[2] = self.cfg.init_height
-        return self._obs(q, np.zeros(self.env.pm.mj_model.nv))
+        return self._obs(self.env.initial_qpos(), np.zeros(self.env.pm.mj_model.nv))
 
     def start_initial_body(self):
         """Take the design steps with zero actions: the task's initial body at its execution start (the noise of
@@ -88,10 +90,7 @@ class CPUEnv:
         return self.step(attributes=np.zeros((n, M.NUM_ATTRS)))[0]
 
     def _obs(self, qpos_p, qvel_p):
-        sim = tasks.sim_features(np, self.cfg, self.template, self.env.pm, qpos_p, qvel_p)
-        ex = np.asarray(self.morph.exists)
-        rows = np.concatenate([self.env._depth_onehot, sim, np.asarray(self.morph.theta, np.float64)], axis=1)
-        return np.where(ex[:, None], rows, 0.0)
+        return self.env.node_features(np, self.morph, np.asarray(qpos_p, np.float64), qvel_p)
 
     def padded_state(self):
         return self.map.to_padded(self.data.qpos, self.data.qvel)
@@ -108,7 +107,7 @@ class CPUEnv:
             self.morph = M.apply_skeleton(t, self.morph, jnp.asarray(skeleton))
             self.design_step += 1
             self.stage = ATTRIBUTE if self.design_step >= cfg.num_skeleton_steps else SKELETON
-            return self._obs(self.env._qpos0, np.zeros(self.env.pm.mj_model.nv)), 0.0, False, False, {}
+            return self._obs(self.env.qpos0, np.zeros(self.env.pm.mj_model.nv)), 0.0, False, False, {}
         if self.stage == ATTRIBUTE:
             self.morph = M.apply_attributes(t, self.morph, jnp.asarray(attributes))
             self.design_step += 1
@@ -116,13 +115,14 @@ class CPUEnv:
             self.body = M.ConcreteBody(t, self.morph)
             self.model, self.data = self.body.model, mujoco.MjData(self.body.model)
             self.map = PaddedMap(self.env, self.body)
+            self._terrain = worlds.terrain_geom_ids(self.model, t.world)
             qp, qv = self._execution_start()
             self.set_padded_state(qp, qv)
             return self._obs(*self.padded_state()), 0.0, False, False, {}
         # control
         qp0, _ = self.padded_state()
         if self.template.world in worlds.TERRAIN_WINDOW:
-            self._place_terrain(self.data.qpos[0])
+            worlds.place_terrain(self.model, self._terrain, self.template.world, self.data.qpos[0])
         ctrl = np.asarray(control, np.float64)
         ex = np.asarray(self.morph.exists)
         for i in np.flatnonzero(ex)[1:]:
@@ -152,26 +152,19 @@ class CPUEnv:
     def _execution_start(self):
         """Noise on the body's dofs, ant height, terraincrosser lift (spec/environments.md §6)."""
         env, cfg = self.env, self.cfg
-        qmask, vmask = (np.asarray(x) for x in env._dof_masks(self.morph))
+        qmask, vmask = (np.asarray(x) for x in env.noise_masks(self.morph))
         c = cfg.reset_noise
-        qp = env._qpos0 + qmask * self.rng.uniform(-c, c, qmask.shape)
+        qp = env.qpos0 + qmask * self.rng.uniform(-c, c, qmask.shape)
         qv = vmask * self.rng.uniform(-c, c, vmask.shape)
         if cfg.init_height is not None:
             qp[2] = cfg.init_height
         if self.template.world in worlds.TERRAIN_WINDOW:
-            self._place_terrain(qp[0])
+            worlds.place_terrain(self.model, self._terrain, self.template.world, qp[0])
         if cfg.lift_until_free:
-            for _ in range(80):
-                self.set_padded_state(qp, qv)
-                if not any(self.data.contact[k].dist < self.data.contact[k].includemargin
-                           for k in range(self.data.ncon)):
-                    break
-                qp[1] += 0.05
-        return qp, qv
 
-    def _place_terrain(self, x):
-        pos, quat, size = worlds.terrain_window(np, self.template.world, float(x))
-        g = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, f"terrain{k}") for k in range(len(pos))]
-        self.model.geom_pos[g], self.model.geom_quat[g], self.model.geom_size[g] = pos, quat, size
-        self.model.geom_rbound[g] = np.linalg.norm(size, axis=1)  # CPU broad/mid-phase bounds follow the box
-        self.model.geom_aabb[g] = np.concatenate([np.zeros_like(size), size], axis=1)
+            def touching(q):
+                self.set_padded_state(q, qv)
+                return in_contact(self.data)
+
+            qp = tasks.lift_until_free(np, qp, touching)
+        return qp, qv

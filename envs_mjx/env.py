@@ -67,11 +67,26 @@ class CoDesignEnv:
 
     @property
     def model(self) -> mjx.Model:
+        """The padded template as an `mjx.Model`; per-env fields (``State.fields``) replace its body fields."""
         return M.mjx_model(self.template)
 
     @property
     def num_nodes(self) -> int:
+        """N, the template's node count: the leading axis of every per-node array."""
         return self.template.num_nodes
+
+    @property
+    def qpos0(self) -> np.ndarray:
+        """float64 [nq]: the padded model's reference pose (every joint at 0, the root at the template's pose)."""
+        return self._qpos0.copy()
+
+    def initial_qpos(self) -> np.ndarray:
+        """float64 [nq]: `qpos0` with the ant family's root at ``init_height``: the pose at reset, and the
+        execution start without its noise."""
+        qpos = self._qpos0.copy()
+        if self.config.init_height is not None:
+            qpos[2] = self.config.init_height
+        return qpos
 
     def zero_action(self) -> Action:
         n = self.num_nodes
@@ -83,8 +98,8 @@ class CoDesignEnv:
         """The task's initial body at the first skeleton step (no noise; spec/environments.md §6)."""
         morph = M.initial_morphology(self.template)
         fields = self._initial_fields()
-        data = self._design_data(reset=True)
-        obs = self._observe(morph, data.qpos, data.qvel, jnp.asarray(SKELETON, jnp.int32))
+        data = self.design_data(reset=True)
+        obs = self.observe(morph, data.qpos, data.qvel, jnp.asarray(SKELETON, jnp.int32))
         zero = jnp.zeros((), data.qpos.dtype)
         return State(
             morph=morph, fields=fields, data=data, stage=jnp.asarray(SKELETON, jnp.int32),
@@ -116,7 +131,7 @@ class CoDesignEnv:
         # control step: physics, reward, termination
         ctrl_fields, ctrl_data, reward, terms, failed = self._control_step(state, action.control)
 
-        design_data = self._design_data(reset=False)
+        design_data = self.design_data(reset=False)
         data = _select(is_ctrl, ctrl_data, _select(is_attr, exec_data, design_data))
         fields = _select(is_ctrl, ctrl_fields, _select(is_attr, exec_fields, state.fields))
         control_step = state.control_step + is_ctrl.astype(jnp.int32)
@@ -133,7 +148,7 @@ class CoDesignEnv:
         finite = jnp.all(jnp.isfinite(data.qpos)) & jnp.all(jnp.isfinite(data.qvel))
         qpos = jnp.where(finite, data.qpos, 0.0)
         qvel = jnp.where(finite, data.qvel, 0.0)
-        obs = self._observe(morph, qpos, qvel, next_stage)
+        obs = self.observe(morph, qpos, qvel, next_stage)
         metrics = {**terms, "x_position": tasks.root_position(jnp, cfg, qpos)[0]}
 
         new = State(
@@ -147,6 +162,38 @@ class CoDesignEnv:
                               truncated=truncated, metrics=metrics, rng=rng)
         return _select(done, fresh, new)
 
+    def design_data(self, reset: bool) -> mjx.Data:
+        """Data shown during design stages: the freshly loaded model (`qpos0`, zero velocity); at reset
+        `initial_qpos` (docs/environments.md, observations of the design stages)."""
+        qpos = self.initial_qpos() if reset else self._qpos0
+        return mjx.make_data(self.model).replace(qpos=jnp.asarray(qpos, self.model.body_mass.dtype))
+
+    def observe(self, morph: M.Morphology, qpos, qvel, stage) -> Observation:
+        """The observation of a state: per-node rows (`node_features`), node mask, body index and stage."""
+        rows = self.node_features(jnp, morph, qpos, qvel)
+        return Observation(nodes=rows, node_mask=morph.exists, body_index=M.body_index(self.template, morph),
+                           stage=stage)
+
+    def node_features(self, xp, morph: M.Morphology, qpos, qvel):
+        """[N, D] rows [depth one-hot | sim | design theta] in ``qpos``'s dtype, absent rows 0, with numpy or
+        jax.numpy ``xp`` (docs/environments.md, observations)."""
+        dtype = qpos.dtype
+        sim = tasks.sim_features(xp, self.config, self.template, self.pm, qpos, qvel)
+        rows = xp.concatenate([xp.asarray(self._depth_onehot, dtype), sim.astype(dtype),
+                               xp.asarray(morph.theta).astype(dtype)], axis=1)
+        return xp.where(xp.asarray(morph.exists)[:, None], rows, 0.0)
+
+    def noise_masks(self, morph: M.Morphology):
+        """(bool [nq], bool [nv]): the qpos / qvel entries that get the execution start's reset noise: the root's
+        and the Pusher cube's joints, and the hinges of the body's existing nodes."""
+        n = self.num_nodes
+        nq, nv = self._noise_q_fixed.shape[0], self._noise_v_fixed.shape[0]
+        hinge = np.arange(n) > 0  # the root's entries map to index 0 with False: harmless under the OR
+        q = self._noise_q_fixed | jnp.zeros(nq, bool).at[np.maximum(self.pm.qpos, 0)].set(morph.exists & hinge)
+        v = self._noise_v_fixed | jnp.zeros(nv, bool).at[np.maximum(self.pm.dof, 0)].set(morph.exists & hinge)
+        assert q.shape == (nq,) and v.shape == (nv,)
+        return q, v
+
     # ------------------------------------------------------------------------------------------- internals
 
     def _initial_fields(self) -> dict:
@@ -157,28 +204,11 @@ class CoDesignEnv:
                                    np.zeros(1), np.zeros(1, bool))[1]
         return {**{k: zero for k in terms}, "x_position": zero}
 
-    def _design_data(self, reset: bool) -> mjx.Data:
-        """Data shown during design stages: the freshly loaded model (qpos0, zero velocity); at reset the
-        ant family's root starts at ``init_height`` (spec/environments.md §5.3, §6)."""
-        qpos = self._qpos0.copy()
-        if reset and self.config.init_height is not None:
-            qpos[2] = self.config.init_height
-        return mjx.make_data(self.model).replace(qpos=jnp.asarray(qpos, self.model.body_mass.dtype))
-
-    def _dof_masks(self, morph: M.Morphology):
-        n = self.num_nodes
-        nq, nv = self._noise_q_fixed.shape[0], self._noise_v_fixed.shape[0]
-        hinge = np.arange(n) > 0  # the root's entries map to index 0 with False: harmless under the OR
-        q = self._noise_q_fixed | jnp.zeros(nq, bool).at[np.maximum(self.pm.qpos, 0)].set(morph.exists & hinge)
-        v = self._noise_v_fixed | jnp.zeros(nv, bool).at[np.maximum(self.pm.dof, 0)].set(morph.exists & hinge)
-        assert q.shape == (nq,) and v.shape == (nv,)
-        return q, v
-
     def _execution_start(self, fields: dict, morph: M.Morphology, key):
         """Switch to execution: qpos0 + U(-c, c) and U(-c, c) velocities on the body's dofs (spec §6)."""
         cfg = self.config
         dtype = self.model.body_mass.dtype
-        qmask, vmask = self._dof_masks(morph)
+        qmask, vmask = self.noise_masks(morph)
         kq, kv = jax.random.split(key)
         c = cfg.reset_noise
         qpos = jnp.asarray(self._qpos0, dtype) + qmask * jax.random.uniform(kq, qmask.shape, dtype, -c, c)
@@ -189,40 +219,28 @@ class CoDesignEnv:
             fields = self._place_terrain(fields, qpos)
         if self._cube_geom.size:
             margin = jnp.full(self._cube_geom.shape, -float(self.template.physics.geom_margin))
-            fields = self._boxes(fields, self._cube_geom, jnp.asarray(self._cube_size), margin)
+            fields = self._boxes(fields, self._cube_geom, worlds.box_fields(jnp, jnp.asarray(self._cube_size)),
+                                 margin)
         data = mjx.make_data(self.model).replace(qpos=qpos, qvel=qvel)
         if cfg.lift_until_free:
-            data = self._lift_until_free(fields, data)
+            m = self.model.replace(**fields)
+
+            def touching(q):  # any robot geom within contact margin of the ground
+                d = mjx.collision(m, mjx.kinematics(m, data.replace(qpos=q)))
+                return jnp.any(d._impl.contact.dist < d._impl.contact.includemargin)
+
+            data = data.replace(qpos=tasks.lift_until_free(jnp, qpos, touching))
         return fields, data
 
-    def _lift_until_free(self, fields: dict, data: mjx.Data, step: float = 0.05, max_lifts: int = 80):
-        """TerrainCrosser: raise the root by 0.05 while any robot geom touches the ground (within margin)."""
-        m = self.model.replace(**fields)
-
-        def touching(d):
-            d = mjx.kinematics(m, d)
-            d = mjx.collision(m, d)
-            c = d._impl.contact
-            return jnp.any(c.dist < c.includemargin)
-
-        def cond(carry):
-            d, k = carry
-            return (k < max_lifts) & touching(d)
-
-        def body(carry):
-            d, k = carry
-            return d.replace(qpos=d.qpos.at[1].add(step)), k + 1
-
-        return jax.lax.while_loop(cond, body, (data, 0))[0]
-
     def _place_terrain(self, fields: dict, qpos) -> dict:
-        """Move the window of terrain boxes under the robot (morphologies.worlds), as MJX boxes (``_boxes``)."""
-        pos, quat, size = worlds.terrain_window(jnp, self.template.world, qpos[0])
-        return self._boxes(fields, self.pm.terrain_geoms, size + self._terrain_inflate[:, None],
-                           jnp.asarray(self._terrain_margin), pos, quat)
+        """Move the window of terrain boxes under the robot (`morphologies.worlds.terrain_fields`), as MJX boxes
+        (``_boxes``)."""
+        boxes = worlds.terrain_fields(jnp, self.template.world, qpos[0], self._terrain_inflate)
+        return self._boxes(fields, self.pm.terrain_geoms, boxes, jnp.asarray(self._terrain_margin))
 
-    def _boxes(self, fields: dict, g, size, margin, pos=None, quat=None) -> dict:
-        """Box geoms ``g`` with half-sizes ``size`` (inflated by the pair margin) and margin ``margin``.
+    def _boxes(self, fields: dict, g, boxes: dict, margin) -> dict:
+        """Box geoms ``g`` with the fields ``boxes`` (`morphologies.worlds.box_fields` of half-sizes inflated by the
+        pair margin) and margin ``margin``.
 
         MJX's box collisions (capsule/sphere vs box) ignore the contact margin: they report a contact only once
         the geoms overlap, and then with ``dist - includemargin`` as if already ``includemargin`` deep, where
@@ -233,17 +251,8 @@ class CoDesignEnv:
         reward without this (MJX missed a contact at dist 1e-4 < margin 2e-3).
         """
         out = dict(fields)
-
-        def put(name, value):
+        for name, value in {**boxes, "geom_margin": margin}.items():
             out[name] = fields[name].at[g].set(jnp.asarray(value, fields[name].dtype))
-
-        if pos is not None:
-            put("geom_pos", pos)
-            put("geom_quat", quat)
-        put("geom_size", size)
-        put("geom_rbound", jnp.sqrt(jnp.sum(size**2, axis=1)))
-        put("geom_aabb", jnp.concatenate([jnp.zeros_like(size), size], axis=1))
-        put("geom_margin", margin)
         return out
 
     def _control_step(self, state: State, control):
@@ -262,16 +271,6 @@ class CoDesignEnv:
         reward, terms = tasks.reward_terms(jnp, cfg, self.pm, self.dt, d0.qpos, d1.qpos, control[1:], mask, theta, k)
         failed = tasks.is_terminated(jnp, cfg, d1.qpos, d1.qvel, theta, k)
         return fields, d1, reward, terms, failed
-
-    def _observe(self, morph: M.Morphology, qpos, qvel, stage) -> Observation:
-        """Per-node rows [depth one-hot | sim | design theta] (spec/environments.md §5.2); absent rows 0."""
-        dtype = qpos.dtype
-        sim = tasks.sim_features(jnp, self.config, self.template, self.pm, qpos, qvel)
-        rows = jnp.concatenate([jnp.asarray(self._depth_onehot, dtype), sim.astype(dtype),
-                                morph.theta.astype(dtype)], axis=1)
-        rows = jnp.where(morph.exists[:, None], rows, 0.0)
-        return Observation(nodes=rows, node_mask=morph.exists, body_index=M.body_index(self.template, morph),
-                           stage=stage)
 
 
 @functools.lru_cache(maxsize=None)

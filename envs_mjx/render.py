@@ -27,7 +27,8 @@ import mujoco
 import numpy as np
 
 import morphologies as M
-from envs_mjx.cpu import PaddedMap
+from envs_mjx import tasks
+from envs_mjx.cpu import PaddedMap, in_contact
 from envs_mjx.env import CoDesignEnv
 from morphologies import worlds
 
@@ -104,9 +105,7 @@ class _Scene:
         self.map = PaddedMap(env, self.body)
         self.robot_geoms = self.body.geom[self.body.geom >= 0]
         self.root = int(self.body.body[0])
-        obj = mujoco.mjtObj.mjOBJ_GEOM
-        names = [f"terrain{k}" for k in range(worlds.TERRAIN_WINDOW.get(self.template.world, 0))]
-        self.terrain = np.asarray([mujoco.mj_name2id(self.model, obj, n) for n in names], int)
+        self.terrain = worlds.terrain_geom_ids(self.model, self.template.world)
         self._zero_qvel = np.zeros(env.pm.mj_model.nv)
 
     def set_qpos(self, qpos_padded) -> None:
@@ -114,16 +113,9 @@ class _Scene:
         qpos_padded = np.asarray(qpos_padded, np.float64)
         self.data.qpos[:], _ = self.map.to_concrete(qpos_padded, self._zero_qvel, self.data.qpos, self.data.qvel)
         if len(self.terrain):
-            self.place_terrain(qpos_padded[0])
+            worlds.place_terrain(self.model, self.terrain, self.template.world, qpos_padded[0])
         mujoco.mj_kinematics(self.model, self.data)
         mujoco.mj_camlight(self.model, self.data)
-
-    def place_terrain(self, x) -> None:
-        pos, quat, size = worlds.terrain_window(np, self.template.world, float(x))
-        g, m = self.terrain, self.model
-        m.geom_pos[g], m.geom_quat[g], m.geom_size[g] = pos, quat, size
-        m.geom_rbound[g] = np.linalg.norm(size, axis=1)
-        m.geom_aabb[g] = np.concatenate([np.zeros_like(size), size], axis=1)
 
     def body_extent(self):
         """(centre, radius) of a sphere around the robot's geoms at the current pose."""
@@ -182,7 +174,7 @@ def _as_traj(env: CoDesignEnv, qpos_traj) -> np.ndarray:
         raise ValueError(f"qpos_traj must be padded-layout qpos of shape [T, {nq}] (state.data.qpos of one env "
                          f"over time) or [{nq}], got {q.shape}")
     q = q.copy()
-    last = np.asarray(env._qpos0, np.float64)
+    last = env.qpos0
     for t in range(len(q)):  # a blown-up state shows the last finite pose
         if np.isfinite(q[t]).all():
             last = q[t]
@@ -263,19 +255,16 @@ def execution_start_qpos(env, morph: M.Morphology | None = None) -> np.ndarray:
     ``init_height``, and TerrainCrosser's lift until no geom touches the ground (as ``CPUEnv``)."""
     env = _as_env(env)
     morph = _as_morph(env, morph)
-    qp = np.asarray(env._qpos0, np.float64).copy()
-    cfg = env.config
-    if cfg.init_height is not None:
-        qp[2] = cfg.init_height
-    if cfg.lift_until_free:
+    qp = env.initial_qpos()
+    if env.config.lift_until_free:
         scene = _Scene(env, morph)
-        for _ in range(80):
-            scene.set_qpos(qp)
+
+        def touching(q):
+            scene.set_qpos(q)
             mujoco.mj_forward(scene.model, scene.data)
-            d = scene.data
-            if not any(d.contact[k].dist < d.contact[k].includemargin for k in range(d.ncon)):
-                break
-            qp[1] += 0.05
+            return in_contact(scene.data)
+
+        qp = tasks.lift_until_free(np, qp, touching)
     return qp
 
 

@@ -212,3 +212,31 @@ def is_terminated(xp, cfg: TaskConfig, qpos, qvel, theta=None, control_step=None
         angle = xp.abs(xp.degrees(qpos[2]))
     fail = (z <= cfg.min_height) | (z >= cfg.max_height) | (angle >= cfg.max_angle)
     return bad | fail
+
+
+LIFT_STEP = 0.05  # m per lift of TerrainCrosser's execution start
+MAX_LIFTS = 80
+
+
+def lift_until_free(xp, qpos, touching, step: float = LIFT_STEP, max_lifts: int = MAX_LIFTS):
+    """TerrainCrosser's execution start (docs/environments.md, resets): raise the planar root (``qpos[1]``, its
+    height) by ``step`` while ``touching(qpos)`` says a robot geom is within contact margin of the ground, at most
+    ``max_lifts`` times. With numpy a Python loop over a copy; with jax.numpy a traceable ``lax.while_loop``."""
+    if xp is np:
+        qpos = np.array(qpos, np.float64)
+        for _ in range(max_lifts):
+            if not touching(qpos):
+                break
+            qpos[1] += step
+        return qpos
+    import jax
+
+    def cond(carry):
+        q, k = carry
+        return (k < max_lifts) & touching(q)
+
+    def body(carry):
+        q, k = carry
+        return q.at[1].add(step), k + 1
+
+    return jax.lax.while_loop(cond, body, (qpos, 0))[0]

@@ -11,7 +11,7 @@ import numpy as np
 
 from morphologies import worlds
 from morphologies.geometry import geometry
-from morphologies.morphology import Morphology, body_list, body_names
+from morphologies.morphology import Morphology, body_list, body_names, initial_morphology
 from morphologies.template import Template
 
 
@@ -40,7 +40,7 @@ def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool
     if morph is None and padded:  # plain numpy: this also runs while a jitted caller is being traced
         theta = np.asarray(template.theta0, np.float64)
     else:
-        morph = template.initial_morphology() if morph is None else morph
+        morph = initial_morphology(template) if morph is None else morph
         theta = np.asarray(morph.theta, np.float64)
     # the sin mapping of physical_params, in float64 numpy for an exact export
     u = np.sin(theta * (np.pi / 2))

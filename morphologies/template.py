@@ -117,12 +117,6 @@ class Template:
         """bool [N, N]: descendants[i, j] is True when j is i or lies in i's subtree."""
         return _descendants(self.parent)
 
-    def initial_morphology(self):
-        """The task's initial body as a `Morphology` (spec/environments.md §2)."""
-        from morphologies.morphology import initial_morphology
-
-        return initial_morphology(self)
-
     def node_path(self, i: int) -> str:
         """A static, human-readable name of node i: "root", "L2", "L2.1", "L2.1.0" (limb, then slots)."""
         if self.parent[i] < 0:

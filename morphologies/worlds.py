@@ -142,11 +142,13 @@ def terrain_window(xp, world: str, x):
     under = xp.searchsorted(xp.asarray(boxes[:, 1]), x)  # first box ending after x
     # window start in table coordinates (the leading pad shifts box indices by k), a few boxes behind x
     start = xp.clip(under - (k // 2 - 1) + k, 0, b + k)
-    rows = _take_rows(xp, table, start, k)
-    pos = rows[:, 2:5]
-    quat = rows[:, 5:9]
+    return _box_geoms(xp, _take_rows(xp, table, start, k), half_y)
+
+
+def _box_geoms(xp, rows, half_y):
+    """(pos, quat, half-size) of the boxes in rows of the `terrain_boxes` table, ``half_y`` wide along y."""
     size = xp.stack([rows[:, 9], xp.full(rows[:, 9].shape, half_y), rows[:, 10]], axis=1)
-    return pos, quat, size
+    return rows[:, 2:5], rows[:, 5:9], size
 
 
 def _take_rows(xp, table, start, k):
@@ -155,6 +157,40 @@ def _take_rows(xp, table, start, k):
     import jax
 
     return jax.lax.dynamic_slice_in_dim(table, start, k, axis=0)
+
+
+def box_fields(xp, size, pos=None, quat=None) -> dict:
+    """Model fields of box geoms with half-sizes ``size`` [K, 3] (and pose ``pos``/``quat`` when given), including
+    the bounding radius and local AABB that MuJoCo's broad and mid phase read: {field name: [K, ...] values}."""
+    out = {} if pos is None else {"geom_pos": pos, "geom_quat": quat}
+    out["geom_size"] = size
+    out["geom_rbound"] = xp.sqrt(xp.sum(size**2, axis=1))
+    out["geom_aabb"] = xp.concatenate([xp.zeros_like(size), size], axis=1)
+    return out
+
+
+def terrain_fields(xp, world: str, x, inflate=0.0) -> dict:
+    """The terrain window placed under root x ``x`` as box model fields (`box_fields`), numpy or jax.numpy.
+
+    ``inflate`` (scalar or [K]) is added to every half-size: the MJX env's contact-margin workaround
+    (docs/contacts.md); CPU MuJoCo uses the boxes as they are.
+    """
+    pos, quat, size = terrain_window(xp, world, x)
+    return box_fields(xp, size + xp.reshape(xp.asarray(inflate), (-1, 1)), pos, quat)
+
+
+def terrain_geom_ids(model, world: str) -> np.ndarray:
+    """int [K]: the geom ids of the terrain window's boxes ("terrain<k>") in a ``mujoco.MjModel``."""
+    import mujoco
+
+    names = [f"terrain{k}" for k in range(TERRAIN_WINDOW.get(world, 0))]
+    return np.asarray([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) for n in names], int)
+
+
+def place_terrain(model, geoms, world: str, x) -> None:
+    """Move the terrain window of a CPU ``mujoco.MjModel`` (box geom ids ``geoms``) under root x ``x``, in place."""
+    for name, value in terrain_fields(np, world, float(x)).items():
+        getattr(model, name)[geoms] = value
 
 
 # ----------------------------------------------------------------------------------------------------------
@@ -201,10 +237,7 @@ def floor_xml(template: Template, whole_terrain: bool = False) -> str:
                      f'condim="3" margin="{WORLD_MARGIN:g}"{fr} material="grid"/>')
     if world in TERRAIN_WINDOW:
         if whole_terrain:
-            boxes = terrain_boxes(world)
-            half_y = terrain_profile(world)[2]
-            pos, quat = boxes[:, 2:5], boxes[:, 5:9]
-            size = np.stack([boxes[:, 9], np.full(len(boxes), half_y), boxes[:, 10]], axis=1)
+            pos, quat, size = _box_geoms(np, terrain_boxes(world), terrain_profile(world)[2])
         else:
             pos, quat, size = terrain_window(np, world, 0.0)
         for k in range(len(pos)):

@@ -425,17 +425,17 @@ class Trainer:
 
         env = self.env
         morph = M.initial_morphology(env.template)
-        data = env._design_data(reset=True)
+        data = env.design_data(reset=True)
         for t in range(self.num_design):
             stage = jnp.asarray(SKELETON if t < self.num_design - 1 else ATTRIBUTE, jnp.int32)
-            obs = env._observe(morph, data.qpos, data.qvel, stage)
+            obs = env.observe(morph, data.qpos, data.qvel, stage)
             batched = jax.tree.map(lambda x: x[None], self._norm_obs(state.obs_norm, obs))
             action, _ = nets.sample_actions(self.learner.networks, state.leader, None, batched, key,
                                             deterministic=True, stages=(SKELETON, ATTRIBUTE))
             action = jax.tree.map(lambda x: x[0], action)
             if t < self.num_design - 1:
                 morph = M.apply_skeleton(env.template, morph, action.skeleton)
-                data = env._design_data(reset=False)
+                data = env.design_data(reset=False)
             else:
                 morph = M.apply_attributes(env.template, morph, action.attributes)
         return morph

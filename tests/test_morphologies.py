@@ -49,7 +49,7 @@ def test_unknown_task_lists_valid_names():
 
 def _compiled(task, morph=None):
     t = M.get_template(task)
-    return t, M.ConcreteBody(t, morph if morph is not None else t.initial_morphology())
+    return t, M.ConcreteBody(t, morph if morph is not None else M.initial_morphology(t))
 
 
 @pytest.mark.parametrize("task,root,limb", [("cheetah", 3.6652, 4.0579), ("walker-hard", 3.6652, 4.0579),
@@ -102,7 +102,7 @@ def _child(t, node, slot):
 
 def test_edit_permissions_table():
     t = M.get_template("crawler")  # max_depth 4, max_children 2
-    m0 = t.initial_morphology()
+    m0 = M.initial_morphology(t)
     add, rem = M.ADD, M.REMOVE
     limb = 1
     c1 = _child(t, limb, 0)
@@ -143,7 +143,7 @@ def test_edit_permissions_table():
 
 def test_clone_rule_and_one_child_per_step():
     t = M.get_template("walker-hard")
-    m = t.initial_morphology()
+    m = M.initial_morphology(t)
     m = M.apply_attributes(t, m, jnp.full((t.num_nodes, 5), 0.3))  # make parents distinct from template
     ops = jnp.full((t.num_nodes,), M.ADD, jnp.int32)
     out = M.apply_skeleton(t, m, ops)
@@ -179,7 +179,7 @@ REACHABLE = {  # spec/environments.md §3.6: body count after skeleton steps 0..
 @pytest.mark.parametrize("task", sorted(REACHABLE))
 def test_reachable_body_counts(task):
     t = M.get_template(task)
-    m = t.initial_morphology()
+    m = M.initial_morphology(t)
     counts = [int(m.exists.sum())]
     step = jax.jit(lambda m: M.apply_skeleton(t, m, jnp.full((t.num_nodes,), M.ADD, jnp.int32)))
     for _ in range(5):
@@ -191,7 +191,7 @@ def test_reachable_body_counts(task):
 
 def test_body_index_and_renaming():
     t = M.get_template("crawler")  # base 5
-    m = t.initial_morphology()
+    m = M.initial_morphology(t)
     m = M.apply_skeleton(t, m, _ops(t, n1=M.ADD))
     m = M.apply_skeleton(t, m, _ops(t, n1=M.ADD))
     a, b = _child(t, 1, 0), _child(t, 1, 1)
@@ -211,7 +211,7 @@ def test_body_index_and_renaming():
     assert M.body_names(t, m)[a] == "21" and int(sibling_ordinal(t, m)[a]) == 2
     # base 4 (cheetah): "11" -> 5, "321" -> 57
     t4 = M.get_template("cheetah")
-    m = t4.initial_morphology()
+    m = M.initial_morphology(t4)
     for _ in range(3):
         m = M.apply_skeleton(t4, m, _ops(t4, n1=M.ADD))
     n21 = _child(t4, 1, 1)
@@ -225,7 +225,7 @@ def test_body_index_and_renaming():
 
 def test_attribute_step_sin_mapping():
     t = M.get_template("cheetah")
-    m = t.initial_morphology()
+    m = M.initial_morphology(t)
     delta = jnp.zeros((t.num_nodes, 5)).at[1, 0].set(1.3).at[1, 3].set(-0.5).at[0, 2].set(0.7)
     out = M.apply_attributes(t, m, delta)
     # theta 1.3 folds to 0.7 (same physical value); padded slot (root gear) stays 0
