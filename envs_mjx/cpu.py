@@ -150,7 +150,7 @@ class CPUEnv:
         return float(reward), terminated, {k: float(v) for k, v in terms.items()}
 
     def _execution_start(self):
-        """Noise on the body's dofs, ant height, terraincrosser lift (spec/environments.md §6)."""
+        """Noise on the body's dofs, ant height, terraincrosser lift (docs/environments.md, resets)."""
         env, cfg = self.env, self.cfg
         qmask, vmask = (np.asarray(x) for x in env.noise_masks(self.morph))
         c = cfg.reset_noise

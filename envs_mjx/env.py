@@ -3,7 +3,7 @@
 Pure functions over pytrees (``reset(key)``, ``step(state, action)``), unbatched; callers vmap. An episode is
 ``num_skeleton_steps`` skeleton steps, 1 attribute step, then up to ``max_control_steps`` control steps of
 ``frame_skip`` physics steps each; design steps give reward 0; on ``done`` the state auto-resets to the task's
-initial body (spec/environments.md §4, spec/algorithm.md §1).
+initial body (docs/environments.md, episode structure).
 
 Under vmap, ``lax.cond`` becomes a select, so every branch (design edits, the body's model fields and
 execution reset, the physics) is evaluated for every env each step and the stage picks the result.
@@ -95,7 +95,7 @@ class CoDesignEnv:
                       control=jnp.zeros((n,), f))
 
     def reset(self, key: jax.Array) -> State:
-        """The task's initial body at the first skeleton step (no noise; spec/environments.md §6)."""
+        """The task's initial body at the first skeleton step (no noise; docs/environments.md, resets)."""
         morph = M.initial_morphology(self.template)
         fields = self._initial_fields()
         data = self.design_data(reset=True)
@@ -109,7 +109,8 @@ class CoDesignEnv:
         )
 
     def step(self, state: State, action: Action) -> State:
-        """One env step; the stage decides which part of ``action`` applies (spec/environments.md §4)."""
+        """One env step; the stage decides which part of ``action`` applies (docs/environments.md, episode
+        structure)."""
         cfg = self.config
         stage = state.stage
         rng, k_exec, k_reset = jax.random.split(state.rng, 3)
@@ -124,7 +125,7 @@ class CoDesignEnv:
             is_skel, jnp.where(design_step >= cfg.num_skeleton_steps, ATTRIBUTE, SKELETON), CONTROL
         ).astype(jnp.int32)
 
-        # attribute step: the new body's model fields and the noisy execution start (spec §6)
+        # attribute step: the new body's model fields and the noisy execution start (docs/environments.md, resets)
         exec_fields = M.to_model_fields(self.template, attr)
         exec_fields, exec_data = self._execution_start(exec_fields, attr, k_exec)
 
@@ -205,7 +206,8 @@ class CoDesignEnv:
         return {**{k: zero for k in terms}, "x_position": zero}
 
     def _execution_start(self, fields: dict, morph: M.Morphology, key):
-        """Switch to execution: qpos0 + U(-c, c) and U(-c, c) velocities on the body's dofs (spec §6)."""
+        """Switch to execution: qpos0 + U(-c, c) and U(-c, c) velocities on the body's dofs (docs/environments.md,
+        resets)."""
         cfg = self.config
         dtype = self.model.body_mass.dtype
         qmask, vmask = self.noise_masks(morph)

@@ -1,4 +1,4 @@
-"""Task definitions: observation features, rewards, terminations and resets per task (spec/environments.md §5-8).
+"""Task definitions: observation features, rewards, terminations and resets per task (docs/environments.md).
 
 Every function is written over an array module ``xp`` (jax.numpy inside the MJX env, numpy in the CPU MuJoCo
 reference path) and over the *padded* qpos/qvel layout, so both paths share one implementation.
@@ -21,7 +21,7 @@ QVEL_CLIP = 10.0
 class TaskConfig:
     """Everything about a task beyond its body template; every field is overridable through ``make``.
 
-    The defaults are the reference's (spec/environments.md §4-8, spec/algorithm.md §1).
+    The defaults are the reference's (docs/environments.md, the tasks).
     """
 
     name: str
@@ -117,7 +117,7 @@ def tilt_degrees(xp, quat):
 
 
 def sim_features(xp, cfg: TaskConfig, template: Template, pm: PaddedModel, qpos, qvel):
-    """float [N, sim_dim]: the per-node simulation features of spec/environments.md §5.2 (qvel clipped)."""
+    """float [N, sim_dim]: the per-node simulation features (docs/environments.md, observations; qvel clipped)."""
     n = template.num_nodes
     v = xp.clip(qvel, -QVEL_CLIP, QVEL_CLIP)
     hinge_q = qpos[np.maximum(pm.qpos, 0)] * (pm.qpos >= 0)
@@ -158,7 +158,7 @@ def sim_features(xp, cfg: TaskConfig, template: Template, pm: PaddedModel, qpos,
 
 
 def cube_position(xp, pm: PaddedModel, qpos):
-    """The pusher cube's body frame origin (slide_x, slide_y, 0) (spec/environments.md §2.5)."""
+    """The pusher cube's body frame origin (slide_x, slide_y, 0) (docs/environments.md, the Pusher)."""
     a = pm.cube_qpos
     return xp.stack([qpos[a[0]], qpos[a[1]], xp.zeros_like(qpos[a[0]])])
 
@@ -168,9 +168,9 @@ def cube_position(xp, pm: PaddedModel, qpos):
 
 def reward_terms(xp, cfg: TaskConfig, pm: PaddedModel, dt: float, qpos_before, qpos_after, ctrl, ctrl_mask,
                  theta=None, control_step=None):
-    """Per-term execution reward (spec/environments.md §8); returns (total, dict of terms). ``theta`` [N, 5] (the
-    body's design vector) and ``control_step`` (control steps taken, this one included) are read by the
-    known-optimum task only."""
+    """Per-term execution reward (docs/environments.md, rewards and terminations); returns (total, dict of terms).
+    ``theta`` [N, 5] (the body's design vector) and ``control_step`` (control steps taken, this one included) are
+    read by the known-optimum task only."""
     p0 = root_position(xp, cfg, qpos_before)
     p1 = root_position(xp, cfg, qpos_after)
     terms = {}
@@ -197,8 +197,9 @@ def reward_terms(xp, cfg: TaskConfig, pm: PaddedModel, dt: float, qpos_before, q
 
 
 def is_terminated(xp, cfg: TaskConfig, qpos, qvel, theta=None, control_step=None):
-    """Physical failure after the step (spec/environments.md §8), or a non-finite state; for the known-optimum
-    task, the end of the body's lifetime (``control_step``: control steps taken, this one included)."""
+    """Physical failure after the step (docs/environments.md, rewards and terminations), or a non-finite state; for
+    the known-optimum task, the end of the body's lifetime (``control_step``: control steps taken, this one
+    included)."""
     bad = ~(xp.all(xp.isfinite(qpos)) & xp.all(xp.isfinite(qvel)))
     if cfg.body in ("ant", "stair", "pusher"):
         z = qpos[2]

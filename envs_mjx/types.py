@@ -1,4 +1,4 @@
-"""The env API's pytrees: observation, action and env state (spec/environments.md §4-7).
+"""The env API's pytrees: observation, action and env state (docs/environments.md, observations and actions).
 
 Everything is per env (unbatched); callers vmap. N = the template's node count, D = per-node feature width.
 """
@@ -11,7 +11,7 @@ from typing import Any
 import jax
 from flax import struct
 
-SKELETON, ATTRIBUTE, CONTROL = 0, 1, 2  # stage ids (spec/algorithm.md §1)
+SKELETON, ATTRIBUTE, CONTROL = 0, 1, 2  # stage ids (docs/algorithm.md, episode structure)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -19,7 +19,7 @@ class ObsSpec:
     """Static shape facts the networks need.
 
     Node feature row layout: [depth one-hot (depth_dim) | sim features (sim_dim) | design theta (design_dim)].
-    Design-stage policies read only the depth and design columns (spec/algorithm.md §3.1).
+    Design-stage policies read only the depth and design columns (docs/algorithm.md, networks).
     """
 
     num_nodes: int

@@ -1,8 +1,8 @@
-"""Morphology -> the per-env array fields of the padded template's `mjx.Model` (spec/mjx.md §1-3).
+"""Morphology -> the per-env array fields of the padded template's `mjx.Model` (docs/physics.md, per-env model fields).
 
 MuJoCo derives masses, inertias, centres of mass, sub-tree masses, inverse weights and bounding radii when it
 compiles a model; MJX never recomputes them, so `to_model_fields` does, in JAX, for the morphology's body.
-Absent nodes are made physically inert (spec/mjx.md §3, measured there as the only exact option): zero mass and
+Absent nodes are made physically inert (docs/physics.md, absent nodes: measured as the only exact option): zero mass and
 inertia (a massless subtree adds exact zeros to the mass matrix couplings, bias and gravity forces, so its dofs
 decouple), joints keep their armature (a non-singular mass matrix), geoms get a large negative margin and
 bounding radius (never in contact, never picked by a broadphase cap), motors gear 0.

@@ -1,4 +1,4 @@
-"""Body geometry from the design parameters (spec/environments.md §3.4) and MuJoCo's geom mass/inertia rules.
+"""Body geometry from the design parameters (docs/environments.md, design space) and MuJoCo's geom mass/inertia rules.
 
 Every function takes the array module ``xp`` (numpy for the exact host-side MJCF, jax.numpy inside jit), so
 the MJCF export and the in-JAX model fields come from the same formulas.
@@ -78,7 +78,7 @@ def capsule_frame(xp, cap_from, cap_to):
 def capsule_mass_inertia(xp, density, radius, half_length):
     """Mass and principal inertia (about the capsule's own frame, z = axis) of a solid capsule.
 
-    A cylinder of height h = 2*half_length plus two hemispheres (MuJoCo's compile rule, spec/mjx.md §2).
+    A cylinder of height h = 2*half_length plus two hemispheres (MuJoCo's compile rule, docs/physics.md).
     """
     h = 2.0 * half_length
     r = radius

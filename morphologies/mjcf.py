@@ -1,4 +1,4 @@
-"""MJCF export: a morphology as a standalone MuJoCo model in local coordinates (spec/environments.md §1-3).
+"""MJCF export: a morphology as a standalone MuJoCo model in local coordinates (docs/environments.md, initial bodies).
 
 The same writer produces the padded template model (every node present, named by template slot) that MJX
 batches, and the concrete body (only existing nodes, named as the reference names them: "0", "1", "21", ...)
@@ -124,7 +124,7 @@ def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool
 
 
 def _root_joints(template: Template) -> list:
-    """The root's joints (spec/environments.md §1.2): planar slides + hinge, or a free joint."""
+    """The root's joints (docs/environments.md, initial bodies): planar slides + hinge, or a free joint."""
     kind = template.body.kind
     plain = 'armature="0" damping="0" limited="false"'
     if kind == "hopper":

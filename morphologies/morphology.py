@@ -1,4 +1,4 @@
-"""The morphology pytree and the pure-JAX design edits (spec/environments.md §3.3-3.5, §5.1).
+"""The morphology pytree and the pure-JAX design edits (docs/environments.md, design space).
 
 A `Morphology` is a fixed-size pytree over a template's N nodes. Edits are jittable and vmappable; the
 template is static (closed over). Invariant: a node exists only if its parent exists.
@@ -13,7 +13,7 @@ from flax import struct
 
 from morphologies.template import NUM_ATTRS, Template
 
-NOOP, ADD, REMOVE = 0, 1, 2  # skeleton op per node (spec §3.5); the policy's 3 categories
+NOOP, ADD, REMOVE = 0, 1, 2  # skeleton op per node (docs/environments.md, skeleton edits); the policy's 3 categories
 
 
 @struct.dataclass
@@ -21,8 +21,8 @@ class Morphology:
     """One body inside a template.
 
     exists: bool [N], which nodes are part of the body.
-    theta: float [N, 5], the normalised design vector in theta units, folded into [-1, 1] (spec §3.3); padded
-      slots (``template.attr_mask`` False) stay 0.
+    theta: float [N, 5], the normalised design vector in theta units, folded into [-1, 1] (docs/environments.md,
+      design space); padded slots (``template.attr_mask`` False) stay 0.
     order: int32 [N], creation order = position in the reference's body list (initial nodes in XML
       pre-order, new nodes appended); decides sibling ordinals, hence the tree-path body index.
     next_order: int32 [], the order key the next created node gets.
@@ -51,7 +51,7 @@ def num_children(template: Template, exists: jax.Array) -> jax.Array:
 
 
 def apply_skeleton(template: Template, morph: Morphology, ops: jax.Array) -> Morphology:
-    """One skeleton step: per-node ops 0 = no-op, 1 = add child, 2 = remove (spec §3.5).
+    """One skeleton step: per-node ops 0 = no-op, 1 = add child, 2 = remove (docs/environments.md, skeleton edits).
 
     The reference processes a snapshot of the body list in order, checking permissions as it goes. Its body
     list always holds parents before their children (children are created later), so an op of node i can only
@@ -94,19 +94,21 @@ def apply_skeleton(template: Template, morph: Morphology, ops: jax.Array) -> Mor
 
 
 def fold(theta: jax.Array) -> jax.Array:
-    """theta -> arcsin(sin(theta*pi/2))/(pi/2): the projected value the reference observes (spec §3.3 step 4)."""
+    """theta -> arcsin(sin(theta*pi/2))/(pi/2): the projected value the reference observes (docs/environments.md,
+    design space)."""
     return jnp.arcsin(jnp.clip(jnp.sin(theta * (jnp.pi / 2)), -1.0, 1.0)) / (jnp.pi / 2)
 
 
 def apply_attributes(template: Template, morph: Morphology, delta: jax.Array) -> Morphology:
-    """The attribute step theta <- fold(theta + a) on existing nodes' real slots (spec §3.3 step 4)."""
+    """The attribute step theta <- fold(theta + a) on existing nodes' real slots (docs/environments.md, design
+    space)."""
     mask = jnp.asarray(template.attr_mask) & morph.exists[:, None]
     theta = jnp.where(mask, fold(morph.theta + delta), morph.theta)
     return morph.replace(theta=theta)
 
 
 def physical_params(template: Template, morph: Morphology) -> jax.Array:
-    """float [N, 5]: the sin mapping theta -> physical value in [lo, hi] (spec §3.3 step 3)."""
+    """float [N, 5]: the sin mapping theta -> physical value in [lo, hi] (docs/environments.md, design space)."""
     lo = jnp.asarray(template.attr_lo, morph.theta.dtype)
     hi = jnp.asarray(template.attr_hi, morph.theta.dtype)
     u = jnp.sin(morph.theta * (jnp.pi / 2))
@@ -122,7 +124,7 @@ def sibling_ordinal(template: Template, morph: Morphology) -> jax.Array:
 
 
 def body_index(template: Template, morph: Morphology) -> jax.Array:
-    """int32 [N]: the tree-path body index (spec §5.1).
+    """int32 [N]: the tree-path body index (docs/environments.md, observations).
 
     A body's name is str(ordinal) + parent's name (the root is "0" and contributes nothing); the index is that
     name read as an integer in base ``template.index_base``: sum over the ancestors a at depth d >= 1 of

@@ -1,4 +1,4 @@
-"""Padded body templates: the largest body tree a task's design space allows (spec/environments.md §2-3).
+"""Padded body templates: the largest body tree a task's design space allows (docs/environments.md, design space).
 
 A `Template` is static (plain Python / numpy, hashable by identity): it fixes the node tree that every
 morphology of the task lives in, the initial body in local coordinates, the design bounds and the physics
@@ -14,7 +14,7 @@ from typing import Mapping
 
 import numpy as np
 
-# The 5-number per-node design vector, same layout in every task (spec/environments.md §3.2).
+# The 5-number per-node design vector, same layout in every task (docs/environments.md, design space).
 ATTR_NAMES = ("offset_a", "offset_b", "gear", "size", "ext_start")
 NUM_ATTRS = len(ATTR_NAMES)
 OFFSET, GEAR, SIZE, EXT = slice(0, 2), 2, 3, 4
@@ -22,7 +22,7 @@ OFFSET, GEAR, SIZE, EXT = slice(0, 2), 2, 3, 4
 
 @dataclasses.dataclass(frozen=True)
 class BodySpec:
-    """The initial robot of one reference XML, converted to local coordinates (spec/environments.md §2)."""
+    """The initial robot of one reference XML, converted to local coordinates (docs/environments.md, initial bodies)."""
 
     kind: str  # "hopper" (planar xz root), "ant" (free root + sphere), "swimmer" (planar xy root)
     root_pos: tuple  # world position of the root body
@@ -40,7 +40,7 @@ class BodySpec:
 
 @dataclasses.dataclass(frozen=True)
 class Physics:
-    """Engine options and defaults of a task's MJCF (spec/environments.md §1.2)."""
+    """Engine options and defaults of a task's MJCF (docs/environments.md, physics per task)."""
 
     timestep: float
     integrator: str = "RK4"
@@ -139,12 +139,12 @@ def _descendants(parent: np.ndarray) -> np.ndarray:
 
 
 def normalise(value: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """Physical value -> u in [-1, 1] (spec/environments.md §3.3 step 1)."""
+    """Physical value -> u in [-1, 1] (docs/environments.md, design space)."""
     return 2.0 * (value - lo) / (hi - lo) - 1.0
 
 
 def demap(u: np.ndarray) -> np.ndarray:
-    """u in [-1, 1] -> theta = arcsin(u) / (pi/2), the observed design value (spec §3.3 step 2)."""
+    """u in [-1, 1] -> theta = arcsin(u) / (pi/2), the observed design value (docs/environments.md, design space)."""
     return np.arcsin(np.clip(u, -1.0, 1.0)) / (np.pi / 2)
 
 
@@ -165,7 +165,7 @@ def build_template(
     parent, depth, slot, limb = [-1], [0], [0], [-1]
 
     def grow(node: int, d: int, limb_id: int) -> None:
-        # A node at depth d may add children iff 1 <= d < max_depth - 1 (spec §3.5).
+        # A node at depth d may add children iff 1 <= d < max_depth - 1 (docs/environments.md, skeleton edits).
         if not (1 <= d < max_depth - 1):
             return
         for s in range(max_children):
@@ -219,7 +219,7 @@ def build_template(
     assert len(names) == NUM_ATTRS
     attr_mask = np.ones((n, NUM_ATTRS), bool)
     attr_mask[0, GEAR] = False  # the root has no motor
-    if body.kind == "ant":  # sphere root: no capsule size / ext_start (spec §3.2)
+    if body.kind == "ant":  # sphere root: no capsule size / ext_start (docs/environments.md, design space)
         attr_mask[0, SIZE] = attr_mask[0, EXT] = False
 
     axes = {"xz": (0, 2), "xy": (0, 1)}[offset_type]
@@ -244,7 +244,7 @@ def build_template(
 
 
 # --------------------------------------------------------------------------------------------------------
-# The reference's initial bodies (spec/environments.md §2), in local coordinates.
+# The reference's initial bodies (docs/environments.md), in local coordinates.
 
 _S = 0.70710678118654757  # 1/sqrt(2), the reference XML's 0.7071 axes, normalised exactly
 
@@ -295,7 +295,7 @@ _BSWIM = {"offset": (-1.5, 1.5), "size": (0.06, 0.20), "ext_start": (0.0, 0.2), 
 
 
 def _task_table() -> dict:
-    """Per-config design spaces (spec/environments.md §3.1, §5.1 for the index base)."""
+    """Per-config design spaces (docs/environments.md, design space; observations for the index base)."""
     t = {}
     t["cheetah"] = dict(body=HOPPER, physics=_PLANAR, max_depth=4, max_children=3, offset_type="xz",
                         no_root_offset=False, index_base=4, bounds=_B2D)

@@ -1,11 +1,11 @@
 """The world around the robot: floors, the Pusher cube, and the TerrainCrosser / Stepper terrains as boxes.
 
-The reference terrains are heightfields (spec/environments.md §1.3). MJX heightfields need zero contact margins,
-differ from CPU MuJoCo by centimetres within 10 steps and are slow (spec/mjx.md §4), so here the same surface
-profile -- a polyline z(x) extruded along y, including the one-column ramps -- is built from boxes: one flat box
-per level/platform/pit and one tilted box per ramp. A fixed number ``TERRAIN_WINDOW`` of these boxes is placed
-around the robot (their ``geom_pos``/``geom_quat``/``geom_size`` are per-env model fields, moved by the env as
-the robot travels), so the contact count stays small whatever the course length.
+The reference terrains are heightfields (docs/environments.md, terrains). MJX heightfields need zero contact
+margins, differ from CPU MuJoCo by centimetres within 10 steps and are slow (docs/physics.md, heightfields), so here
+the same surface profile -- a polyline z(x) extruded along y, including the one-column ramps -- is built from
+boxes: one flat box per level/platform/pit and one tilted box per ramp. A fixed number ``TERRAIN_WINDOW`` of these
+boxes is placed around the robot (their ``geom_pos``/``geom_quat``/``geom_size`` are per-env model fields, moved by
+the env as the robot travels, `terrain_fields`), so the contact count stays small whatever the course length.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from morphologies.template import Template
 TERRAIN_WINDOW = {"gap": 12, "stairs": 8, "stairs-hard": 8}
 FAR = 1.0e4  # where unused terrain boxes are parked
 
-# gap_terrain.png red channel per column, run-length encoded (spec/environments.md §1.3).
+# gap_terrain.png red channel per column, run-length encoded (docs/environments.md, terrains).
 _GAP_RLE = (
     "0-5:0; 6:28; 7-23:246; 24:46; 25-30:0; 31:55; 32-47:246; 48:245; 49:17; 50-55:0; 56:98; 57-72:246; "
     "73:229; 74-80:0; 81:139; 82-97:246; 98:203; 99-105:0; 106:176; 107-122:246; 123:170; 124-130:0; 131:207; "
@@ -48,7 +48,7 @@ def terrain_profile(world: str) -> tuple:
 
     gap: two copies of the PNG profile, x in [-15, 49] and [49, 113], z = -1.5 + 2 R/246 (a vertical step at
     x = 49 where floor1's platform meets floor2's first pit). stairs / stairs-hard: level k of a section at
-    z_s + k * rise over 10 columns of 102/511 m (9 flat, 1 ramp), sections chained (spec §1.3).
+    z_s + k * rise over 10 columns of 102/511 m (9 flat, 1 ramp), sections chained (docs/environments.md, terrains).
     """
     if world == "gap":
         red = _gap_columns()
@@ -116,7 +116,7 @@ def terrain_boxes(world: str) -> np.ndarray:
 def terrain_height(xp, world: str, x, y):
     """Analytic ground height under (x, y): the terrain surface, or the z = 0 plane where there is one.
 
-    Replaces the reference's downward ray (``mjx.ray`` does not hit heightfields, spec/mjx.md §4).
+    Replaces the reference's downward ray (``mjx.ray`` does not hit heightfields, docs/physics.md).
     Outside the terrain: 0 for the stairs (the plane), -inf-like (-100) for the gap course (no ground).
     """
     prof = terrain_profile(world)
@@ -252,7 +252,7 @@ def floor_xml(template: Template, whole_terrain: bool = False) -> str:
 def extra_bodies_xml(template: Template) -> str:
     if template.world != "pusher":
         return ""
-    # spec/environments.md §2.5: 2 m, 8 kg, frictionless box on x/y slides; frame origin at floor level
+    # docs/environments.md, the Pusher: 2 m, 8 kg, frictionless box on x/y slides; frame origin at floor level
     x = 1.2 + PUSHER_CUBE_SHIFT
     return (
         '    <body name="cube" pos="0 0 0">\n'

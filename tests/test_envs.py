@@ -1,5 +1,5 @@
 """The co-design env: jit reset/step for every task, stage sequence, shapes, MJX vs CPU MuJoCo, reference
-behaviour of the initial bodies, and a large random batch without NaN (spec/environments.md §4-8)."""
+behaviour of the initial bodies, and a large random batch without NaN (docs/environments.md)."""
 
 import json
 import os
@@ -29,7 +29,7 @@ def _fixture_control(steps, num_nodes):
     return c["amplitude"] * np.sin(2 * np.pi * k / c["period"] + c["phase"] * np.arange(num_nodes)[None, :])
 
 
-# per-node feature widths of spec/environments.md §5 (by task family)
+# per-node feature widths (docs/environments.md, observations), by task family
 WIDTHS = {"known": 12, "cheetah": 14, "crawler": 22, "glider": 13, "walker": 14, "swimmer": 13, "terraincrosser": 15,
           "stepper": 22, "pusher": 26}
 
@@ -190,7 +190,7 @@ def test_pusher_starts_at_mujoco_2_depth_and_is_pushed_back():
     """The cube starts ``PUSHER_CUBE_SHIFT`` forward of pusher.xml's place (morphologies.worlds): at the execution
     start the deepest robot-cube contact is the limb radius, the depth MuJoCo 2.x reports for the reference's
     0.28 m overlap; with zero control the robot is then pushed back and the cube forward, and the body survives
-    its 1000 steps. MuJoCo 2.3.3 on the reference start (spec/environments.md §2.5): return ~594, cube x 0.257,
+    its 1000 steps. MuJoCo 2.3.3 on the reference start (docs/environments.md, the Pusher): return ~594, cube x 0.257,
     root x -0.41; here the push acts over 0.08 m instead of 0.28 m at the capped depth, hence the tolerances."""
     with jax.enable_x64(True):
         env = envs_mjx.make("pusher", reset_noise=0.0)

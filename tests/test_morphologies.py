@@ -32,7 +32,7 @@ def test_template_sizes(task, n):
 
 
 def test_initial_theta_matches_reference():
-    # spec/environments.md §3.3 step 5
+    # docs/environments.md, design space: the initial theta
     np.testing.assert_allclose(M.get_template("cheetah").theta0[0], [0, -0.2620, 0, -0.1282, -0.1282], atol=1e-4)
     np.testing.assert_allclose(M.get_template("walker-hard").theta0[1], [0, -0.7129, -0.0335, -0.1282, -1], atol=1e-4)
     np.testing.assert_allclose(M.get_template("crawler").theta0[0], 0.0)
@@ -57,7 +57,7 @@ def _compiled(task, morph=None):
                                             ("stepper", 0.3272, 0.0676), ("pusher", 0.3272, 0.0676),
                                             ("swimmer", 22.251, 22.251)])
 def test_initial_body_masses(task, root, limb):
-    """The initial bodies reproduce the reference's compiled masses (spec/environments.md §2)."""
+    """The initial bodies reproduce the reference's compiled masses (docs/environments.md, initial bodies)."""
     t, c = _compiled(task)
     assert c.model.body_mass[c.body[0]] == pytest.approx(root, abs=5e-4)  # spec rounds
     for i in np.flatnonzero(t.initial)[1:]:
@@ -68,7 +68,7 @@ def test_initial_body_masses(task, root, limb):
 
 
 def test_initial_geometry_equals_reference_xml():
-    """Local-coordinate conversion of the reference's global XML (spec/environments.md §2)."""
+    """Local-coordinate conversion of the reference's global XML (docs/environments.md, initial bodies)."""
     t, c = _compiled("cheetah")
     m, d = c.model, mujoco.MjData(c.model)
     mujoco.mj_forward(m, d)
@@ -168,7 +168,7 @@ def test_clone_rule_and_one_child_per_step():
             np.testing.assert_allclose(dp, grand, atol=1e-12)
 
 
-REACHABLE = {  # spec/environments.md §3.6: body count after skeleton steps 0..5 when always adding
+REACHABLE = {  # docs/environments.md, design space: body count after skeleton steps 0..5 when always adding
     "cheetah": [2, 3, 5, 8, 11, 13], "swimmer": [2, 3, 5, 8, 11, 13], "crawler": [5, 9, 17, 25, 29, 29],
     "walker-hard": [3, 5, 9, 15, 21, 25], "walker-medium": [3, 5, 9, 13, 15, 15],
     "walker-regular": [3, 5, 7, 7, 7, 7], "glider-hard": [3, 5, 7, 9, 9, 9], "glider-medium": [3, 5, 7, 7, 7, 7],
@@ -202,7 +202,7 @@ def test_body_index_and_renaming():
     m = M.apply_skeleton(t, m, _ops(t, **{f"n{a}": M.ADD}))
     g = _child(t, a, 0)
     assert M.body_names(t, m)[g] == "111" and int(M.body_index(t, m)[g]) == 31
-    # removing "111" then "11" renames "21" -> "11" (spec §3.5)
+    # removing "111" then "11" renames "21" -> "11" (docs/environments.md, skeleton edits)
     m = M.apply_skeleton(t, m, _ops(t, **{f"n{g}": M.REMOVE}))
     m = M.apply_skeleton(t, m, _ops(t, **{f"n{a}": M.REMOVE}))
     assert M.body_names(t, m)[b] == "11" and int(M.body_index(t, m)[b]) == 6
@@ -362,7 +362,7 @@ def test_padded_equals_concrete_in_mjx(task, physics, capsys):
 @pytest.mark.parametrize("task", ["crawler", "cheetah"])
 def test_padded_mjx_vs_cpu_mujoco_short_horizon(task, capsys):
     """Across engines the same body agrees only over the first steps (contact dynamics are chaotic and the
-    two solvers differ, spec/mjx.md §3); check the first 100 physics steps, with ground contact."""
+    two solvers differ, docs/physics.md, absent nodes); check the first 100 physics steps, with ground contact."""
     steps = 100
     with jax.enable_x64(True):
         t = M.get_template(task, physics={"integrator": "Euler"})
