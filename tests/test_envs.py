@@ -12,6 +12,7 @@ import pytest
 
 import envs_mjx
 import morphologies as M
+from envs_mjx import tasks
 from envs_mjx.cpu import CPUEnv
 from morphologies import worlds
 
@@ -252,6 +253,27 @@ def test_exported_pair_margins_are_mujoco_2s(task):
         env = envs_mjx.make(task)
         assert np.allclose(env._terrain_inflate, t.physics.geom_margin)
         assert np.allclose(env._terrain_margin, -t.physics.geom_margin)
+
+
+def test_terrain_and_lift_helpers_agree_in_numpy_and_jax():
+    """The one terrain-placement and one lift-until-free helper give the same numbers with numpy (the CPU path, the
+    renderer) and jax.numpy (the MJX env, jitted)."""
+    for world in worlds.TERRAIN_WINDOW:
+        for x in (-30.0, -3.0, 0.0, 7.3, 60.0, 1e3):
+            want = worlds.terrain_fields(np, world, x, 0.01)
+            inflate = jnp.full(worlds.TERRAIN_WINDOW[world], 0.01)
+            got = jax.jit(lambda x: worlds.terrain_fields(jnp, world, x, inflate))(x)
+            assert want.keys() == got.keys()
+            for k in want:
+                np.testing.assert_allclose(got[k], want[k], rtol=1e-6, atol=1e-4, err_msg=f"{world} {x} {k}")
+    for height in (-1.0, 0.12, 0.98, 100.0):  # free at once, after 3 lifts, after 20, never (80 lifts)
+        q = np.array([0.3, 0.0, 0.2])
+        want = tasks.lift_until_free(np, q, lambda q: q[1] < height)
+        got = jax.jit(lambda q: tasks.lift_until_free(jnp, q, lambda q: q[1] < height))(jnp.asarray(q))
+        lifts = min(80, max(0, int(np.ceil(height / tasks.LIFT_STEP))))
+        np.testing.assert_allclose(want, [0.3, lifts * tasks.LIFT_STEP, 0.2], atol=1e-12)
+        np.testing.assert_allclose(got, want, atol=1e-5)
+        assert q[1] == 0.0, "the numpy version works on a copy"
 
 
 @pytest.mark.timeout(1500)
