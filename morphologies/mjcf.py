@@ -1,4 +1,4 @@
-"""MJCF export: a morphology as a standalone MuJoCo model in local coordinates (spec/environments.md §1-3).
+"""MJCF export: a morphology as a standalone MuJoCo model in local coordinates (docs/environments.md, initial bodies).
 
 The same writer produces the padded template model (every node present, named by template slot) that MJX
 batches, and the concrete body (only existing nodes, named as the reference names them: "0", "1", "21", ...)
@@ -11,7 +11,7 @@ import numpy as np
 
 from morphologies import worlds
 from morphologies.geometry import geometry
-from morphologies.morphology import Morphology, body_list, body_names
+from morphologies.morphology import Morphology, body_list, body_names, initial_morphology
 from morphologies.template import Template
 
 
@@ -40,7 +40,7 @@ def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool
     if morph is None and padded:  # plain numpy: this also runs while a jitted caller is being traced
         theta = np.asarray(template.theta0, np.float64)
     else:
-        morph = template.initial_morphology() if morph is None else morph
+        morph = initial_morphology(template) if morph is None else morph
         theta = np.asarray(morph.theta, np.float64)
     # the sin mapping of physical_params, in float64 numpy for an exact export
     u = np.sin(theta * (np.pi / 2))
@@ -124,7 +124,7 @@ def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool
 
 
 def _root_joints(template: Template) -> list:
-    """The root's joints (spec/environments.md §1.2): planar slides + hinge, or a free joint."""
+    """The root's joints (docs/environments.md, initial bodies): planar slides + hinge, or a free joint."""
     kind = template.body.kind
     plain = 'armature="0" damping="0" limited="false"'
     if kind == "hopper":

@@ -1,11 +1,11 @@
 """The world around the robot: floors, the Pusher cube, and the TerrainCrosser / Stepper terrains as boxes.
 
-The reference terrains are heightfields (spec/environments.md §1.3). MJX heightfields need zero contact margins,
-differ from CPU MuJoCo by centimetres within 10 steps and are slow (spec/mjx.md §4), so here the same surface
-profile -- a polyline z(x) extruded along y, including the one-column ramps -- is built from boxes: one flat box
-per level/platform/pit and one tilted box per ramp. A fixed number ``TERRAIN_WINDOW`` of these boxes is placed
-around the robot (their ``geom_pos``/``geom_quat``/``geom_size`` are per-env model fields, moved by the env as
-the robot travels), so the contact count stays small whatever the course length.
+The reference terrains are heightfields (docs/environments.md, terrains). MJX heightfields need zero contact
+margins, differ from CPU MuJoCo by centimetres within 10 steps and are slow (docs/physics.md, heightfields), so here
+the same surface profile -- a polyline z(x) extruded along y, including the one-column ramps -- is built from
+boxes: one flat box per level/platform/pit and one tilted box per ramp. A fixed number ``TERRAIN_WINDOW`` of these
+boxes is placed around the robot (their ``geom_pos``/``geom_quat``/``geom_size`` are per-env model fields, moved by
+the env as the robot travels, `terrain_fields`), so the contact count stays small whatever the course length.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from morphologies.template import Template
 TERRAIN_WINDOW = {"gap": 12, "stairs": 8, "stairs-hard": 8}
 FAR = 1.0e4  # where unused terrain boxes are parked
 
-# gap_terrain.png red channel per column, run-length encoded (spec/environments.md §1.3).
+# gap_terrain.png red channel per column, run-length encoded (docs/environments.md, terrains).
 _GAP_RLE = (
     "0-5:0; 6:28; 7-23:246; 24:46; 25-30:0; 31:55; 32-47:246; 48:245; 49:17; 50-55:0; 56:98; 57-72:246; "
     "73:229; 74-80:0; 81:139; 82-97:246; 98:203; 99-105:0; 106:176; 107-122:246; 123:170; 124-130:0; 131:207; "
@@ -48,7 +48,7 @@ def terrain_profile(world: str) -> tuple:
 
     gap: two copies of the PNG profile, x in [-15, 49] and [49, 113], z = -1.5 + 2 R/246 (a vertical step at
     x = 49 where floor1's platform meets floor2's first pit). stairs / stairs-hard: level k of a section at
-    z_s + k * rise over 10 columns of 102/511 m (9 flat, 1 ramp), sections chained (spec §1.3).
+    z_s + k * rise over 10 columns of 102/511 m (9 flat, 1 ramp), sections chained (docs/environments.md, terrains).
     """
     if world == "gap":
         red = _gap_columns()
@@ -116,7 +116,7 @@ def terrain_boxes(world: str) -> np.ndarray:
 def terrain_height(xp, world: str, x, y):
     """Analytic ground height under (x, y): the terrain surface, or the z = 0 plane where there is one.
 
-    Replaces the reference's downward ray (``mjx.ray`` does not hit heightfields, spec/mjx.md §4).
+    Replaces the reference's downward ray (``mjx.ray`` does not hit heightfields, docs/physics.md).
     Outside the terrain: 0 for the stairs (the plane), -inf-like (-100) for the gap course (no ground).
     """
     prof = terrain_profile(world)
@@ -142,11 +142,13 @@ def terrain_window(xp, world: str, x):
     under = xp.searchsorted(xp.asarray(boxes[:, 1]), x)  # first box ending after x
     # window start in table coordinates (the leading pad shifts box indices by k), a few boxes behind x
     start = xp.clip(under - (k // 2 - 1) + k, 0, b + k)
-    rows = _take_rows(xp, table, start, k)
-    pos = rows[:, 2:5]
-    quat = rows[:, 5:9]
+    return _box_geoms(xp, _take_rows(xp, table, start, k), half_y)
+
+
+def _box_geoms(xp, rows, half_y):
+    """(pos, quat, half-size) of the boxes in rows of the `terrain_boxes` table, ``half_y`` wide along y."""
     size = xp.stack([rows[:, 9], xp.full(rows[:, 9].shape, half_y), rows[:, 10]], axis=1)
-    return pos, quat, size
+    return rows[:, 2:5], rows[:, 5:9], size
 
 
 def _take_rows(xp, table, start, k):
@@ -155,6 +157,40 @@ def _take_rows(xp, table, start, k):
     import jax
 
     return jax.lax.dynamic_slice_in_dim(table, start, k, axis=0)
+
+
+def box_fields(xp, size, pos=None, quat=None) -> dict:
+    """Model fields of box geoms with half-sizes ``size`` [K, 3] (and pose ``pos``/``quat`` when given), including
+    the bounding radius and local AABB that MuJoCo's broad and mid phase read: {field name: [K, ...] values}."""
+    out = {} if pos is None else {"geom_pos": pos, "geom_quat": quat}
+    out["geom_size"] = size
+    out["geom_rbound"] = xp.sqrt(xp.sum(size**2, axis=1))
+    out["geom_aabb"] = xp.concatenate([xp.zeros_like(size), size], axis=1)
+    return out
+
+
+def terrain_fields(xp, world: str, x, inflate=0.0) -> dict:
+    """The terrain window placed under root x ``x`` as box model fields (`box_fields`), numpy or jax.numpy.
+
+    ``inflate`` (scalar or [K]) is added to every half-size: the MJX env's contact-margin workaround
+    (docs/contacts.md); CPU MuJoCo uses the boxes as they are.
+    """
+    pos, quat, size = terrain_window(xp, world, x)
+    return box_fields(xp, size + xp.reshape(xp.asarray(inflate), (-1, 1)), pos, quat)
+
+
+def terrain_geom_ids(model, world: str) -> np.ndarray:
+    """int [K]: the geom ids of the terrain window's boxes ("terrain<k>") in a ``mujoco.MjModel``."""
+    import mujoco
+
+    names = [f"terrain{k}" for k in range(TERRAIN_WINDOW.get(world, 0))]
+    return np.asarray([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, n) for n in names], int)
+
+
+def place_terrain(model, geoms, world: str, x) -> None:
+    """Move the terrain window of a CPU ``mujoco.MjModel`` (box geom ids ``geoms``) under root x ``x``, in place."""
+    for name, value in terrain_fields(np, world, float(x)).items():
+        getattr(model, name)[geoms] = value
 
 
 # ----------------------------------------------------------------------------------------------------------
@@ -201,10 +237,7 @@ def floor_xml(template: Template, whole_terrain: bool = False) -> str:
                      f'condim="3" margin="{WORLD_MARGIN:g}"{fr} material="grid"/>')
     if world in TERRAIN_WINDOW:
         if whole_terrain:
-            boxes = terrain_boxes(world)
-            half_y = terrain_profile(world)[2]
-            pos, quat = boxes[:, 2:5], boxes[:, 5:9]
-            size = np.stack([boxes[:, 9], np.full(len(boxes), half_y), boxes[:, 10]], axis=1)
+            pos, quat, size = _box_geoms(np, terrain_boxes(world), terrain_profile(world)[2])
         else:
             pos, quat, size = terrain_window(np, world, 0.0)
         for k in range(len(pos)):
@@ -219,7 +252,7 @@ def floor_xml(template: Template, whole_terrain: bool = False) -> str:
 def extra_bodies_xml(template: Template) -> str:
     if template.world != "pusher":
         return ""
-    # spec/environments.md §2.5: 2 m, 8 kg, frictionless box on x/y slides; frame origin at floor level
+    # docs/environments.md, the Pusher: 2 m, 8 kg, frictionless box on x/y slides; frame origin at floor level
     x = 1.2 + PUSHER_CUBE_SHIFT
     return (
         '    <body name="cube" pos="0 0 0">\n'

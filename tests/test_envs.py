@@ -1,5 +1,5 @@
 """The co-design env: jit reset/step for every task, stage sequence, shapes, MJX vs CPU MuJoCo, reference
-behaviour of the initial bodies, and a large random batch without NaN (spec/environments.md §4-8)."""
+behaviour of the initial bodies, and a large random batch without NaN (docs/environments.md)."""
 
 import json
 import os
@@ -12,6 +12,7 @@ import pytest
 
 import envs_mjx
 import morphologies as M
+from envs_mjx import tasks
 from envs_mjx.cpu import CPUEnv
 from morphologies import worlds
 
@@ -29,7 +30,7 @@ def _fixture_control(steps, num_nodes):
     return c["amplitude"] * np.sin(2 * np.pi * k / c["period"] + c["phase"] * np.arange(num_nodes)[None, :])
 
 
-# per-node feature widths of spec/environments.md §5 (by task family)
+# per-node feature widths (docs/environments.md, observations), by task family
 WIDTHS = {"known": 12, "cheetah": 14, "crawler": 22, "glider": 13, "walker": 14, "swimmer": 13, "terraincrosser": 15,
           "stepper": 22, "pusher": 26}
 
@@ -190,7 +191,7 @@ def test_pusher_starts_at_mujoco_2_depth_and_is_pushed_back():
     """The cube starts ``PUSHER_CUBE_SHIFT`` forward of pusher.xml's place (morphologies.worlds): at the execution
     start the deepest robot-cube contact is the limb radius, the depth MuJoCo 2.x reports for the reference's
     0.28 m overlap; with zero control the robot is then pushed back and the cube forward, and the body survives
-    its 1000 steps. MuJoCo 2.3.3 on the reference start (spec/environments.md §2.5): return ~594, cube x 0.257,
+    its 1000 steps. MuJoCo 2.3.3 on the reference start (docs/environments.md, the Pusher): return ~594, cube x 0.257,
     root x -0.41; here the push acts over 0.08 m instead of 0.28 m at the capped depth, hence the tolerances."""
     with jax.enable_x64(True):
         env = envs_mjx.make("pusher", reset_noise=0.0)
@@ -252,6 +253,27 @@ def test_exported_pair_margins_are_mujoco_2s(task):
         env = envs_mjx.make(task)
         assert np.allclose(env._terrain_inflate, t.physics.geom_margin)
         assert np.allclose(env._terrain_margin, -t.physics.geom_margin)
+
+
+def test_terrain_and_lift_helpers_agree_in_numpy_and_jax():
+    """The one terrain-placement and one lift-until-free helper give the same numbers with numpy (the CPU path, the
+    renderer) and jax.numpy (the MJX env, jitted)."""
+    for world in worlds.TERRAIN_WINDOW:
+        for x in (-30.0, -3.0, 0.0, 7.3, 60.0, 1e3):
+            want = worlds.terrain_fields(np, world, x, 0.01)
+            inflate = jnp.full(worlds.TERRAIN_WINDOW[world], 0.01)
+            got = jax.jit(lambda x: worlds.terrain_fields(jnp, world, x, inflate))(x)
+            assert want.keys() == got.keys()
+            for k in want:
+                np.testing.assert_allclose(got[k], want[k], rtol=1e-6, atol=1e-4, err_msg=f"{world} {x} {k}")
+    for height in (-1.0, 0.12, 0.98, 100.0):  # free at once, after 3 lifts, after 20, never (80 lifts)
+        q = np.array([0.3, 0.0, 0.2])
+        want = tasks.lift_until_free(np, q, lambda q: q[1] < height)
+        got = jax.jit(lambda q: tasks.lift_until_free(jnp, q, lambda q: q[1] < height))(jnp.asarray(q))
+        lifts = min(80, max(0, int(np.ceil(height / tasks.LIFT_STEP))))
+        np.testing.assert_allclose(want, [0.3, lifts * tasks.LIFT_STEP, 0.2], atol=1e-12)
+        np.testing.assert_allclose(got, want, atol=1e-5)
+        assert q[1] == 0.0, "the numpy version works on a copy"
 
 
 @pytest.mark.timeout(1500)

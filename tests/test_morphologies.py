@@ -32,7 +32,7 @@ def test_template_sizes(task, n):
 
 
 def test_initial_theta_matches_reference():
-    # spec/environments.md §3.3 step 5
+    # docs/environments.md, design space: the initial theta
     np.testing.assert_allclose(M.get_template("cheetah").theta0[0], [0, -0.2620, 0, -0.1282, -0.1282], atol=1e-4)
     np.testing.assert_allclose(M.get_template("walker-hard").theta0[1], [0, -0.7129, -0.0335, -0.1282, -1], atol=1e-4)
     np.testing.assert_allclose(M.get_template("crawler").theta0[0], 0.0)
@@ -49,7 +49,7 @@ def test_unknown_task_lists_valid_names():
 
 def _compiled(task, morph=None):
     t = M.get_template(task)
-    return t, M.ConcreteBody(t, morph if morph is not None else t.initial_morphology())
+    return t, M.ConcreteBody(t, morph if morph is not None else M.initial_morphology(t))
 
 
 @pytest.mark.parametrize("task,root,limb", [("cheetah", 3.6652, 4.0579), ("walker-hard", 3.6652, 4.0579),
@@ -57,7 +57,7 @@ def _compiled(task, morph=None):
                                             ("stepper", 0.3272, 0.0676), ("pusher", 0.3272, 0.0676),
                                             ("swimmer", 22.251, 22.251)])
 def test_initial_body_masses(task, root, limb):
-    """The initial bodies reproduce the reference's compiled masses (spec/environments.md §2)."""
+    """The initial bodies reproduce the reference's compiled masses (docs/environments.md, initial bodies)."""
     t, c = _compiled(task)
     assert c.model.body_mass[c.body[0]] == pytest.approx(root, abs=5e-4)  # spec rounds
     for i in np.flatnonzero(t.initial)[1:]:
@@ -68,7 +68,7 @@ def test_initial_body_masses(task, root, limb):
 
 
 def test_initial_geometry_equals_reference_xml():
-    """Local-coordinate conversion of the reference's global XML (spec/environments.md §2)."""
+    """Local-coordinate conversion of the reference's global XML (docs/environments.md, initial bodies)."""
     t, c = _compiled("cheetah")
     m, d = c.model, mujoco.MjData(c.model)
     mujoco.mj_forward(m, d)
@@ -102,7 +102,7 @@ def _child(t, node, slot):
 
 def test_edit_permissions_table():
     t = M.get_template("crawler")  # max_depth 4, max_children 2
-    m0 = t.initial_morphology()
+    m0 = M.initial_morphology(t)
     add, rem = M.ADD, M.REMOVE
     limb = 1
     c1 = _child(t, limb, 0)
@@ -143,7 +143,7 @@ def test_edit_permissions_table():
 
 def test_clone_rule_and_one_child_per_step():
     t = M.get_template("walker-hard")
-    m = t.initial_morphology()
+    m = M.initial_morphology(t)
     m = M.apply_attributes(t, m, jnp.full((t.num_nodes, 5), 0.3))  # make parents distinct from template
     ops = jnp.full((t.num_nodes,), M.ADD, jnp.int32)
     out = M.apply_skeleton(t, m, ops)
@@ -168,7 +168,7 @@ def test_clone_rule_and_one_child_per_step():
             np.testing.assert_allclose(dp, grand, atol=1e-12)
 
 
-REACHABLE = {  # spec/environments.md §3.6: body count after skeleton steps 0..5 when always adding
+REACHABLE = {  # docs/environments.md, design space: body count after skeleton steps 0..5 when always adding
     "cheetah": [2, 3, 5, 8, 11, 13], "swimmer": [2, 3, 5, 8, 11, 13], "crawler": [5, 9, 17, 25, 29, 29],
     "walker-hard": [3, 5, 9, 15, 21, 25], "walker-medium": [3, 5, 9, 13, 15, 15],
     "walker-regular": [3, 5, 7, 7, 7, 7], "glider-hard": [3, 5, 7, 9, 9, 9], "glider-medium": [3, 5, 7, 7, 7, 7],
@@ -179,7 +179,7 @@ REACHABLE = {  # spec/environments.md §3.6: body count after skeleton steps 0..
 @pytest.mark.parametrize("task", sorted(REACHABLE))
 def test_reachable_body_counts(task):
     t = M.get_template(task)
-    m = t.initial_morphology()
+    m = M.initial_morphology(t)
     counts = [int(m.exists.sum())]
     step = jax.jit(lambda m: M.apply_skeleton(t, m, jnp.full((t.num_nodes,), M.ADD, jnp.int32)))
     for _ in range(5):
@@ -191,7 +191,7 @@ def test_reachable_body_counts(task):
 
 def test_body_index_and_renaming():
     t = M.get_template("crawler")  # base 5
-    m = t.initial_morphology()
+    m = M.initial_morphology(t)
     m = M.apply_skeleton(t, m, _ops(t, n1=M.ADD))
     m = M.apply_skeleton(t, m, _ops(t, n1=M.ADD))
     a, b = _child(t, 1, 0), _child(t, 1, 1)
@@ -202,7 +202,7 @@ def test_body_index_and_renaming():
     m = M.apply_skeleton(t, m, _ops(t, **{f"n{a}": M.ADD}))
     g = _child(t, a, 0)
     assert M.body_names(t, m)[g] == "111" and int(M.body_index(t, m)[g]) == 31
-    # removing "111" then "11" renames "21" -> "11" (spec §3.5)
+    # removing "111" then "11" renames "21" -> "11" (docs/environments.md, skeleton edits)
     m = M.apply_skeleton(t, m, _ops(t, **{f"n{g}": M.REMOVE}))
     m = M.apply_skeleton(t, m, _ops(t, **{f"n{a}": M.REMOVE}))
     assert M.body_names(t, m)[b] == "11" and int(M.body_index(t, m)[b]) == 6
@@ -211,7 +211,7 @@ def test_body_index_and_renaming():
     assert M.body_names(t, m)[a] == "21" and int(sibling_ordinal(t, m)[a]) == 2
     # base 4 (cheetah): "11" -> 5, "321" -> 57
     t4 = M.get_template("cheetah")
-    m = t4.initial_morphology()
+    m = M.initial_morphology(t4)
     for _ in range(3):
         m = M.apply_skeleton(t4, m, _ops(t4, n1=M.ADD))
     n21 = _child(t4, 1, 1)
@@ -225,7 +225,7 @@ def test_body_index_and_renaming():
 
 def test_attribute_step_sin_mapping():
     t = M.get_template("cheetah")
-    m = t.initial_morphology()
+    m = M.initial_morphology(t)
     delta = jnp.zeros((t.num_nodes, 5)).at[1, 0].set(1.3).at[1, 3].set(-0.5).at[0, 2].set(0.7)
     out = M.apply_attributes(t, m, delta)
     # theta 1.3 folds to 0.7 (same physical value); padded slot (root gear) stays 0
@@ -362,7 +362,7 @@ def test_padded_equals_concrete_in_mjx(task, physics, capsys):
 @pytest.mark.parametrize("task", ["crawler", "cheetah"])
 def test_padded_mjx_vs_cpu_mujoco_short_horizon(task, capsys):
     """Across engines the same body agrees only over the first steps (contact dynamics are chaotic and the
-    two solvers differ, spec/mjx.md §3); check the first 100 physics steps, with ground contact."""
+    two solvers differ, docs/physics.md, absent nodes); check the first 100 physics steps, with ground contact."""
     steps = 100
     with jax.enable_x64(True):
         t = M.get_template(task, physics={"integrator": "Euler"})
@@ -396,3 +396,46 @@ def test_padded_mjx_vs_cpu_mujoco_short_horizon(task, capsys):
             print(f"\n[{task}] MJX vs CPU MuJoCo root error after 1/10/40/100 physics steps: "
                   f"{errs[0]:.1e} / {errs[9]:.1e} / {errs[39]:.1e} / {errs[-1]:.1e}")
         assert errs[9] < 1e-4 and errs[39] < 1e-2
+
+
+# ---------------------------------------------------------------------------------------------- process state
+
+_SETTINGS = ("XLA_FLAGS", "MUJOCO_GL", "PYOPENGL_PLATFORM", "JAX_COMPILATION_CACHE_DIR", "SPPO_NO_COMPILE_CACHE")
+
+
+def _fresh_python(code: str, tmp_path):
+    """Run ``code`` in a new interpreter whose environment holds none of the settings `configure` makes."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k not in _SETTINGS}
+    env["XDG_CACHE_HOME"] = str(tmp_path)
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    return subprocess.run([sys.executable, "-c", code], cwd=root, env=env, capture_output=True, text=True,
+                          timeout=300)
+
+
+def test_imports_change_no_process_state_and_configure_sets_it(tmp_path):
+    code = (
+        "import os, sys\n"
+        "before = dict(os.environ)\n"
+        "import sppo_jax, experiments, experiments.cli\n"
+        "assert 'mujoco' not in sys.modules and 'jax' not in sys.modules, 'import sppo_jax starts nothing'\n"
+        "import morphologies, envs_mjx\n"
+        "assert dict(os.environ) == before, set(os.environ.items()) ^ set(before.items())\n"
+        "sppo_jax.configure()\n"
+        "assert sppo_jax._runtime.CPU_DEADLOCK_FLAG in os.environ['XLA_FLAGS'].split()\n"
+        "assert os.environ['JAX_COMPILATION_CACHE_DIR'].startswith(os.environ['XDG_CACHE_HOME'])\n"
+        "print('ok')\n"
+    )
+    r = _fresh_python(code, tmp_path)
+    assert r.returncode == 0 and r.stdout.strip().endswith("ok"), r.stdout + r.stderr
+    assert "warning" not in r.stderr
+
+
+def test_configure_warns_once_jax_started(tmp_path):
+    code = "import jax, sppo_jax\njax.devices()\nsppo_jax.configure()\n"
+    r = _fresh_python(code, tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "jax started before XLA_FLAGS could be set" in r.stderr
