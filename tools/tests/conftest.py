@@ -9,6 +9,6 @@ for path in (TOOLS, os.path.dirname(TOOLS)):
     if path not in sys.path:
         sys.path.insert(0, path)
 
-from morphologies._runtime import configure  # noqa: E402
+import sppo_jax  # noqa: E402
 
-configure()
+sppo_jax.configure()
