@@ -217,8 +217,8 @@ def cmd_eval(args) -> int:
     import numpy as np
 
     from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
-
     from experiments.presets import physics_of
+    from experiments.run import seed_keys
     from sppo_jax.train import make_train
 
     if args.physics is not None:
@@ -231,7 +231,7 @@ def cmd_eval(args) -> int:
         trainer = make_train(trainer.config.replace(physics=physics_of(args.physics, trainer.config.physics)))
     if args.episodes:
         trainer = dataclasses.replace(trainer, config=trainer.config.replace(eval_envs=args.episodes))
-    keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds) + 10_000)
+    keys = seed_keys(seeds, 10_000)
     # which stages act deterministically (all: the paper's evaluation, or all but the sampled ones), and the words
     det, how = {"none": (True, ""), "design": ((CONTROL,), " (sampled designs, mean controls)"),
                 "control": ((SKELETON, ATTRIBUTE), " (deterministic design, sampled controls)"),
@@ -257,11 +257,13 @@ def cmd_eval(args) -> int:
 
 
 def _best_seed(trainer, state, seeds):
+    """(index, return) of the seed whose deterministic evaluation returns most."""
     import jax
     import numpy as np
 
-    keys = jax.vmap(jax.random.PRNGKey)(np.asarray(seeds) + 20_000)
-    ev = jax.device_get(trainer.jit_evaluate_seeds(state, keys))
+    from experiments.run import seed_keys
+
+    ev = jax.device_get(trainer.jit_evaluate_seeds(state, seed_keys(seeds, 20_000)))
     r = np.nan_to_num(np.asarray(ev["eval/episode_return"]), nan=-np.inf)
     i = int(np.argmax(r))
     return i, float(r[i])
@@ -273,12 +275,11 @@ def cmd_export(args) -> int:
 
     import morphologies as M
     from envs_mjx import render
-    from experiments.run import design_json
+    from experiments.run import design_json, seed_state
 
     trainer, state, seeds, meta = _load_run(args.run)
     i, ret = _best_seed(trainer, state, seeds)
-    s = jax.tree.map(lambda x: x[i], state)
-    morph = jax.device_get(trainer.jit_design(s, jax.random.PRNGKey(seeds[i])))
+    morph = jax.device_get(trainer.jit_design(seed_state(state, i), jax.random.PRNGKey(seeds[i])))
     os.makedirs(args.out, exist_ok=True)
     xml = M.to_mjcf(trainer.env.template, morph)
     mujoco.MjModel.from_xml_string(xml)  # it must compile
@@ -300,11 +301,12 @@ def cmd_render(args) -> int:
     import numpy as np
 
     from envs_mjx import render
+    from experiments.run import seed_state
 
     trainer, state, seeds, meta = _load_run(args.run)
     i = seeds.index(args.seed) if args.seed is not None else _best_seed(trainer, state, seeds)[0]
-    s = jax.tree.map(lambda x: x[i], state)
-    morphs, qpos, rew, stage, done = jax.device_get(trainer.jit_episode(s, jax.random.PRNGKey(seeds[i]), True))
+    episode = trainer.jit_episode(seed_state(state, i), jax.random.PRNGKey(seeds[i]), True)
+    morphs, qpos, rew, stage, done = jax.device_get(episode)
     ctrl = np.flatnonzero(np.asarray(stage) == 2)
     if ctrl.size == 0:
         raise UsageError("the episode has no control steps to render")
@@ -376,14 +378,9 @@ def cmd_bench(args) -> int:
 # ------------------------------------------------------------------------------------------------- parser
 
 
-def build_parser() -> argparse.ArgumentParser:
-    from experiments import presets
-
-    parser = argparse.ArgumentParser(prog="sppo", description="Stackelberg PPO for morphology-control co-design "
-                                     "(JAX + MuJoCo MJX).")
-    parser.add_argument("--version", action="version", version=f"sppo-jax {_version()}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-
+def _add_train(sub, presets) -> None:
+    """`sppo train`: task, method, preset, seeds and overrides; run directory, resume, checkpoints,
+    devices and time limit."""
     p = sub.add_parser("train", help="train a policy (a run directory with metrics, checkpoints, designs)")
     p.add_argument("task", nargs="?", default="crawler", help="task name (see `sppo list`); default crawler")
     p.add_argument("--method", default="sppo", help="sppo (default), bodygen or ppo-decoupled")
@@ -405,6 +402,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="stop (checkpointed, resumable) before a chunk would end past this many minutes")
     p.set_defaults(func=cmd_train)
 
+
+def _add_eval(sub) -> None:
+    """`sppo eval`: a run's latest checkpoint, deterministic or with sampled stages, in its own or another
+    preset's physics."""
     p = sub.add_parser("eval", help="evaluate a run's latest checkpoint with deterministic actions")
     p.add_argument("run")
     p.add_argument("--episodes", type=int, default=0, help="episodes per seed (default: the run's eval_envs)")
@@ -418,6 +419,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "policy trained with fast physics in the faithful one; adds _physics_<PRESET> to the file name")
     p.set_defaults(func=cmd_eval)
 
+
+def _add_export_render(sub) -> None:
+    """`sppo export` (the best seed's design) and `sppo render` (an episode to MP4)."""
     p = sub.add_parser("export", help="export the best seed's design: MJCF, JSON and a PNG picture")
     p.add_argument("run")
     p.add_argument("--out", required=True)
@@ -434,6 +438,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--height", type=int, default=480)
     p.set_defaults(func=cmd_render)
 
+
+def _add_report_split(sub) -> None:
+    """`sppo report` (curves and tables of runs) and `sppo split` (one run per seed)."""
     p = sub.add_parser("report", help="learning curves and a results table (paper layout) of one or more runs")
     p.add_argument("runs", nargs="+")
     p.add_argument("--out", required=True)
@@ -447,6 +454,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default=None, help="where the <run>-seed<N> directories go (default: beside the run)")
     p.add_argument("--force", action="store_true", help="overwrite existing split directories")
     p.set_defaults(func=cmd_split)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``sppo`` parser: one subcommand per job."""
+    from experiments import presets
+
+    parser = argparse.ArgumentParser(prog="sppo", description="Stackelberg PPO for morphology-control co-design "
+                                     "(JAX + MuJoCo MJX).")
+    parser.add_argument("--version", action="version", version=f"sppo-jax {_version()}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    _add_train(sub, presets)
+    _add_eval(sub)
+    _add_export_render(sub)
+    _add_report_split(sub)
 
     p = sub.add_parser("bench", help="measure physics / rollout / training throughput on this device")
     p.add_argument("--task", default="crawler")
@@ -478,7 +500,7 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
-    from experiments.run import RunError
+    from experiments.rundir import RunError
     from sppo_jax.checkpoint import CheckpointError
     from sppo_jax.config import ConfigError
 

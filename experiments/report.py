@@ -1,5 +1,6 @@
 """`sppo report`: learning curves (PNG) and a results table in the paper's layout (mean +- std over seeds), with
-the paper's numbers beside ours, as Markdown and JSON."""
+the paper's numbers beside ours, as Markdown and JSON. Three steps: aggregate the runs' metrics per task and
+method, draw the plots, write the tables."""
 
 from __future__ import annotations
 
@@ -10,9 +11,10 @@ from collections import defaultdict
 
 import numpy as np
 
-from experiments.run import RunDir, RunError, call_devices, load_design
+from experiments.run import load_design
+from experiments.rundir import RunDir, RunError, call_devices
 
-# Paper Table 1 (mean, std over 7 seeds) -- spec/algorithm.md §10
+# the paper's Table 1 (mean, std over 7 seeds; docs/algorithm.md, results of the reference)
 PAPER = {
     "crawler": {"sppo": (11047.90, 126.20), "bodygen": (9098.72, 558.26)},
     "cheetah": {"sppo": (13514.94, None), "bodygen": (11575.87, None)},
@@ -28,6 +30,8 @@ THRESHOLDS = {"crawler": 9000.0, "stepper": 4500.0}
 
 
 def load_run(path: str) -> dict:
+    """{path, meta, rows, summary} of a run directory: its config, metrics (one row per seed and update, by update)
+    and the summary of its last call."""
     rd = RunDir(path)
     meta = rd.read_config()
     # one row per (seed, update), the last written winning: a run resumed from a checkpoint older than its last
@@ -99,93 +103,153 @@ def _common_budget(rs_by_method: dict) -> dict | None:
 
 
 def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    """Curves, design pictures and tables of the runs in ``run_paths`` in ``out_dir``: results.md|json over all
+    tasks, and per task <task>.md|json, <task>_curve.png and <task>_<method>_seed<N>.png. Runs of one task and
+    method pool their seeds. Returns {markdown, json, plots, results}."""
     runs = [load_run(p) for p in run_paths]
     os.makedirs(out_dir, exist_ok=True)
     groups = defaultdict(list)
     for r in runs:
         groups[(r["meta"]["task"], r["meta"]["method"])].append(r)
+    results = aggregate(groups)
+    plots = plot_curves(groups, results, out_dir)
+    draw_designs(groups, results, out_dir)
+    for task, res in sorted(results.items()):
+        write_task_tables(task, res, {m: rs for (t, m), rs in groups.items() if t == task}, out_dir, note)
+    md_path = os.path.join(out_dir, "results.md")
+    js_path = os.path.join(out_dir, "results.json")
+    with open(md_path, "w") as f:
+        f.write(results_markdown(results, sorted({m for _, m in groups}), plots, note))
+    with open(js_path, "w") as f:
+        json.dump({"note": note, "results": results, "paper": PAPER}, f, indent=2)
+    return {"markdown": md_path, "json": js_path, "plots": plots, "results": results}
 
+
+# ------------------------------------------------------------------------------------------------- aggregate
+
+
+def aggregate(groups: dict) -> dict:
+    """{task: {method: result}} of runs grouped by (task, method) (`method_result`)."""
     results = {}
     for (task, method), rs in sorted(groups.items()):
-        finals, to_thr, walls, transitions = [], [], [], []
-        for r in rs:
-            ev = _per_seed(r["rows"], "eval/episode_return")
-            tr = _per_seed(r["rows"], "train/episode_return")
-            trained = _per_seed(r["rows"], "transitions")
-            for seed in sorted(set(ev) | set(tr)):
-                curve = ev.get(seed) or tr.get(seed)
-                finals.append(curve[-1][1])
-                transitions.append(max(t for t, _ in trained[seed]))  # trained, not up to the last evaluation
-                thr = THRESHOLDS.get(task)
-                hit = next((t for t, v in curve if thr is not None and v >= thr), None)
-                to_thr.append(hit)
-            wall = r["summary"].get("wall_clock_total_s", r["summary"].get("wall_clock_s"))  # all calls of a run
-            if wall is not None:
-                walls.append(wall)
-        f = np.asarray(finals, float)
-        # updates after which a run went on from its learner file alone (fresh Adam, reset envs; `RunDir.restore`)
-        resumes = sorted({int(u) for r in rs for u in r["summary"].get("learner_resumes", [])})
-        results.setdefault(task, {})[method] = {
-            "final_return": [float(x) for x in f], "mean": float(np.mean(f)) if f.size else None,
-            "std": float(np.std(f)) if f.size else None, "seeds": int(f.size),
-            "transitions": int(max(transitions)) if transitions else 0,
-            "seed_transitions": [int(t) for t in transitions],  # per seed, in the order of final_return
-            "wall_clock_s": float(max(walls)) if walls else None,
-            "transitions_to_threshold": to_thr, "threshold": THRESHOLDS.get(task),
-            "runs": [r["path"] for r in rs], "learner_resumes": resumes,
-        }
+        results.setdefault(task, {})[method] = method_result(task, rs)
+    return results
 
-    # learning curves, one PNG per task
+
+def method_result(task: str, rs: list) -> dict:
+    """One method's runs of a task, their seeds pooled: each seed's final return (its last evaluation, else its
+    last training return) and trained transitions, the transitions to the task's threshold, the longest run's
+    wall-clock over all its calls, and the updates after which a run went on from its learner file alone (fresh
+    Adam, reset envs; `RunDir.restore`)."""
+    finals, to_thr, walls, transitions = [], [], [], []
+    thr = THRESHOLDS.get(task)
+    for r in rs:
+        ev = _per_seed(r["rows"], "eval/episode_return")
+        tr = _per_seed(r["rows"], "train/episode_return")
+        trained = _per_seed(r["rows"], "transitions")
+        for seed in sorted(set(ev) | set(tr)):
+            curve = ev.get(seed) or tr.get(seed)
+            finals.append(curve[-1][1])
+            transitions.append(max(t for t, _ in trained[seed]))  # trained, not up to the last evaluation
+            to_thr.append(next((t for t, v in curve if thr is not None and v >= thr), None))
+        wall = r["summary"].get("wall_clock_total_s", r["summary"].get("wall_clock_s"))  # all calls of a run
+        if wall is not None:
+            walls.append(wall)
+    f = np.asarray(finals, float)
+    return {
+        "final_return": [float(x) for x in f], "mean": float(np.mean(f)) if f.size else None,
+        "std": float(np.std(f)) if f.size else None, "seeds": int(f.size),
+        "transitions": int(max(transitions)) if transitions else 0,
+        "seed_transitions": [int(t) for t in transitions],  # per seed, in the order of final_return
+        "wall_clock_s": float(max(walls)) if walls else None,
+        "transitions_to_threshold": to_thr, "threshold": thr,
+        "runs": [r["path"] for r in rs],
+        "learner_resumes": sorted({int(u) for r in rs for u in r["summary"].get("learner_resumes", [])}),
+    }
+
+
+def _task_device(task_runs: dict) -> str:
+    """The devices a task's runs trained on, and how many of their calls did not record theirs."""
+    devices, unrecorded = [], 0
+    for rs in task_runs.values():
+        for r in rs:
+            known, missing = _devices(r)
+            devices += [d for d in known if d not in devices]
+            unrecorded += missing
+    device = ", ".join(devices) or "?"
+    if unrecorded:
+        device += f"; the device of {unrecorded} later call(s) not recorded"
+    return device
+
+
+# ------------------------------------------------------------------------------------------------- plots
+
+
+def plot_curves(groups: dict, results: dict, out_dir: str) -> list:
+    """<task>_curve.png per task: every method's evaluation (solid) and training (dashed) return, mean +- std over
+    seeds, over transitions; dotted where a run resumed from its learner file; the paper's levels in sight."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
     plots = []
     for task in sorted({t for t, _ in groups}):
         fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=110)
         top = -math.inf
         for k, ((t, method), rs) in enumerate(sorted(groups.items())):
-            if t != task:
-                continue
-            color = f"C{k}"
-            # evaluation (deterministic) as the solid line; the stochastic training episodes dashed
-            for key, style, what in (("eval/episode_return", "-", "eval"), ("train/episode_return", "--", "train")):
-                curves = []
-                for r in rs:
-                    curves.extend(_per_seed(r["rows"], key).values())
-                if not curves:
-                    continue
-                n = min(len(c) for c in curves)
-                xs = np.asarray([x for x, _ in curves[0][:n]], float)
-                ys = np.asarray([[y for _, y in c[:n]] for c in curves], float)
-                m, sd = np.nanmean(ys, 0), np.nanstd(ys, 0)
-                ax.plot(xs, m, style, color=color, label=f"{method} {what} ({len(curves)} seeds)")
-                ax.fill_between(xs, m - sd, m + sd, color=color, alpha=0.2 if what == "eval" else 0.08)
-                top = max(top, float(np.nanmax(m + sd)))
-            for upd in results[task][method]["learner_resumes"]:  # where Adam and the envs started afresh
-                ax.axvline(upd * rs[0]["meta"].get("transitions_per_update", 0), ls=":", lw=0.8, color=color)
-        paper = PAPER.get(task, {})
-        off_scale = []
-        for method, (mu, _) in paper.items():
-            if top > 0.2 * mu:  # the paper's level is drawn once ours are within sight of it
-                ax.axhline(mu, ls=":", lw=0.8, color="gray")
-                ax.text(ax.get_xlim()[0], mu, f" paper {method}", fontsize=7, va="bottom", color="gray")
-            else:
-                off_scale.append(f"{method} {mu:,.0f}")
+            if t == task:
+                top = max(top, _plot_method(ax, rs, method, f"C{k}", results[task][method]["learner_resumes"]))
+        _paper_levels(ax, task, top)
         ax.set_xlabel("transitions")
         ax.set_ylabel("episode return")
-        ax.set_title(task)
-        if off_scale:  # under the title, where it cannot cover a paper line's label or the legend
-            ax.set_title("paper (off this scale): " + ", ".join(off_scale), loc="right", fontsize=7, color="gray")
         ax.legend(fontsize=8)
         fig.tight_layout()
         p = os.path.join(out_dir, f"{task}_curve.png")
         fig.savefig(p)
         plt.close(fig)
         plots.append(p)
+    return plots
 
-    # the evolved design of every seed (designs/seed<N>.npz of the run, written at the end of each training call)
+
+def _plot_method(ax, rs: list, method: str, color: str, resumes: list) -> float:
+    """One method's curves on ``ax``; returns the top of its bands (-inf where it has none)."""
+    top = -math.inf
+    # evaluation (deterministic) as the solid line; the stochastic training episodes dashed
+    for key, style, what in (("eval/episode_return", "-", "eval"), ("train/episode_return", "--", "train")):
+        curves = [c for r in rs for c in _per_seed(r["rows"], key).values()]
+        if not curves:
+            continue
+        n = min(len(c) for c in curves)
+        xs = np.asarray([x for x, _ in curves[0][:n]], float)
+        ys = np.asarray([[y for _, y in c[:n]] for c in curves], float)
+        m, sd = np.nanmean(ys, 0), np.nanstd(ys, 0)
+        ax.plot(xs, m, style, color=color, label=f"{method} {what} ({len(curves)} seeds)")
+        ax.fill_between(xs, m - sd, m + sd, color=color, alpha=0.2 if what == "eval" else 0.08)
+        top = max(top, float(np.nanmax(m + sd)))
+    for upd in resumes:  # where Adam and the envs started afresh
+        ax.axvline(upd * rs[0]["meta"].get("transitions_per_update", 0), ls=":", lw=0.8, color=color)
+    return top
+
+
+def _paper_levels(ax, task: str, top: float) -> None:
+    """The paper's returns of ``task`` as gray lines once ours (up to ``top``) are within sight of them, else
+    named under the title; the title."""
+    off_scale = []
+    for method, (mu, _) in PAPER.get(task, {}).items():
+        if top > 0.2 * mu:
+            ax.axhline(mu, ls=":", lw=0.8, color="gray")
+            ax.text(ax.get_xlim()[0], mu, f" paper {method}", fontsize=7, va="bottom", color="gray")
+        else:
+            off_scale.append(f"{method} {mu:,.0f}")
+    ax.set_title(task)
+    if off_scale:  # under the title, where it cannot cover a paper line's label or the legend
+        ax.set_title("paper (off this scale): " + ", ".join(off_scale), loc="right", fontsize=7, color="gray")
+
+
+def draw_designs(groups: dict, results: dict, out_dir: str) -> None:
+    """<task>_<method>_seed<N>.png: the evolved design of every seed (designs/seed<N>.npz of its run, written at
+    the end of each training call), listed in the method's result as ``designs``."""
     for (task, method), rs in sorted(groups.items()):
         pics = []
         for r in rs:
@@ -197,77 +261,81 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
                     pics.append(os.path.basename(dst))
         results[task][method]["designs"] = pics
 
-    def fmt(mu, sd):
-        if mu is None:
-            return "-"
-        return f"{mu:.2f} ± {sd:.2f}" if sd is not None and not math.isnan(sd) else f"{mu:.2f}"
 
-    methods = sorted({m for _, m in groups})
+# ------------------------------------------------------------------------------------------------- tables
+
+
+def _fmt(mu, sd) -> str:
+    if mu is None:
+        return "-"
+    return f"{mu:.2f} ± {sd:.2f}" if sd is not None and not math.isnan(sd) else f"{mu:.2f}"
+
+
+def results_markdown(results: dict, methods: list, plots: list, note: str | None) -> str:
+    """results.md: one row per task, our methods' final returns beside the paper's, and the curves."""
     lines = ["| task | " + " | ".join(f"{m} (ours)" for m in methods) + " | "
              + " | ".join(f"{m} (paper)" for m in ("sppo", "bodygen")) + " | transitions |",
              "|---" * (2 + len(methods) + 2) + "|"]
     for task, res in sorted(results.items()):
-        ours = [fmt(res[m]["mean"], res[m]["std"]) if m in res else "-" for m in methods]
-        paper = [fmt(*PAPER[task][m]) if task in PAPER and m in PAPER[task] else "-" for m in ("sppo", "bodygen")]
+        ours = [_fmt(res[m]["mean"], res[m]["std"]) if m in res else "-" for m in methods]
+        paper = [_fmt(*PAPER[task][m]) if task in PAPER and m in PAPER[task] else "-" for m in ("sppo", "bodygen")]
         tr = max(r["transitions"] for r in res.values())
         lines.append(f"| {task} | " + " | ".join(ours) + " | " + " | ".join(paper) + f" | {tr:,} |")
     md = "# Results\n\n" + (f"**{note}**\n\n" if note else "") + \
         "Final evaluation return (deterministic policy), mean ± std over seeds.\n\n" + "\n".join(lines)
-    md += "\n\n" + "\n".join(f"![{os.path.basename(p)}]({os.path.basename(p)})" for p in plots) + "\n"
-    # one <task>.json / <task>.md per task: our numbers, where they came from, the paper's beside them
-    for task, res in sorted(results.items()):
-        task_runs = {m: rs for (t, m), rs in groups.items() if t == task}
-        devices, unrecorded = [], 0
-        for rs in task_runs.values():
-            for r in rs:
-                known, missing = _devices(r)
-                devices += [d for d in known if d not in devices]
-                unrecorded += missing
-        device = ", ".join(devices) or "?"
-        if unrecorded:
-            device += f"; the device of {unrecorded} later call(s) not recorded"
-        common = _common_budget(task_runs)
-        per_task = {"task": task, "device": device, "note": note, "methods": res, "common_budget": common,
-                    "paper": {m: {"mean": mu, "std": sd} for m, (mu, sd) in PAPER.get(task, {}).items()}}
-        with open(os.path.join(out_dir, f"{task}.json"), "w") as f:
-            json.dump(per_task, f, indent=2)
-        rows = [f"# {task}: final evaluation return ({per_task['device']})", "",
-                *([f"**{note}**", ""] if note else []),
-                "| method | ours (mean ± std) | seeds | per seed | transitions per run | wall-clock per run (s) "
-                f"| transitions to {THRESHOLDS.get(task)} | paper |", "|---|---|---|---|---|---|---|---|"]
-        for m, r in sorted(res.items()):
-            hits = ", ".join("-" if h is None else f"{h:,}" for h in r["transitions_to_threshold"])
-            wall = "-" if r["wall_clock_s"] is None else f"{r['wall_clock_s']:.0f}"
-            pm = PAPER.get(task, {}).get(m)
-            per = r["seed_transitions"]  # seeds trained for unequal lengths (e.g. splits continued apart): each one's
-            trained = f"{r['transitions']:,}" if len(set(per)) <= 1 else ", ".join(f"{t:,}" for t in per)
-            rows.append(f"| {m} | {fmt(r['mean'], r['std'])} | {r['seeds']} | "
-                        + ", ".join(f"{x:.1f}" for x in r["final_return"])
-                        + f" | {trained} | {wall} | {hits} | {fmt(*pm) if pm else '-'} |")
-        for m, r in sorted(res.items()):
-            if r["learner_resumes"]:
-                rows += ["", f"{m}: resumed from its learner file (fresh Adam states, reset envs; dotted lines in the "
-                         f"curve) after update {', '.join(str(u) for u in r['learner_resumes'])}."]
-        if common:
-            rows += ["", f"At a common budget, {common['transitions']:,} transitions per seed (the shortest run's): "
-                     "the last evaluation at or before it (at transitions) and the training return there.", "",
-                     "| method | eval (mean ± std) | per seed (at transitions) | train return (mean ± std) |",
-                     "|---|---|---|---|"]
-            for m, c in common["methods"].items():
-                per = ", ".join(f"{v:.1f} ({t:,})" for v, t in zip(c["eval_return"], c["eval_transitions"]))
-                rows.append(f"| {m} | {fmt(c['eval_mean'], c['eval_std'])} | {per or '-'} | "
-                            f"{fmt(c['train_mean'], c['train_std'])} |")
-        rows += ["", f"![{task}_curve.png]({task}_curve.png)", ""]
-        for m, r in sorted(res.items()):
-            if r.get("designs"):
-                rows += [f"Evolved designs, {m} (seeds in order):", "",
-                         " ".join(f"![{p}]({p})" for p in r["designs"]), ""]
-        with open(os.path.join(out_dir, f"{task}.md"), "w") as f:
-            f.write("\n".join(rows))
-    md_path = os.path.join(out_dir, "results.md")
-    js_path = os.path.join(out_dir, "results.json")
-    with open(md_path, "w") as f:
-        f.write(md)
-    with open(js_path, "w") as f:
-        json.dump({"note": note, "results": results, "paper": PAPER}, f, indent=2)
-    return {"markdown": md_path, "json": js_path, "plots": plots, "results": results}
+    return md + "\n\n" + "\n".join(f"![{os.path.basename(p)}]({os.path.basename(p)})" for p in plots) + "\n"
+
+
+def write_task_tables(task: str, res: dict, task_runs: dict, out_dir: str, note: str | None) -> None:
+    """<task>.json and <task>.md: our numbers per method, where they came from, the paper's beside them, and every
+    method at a common budget (`_common_budget`)."""
+    common = _common_budget(task_runs)
+    per_task = {"task": task, "device": _task_device(task_runs), "note": note, "methods": res,
+                "common_budget": common,
+                "paper": {m: {"mean": mu, "std": sd} for m, (mu, sd) in PAPER.get(task, {}).items()}}
+    with open(os.path.join(out_dir, f"{task}.json"), "w") as f:
+        json.dump(per_task, f, indent=2)
+    rows = [f"# {task}: final evaluation return ({per_task['device']})", "",
+            *([f"**{note}**", ""] if note else []), *_final_table(task, res)]
+    for m, r in sorted(res.items()):
+        if r["learner_resumes"]:
+            rows += ["", f"{m}: resumed from its learner file (fresh Adam states, reset envs; dotted lines in the "
+                     f"curve) after update {', '.join(str(u) for u in r['learner_resumes'])}."]
+    if common:
+        rows += _common_table(common)
+    rows += ["", f"![{task}_curve.png]({task}_curve.png)", ""]
+    for m, r in sorted(res.items()):
+        if r.get("designs"):
+            rows += [f"Evolved designs, {m} (seeds in order):", "",
+                     " ".join(f"![{p}]({p})" for p in r["designs"]), ""]
+    with open(os.path.join(out_dir, f"{task}.md"), "w") as f:
+        f.write("\n".join(rows))
+
+
+def _final_table(task: str, res: dict) -> list:
+    """The Markdown rows of a task's final returns, one per method."""
+    rows = ["| method | ours (mean ± std) | seeds | per seed | transitions per run | wall-clock per run (s) "
+            f"| transitions to {THRESHOLDS.get(task)} | paper |", "|---|---|---|---|---|---|---|---|"]
+    for m, r in sorted(res.items()):
+        hits = ", ".join("-" if h is None else f"{h:,}" for h in r["transitions_to_threshold"])
+        wall = "-" if r["wall_clock_s"] is None else f"{r['wall_clock_s']:.0f}"
+        pm = PAPER.get(task, {}).get(m)
+        per = r["seed_transitions"]  # seeds trained for unequal lengths (e.g. splits continued apart): each one's
+        trained = f"{r['transitions']:,}" if len(set(per)) <= 1 else ", ".join(f"{t:,}" for t in per)
+        rows.append(f"| {m} | {_fmt(r['mean'], r['std'])} | {r['seeds']} | "
+                    + ", ".join(f"{x:.1f}" for x in r["final_return"])
+                    + f" | {trained} | {wall} | {hits} | {_fmt(*pm) if pm else '-'} |")
+    return rows
+
+
+def _common_table(common: dict) -> list:
+    """The Markdown rows of every method at the common budget: the last evaluation and the training return there."""
+    rows = ["", f"At a common budget, {common['transitions']:,} transitions per seed (the shortest run's): "
+            "the last evaluation at or before it (at transitions) and the training return there.", "",
+            "| method | eval (mean ± std) | per seed (at transitions) | train return (mean ± std) |",
+            "|---|---|---|---|"]
+    for m, c in common["methods"].items():
+        per = ", ".join(f"{v:.1f} ({t:,})" for v, t in zip(c["eval_return"], c["eval_transitions"]))
+        rows.append(f"| {m} | {_fmt(c['eval_mean'], c['eval_std'])} | {per or '-'} | "
+                    f"{_fmt(c['train_mean'], c['train_std'])} |")
+    return rows

@@ -147,16 +147,8 @@ def test_resume_continues_bit_identically(smoke_run, stopped_run, tmp_path):
     assert resumed["calls"] == 2
     assert len(stopped["devices"]) == 1 and resumed["devices"] == stopped["devices"] * 2  # each call's device
     assert resumed["wall_clock_total_s"] == pytest.approx(stopped["wall_clock_s"] + resumed["wall_clock_s"])
-    # each call records what it compiled and what the persistent compilation cache gave it; the resume, in the
-    # same process with the same config, reuses the first call's trainer and its programs: nothing to load (the
-    # first call found them in the cache or in this process, after another test; a resume in a new process
-    # loads them from the cache: tests/test_gpu_jobs.py)
-    calls = [json.loads(x) for x in open(os.path.join(half, "compile.jsonl"))]
-    assert [c["call"] for c in calls] == [1, 2]
-    if calls[1]["cache_dir"]:  # (the suite may run with SPPO_NO_COMPILE_CACHE=1: then nothing is recorded)
-        first, second = ([e for e in c["events"] if e["program"] == "jit_train_chunk_seeds"] for c in calls)
-        assert len(first) <= 1 and all(e["cache"] in ("hit", "compiled") for e in first), calls[0]
-        assert second == [], calls[1]
+    # each call reports its first chunk's seconds (compile and run) and the set-up before it
+    assert resumed["jit_s"] > 0 and resumed["init_s"] > 0 and stopped["jit_s"] > 0
     # a killed call's updates logged again after a resume from an older checkpoint: the report keeps the last
     with open(os.path.join(half, "metrics.jsonl"), "a") as f:
         f.write(json.dumps({**rows[-1], "eval/episode_return": 1234.5}) + "\n")

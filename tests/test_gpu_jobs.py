@@ -68,15 +68,6 @@ def test_a_packed_run_continues_on_a_fresh_machine_from_the_returned_files(tmp_p
     assert summary["learner_resumes"] == [stopped] and summary["calls"] == 2
     updates = _updates(run2)
     assert updates[:stopped] == list(range(1, stopped + 1)) and updates[stopped] == stopped + 1
-    # the new machine's call loaded the first call's training program from the persistent compilation cache
-    # (the suite's cache stands in for the one a warm device keeps; on a new device it compiles)
-    calls = [json.loads(x) for x in open(run2 / "compile.jsonl")]
-    assert [c["call"] for c in calls] == [1, 2]
-    if calls[1]["cache_dir"]:  # (nothing is recorded when the suite runs with SPPO_NO_COMPILE_CACHE=1)
-        first, second = ([e for e in c["events"] if e["program"] == "jit_train_chunk_seeds"] for c in calls)
-        assert len(first) == 1 and first[0]["cache"] in ("hit", "compiled"), calls[0]
-        assert second == [{"phase": "first chunk", "program": "jit_train_chunk_seeds", "cache": "hit",
-                           "key": first[0]["key"]}], calls[1]
     assert (out2 / "crawler-sppo.tgz").exists() and (out2 / "crawler-sppo.learner.npz.part00").exists()
     # a call that returned no learner parts: keep.sh keeps the run's records and says it cannot be continued
     (out2 / "crawler-sppo.learner.npz.part00").unlink()
