@@ -141,11 +141,12 @@ class Progress:
         estimated seconds left, the mean training return of the last update and the latest evaluation's."""
         if not self.enabled:
             return
-        ev = f" eval {eval_return:9.2f}" if eval_return is not None else ""
         if self.bar is not None:
+            ev = f"  eval {eval_return:.2f}" if eval_return is not None else ""
             self.bar.set_postfix_str(f"{rate:.0f} transitions/s  train return {train_return:.2f}{ev}", refresh=False)
             self.bar.update(n)
         else:
+            ev = f" eval {eval_return:9.2f}" if eval_return is not None else ""
             self._log(f"{self.tag} update {u:5d}/{self.total}  {rate:8.0f} transitions/s  "
                       f"train return {train_return:9.2f}{ev}  ETA {fmt_s(eta)}")
 

@@ -327,3 +327,40 @@ def test_eval_physics_swaps_the_engine_and_keeps_the_runs_other_physics():
     assert physics_of("fast") == {"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}
     with pytest.raises(KeyError, match="unknown preset 'rk5'"):
         physics_of("rk5")
+
+
+def test_progress_is_a_bar_on_a_terminal_and_lines_in_a_log(capsys, monkeypatch):
+    """The progress of `sppo train`: one plain line per chunk where stdout is not a terminal (a log stays
+    readable), a `tqdm` bar where it is; the run's other messages print through it either way."""
+    from experiments.sinks import Progress
+
+    lines = []
+    with Progress("[crawler/sppo]", 0, 4, log=lines.append) as p:
+        p.update(2, 2, rate=1234.0, eta=75.0, train_return=1.5, eval_return=None)
+        p.log("a message")
+    assert lines == ["[crawler/sppo] update     2/4      1234 transitions/s  train return      1.50  ETA 1m15s",
+                     "a message"]
+    monkeypatch.setattr("sys.stdout.isatty", lambda: True)
+    with Progress("[crawler/sppo]", 1, 4) as p:
+        assert p.bar is not None and p.bar.n == 1
+        p.update(3, 2, rate=1234.0, eta=10.0, train_return=1.5, eval_return=2.5)
+        assert p.bar.n == 3 and "eval 2.50" in p.bar.postfix
+        p.log("a message")
+    assert "a message" in capsys.readouterr().out
+    with Progress("[crawler/sppo]", 0, 4, enabled=False) as p:
+        p.update(2, 2, rate=1.0, eta=1.0, train_return=0.0, eval_return=None)
+    assert capsys.readouterr().out == ""
+
+
+def test_chunk_records_one_row_per_seed_and_update():
+    """metrics.jsonl's rows of a chunk: seed-major, numbered after the chunk's start, NaN as null, the evaluation
+    in the last update's row."""
+    from experiments.sinks import Chunk
+
+    m = {"params_checksum": np.ones((2, 3)), "train/valid_transitions": np.ones((2, 3)),
+         "train/transitions": np.arange(6.0).reshape(2, 3), "train/episode_return": np.full((2, 3), np.nan)}
+    rows = Chunk(m, 4, 2.0, evaluation={"eval/episode_return": np.array([1.0, 2.0])}).records([0, 5])
+    assert [(r["seed"], r["update"]) for r in rows] == [(0, 5), (0, 6), (0, 7), (5, 5), (5, 6), (5, 7)]
+    assert rows[4]["transitions"] == 4.0 and rows[4]["time/transitions_per_s"] == 3.0
+    assert rows[0]["train/episode_return"] is None and "eval/episode_return" not in rows[4]
+    assert [r.get("eval/episode_return") for r in rows if r["update"] == 7] == [1.0, 2.0]
