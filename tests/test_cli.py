@@ -193,7 +193,8 @@ def test_resume_from_the_learner_file_alone(capsys, stopped_run, tmp_path):
     learner.npz, with the checkpoint's parameters, normalisers and rng, and fresh optimiser states."""
     import jax
 
-    from experiments.run import RunDir, load_run
+    from experiments.run import load_run
+    from experiments.rundir import RunDir
     from sppo_jax import checkpoint as ckpt
 
     out = stopped_run  # at update 1

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from experiments.cli import main
-from experiments.run import RunDir, train_run
+from experiments.run import train_run
+from experiments.rundir import RunDir
 from sppo_jax import checkpoint as ckpt
 from sppo_jax.config import TrainConfig
 
