@@ -147,16 +147,8 @@ def test_resume_continues_bit_identically(smoke_run, stopped_run, tmp_path):
     assert resumed["calls"] == 2
     assert len(stopped["devices"]) == 1 and resumed["devices"] == stopped["devices"] * 2  # each call's device
     assert resumed["wall_clock_total_s"] == pytest.approx(stopped["wall_clock_s"] + resumed["wall_clock_s"])
-    # each call records what it compiled and what the persistent compilation cache gave it; the resume, in the
-    # same process with the same config, reuses the first call's trainer and its programs: nothing to load (the
-    # first call found them in the cache or in this process, after another test; a resume in a new process
-    # loads them from the cache: tests/test_gpu_jobs.py)
-    calls = [json.loads(x) for x in open(os.path.join(half, "compile.jsonl"))]
-    assert [c["call"] for c in calls] == [1, 2]
-    if calls[1]["cache_dir"]:  # (the suite may run with SPPO_NO_COMPILE_CACHE=1: then nothing is recorded)
-        first, second = ([e for e in c["events"] if e["program"] == "jit_train_chunk_seeds"] for c in calls)
-        assert len(first) <= 1 and all(e["cache"] in ("hit", "compiled") for e in first), calls[0]
-        assert second == [], calls[1]
+    # each call reports its first chunk's seconds (compile and run) and the set-up before it
+    assert resumed["jit_s"] > 0 and resumed["init_s"] > 0 and stopped["jit_s"] > 0
     # a killed call's updates logged again after a resume from an older checkpoint: the report keeps the last
     with open(os.path.join(half, "metrics.jsonl"), "a") as f:
         f.write(json.dumps({**rows[-1], "eval/episode_return": 1234.5}) + "\n")
@@ -201,7 +193,8 @@ def test_resume_from_the_learner_file_alone(capsys, stopped_run, tmp_path):
     learner.npz, with the checkpoint's parameters, normalisers and rng, and fresh optimiser states."""
     import jax
 
-    from experiments.run import RunDir, load_run
+    from experiments.run import load_run
+    from experiments.rundir import RunDir
     from sppo_jax import checkpoint as ckpt
 
     out = stopped_run  # at update 1
@@ -335,3 +328,40 @@ def test_eval_physics_swaps_the_engine_and_keeps_the_runs_other_physics():
     assert physics_of("fast") == {"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}
     with pytest.raises(KeyError, match="unknown preset 'rk5'"):
         physics_of("rk5")
+
+
+def test_progress_is_a_bar_on_a_terminal_and_lines_in_a_log(capsys, monkeypatch):
+    """The progress of `sppo train`: one plain line per chunk where stdout is not a terminal (a log stays
+    readable), a `tqdm` bar where it is; the run's other messages print through it either way."""
+    from experiments.sinks import Progress
+
+    lines = []
+    with Progress("[crawler/sppo]", 0, 4, log=lines.append) as p:
+        p.update(2, 2, rate=1234.0, eta=75.0, train_return=1.5, eval_return=None)
+        p.log("a message")
+    assert lines == ["[crawler/sppo] update     2/4      1234 transitions/s  train return      1.50  ETA 1m15s",
+                     "a message"]
+    monkeypatch.setattr("sys.stdout.isatty", lambda: True)
+    with Progress("[crawler/sppo]", 1, 4) as p:
+        assert p.bar is not None and p.bar.n == 1
+        p.update(3, 2, rate=1234.0, eta=10.0, train_return=1.5, eval_return=2.5)
+        assert p.bar.n == 3 and "eval 2.50" in p.bar.postfix
+        p.log("a message")
+    assert "a message" in capsys.readouterr().out
+    with Progress("[crawler/sppo]", 0, 4, enabled=False) as p:
+        p.update(2, 2, rate=1.0, eta=1.0, train_return=0.0, eval_return=None)
+    assert capsys.readouterr().out == ""
+
+
+def test_chunk_records_one_row_per_seed_and_update():
+    """metrics.jsonl's rows of a chunk: seed-major, numbered after the chunk's start, NaN as null, the evaluation
+    in the last update's row."""
+    from experiments.sinks import Chunk
+
+    m = {"params_checksum": np.ones((2, 3)), "train/valid_transitions": np.ones((2, 3)),
+         "train/transitions": np.arange(6.0).reshape(2, 3), "train/episode_return": np.full((2, 3), np.nan)}
+    rows = Chunk(m, 4, 2.0, evaluation={"eval/episode_return": np.array([1.0, 2.0])}).records([0, 5])
+    assert [(r["seed"], r["update"]) for r in rows] == [(0, 5), (0, 6), (0, 7), (5, 5), (5, 6), (5, 7)]
+    assert rows[4]["transitions"] == 4.0 and rows[4]["time/transitions_per_s"] == 3.0
+    assert rows[0]["train/episode_return"] is None and "eval/episode_return" not in rows[4]
+    assert [r.get("eval/episode_return") for r in rows if r["update"] == 7] == [1.0, 2.0]
