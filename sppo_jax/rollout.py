@@ -25,6 +25,7 @@ from flax import struct
 
 from envs_mjx.types import CONTROL, Action, Observation
 from sppo_jax import networks as nets
+from sppo_jax.losses import tree_where
 
 
 @struct.dataclass
@@ -191,10 +192,8 @@ def unroll(env, networks, leader_params, follower_params, obs_norm, carry: Rollo
         slot = jnp.minimum(c.trunc_count, k_trunc - 1)
         put = state.truncated & valid
 
-        def write(buf, x):
-            return jnp.where(_bcast(put, buf), buf.at[jnp.arange(b), slot].set(x), buf)
-
-        new = new.replace(trunc_obs=jax.tree.map(write, c.trunc_obs, state.final_obs),
+        written = jax.tree.map(lambda buf, x: buf.at[jnp.arange(b), slot].set(x), c.trunc_obs, state.final_obs)
+        new = new.replace(trunc_obs=tree_where(put, written, c.trunc_obs),
                           trunc_count=c.trunc_count + put.astype(jnp.int32))
         if share is not None:  # the reference sampler: idle once the share is full and the episode is over
             new = new.replace(alive=c.alive & ~(done & (count >= share)))
@@ -234,13 +233,10 @@ def _advance_records(new: RolloutCarry, c: RolloutCarry, obs, action, logp, shif
         c.record, obs, action, logp, shifted, raw, src, jax.random.split(k_rec, b), num_design, update)
     fin = jax.vmap(finish_record, in_axes=(0, 0, None))(rec, jax.random.split(k_fin, b), num_design)
     dropped = c.dropped + jnp.sum(finished_now & c.finished.valid)
-    finished = jax.tree.map(lambda n, o: jnp.where(_bcast(finished_now, n), n, o), fin, c.finished)
+    finished = tree_where(finished_now, fin, c.finished)
     fresh = jax.tree.map(lambda x: jnp.zeros_like(x), rec)
     fresh = fresh.replace(sample_src=-jnp.ones_like(rec.sample_src))
     done = new.env_state.done
-    rec = jax.tree.map(lambda n, o: jnp.where(_bcast(done, n), n, o), fresh, rec)
+    rec = tree_where(done, fresh, rec)
     return new.replace(record=rec, finished=finished, dropped=dropped)
 
-
-def _bcast(mask, x):
-    return mask.reshape(mask.shape + (1,) * (x.ndim - mask.ndim))

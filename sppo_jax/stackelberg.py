@@ -29,6 +29,8 @@ import jax
 import jax.numpy as jnp
 from jax.flatten_util import ravel_pytree
 
+from sppo_jax.losses import clipped_surrogate, masked_mean, ratio, ratio_metrics, tree_where
+
 Params = Any  # a pytree of arrays
 Matvec = Callable[[Params], Params]
 
@@ -48,16 +50,6 @@ def tree_norm(a: Params) -> jax.Array:
 
 def _axpy(alpha, x: Params, y: Params) -> Params:
     return jax.tree.map(lambda xi, yi: alpha * xi + yi, x, y)
-
-
-def _where(cond, a: Params, b: Params) -> Params:
-    return jax.tree.map(lambda ai, bi: jnp.where(cond, ai, bi), a, b)
-
-
-def _masked_mean(x, mask, axis=None):
-    """Mean of x over entries with mask > 0 (padding never reaches the sum, even if it holds inf/NaN)."""
-    mask = mask > 0
-    return jnp.sum(jnp.where(mask, x, 0.0), axis=axis) / jnp.maximum(jnp.sum(mask, axis=axis), 1)
 
 
 # ------------------------------------------------------------------------------------------- CG (spec §7.4)
@@ -107,7 +99,7 @@ def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: flo
         converged = (r_norm / (b_norm + 1e-12) < rtol) | (r_norm < atol)
         beta = rr_new / (rr + 1e-12)
         step = active & ok
-        state_new = (k + step.astype(jnp.int32), *_where(step, (x_new, r_new, _axpy(beta, p, r_new), rr_new),
+        state_new = (k + step.astype(jnp.int32), *tree_where(step, (x_new, r_new, _axpy(beta, p, r_new), rr_new),
                                                          (x, r, p, rr)))
         curv = curv | (active & ~ok & (rr > 0))
         active = step & ~converged & jnp.isfinite(beta)
@@ -207,7 +199,7 @@ def implicit_correction(cross_vjp: Matvec, curvature_matvec: Matvec | None, v: P
     """
     if _is_static_inf(damping):
         s = jax.tree.map(jnp.zeros_like, v)
-        g_delta = jax.tree.map(lambda l: jnp.zeros(l.shape, l.dtype), jax.eval_shape(cross_vjp, s))
+        g_delta = jax.tree.map(lambda x: jnp.zeros(x.shape, x.dtype), jax.eval_shape(cross_vjp, s))
         b_norm = tree_norm(v)
         return g_delta, s, CGInfo(jnp.zeros((), jnp.int32), b_norm / (b_norm + 1e-12), jnp.array(False))
     skip = jnp.isinf(damping)
@@ -232,43 +224,20 @@ class StackelbergBatch(NamedTuple):
     episode_mask: jax.Array  # [E] 1 = real episode (a minibatch may be partially filled)
 
 
-RATIO_LOG_LIMIT = 20.0
-
-
-def ratio(logp, old_logp, mask):
-    """r = exp(logp − old_logp) of valid entries (1 at padding), with a float32 guard: above log r = 20
-    (r ≈ 4.9e8) r continues linearly in log r, value and slope exp(20)·(1 + log r − 20). A design log-prob is a
-    sum over up to 29 nodes x 5 dims, so after a few epochs log r can pass 88, where float32 exp overflows to inf
-    and the loss, the gradient and then every parameter become NaN (seen in BodyGen crawler runs on a GPU). The
-    reference (float64) overflows only at 709; there, as here, the grad-norm clip (40) leaves such a sample's
-    gradient dominating the step. Identical to exp below the limit."""
-    x = jnp.where(mask > 0, logp - old_logp, 0.0)
-    return jnp.exp(jnp.minimum(x, RATIO_LOG_LIMIT)) * (1.0 + jnp.maximum(x - RATIO_LOG_LIMIT, 0.0))
-
-
-def ppo_loss(logp, old_logp, adv, mask, clip: float | None = 0.2):
-    """−mean_valid min(r A, clip(r, 1−ε, 1+ε) A); clip=None: −mean_valid r A (spec §6.1, §7.3)."""
-    r = ratio(logp, old_logp, mask)
-    surr = r * adv
-    if clip is not None:
-        surr = jnp.minimum(surr, jnp.clip(r, 1.0 - clip, 1.0 + clip) * adv)
-    return -_masked_mean(surr, mask)
-
-
 def _leader_mean_ratio(logp_L, batch):
     """l̄_e = mean_t r_et (unclipped), [E]."""
-    return _masked_mean(ratio(logp_L, batch.leader_old_logp, batch.leader_mask), batch.leader_mask, axis=1)
+    return masked_mean(ratio(logp_L, batch.leader_old_logp, batch.leader_mask), batch.leader_mask, axis=1)
 
 
 def _follower_mean_surrogate(logp_F, batch):
     """f̄_e = mean_j ρ_ej B̂_ej (unclipped), [E]."""
     rho = ratio(logp_F, batch.follower_old_logp, batch.follower_mask)
-    return _masked_mean(rho * batch.follower_adv, batch.follower_mask, axis=1)
+    return masked_mean(rho * batch.follower_adv, batch.follower_mask, axis=1)
 
 
 def cross_loss(logp_L, logp_F, batch: StackelbergBatch):
     """J_a = −mean_e l̄_e · f̄_e over real episodes; no clipping, no γ^T, no c (spec §7.3, §8.5)."""
-    return -_masked_mean(_leader_mean_ratio(logp_L, batch) * _follower_mean_surrogate(logp_F, batch),
+    return -masked_mean(_leader_mean_ratio(logp_L, batch) * _follower_mean_surrogate(logp_F, batch),
                          batch.episode_mask)
 
 
@@ -280,16 +249,6 @@ def cross_term_double_backward(theta_L, theta_F, batch, leader_logp, follower_lo
         return tree_vdot(g_a, s)
 
     return jax.grad(s2)(theta_L)
-
-
-def ratio_metrics(logp, old_logp, mask, clip):
-    """Logged PPO statistics: approx-KL mean(old − new), "kl3" mean(r − 1 − log r), clip fraction (spec §7.5)."""
-    r = ratio(logp, old_logp, mask)
-    log_r = jnp.where(mask > 0, logp - old_logp, 0.0)
-    out = {"approx_kl": _masked_mean(old_logp - logp, mask), "kl3": _masked_mean(r - 1.0 - log_r, mask)}
-    out["clip_frac"] = (_masked_mean((jnp.abs(r - 1.0) > clip).astype(r.dtype), mask) if clip is not None
-                        else jnp.zeros((), r.dtype))
-    return out
 
 
 def implicit_leader_gradient(
@@ -316,11 +275,12 @@ def implicit_leader_gradient(
     b = batch
     # Leader: one forward, two VJPs (g_surr and g_δ) through the same linearisation (spec §12).
     logp_L, leader_vjp = jax.vjp(leader_logp, theta_L)
-    loss_L, dloss_L = jax.value_and_grad(ppo_loss)(logp_L, b.leader_old_logp, b.leader_adv, b.leader_mask, clip)
+    loss_L, dloss_L = jax.value_and_grad(clipped_surrogate)(logp_L, b.leader_old_logp, b.leader_adv, b.leader_mask,
+                                                            clip)
     g_surr = leader_vjp(dloss_L)[0]
     # Follower: one linearisation gives v (transpose) and d_e (jvp).
     logp_F, follower_jvp = jax.linearize(follower_logp, theta_F)
-    loss_F, dloss_F = jax.value_and_grad(ppo_loss)(logp_F, b.follower_old_logp, b.follower_adv,
+    loss_F, dloss_F = jax.value_and_grad(clipped_surrogate)(logp_F, b.follower_old_logp, b.follower_adv,
                                                    b.follower_mask, clip)
     v = jax.linear_transpose(follower_jvp, theta_F)(dloss_F)[0]
 
@@ -328,15 +288,18 @@ def implicit_leader_gradient(
         if cross_form == "double_backward":
             return cross_term_double_backward(theta_L, theta_F, b, leader_logp, follower_logp, s)
         d = jax.jvp(lambda lp: _follower_mean_surrogate(lp, b), (logp_F,), (follower_jvp(s),))[1]
-        weighted = lambda lp: -_masked_mean(jax.lax.stop_gradient(d) * _leader_mean_ratio(lp, b), b.episode_mask)
+        def weighted(lp):
+            return -masked_mean(jax.lax.stop_gradient(d) * _leader_mean_ratio(lp, b), b.episode_mask)
+
         return leader_vjp(jax.grad(weighted)(logp_L))[0]
 
     if cross_form not in ("jvp", "double_backward"):
         raise ValueError(f"unknown cross_form {cross_form!r}")
     matvec = None
     if not _is_static_inf(damping):
-        follower_loss = lambda t_F: ppo_loss(follower_logp(t_F), b.follower_old_logp, b.follower_adv,
-                                             b.follower_mask, clip)
+        def follower_loss(t_F):
+            return clipped_surrogate(follower_logp(t_F), b.follower_old_logp, b.follower_adv, b.follower_mask, clip)
+
         matvec = curvature_operator(curvature, theta_F, follower_dist, follower_loss, fvp_form)
     g_delta_raw, s, info = implicit_correction(cross_vjp, matvec, v, damping, cg_max_iters, cg_rtol, cg_atol)
 

@@ -20,13 +20,12 @@ from jax.flatten_util import ravel_pytree
 
 import envs_mjx
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
-from sppo_jax import episodes
+from sppo_jax import batches, episodes
 from sppo_jax import networks as nets
-from sppo_jax.advantages import RunningNorm, gae, standardize
+from sppo_jax.advantages import RunningNorm
 from sppo_jax.config import TrainConfig
 from sppo_jax.rollout import RolloutCarry, empty_record, unroll
-from sppo_jax.updates import (FollowerBatch, LeaderBatch, Learner, _control_logp, _design_logp, _design_values,
-                              bodygen_update, sppo_update)
+from sppo_jax.updates import Learner, bodygen_update, sppo_update
 
 
 @struct.dataclass
@@ -42,71 +41,6 @@ class TrainState:
     rng: jax.Array
     update: jax.Array  # iterations done
     transitions: jax.Array  # env steps collected (float: may exceed int32)
-
-
-@struct.dataclass
-class LeaderEpisodes:
-    """[E] episode slots for the leader, from either layout: normalised design observations, behaviour
-    log-probs, returns, the update age of the design, and the follower samples as indices into ``samples``."""
-
-    design_obs: object  # Observation [E, T_d]
-    design_action: object  # Action [E, T_d]
-    behaviour_logp: jax.Array  # [E, T_d] log-probs under the policy that sampled the design
-    ret: jax.Array  # [E] design return (undiscounted, shifted control rewards)
-    raw_ret: jax.Array
-    length: jax.Array  # [E] control steps
-    num_bodies: jax.Array
-    age: jax.Array  # [E] updates since the design was sampled (0: by this update's policy)
-    valid: jax.Array
-    samples: FollowerBatch  # flat control transitions that ``sample_idx`` points into
-    sample_idx: jax.Array  # [E, S]
-
-
-def _flat(x):
-    return x.reshape((-1,) + x.shape[2:])
-
-
-def _fill_reservoirs(carry: RolloutCarry, flat_adv) -> RolloutCarry:
-    """Lagged records: give every reservoir sample taken in this unroll its standardised GAE advantage."""
-    def fill(rec):
-        src = rec.sample_src
-        new = jnp.where(src >= 0, flat_adv[jnp.maximum(src, 0)], rec.sample_adv)
-        return rec.replace(sample_adv=new, sample_src=-jnp.ones_like(src))
-
-    return carry.replace(record=fill(carry.record), finished=fill(carry.finished))
-
-
-def _leader_metrics(ep: LeaderEpisodes, valid, d_adv, d_mask, lp_d, weight) -> dict:
-    """Per-update statistics of the leader's data (docs/batch-layouts.md): how many episodes and design
-    transitions, how old their designs are and whether age and design advantage go together (the signature of a
-    length-selected, stale batch), and the importance weights a lagged batch would need."""
-    n = jnp.sum(valid)
-    f = d_adv.dtype
-    nf = jnp.maximum(n, 1).astype(f)
-    mean = lambda x: jnp.sum(jnp.where(valid, x, 0.0)) / nf  # noqa: E731
-    nan = jnp.asarray(jnp.nan, f)
-    some = lambda x: jnp.where(n > 0, x, nan)  # noqa: E731
-    age = ep.age.astype(f)
-    adv_e = jnp.sum(jnp.where(d_mask, d_adv, 0.0), axis=1) / jnp.maximum(jnp.sum(d_mask, axis=1), 1)
-    da, dv = age - mean(age), adv_e - mean(adv_e)
-    cov, var_a, var_v = mean(da * dv), mean(da * da), mean(dv * dv)
-    corr = jnp.where((var_a > 0) & (var_v > 0), cov / jnp.sqrt(jnp.maximum(var_a * var_v, 1e-30)), nan)
-    w_sum = jnp.sum(weight)
-    return {
-        "leader/episodes": n.astype(f),
-        "leader/design_transitions": jnp.sum(d_mask).astype(f),
-        "leader/age_mean": some(mean(age)),
-        "leader/age_max": some(jnp.max(jnp.where(valid, age, 0.0))),
-        "leader/age_adv_corr": corr,
-        "leader/is_weight_mean": some(mean(weight)),
-        "leader/is_ess_fraction": some(w_sum ** 2 / jnp.maximum(jnp.sum(weight ** 2), 1e-30) / nf),
-        "leader/staleness_kl": jnp.sum(jnp.where(d_mask, ep.behaviour_logp - lp_d, 0.0))
-        / jnp.maximum(jnp.sum(d_mask), 1),
-        "train/episode_return": some(mean(ep.raw_ret)),
-        "train/episode_length": some(mean(ep.length.astype(f))),
-        "train/episodes": n.astype(f),
-        "design/num_bodies": some(mean(ep.num_bodies.astype(f))),
-    }
 
 
 def params_checksum(state: TrainState) -> jax.Array:
@@ -195,54 +129,53 @@ class Trainer:
     # ----------------------------------------------------------------------------------------- one update
 
     def _norm_obs(self, norm: RunningNorm, obs):
-        return obs.replace(nodes=norm.normalize(obs.nodes, clip=self.config.obs_clip))
+        return batches.normalize_obs(norm, obs, self.config.obs_clip)
 
     def update(self, state: TrainState):
-        """One iteration (spec §9.1 steps 1-2): sample, normalise, advantages, update. Returns (state, metrics)."""
+        """One iteration (docs/algorithm.md, the training loop): sample, normalise, advantages, update.
+        Returns (state, metrics)."""
         rng, k_reset, k_roll, k_learn = jax.random.split(state.rng, 4)
         with jax.named_scope("rollout"):  # scope names label the device profile (sppo bench --parts profile)
             carry, tr = self._collect(state, k_reset, k_roll)
         return self.learn(state.replace(rng=rng), carry, tr, k_learn)
 
     def learn(self, state: TrainState, carry: RolloutCarry, tr, key):
-        """Everything of an iteration after the rollout ``tr`` [T, B]: normalisers, values, advantages, the
-        leader's episodes and the sppo/bodygen update. Steps with ``valid`` False take part in nothing."""
-        cfg = self.config
+        """Everything of an iteration after the rollout ``tr`` [T, B]: normalisers, values and advantages
+        (`sppo_jax.batches`), the leader update, the follower update, metrics. Steps with ``valid`` False take part
+        in nothing."""
+        cfg, net, num_skel = self.config, self.learner.networks, self.env.config.num_skeleton_steps
         k_plan, k_upd = jax.random.split(key)
-        # 1. observation normaliser: all node rows of all states of this batch (spec §2, §5.4)
-        rows = tr.obs.nodes.reshape(-1, tr.obs.nodes.shape[-1])
-        row_mask = (tr.obs.node_mask & tr.valid[..., None]).reshape(-1)
-        obs_norm = state.obs_norm.update(rows, row_mask)
-
-        # 2. the follower batch: every control step, GAE advantages and lambda-return targets (spec §5)
-        fb, control_ret_norm, adv_std = self._follower_batch(state, obs_norm, carry, tr)
-
-        # 3. the leader's episodes with their whole returns, and the design advantages (spec §5 steps 4-6)
+        obs_norm = batches.update_obs_norm(state.obs_norm, tr)
+        fb, control_ret_norm, adv_std = batches.follower_batch(cfg, net, state.follower, state.critic, obs_norm,
+                                                               state.control_ret_norm, carry, tr)
         if self.reference:
-            ep = self._reference_episodes(tr, fb, k_plan)
+            ep = batches.reference_episodes(tr, fb, k_plan, num_design=self.num_design,
+                                            capacity=self.leader_capacity, num_samples=self.num_samples,
+                                            max_control_steps=self.env.config.max_control_steps)
         else:
-            carry = _fill_reservoirs(carry, adv_std.reshape(-1))
-            ep = self._lagged_episodes(state, obs_norm, carry)
-        lb, design_ret_norm, lmet = self._leader_batch(state, ep)
-
-        params = (state.leader, state.follower, state.critic)
+            carry = batches.fill_reservoirs(carry, adv_std.reshape(-1))
+            ep = batches.lagged_episodes(net, state.follower, obs_norm, carry, state.update,
+                                         capacity=self.leader_capacity, num_samples=self.num_samples,
+                                         obs_clip=cfg.obs_clip)
+        lb, design_ret_norm, leader_data = batches.leader_batch(cfg, net, state.leader, state.critic,
+                                                                state.design_ret_norm, ep, num_skel=num_skel,
+                                                                num_samples=self.num_samples)
         upd = bodygen_update if cfg.method == "bodygen" else sppo_update
         with jax.named_scope("learn"):
-            (leader, follower, critic), opt, umet = upd(self.learner, params, state.opt, fb, lb, k_upd,
-                                                        self.env.config.num_skeleton_steps)
-
+            (leader, follower, critic), opt, umet = upd(self.learner, (state.leader, state.follower, state.critic),
+                                                        state.opt, fb, lb, k_upd, num_skel)
         n_valid = jnp.sum(tr.valid)
         new = state.replace(leader=leader, follower=follower, critic=critic, opt=opt, obs_norm=obs_norm,
                             design_ret_norm=design_ret_norm, control_ret_norm=control_ret_norm, carry=carry,
                             update=state.update + 1, transitions=state.transitions + n_valid.astype(jnp.float32))
         metrics = {
-            **{f"update/{k}": v for k, v in umet.items()}, **lmet,
+            **{f"update/{k}": v for k, v in umet.items()}, **leader_data,
             "train/episodes_dropped": carry.dropped.astype(jnp.float32),
             "train/step_reward": jnp.sum(jnp.where(tr.valid, tr.raw_reward, 0.0)) / jnp.maximum(n_valid, 1),
             "train/valid_transitions": n_valid.astype(jnp.float32),
             "train/transitions": new.transitions,
+            "params_checksum": params_checksum(new),
         }
-        metrics["params_checksum"] = params_checksum(new)
         return new, metrics
 
     def _collect(self, state: TrainState, k_reset, k_roll):
@@ -260,109 +193,6 @@ class Trainer:
                       self.unroll_length, cfg.reward_shift, cfg.obs_clip,
                       share=cfg.env_share if self.reference else None, update=state.update,
                       loop=cfg.rollout_loop if self.reference else "scan")
-
-    def _follower_batch(self, state: TrainState, obs_norm: RunningNorm, carry: RolloutCarry, tr):
-        """Control values (normalised units x sigma_C), bootstraps at truncations and at the unroll end, GAE, the
-        control return normaliser and the flat follower batch. Returns (batch, control_ret_norm, adv [T, B])."""
-        cfg, net = self.config, self.learner.networks
-        b = tr.valid.shape[1]
-        nobs = self._norm_obs(obs_norm, tr.obs)
-        sig_c = state.control_ret_norm.scale()[0]
-        value_fn = lambda o: nets.stage_value(net, state.critic, CONTROL, *self._graph(self._norm_obs(obs_norm, o)))
-        v = nets.stage_value(net, state.critic, CONTROL, *self._graph(nobs)) * sig_c  # [T, B]
-        v_trunc = value_fn(carry.trunc_obs) * sig_c  # [B, K]
-        v_last = value_fn(carry.env_state.obs) * sig_c  # [B]
-        is_ctrl = (tr.obs.stage == CONTROL) & tr.valid
-        k_idx = jnp.clip(jnp.cumsum(tr.truncated, axis=0) - 1, 0, v_trunc.shape[1] - 1)  # which truncation
-        v_at_trunc = jax.vmap(lambda kk: v_trunc[jnp.arange(b), kk])(k_idx)  # [T, B]
-        next_v = jnp.concatenate([v[1:], v_last[None]], axis=0)
-        next_v = jnp.where(tr.truncated, v_at_trunc, jnp.where(tr.done, 0.0, next_v))
-        adv = gae(tr.reward, v, next_v, tr.terminated, tr.done, is_ctrl, cfg.gamma, cfg.gae_lambda)
-        ret_c = v + adv
-        control_ret_norm = state.control_ret_norm.update(ret_c.reshape(-1, 1), is_ctrl.reshape(-1))
-        tgt_c = ret_c / control_ret_norm.scale()[0]
-        adv_std = standardize(adv, is_ctrl)
-        f_obs = jax.tree.map(_flat, nobs)
-        control = _flat(tr.action.control)
-        fb = FollowerBatch(obs=f_obs, control=control, old_logp=self._control_logp(state.follower, f_obs, control),
-                           adv=_flat(adv_std), target=_flat(tgt_c), mask=_flat(is_ctrl))
-        return fb, control_ret_norm, adv_std
-
-    def _reference_episodes(self, tr, fb: FollowerBatch, key) -> "LeaderEpisodes":
-        """The reference sampler's complete episodes; their follower samples index the follower batch itself."""
-        env_cfg = self.env.config
-        ep = episodes.complete_episodes(
-            tr.obs.stage, tr.done, tr.valid, tr.reward, tr.raw_reward, tr.obs.node_mask, key,
-            num_design=self.num_design, capacity=self.leader_capacity, num_samples=self.num_samples,
-            max_control_steps=env_cfg.max_control_steps)
-        take = lambda x: _flat(x)[ep.design_idx]  # noqa: E731  ([T, B, ...] batch arrays)
-        return LeaderEpisodes(
-            design_obs=jax.tree.map(lambda x: x[ep.design_idx], fb.obs), design_action=jax.tree.map(take, tr.action),
-            behaviour_logp=take(tr.logp), ret=ep.ret, raw_ret=ep.raw_ret, length=ep.length,
-            num_bodies=ep.num_bodies, age=jnp.zeros_like(ep.length), valid=ep.valid, samples=fb,
-            sample_idx=ep.sample_idx)
-
-    def _lagged_episodes(self, state: TrainState, obs_norm: RunningNorm, carry: RolloutCarry) -> "LeaderEpisodes":
-        """The episodes that finished in this unroll (at most one per env), from the envs' records."""
-        fin = carry.finished
-        e_cap = self.leader_capacity
-        ep = jax.tree.map(lambda x: x[jnp.argsort(~fin.valid, stable=True)[:e_cap]], fin)  # valid first
-        s_obs = self._norm_obs(obs_norm, jax.tree.map(_flat, ep.sample_obs))
-        s_control = _flat(ep.sample_control)
-        n_s = self.num_samples
-        samples = FollowerBatch(obs=s_obs, control=s_control,
-                                old_logp=self._control_logp(state.follower, s_obs, s_control),
-                                adv=_flat(ep.sample_adv), target=jnp.zeros_like(_flat(ep.sample_adv)),
-                                mask=jnp.repeat(ep.valid, n_s))
-        return LeaderEpisodes(
-            design_obs=self._norm_obs(obs_norm, ep.design_obs), design_action=ep.design_action,
-            behaviour_logp=ep.design_logp, ret=ep.ret, raw_ret=ep.raw_ret, length=ep.length,
-            num_bodies=ep.num_bodies, age=state.update - ep.born, valid=ep.valid, samples=samples,
-            sample_idx=jnp.arange(e_cap * n_s, dtype=jnp.int32).reshape(e_cap, n_s))
-
-    def _leader_batch(self, state: TrainState, ep: "LeaderEpisodes"):
-        """Design values, the design return normaliser, standardised design advantages (lagged-is: times the
-        truncated importance weight) and the "old" log-probs after the normaliser update (spec §5, §7.1).
-        Returns (LeaderBatch, design_ret_norm, metrics)."""
-        cfg = self.config
-        num_skel = self.env.config.num_skeleton_steps
-        valid = ep.valid
-        if cfg.episode_mode == "lagged-is" and cfg.leader_max_age is not None:
-            valid = valid & (ep.age <= cfg.leader_max_age)
-        e_cap, t_d = ep.behaviour_logp.shape
-        sig_d = state.design_ret_norm.scale()[0]
-        v_d = self._design_values(state.critic, ep.design_obs, num_skel) * sig_d  # [E, T_d]
-        g = jnp.broadcast_to(ep.ret[:, None], (e_cap, t_d))
-        d_mask = jnp.broadcast_to(valid[:, None], (e_cap, t_d))
-        design_ret_norm = state.design_ret_norm.update(g.reshape(-1, 1), d_mask.reshape(-1))
-        d_adv = standardize(g - v_d, d_mask)
-        lp_d = self._design_logp(state.leader, ep.design_obs, ep.design_action, num_skel)
-        # pi_now / pi_behaviour of the whole design (all its design steps), truncated (lagged-is)
-        log_w = jnp.sum(jnp.where(d_mask, lp_d - ep.behaviour_logp, 0.0), axis=1)
-        weight = jnp.minimum(cfg.leader_is_clip, jnp.exp(jnp.minimum(log_w, 30.0)))
-        weight = jnp.where(valid, weight, 0.0)
-        samples = ep.samples
-        if cfg.episode_mode == "lagged-is":
-            samples = samples.replace(adv=samples.adv * jnp.repeat(weight, self.num_samples))
-            lb_adv = d_adv * weight[:, None]
-        else:
-            lb_adv = d_adv
-        lb = LeaderBatch(design_obs=ep.design_obs, design_action=ep.design_action, design_old_logp=lp_d,
-                         design_adv=lb_adv, design_target=g / design_ret_norm.scale()[0], samples=samples,
-                         sample_idx=ep.sample_idx, mask=valid)
-        return lb, design_ret_norm, _leader_metrics(ep, valid, d_adv, d_mask, lp_d, weight)
-
-    def _graph(self, obs):
-        return obs.nodes, obs.node_mask, obs.body_index
-
-    def _design_values(self, critic, obs, num_skel):
-        return _design_values(self.learner, critic, obs, num_skel)
-
-    def _design_logp(self, leader, obs, action, num_skel):
-        return _design_logp(self.learner, leader, obs, action, num_skel)
-
-    def _control_logp(self, follower, obs, control):
-        return _control_logp(self.learner, follower, obs, control)
 
     # ----------------------------------------------------------------------------------------- chunks
 

@@ -24,45 +24,12 @@ import optax
 from flax import struct
 from jax.flatten_util import ravel_pytree
 
-from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation
+from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Observation
 from sppo_jax import networks as nets
 from sppo_jax import stackelberg as sb
+from sppo_jax.batches import FollowerBatch, LeaderBatch, control_logp, design_logp, design_values, graph
 from sppo_jax.config import TrainConfig
-
-
-@struct.dataclass
-class FollowerBatch:
-    """Flat [M] control-transition slots of the unroll (normalised observations)."""
-
-    obs: Observation
-    control: jax.Array  # [M, N]
-    old_logp: jax.Array
-    adv: jax.Array  # standardised
-    target: jax.Array  # normalised return (control critic target)
-    mask: jax.Array
-
-
-@struct.dataclass
-class LeaderBatch:
-    """[E] finished episodes: T_d design transitions each and S = m x epochs follower samples, given as indices
-    into ``samples`` (the follower batch itself for the reference sampler, the records' reservoirs when lagged)."""
-
-    design_obs: Observation  # [E, T_d]
-    design_action: Action  # [E, T_d]
-    design_old_logp: jax.Array  # [E, T_d]
-    design_adv: jax.Array  # [E, T_d] standardised
-    design_target: jax.Array  # [E, T_d] normalised design return
-    samples: FollowerBatch  # [M] control transitions
-    sample_idx: jax.Array  # [E, S] int32 into ``samples``; block k of m columns for optimisation epoch k
-    mask: jax.Array  # [E]
-
-    def pad_one(self) -> "LeaderBatch":
-        """One more (invalid) episode slot at index E, for minibatches that run past the last episode; the
-        sample store is shared, not copied."""
-        pad = lambda x: jnp.concatenate([x, jnp.zeros_like(x[:1])])  # noqa: E731
-        per_episode = {k: jax.tree.map(pad, getattr(self, k)) for k in (
-            "design_obs", "design_action", "design_old_logp", "design_adv", "design_target", "sample_idx", "mask")}
-        return self.replace(**per_episode)
+from sppo_jax.losses import clipped_surrogate, ratio_metrics, tree_where, value_loss
 
 
 @dataclasses.dataclass(frozen=True)
@@ -110,10 +77,6 @@ def _apply(opt, grads, opt_state, params):
     return optax.apply_updates(params, updates), opt_state
 
 
-def _masked_mean(x, mask):
-    return jnp.sum(jnp.where(mask, x, 0.0)) / jnp.maximum(jnp.sum(mask.astype(x.dtype)), 1.0)
-
-
 def _valid_first_perm(key, mask):
     """A random permutation with the valid entries (random order) before the invalid ones."""
     u = jax.random.uniform(key, mask.shape)
@@ -135,36 +98,6 @@ def _flat2(tree):
     return jax.tree.map(lambda x: x.reshape((-1,) + x.shape[2:]), tree)
 
 
-def _graph(obs):
-    return obs.nodes, obs.node_mask, obs.body_index
-
-
-# ---------------------------------------------------------------------------------------------- loss pieces
-
-
-def _design_logp(learner: Learner, leader, obs: Observation, action: Action, num_skel: int):
-    """Per-state log-probs [E, T_d] of design transitions (T_d - 1 skeleton states, then 1 attribute state)."""
-    net = learner.networks
-    sk = jax.tree.map(lambda x: x[:, :num_skel], obs)
-    at = jax.tree.map(lambda x: x[:, num_skel:], obs)
-    lp_s = nets.stage_log_prob(net, leader, SKELETON, sk, jax.tree.map(lambda x: x[:, :num_skel], action))
-    lp_a = nets.stage_log_prob(net, leader, ATTRIBUTE, at, jax.tree.map(lambda x: x[:, num_skel:], action))
-    return jnp.concatenate([lp_s, lp_a], axis=1)
-
-
-def _design_values(learner: Learner, critic, obs: Observation, num_skel: int):
-    net = learner.networks
-    sk = jax.tree.map(lambda x: x[:, :num_skel], obs)
-    at = jax.tree.map(lambda x: x[:, num_skel:], obs)
-    return jnp.concatenate([nets.stage_value(net, critic, SKELETON, *_graph(sk)),
-                            nets.stage_value(net, critic, ATTRIBUTE, *_graph(at))], axis=1)
-
-
-def _control_logp(learner: Learner, follower, obs: Observation, control):
-    mean, log_std = nets.control_dist(learner.networks, follower, *_graph(obs))
-    return nets.gaussian_log_prob(mean, log_std, control, obs.node_mask)
-
-
 # ---------------------------------------------------------------------------------------------- Stackelberg
 
 
@@ -183,8 +116,7 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     dcrit = {k: critic[k] for k in ("skeleton", "attribute")}
 
     def critic_loss(dc):
-        v = _design_values(learner, dc, obs_d, num_skel)
-        return _masked_mean((v - lb.design_target[idx]) ** 2, d_mask)
+        return value_loss(design_values(learner.networks, dc, obs_d, num_skel), lb.design_target[idx], d_mask)
 
     vloss, g = jax.value_and_grad(critic_loss)(dcrit)
     dcrit, opt_dc = _apply(learner.critic_opt, g, opt["design_critic"], dcrit)
@@ -201,13 +133,13 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     flat_obs_f = _flat2(obs_f)
 
     def leader_logp(theta_l):
-        return _design_logp(learner, theta_l, obs_d, act_d, num_skel)
+        return design_logp(learner.networks, theta_l, obs_d, act_d, num_skel)
 
     def follower_logp(theta_f):
-        return _control_logp(learner, theta_f, flat_obs_f, _flat2(ctrl_f)).reshape(f_mask.shape)
+        return control_logp(learner.networks, theta_f, flat_obs_f, _flat2(ctrl_f)).reshape(f_mask.shape)
 
     def follower_dist(theta_f):
-        mean, log_std = nets.control_dist(learner.networks, theta_f, *_graph(flat_obs_f))
+        mean, log_std = nets.control_dist(learner.networks, theta_f, *graph(flat_obs_f))
         node_mask = flat_obs_f.node_mask & f_mask.reshape(-1)[:, None]
         return mean, log_std, node_mask
 
@@ -231,23 +163,22 @@ def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx):
     mask = fb.mask[idx]
 
     def critic_loss(cc):
-        v = nets.stage_value(learner.networks, cc, CONTROL, *_graph(obs))
-        return _masked_mean((v - fb.target[idx]) ** 2, mask)
+        return value_loss(nets.stage_value(learner.networks, cc, CONTROL, *graph(obs)), fb.target[idx], mask)
 
     ccrit = {"control": critic["control"]}
     vloss, g = jax.value_and_grad(critic_loss)(ccrit)
     new_cc, opt_cc = _apply(learner.critic_opt, g, opt["control_critic"], ccrit)
 
     def policy_loss(f):
-        lp = _control_logp(learner, f, obs, fb.control[idx])
-        return sb.ppo_loss(lp, fb.old_logp[idx], fb.adv[idx], mask, cfg.clip), lp
+        lp = control_logp(learner.networks, f, obs, fb.control[idx])
+        return clipped_surrogate(lp, fb.old_logp[idx], fb.adv[idx], mask, cfg.clip), lp
 
     (ploss, lp), g = jax.value_and_grad(policy_loss, has_aux=True)(follower)
     follower, opt_f = _apply(learner.policy_opt, g, opt["follower"], follower)
     critic = {**critic, "control": new_cc["control"]}
     opt = {**opt, "follower": opt_f, "control_critic": opt_cc}
     met = {"follower_ppo_loss": ploss, "control_value_loss": vloss, "follower_grad_norm": optax.global_norm(g),
-           **{f"follower_ppo_{k}": v for k, v in sb.ratio_metrics(lp, fb.old_logp[idx], mask, cfg.clip).items()}}
+           **{f"follower_ppo_{k}": v for k, v in ratio_metrics(lp, fb.old_logp[idx], mask, cfg.clip).items()}}
     return (leader, follower, critic), opt, met
 
 
@@ -318,8 +249,7 @@ def _run_if(learner: Learner, run, step, params, opt):
         p2, o2, m2 = step(*args)
         if learner.seed_axis is None:
             return p2, o2, m2
-        keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(run, a, b), new, old)  # noqa: E731
-        return keep(p2, args[0]), keep(o2, args[1]), jax.tree.map(lambda x: jnp.where(run, x, jnp.zeros_like(x)), m2)
+        return tree_where(run, (p2, o2, m2), (*args, jax.tree.map(jnp.zeros_like, m2)))
 
     def skip(args):
         return args[0], args[1], _zero_like_metrics(lambda a: step(*a)[2], args)
@@ -335,18 +265,6 @@ def _zero_like_metrics(fn, args):
 # ---------------------------------------------------------------------------------------------- BodyGen
 
 
-def design_first_minibatch(dperm, cperm, d_mask, c_mask, j, mb: int):
-    """Minibatch ``j`` of BodyGen's design-first order (spec §6.2): the valid design transitions (in ``dperm``
-    order) followed by the valid control transitions (``cperm`` order), cut into minibatches of ``mb``.
-    Returns (in_design [mb], design index [mb], control index [mb], design mask [mb], control mask [mb])."""
-    n_design = jnp.sum(d_mask)
-    pos = j * mb + jnp.arange(mb)
-    in_d = pos < n_design
-    di = dperm[jnp.clip(pos, 0, d_mask.shape[0] - 1)]
-    ci = cperm[jnp.clip(pos - n_design, 0, c_mask.shape[0] - 1)]
-    return in_d, di, ci, in_d & d_mask[di], ~in_d & c_mask[ci]
-
-
 def _stage_adam_step(lr, max_norm, grads: dict, states: dict, params: dict, present: dict):
     """One step of BodyGen's single Adam over stage sub-networks {name: params}: the gradients clipped jointly to
     global norm ``max_norm`` (spec §6.2), then each sub-network with ``present[name]`` takes its own Adam step
@@ -360,109 +278,164 @@ def _stage_adam_step(lr, max_norm, grads: dict, states: dict, params: dict, pres
         upd, st = _adam(lr).update(flat_g[k], states[k], flat_p)
         on = present[k]
         new_p[k] = unravel(jnp.where(on, flat_p + upd, flat_p))
-        new_s[k] = jax.tree.map(lambda a, b: jnp.where(on, a, b), st, states[k])
+        new_s[k] = tree_where(on, st, states[k])
     return new_p, new_s
 
 
-def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatch, key, num_skel: int):
-    """The BodyGen baseline (spec §6.2): joint PPO over design-first mixed minibatches."""
-    cfg = learner.config
-    net = learner.networks
-    e_cap, t_d = lb.design_old_logp.shape
-    # flatten the design transitions: [E * T_d] with their stage
-    d_obs = _flat2(lb.design_obs)
-    d_act = _flat2(lb.design_action)
-    d_old = lb.design_old_logp.reshape(-1)
-    d_adv = lb.design_adv.reshape(-1)
-    d_tgt = lb.design_target.reshape(-1)
-    d_mask = jnp.repeat(lb.mask, t_d)
-    n_d_slots = d_mask.shape[0]
-    m_slots = fb.mask.shape[0]
-    mb = min(cfg.minibatch_size, n_d_slots + m_slots)
-    n_mb = max(1, (n_d_slots + m_slots) // mb)
+@struct.dataclass
+class DesignTransitions:
+    """The leader batch's design transitions, flat [E * T_d] (BodyGen mixes them with the control ones)."""
+
+    obs: Observation
+    action: object  # Action
+    old_logp: jax.Array
+    adv: jax.Array
+    target: jax.Array
+    mask: jax.Array
+
+    @classmethod
+    def of(cls, lb: LeaderBatch) -> "DesignTransitions":
+        t_d = lb.design_old_logp.shape[1]
+        return cls(obs=_flat2(lb.design_obs), action=_flat2(lb.design_action), old_logp=lb.design_old_logp.reshape(-1),
+                   adv=lb.design_adv.reshape(-1), target=lb.design_target.reshape(-1), mask=jnp.repeat(lb.mask, t_d))
+
+
+@struct.dataclass
+class MixedMinibatch:
+    """One BodyGen minibatch of ``mb`` slots: slot i is design transition ``di[i]`` where ``dm[i]``, control
+    transition ``ci[i]`` where ``cm[i]``, padding where neither."""
+
+    design_obs: Observation
+    design_action: object
+    control_obs: Observation
+    control: jax.Array
+    dm: jax.Array
+    cm: jax.Array
+    old_logp: jax.Array
+    adv: jax.Array
+    target: jax.Array
+
+
+def design_first_minibatch(dperm, cperm, d_mask, c_mask, j, mb: int):
+    """Minibatch ``j`` of BodyGen's design-first order (docs/algorithm.md, the BodyGen baseline): the valid design
+    transitions (in ``dperm`` order) followed by the valid control transitions (``cperm`` order), cut into
+    minibatches of ``mb``. Returns (in_design [mb], design index [mb], control index [mb], design mask [mb],
+    control mask [mb])."""
     n_design = jnp.sum(d_mask)
-    n_valid = (n_design + jnp.sum(fb.mask)) // mb
+    pos = j * mb + jnp.arange(mb)
+    in_d = pos < n_design
+    di = dperm[jnp.clip(pos, 0, d_mask.shape[0] - 1)]
+    ci = cperm[jnp.clip(pos - n_design, 0, c_mask.shape[0] - 1)]
+    return in_d, di, ci, in_d & d_mask[di], ~in_d & c_mask[ci]
 
-    def epoch(carry, ek):
-        params, opt = carry
-        kd, kc = jax.random.split(ek)
-        dperm = _valid_first_perm(kd, d_mask)
-        cperm = _valid_first_perm(kc, fb.mask)
 
-        @jax.named_scope("bodygen_minibatch")
-        def minibatch(j, params, o):
-            leader, follower, critic = params
-            in_d, di, ci, dm, cm = design_first_minibatch(dperm, cperm, d_mask, fb.mask, j, mb)
-            obs_d, obs_c = _take(d_obs, di), _take(fb.obs, ci)
-            has_design = jnp.any(dm)
+def _mixed_minibatch(design: DesignTransitions, fb: FollowerBatch, dperm, cperm, j, mb: int) -> MixedMinibatch:
+    _, di, ci, dm, cm = design_first_minibatch(dperm, cperm, design.mask, fb.mask, j, mb)
+    return MixedMinibatch(
+        design_obs=_take(design.obs, di), design_action=_take(design.action, di), control_obs=_take(fb.obs, ci),
+        control=fb.control[ci], dm=dm, cm=cm, old_logp=jnp.where(dm, design.old_logp[di], fb.old_logp[ci]),
+        adv=jnp.where(dm, design.adv[di], fb.adv[ci]), target=jnp.where(dm, design.target[di], fb.target[ci]))
 
-            def design_terms(leader_p, critic_p):
-                lp = jnp.zeros((mb,), net.dtype)
-                v = jnp.zeros((mb,), net.dtype)
-                for s in (SKELETON, ATTRIBUTE):
-                    lp = jnp.where(obs_d.stage == s, nets.stage_log_prob(net, leader_p, s, obs_d, _take(d_act, di)), lp)
-                    v = jnp.where(obs_d.stage == s, nets.stage_value(net, critic_p, s, *_graph(obs_d)), v)
-                return lp, v
 
-            def maybe_design(leader_p, critic_p):
-                # a seed without design states here ignores the design terms (masked by dm below)
-                return jax.lax.cond(_any_seed(learner, has_design), design_terms,
-                                    lambda *_: (jnp.zeros((mb,), net.dtype), jnp.zeros((mb,), net.dtype)),
-                                    leader_p, critic_p)
+def _design_terms(net, leader, critic, mm: MixedMinibatch):
+    """Per-slot design log-probs and values [mb], each state through its own stage's sub-networks."""
+    obs = mm.design_obs
+    lp = jnp.zeros(obs.stage.shape, net.dtype)
+    v = jnp.zeros(obs.stage.shape, net.dtype)
+    for s in (SKELETON, ATTRIBUTE):
+        lp = jnp.where(obs.stage == s, nets.stage_log_prob(net, leader, s, obs, mm.design_action), lp)
+        v = jnp.where(obs.stage == s, nets.stage_value(net, critic, s, *graph(obs)), v)
+    return lp, v
 
-            n = jnp.maximum(jnp.sum(dm) + jnp.sum(cm), 1).astype(net.dtype)
 
-            def policy_loss(pol):
-                lead, foll = pol
-                lp_d, _ = maybe_design(lead, critic)
-                lp_c = _control_logp(learner, foll, obs_c, fb.control[ci])
-                lp = jnp.where(dm, lp_d, lp_c)
-                old = jnp.where(dm, d_old[di], fb.old_logp[ci])
-                adv = jnp.where(dm, d_adv[di], fb.adv[ci])
-                mask = dm | cm
-                r = sb.ratio(lp, old, mask)  # exp with a float32 overflow guard
-                surr = r * adv
-                if cfg.clip is not None:
-                    surr = jnp.minimum(surr, jnp.clip(r, 1 - cfg.clip, 1 + cfg.clip) * adv)
-                return -jnp.sum(jnp.where(mask, surr, 0.0)) / n, (lp, old, mask)
+def _maybe_design_terms(learner: Learner, leader, critic, mm: MixedMinibatch):
+    """`_design_terms`, skipped (zeros) in minibatches without design states; a seed without design states here
+    ignores the terms (masked by ``dm``)."""
+    net = learner.networks
 
-            def critic_loss(cr):
-                _, v_d = maybe_design(leader, cr)
-                v_c = nets.stage_value(net, cr, CONTROL, *_graph(obs_c))
-                v = jnp.where(dm, v_d, v_c)
-                tgt = jnp.where(dm, d_tgt[di], fb.target[ci])
-                return jnp.sum(jnp.where(dm | cm, (v - tgt) ** 2, 0.0)) / n
+    def none(*_):
+        return jnp.zeros(mm.dm.shape, net.dtype), jnp.zeros(mm.dm.shape, net.dtype)
 
-            vloss, gc = jax.value_and_grad(critic_loss)(critic)
-            (ploss, (lp, old, mask)), gp = jax.value_and_grad(policy_loss, has_aux=True)((leader, follower))
-            # Stage sub-networks without states in this minibatch take no step at all (the reference runs only
-            # the sub-networks of the stages present, so the others get no gradient and Adam skips them); their
-            # gradients are exactly 0 here, so the joint clip over all equals the clip over those present.
-            present = {"skeleton": jnp.any(dm & (obs_d.stage == SKELETON)),
-                       "attribute": jnp.any(dm & (obs_d.stage == ATTRIBUTE)), "control": jnp.any(cm)}
-            pol = {"skeleton": leader["skeleton"], "attribute": leader["attribute"], "control": follower["control"]}
-            g_pol = {"skeleton": gp[0]["skeleton"], "attribute": gp[0]["attribute"], "control": gp[1]["control"]}
-            new_pol, o_p = _stage_adam_step(cfg.policy_lr, cfg.max_grad_norm, g_pol, o["policy"], pol, present)
-            new_critic, o_c = _stage_adam_step(cfg.critic_lr, cfg.max_grad_norm, gc, o["critic"], critic, present)
-            new_leader = {"skeleton": new_pol["skeleton"], "attribute": new_pol["attribute"]}
-            params = (new_leader, {"control": new_pol["control"]}, new_critic)
-            o = {"policy": o_p, "critic": o_c}
-            met = {"bodygen_ppo_loss": ploss, "value_loss": vloss, "policy_grad_norm": optax.global_norm(gp),
-                   **{f"ppo_{k}": v for k, v in sb.ratio_metrics(lp, old, mask, cfg.clip).items()},
-                   "design_in_minibatch": jnp.sum(dm).astype(net.dtype)}
-            return params, o, met
+    return jax.lax.cond(_any_seed(learner, jnp.any(mm.dm)), lambda lp_, cr_: _design_terms(net, lp_, cr_, mm), none,
+                        leader, critic)
 
-        def step(c, j):  # beyond the whole minibatches: skipped
-            p, o, met = _run_if(learner, j < n_valid, lambda p, o: minibatch(j, p, o), *c)
-            return (p, o), met
 
-        (params, opt), met = jax.lax.scan(step, (params, opt), jnp.arange(n_mb))
-        act = (jnp.arange(n_mb) < n_valid).astype(jnp.float32)
-        met = {k: jnp.sum(v * act) / jnp.maximum(jnp.sum(act), 1.0) for k, v in met.items()}
-        return (params, opt), met
+def _bodygen_policy_loss(policy, learner: Learner, critic, mm: MixedMinibatch):
+    """BodyGen's joint clipped PPO loss over the design and control slots. Returns (loss, (logp, mask))."""
+    leader, follower = policy
+    lp_d, _ = _maybe_design_terms(learner, leader, critic, mm)
+    lp = jnp.where(mm.dm, lp_d, control_logp(learner.networks, follower, mm.control_obs, mm.control))
+    mask = mm.dm | mm.cm
+    return clipped_surrogate(lp, mm.old_logp, mm.adv, mask, learner.config.clip), (lp, mask)
 
-    keys = jax.random.split(key, cfg.num_epochs)
-    (params, opt), met = jax.lax.scan(epoch, (params, opt), keys)
+
+def _bodygen_critic_loss(critic, learner: Learner, leader, mm: MixedMinibatch):
+    """The joint value loss of all critics over the design and control slots."""
+    _, v_d = _maybe_design_terms(learner, leader, critic, mm)
+    v = jnp.where(mm.dm, v_d, nets.stage_value(learner.networks, critic, CONTROL, *graph(mm.control_obs)))
+    return value_loss(v, mm.target, mm.dm | mm.cm)
+
+
+@jax.named_scope("bodygen_minibatch")
+def _bodygen_minibatch(learner: Learner, params, opt, mm: MixedMinibatch):
+    """One BodyGen step: a joint critic step and a joint policy step. Stage sub-networks without states in this
+    minibatch take no step at all (the reference runs only the sub-networks of the stages present, so the others
+    get no gradient and Adam skips them); their gradients are exactly 0 here, so the joint clip over all equals
+    the clip over those present."""
+    cfg = learner.config
+    leader, follower, critic = params
+    vloss, gc = jax.value_and_grad(_bodygen_critic_loss)(critic, learner, leader, mm)
+    (ploss, (lp, mask)), gp = jax.value_and_grad(_bodygen_policy_loss, has_aux=True)(
+        (leader, follower), learner, critic, mm)
+    stage = mm.design_obs.stage
+    present = {"skeleton": jnp.any(mm.dm & (stage == SKELETON)), "attribute": jnp.any(mm.dm & (stage == ATTRIBUTE)),
+               "control": jnp.any(mm.cm)}
+    pol = {"skeleton": leader["skeleton"], "attribute": leader["attribute"], "control": follower["control"]}
+    g_pol = {"skeleton": gp[0]["skeleton"], "attribute": gp[0]["attribute"], "control": gp[1]["control"]}
+    new_pol, o_p = _stage_adam_step(cfg.policy_lr, cfg.max_grad_norm, g_pol, opt["policy"], pol, present)
+    new_critic, o_c = _stage_adam_step(cfg.critic_lr, cfg.max_grad_norm, gc, opt["critic"], critic, present)
+    params = ({"skeleton": new_pol["skeleton"], "attribute": new_pol["attribute"]}, {"control": new_pol["control"]},
+              new_critic)
+    met = {"bodygen_ppo_loss": ploss, "value_loss": vloss, "policy_grad_norm": optax.global_norm(gp),
+           **{f"ppo_{k}": v for k, v in ratio_metrics(lp, mm.old_logp, mask, cfg.clip).items()},
+           "design_in_minibatch": jnp.sum(mm.dm).astype(learner.networks.dtype)}
+    return params, {"policy": o_p, "critic": o_c}, met
+
+
+def _bodygen_epoch(learner: Learner, design: DesignTransitions, fb: FollowerBatch, mb: int, n_mb: int, n_valid,
+                   carry, key):
+    """One optimisation epoch: fresh design and control orders, then ``n_mb`` minibatches, those past the
+    batch's ``n_valid`` whole minibatches skipped. Returns ((params, opt), metrics averaged over the active)."""
+    kd, kc = jax.random.split(key)
+    dperm = _valid_first_perm(kd, design.mask)
+    cperm = _valid_first_perm(kc, fb.mask)
+
+    def step(c, j):
+        def go(p, o):
+            return _bodygen_minibatch(learner, p, o, _mixed_minibatch(design, fb, dperm, cperm, j, mb))
+
+        p, o, met = _run_if(learner, j < n_valid, go, *c)
+        return (p, o), met
+
+    carry, met = jax.lax.scan(step, carry, jnp.arange(n_mb))
+    act = (jnp.arange(n_mb) < n_valid).astype(jnp.float32)
+    return carry, {k: jnp.sum(v * act) / jnp.maximum(jnp.sum(act), 1.0) for k, v in met.items()}
+
+
+def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatch, key, num_skel: int):
+    """The BodyGen baseline (docs/algorithm.md, the BodyGen baseline): joint PPO over design-first mixed
+    minibatches, ``num_epochs`` epochs. Returns (params, opt, the last epoch's metrics)."""
+    cfg = learner.config
+    design = DesignTransitions.of(lb)
+    n_slots = design.mask.shape[0] + fb.mask.shape[0]
+    mb = min(cfg.minibatch_size, n_slots)
+    n_mb = max(1, n_slots // mb)
+    n_valid = (jnp.sum(design.mask) + jnp.sum(fb.mask)) // mb
+
+    def epoch(carry, k):
+        return _bodygen_epoch(learner, design, fb, mb, n_mb, n_valid, carry, k)
+
+    (params, opt), met = jax.lax.scan(epoch, (params, opt), jax.random.split(key, cfg.num_epochs))
     met = jax.tree.map(lambda x: x[-1], met)
     met["leader_episodes"] = jnp.sum(lb.mask).astype(jnp.float32)
     met["minibatches"] = n_valid.astype(jnp.float32)

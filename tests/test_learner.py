@@ -214,7 +214,7 @@ def _tiny_learner(method, seed):
 
 def _sample_store(obs, control, old_logp, adv):
     """LeaderBatch fields for [E, S] follower samples: a flat store of them and the indices into it."""
-    from sppo_jax.updates import FollowerBatch
+    from sppo_jax.batches import FollowerBatch
 
     e, s = old_logp.shape
     flat = lambda x: x.reshape((-1,) + x.shape[2:])  # noqa: E731
@@ -232,8 +232,8 @@ def test_vmapped_seeds_with_uniform_conds_match_each_seed_alone(method):
     import dataclasses
     import functools
 
-    from sppo_jax.updates import (FollowerBatch, LeaderBatch, _control_logp, _design_logp, bodygen_update,
-                                  sppo_update)
+    from sppo_jax.batches import FollowerBatch, LeaderBatch, control_logp, design_logp
+    from sppo_jax.updates import bodygen_update, sppo_update
 
     tr, st, rng, obs = _tiny_learner(method, seed=0)
     cfg, learner, num_skel, t_d = tr.config, tr.learner, tr.env.config.num_skeleton_steps, tr.num_design
@@ -242,7 +242,7 @@ def test_vmapped_seeds_with_uniform_conds_match_each_seed_alone(method):
 
     def batches(has_episodes):
         f_obs, ctrl = obs((m_slots,), CONTROL), jnp.asarray(0.3 * rng.normal(size=(m_slots, n)))
-        fb = FollowerBatch(obs=f_obs, control=ctrl, old_logp=_control_logp(learner, st.follower, f_obs, ctrl) - 0.01,
+        fb = FollowerBatch(obs=f_obs, control=ctrl, old_logp=control_logp(learner.networks, st.follower, f_obs, ctrl) - 0.01,
                            adv=jnp.asarray(rng.normal(size=m_slots)), target=jnp.asarray(rng.normal(size=m_slots)),
                            mask=jnp.ones(m_slots, bool))
         d_obs = obs((e, t_d), SKELETON)
@@ -250,10 +250,10 @@ def test_vmapped_seeds_with_uniform_conds_match_each_seed_alone(method):
         act = Action(skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),
                      attributes=jnp.asarray(0.1 * rng.normal(size=(e, t_d, n, 5))), control=jnp.zeros((e, t_d, n)))
         s_obs, s_ctrl = obs((e, s), CONTROL), jnp.asarray(0.3 * rng.normal(size=(e, s, n)))
-        s_lp = _control_logp(learner, st.follower, jax.tree.map(lambda x: x.reshape((-1,) + x.shape[2:]), s_obs),
+        s_lp = control_logp(learner.networks, st.follower, jax.tree.map(lambda x: x.reshape((-1,) + x.shape[2:]), s_obs),
                              s_ctrl.reshape(-1, n)).reshape(e, s)
         lb = LeaderBatch(design_obs=d_obs, design_action=act,
-                         design_old_logp=_design_logp(learner, st.leader, d_obs, act, num_skel) + 0.01,
+                         design_old_logp=design_logp(learner.networks, st.leader, d_obs, act, num_skel) + 0.01,
                          design_adv=jnp.asarray(rng.normal(size=(e, t_d))),
                          design_target=jnp.asarray(rng.normal(size=(e, t_d))),
                          **_sample_store(s_obs, s_ctrl, s_lp, jnp.asarray(rng.normal(size=(e, s)))),
@@ -290,7 +290,8 @@ def test_bodygen_steps_only_the_stage_networks_present_in_a_minibatch():
     shapes as the vmapped-seeds test above, so the compiled update is shared through the compile cache.)"""
     import functools
 
-    from sppo_jax.updates import FollowerBatch, LeaderBatch, bodygen_update
+    from sppo_jax.batches import FollowerBatch, LeaderBatch
+    from sppo_jax.updates import bodygen_update
 
     tr, st, rng, obs = _tiny_learner("bodygen", seed=1)
     cfg, num_skel, t_d = tr.config, tr.env.config.num_skeleton_steps, tr.num_design
@@ -324,3 +325,36 @@ def test_bodygen_steps_only_the_stage_networks_present_in_a_minibatch():
                     jax.tree.leaves((leader, critic["skeleton"], critic["attribute"]))):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
     assert count(opt2["policy"]["control"]) == 8 and count(opt2["policy"]["skeleton"]) == 2
+
+
+def test_masked_mean_ignores_padding_even_when_it_holds_inf_or_nan():
+    """One masked mean for every loss: the mean over the valid entries (bool or numeric mask), 0 when none is
+    valid, finite whatever the padding holds, NaN when a valid entry is NaN."""
+    from sppo_jax.losses import masked_mean
+
+    x = jnp.asarray([[1.0, 3.0, jnp.nan], [jnp.inf, 2.0, 4.0]])
+    mask = jnp.asarray([[True, True, False], [False, True, True]])
+    assert float(masked_mean(x, mask)) == 2.5
+    np.testing.assert_array_equal(np.asarray(masked_mean(x, mask, axis=1)), [2.0, 3.0])
+    np.testing.assert_array_equal(np.asarray(masked_mean(x, mask.astype(x.dtype), axis=1)), [2.0, 3.0])
+    assert float(masked_mean(x, jnp.zeros_like(mask))) == 0.0
+    assert np.isnan(float(masked_mean(x, jnp.ones_like(mask))))
+    g = jax.grad(lambda v: masked_mean(v * v, mask))(jnp.where(mask, x, 7.0))
+    assert np.all(np.isfinite(np.asarray(g))) and float(jnp.sum(jnp.where(mask, 0.0, g))) == 0.0
+
+
+def test_clipped_surrogate_is_the_ppo_objective_over_valid_entries():
+    from sppo_jax.losses import clipped_surrogate, tree_where
+
+    old = jnp.zeros(4)
+    logp = jnp.log(jnp.asarray([0.5, 1.1, 1.5, 9.0]))
+    adv = jnp.asarray([1.0, -1.0, 1.0, 5.0])
+    mask = jnp.asarray([True, True, True, False])
+    want = -np.mean([min(0.5, 0.8), min(-1.1, -1.1), min(1.5, 1.2)])
+    np.testing.assert_allclose(float(clipped_surrogate(logp, old, adv, mask, 0.2)), want, rtol=1e-12)
+    np.testing.assert_allclose(float(clipped_surrogate(logp, old, adv, mask, None)), -np.mean([0.5, -1.1, 1.5]),
+                               rtol=1e-12)
+    a, b = {"x": jnp.ones((2, 3)), "y": jnp.ones(2)}, {"x": jnp.zeros((2, 3)), "y": jnp.zeros(2)}
+    picked = tree_where(jnp.asarray([True, False]), a, b)
+    np.testing.assert_array_equal(np.asarray(picked["x"]), [[1, 1, 1], [0, 0, 0]])
+    np.testing.assert_array_equal(np.asarray(picked["y"]), [1, 0])

@@ -213,7 +213,7 @@ def test_episode_records_keep_the_update_that_sampled_their_design():
 def test_leader_metrics_age_and_its_correlation_with_the_design_advantage():
     """The leader diagnostics over the valid episodes only: ages 0-4 (a stale slot of age 9 is masked out), design
     advantages growing with age (the signature of a stale, length-selected batch) give correlation 1."""
-    from sppo_jax.train import LeaderEpisodes, _leader_metrics
+    from sppo_jax.batches import LeaderEpisodes, leader_metrics
 
     e, t_d = 6, 2
     age = jnp.asarray([0, 1, 2, 3, 4, 9])
@@ -225,12 +225,12 @@ def test_leader_metrics_age_and_its_correlation_with_the_design_advantage():
                         raw_ret=zeros, length=jnp.full((e,), 3), num_bodies=jnp.full((e,), 4), age=age, valid=valid,
                         samples=None, sample_idx=None)
     weight = jnp.asarray([1.0, 1.0, 0.5, 0.5, 0.0, 0.0])
-    m = {k: float(v) for k, v in _leader_metrics(ep, valid, d_adv, d_mask, jnp.full((e, t_d), -1.5), weight).items()}
+    m = {k: float(v) for k, v in leader_metrics(ep, valid, d_adv, d_mask, jnp.full((e, t_d), -1.5), weight).items()}
     assert m["leader/episodes"] == 5 and m["leader/design_transitions"] == 10
     assert m["leader/age_mean"] == 2.0 and m["leader/age_max"] == 4.0
     np.testing.assert_allclose(m["leader/age_adv_corr"], 1.0, rtol=1e-6)
     np.testing.assert_allclose(m["leader/staleness_kl"], 0.5, rtol=1e-6)  # mean(behaviour - now)
     np.testing.assert_allclose(m["leader/is_weight_mean"], 3.0 / 5, rtol=1e-6)
     np.testing.assert_allclose(m["leader/is_ess_fraction"], 3.0 ** 2 / 2.5 / 5, rtol=1e-6)
-    same_age = _leader_metrics(ep.replace(age=jnp.zeros_like(age)), valid, d_adv, d_mask, d_adv, weight)
+    same_age = leader_metrics(ep.replace(age=jnp.zeros_like(age)), valid, d_adv, d_mask, d_adv, weight)
     assert np.isnan(float(same_age["leader/age_adv_corr"])), "undefined when every design has the same age"

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from jax.flatten_util import ravel_pytree
 
+from sppo_jax import losses
 from sppo_jax import stackelberg as st
 
 
@@ -353,7 +354,7 @@ def test_curvature_modes_and_analytic_indefinite():
     @jit
     def operators(theta_F, batch, data):
         _, follower_logp, follower_dist = closures(data)
-        loss_f = lambda th: st.ppo_loss(follower_logp(th), batch.follower_old_logp, batch.follower_adv,
+        loss_f = lambda th: losses.clipped_surrogate(follower_logp(th), batch.follower_old_logp, batch.follower_adv,
                                         batch.follower_mask, 0.2)
         return [dense(st.curvature_operator(mode, theta_F, follower_dist, loss_f), theta_F)
                 for mode in ("analytic", "fisher_correct")]
@@ -440,16 +441,16 @@ def test_ratio_is_exp_below_the_limit_and_never_overflows_float32():
     far from its behaviour policy) gives a finite clipped loss and gradient in float32 instead of inf/NaN."""
     x = jnp.asarray([-30.0, -1.0, 0.0, 0.5, 19.0, 20.0, 21.0, 150.0], jnp.float32)
     mask = jnp.ones_like(x)
-    r = st.ratio(x, jnp.zeros_like(x), mask)
+    r = losses.ratio(x, jnp.zeros_like(x), mask)
     np.testing.assert_allclose(np.asarray(r[:6]), np.exp(np.asarray(x[:6], np.float64)), rtol=2e-6)
     e20 = np.exp(20.0)
     np.testing.assert_allclose(np.asarray(r[6:]), e20 * (1.0 + np.asarray(x[6:]) - 20.0), rtol=2e-6)
-    slope = jax.vmap(jax.grad(lambda v: st.ratio(v, 0.0, 1.0)))(x)
+    slope = jax.vmap(jax.grad(lambda v: losses.ratio(v, 0.0, 1.0)))(x)
     np.testing.assert_allclose(np.asarray(slope[:5]), np.exp(np.asarray(x[:5], np.float64)), rtol=2e-6)
     np.testing.assert_allclose(np.asarray(slope[6:]), e20, rtol=2e-6)
     assert np.isinf(np.exp(np.float32(150.0)))  # what a plain exp would give
     adv = jnp.asarray([1.0, -1.0, 0.5, -0.5, 1.0, -1.0, 1.0, -2.0], jnp.float32)
-    loss, g = jax.value_and_grad(lambda lp: st.ppo_loss(lp, jnp.zeros_like(lp), adv, mask, 0.2))(x)
+    loss, g = jax.value_and_grad(lambda lp: losses.clipped_surrogate(lp, jnp.zeros_like(lp), adv, mask, 0.2))(x)
     assert np.isfinite(float(loss)) and np.all(np.isfinite(np.asarray(g)))
     assert float(g[-1]) > 0  # the negative-advantage sample still pushes its log-prob down (loss ascends in it)
-    assert float(jnp.sum(jnp.abs(st.ratio(x, x + 1.0, jnp.zeros_like(x)) - 1.0))) == 0.0  # padding: ratio 1
+    assert float(jnp.sum(jnp.abs(losses.ratio(x, x + 1.0, jnp.zeros_like(x)) - 1.0))) == 0.0  # padding: ratio 1
