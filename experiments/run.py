@@ -439,8 +439,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
             # a time-limited stop is evaluated too, so the run's last evaluation is of its final state
             evaluated = cfg.eval_interval and (u % cfg.eval_interval < n_chunk or u >= total or out_of_time)
             if evaluated:
-                ek = jax.vmap(lambda k: jax.random.fold_in(k, u))(keys)
-                ev = jax.device_get(trainer.jit_evaluate_seeds(state, ek))
+                ev = jax.device_get(trainer.jit_evaluate_seeds(state))  # each seed's own evaluation key
                 last_eval = ev
             collected = float(np.sum(np.asarray(m["train/valid_transitions"])))  # this chunk, all seeds
             done_transitions += collected

@@ -1,4 +1,4 @@
-"""Advantages and normalisers (spec/algorithm.md §2 last bullet, §5).
+"""Advantages and normalisers (docs/algorithm.md, the observation normaliser; advantages and returns).
 
 - GAE over the control steps (gamma 0.995, lambda 0.95): bootstrap from V(final obs) on truncation, not on
   termination; the unroll's last step bootstraps from V(next obs) ("lagged" batches).
@@ -57,12 +57,13 @@ class RunningNorm:
         return jnp.where(self.count > 0, y, x)
 
     def scale(self) -> jax.Array:
-        """std + 1e-8 (the return normalisers divide by it; spec §5 step 1 multiplies values by it)."""
+        """std + 1e-8 (the return normalisers divide by it; docs/algorithm.md, advantages and returns multiplies values
+        by it)."""
         return jnp.where(self.count > 0, self.std + 1e-8, 1.0)
 
 
 def gae(reward, value, next_value, terminated, done, valid, gamma: float, lam: float):
-    """Generalised advantage estimation over a time-major [T, B] batch (spec/algorithm.md §5 step 3).
+    """Generalised advantage estimation over a time-major [T, B] batch (docs/algorithm.md, advantages and returns).
 
     delta_t = r_t + gamma * next_value_t * (1 - terminated_t) - V_t;  A_t = delta_t + gamma*lam*A_{t+1}*(1 - done_t).
     ``next_value`` is V(s_{t+1}) of the same episode (the caller passes V(final obs) at truncations and the
@@ -83,7 +84,8 @@ def gae(reward, value, next_value, terminated, done, valid, gamma: float, lam: f
 
 
 def standardize(x, mask):
-    """(x - mean) / std over the masked entries, unbiased std, no epsilon (spec §5 step 6; guarded for n < 2)."""
+    """(x - mean) / std over the masked entries, unbiased std, no epsilon (docs/algorithm.md, advantages and returns;
+    guarded for n < 2)."""
     n = jnp.sum(mask.astype(x.dtype))
     mean = jnp.sum(jnp.where(mask, x, 0.0)) / jnp.maximum(n, 1.0)
     var = jnp.sum(jnp.where(mask, (x - mean) ** 2, 0.0)) / jnp.maximum(n - 1.0, 1.0)

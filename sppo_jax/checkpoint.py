@@ -1,11 +1,12 @@
 """Checkpoints with orbax: the whole `TrainState` (parameters, every optimiser state, the three normalisers, the
 env states and episode records of the rollout, rng, update count) plus the run's config as JSON, so a resumed
-run continues exactly (on CPU bit-identically) where it stopped.
+run continues exactly (on CPU bit-identically) where it stopped. Typed PRNG keys are stored as their raw key data
+(`jax.random.key_data`) and wrapped back on loading, so files written before the keys were typed still load.
 
 A *learner file* (`save_learner`, one ``.npz``) keeps only what the reference's own checkpoints keep and a little
-more (spec §9.4): the network parameters, the three normalisers, rng and the counters, without the optimiser
-moments and the rollout (3 crawler seeds: 17 MB instead of ~3 GB). A run resumed from it starts with fresh Adam
-states and freshly reset envs, as the reference's resume does; it is what travels between GPU sessions.
+more (docs/algorithm.md, checkpoints): the network parameters, the three normalisers, rng and the counters, without
+the optimiser moments and the rollout (3 crawler seeds: 17 MB instead of ~3 GB). A run resumed from it starts with
+fresh Adam states and freshly reset envs, as the reference's resume does; it is what travels between GPU sessions.
 """
 
 from __future__ import annotations
@@ -29,10 +30,28 @@ def _manager(directory: str, max_to_keep: int | None = 3) -> ocp.CheckpointManag
                                  item_names=("state", "meta"))
 
 
+def _is_key(x) -> bool:
+    return jax.dtypes.issubdtype(getattr(x, "dtype", None), jax.dtypes.prng_key)
+
+
+def _raw(x):
+    """A typed PRNG key (or its abstract shape) as its raw key data (what files hold); any other leaf as it is."""
+    if not _is_key(x):
+        return x
+    return jax.eval_shape(jax.random.key_data, x) if isinstance(x, jax.ShapeDtypeStruct) else jax.random.key_data(x)
+
+
+def _like(saved, target):
+    """``saved`` in the type of the ``target`` leaf: raw key data wrapped back into a typed key (the default
+    implementation, which `jax.random.key` and `jax.random.PRNGKey` both use)."""
+    return jax.random.wrap_key_data(saved) if _is_key(target) else saved
+
+
 def _flat(tree) -> dict:
-    """{path: array} of the non-empty leaves (orbax refuses zero-size arrays, e.g. mjx.Data.act with na = 0)."""
+    """{path: array} of the non-empty leaves (orbax refuses zero-size arrays, e.g. mjx.Data.act with na = 0); typed
+    keys as their raw key data."""
     leaves = jax.tree_util.tree_flatten_with_path(tree)[0]
-    return {jax.tree_util.keystr(p): np.asarray(x) for p, x in leaves if np.size(x) > 0}
+    return {jax.tree_util.keystr(p): np.asarray(_raw(x)) for p, x in leaves if np.size(_raw(x)) > 0}
 
 
 def save(directory: str, step: int, state, meta: dict, max_to_keep: int | None = 3) -> None:
@@ -74,8 +93,8 @@ def restore(directory: str, target, step: int | None = None):
     if step is None:
         raise CheckpointError(f"no checkpoint found in {directory}")
     paths, treedef = jax.tree_util.tree_flatten_with_path(target)
-    abstract = {jax.tree_util.keystr(p): jax.ShapeDtypeStruct(x.shape, x.dtype) for p, x in paths
-                if int(np.prod(x.shape)) > 0}
+    abstract = {jax.tree_util.keystr(p): jax.ShapeDtypeStruct(_raw(x).shape, _raw(x).dtype) for p, x in paths
+                if int(np.prod(_raw(x).shape)) > 0}
     mngr = _manager(directory)
     try:
         out = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract),
@@ -89,7 +108,7 @@ def restore(directory: str, target, step: int | None = None):
     leaves = []
     for p, x in paths:
         k = jax.tree_util.keystr(p)
-        leaves.append(flat[k] if k in flat else np.zeros(x.shape, x.dtype))
+        leaves.append(_like(flat[k] if k in flat else np.zeros(_raw(x).shape, _raw(x).dtype), x))
     return jax.tree_util.tree_unflatten(treedef, leaves), out["meta"]
 
 
@@ -144,13 +163,14 @@ def load_learner(path: str, target):
     leaves = []
     for p, x in paths:
         k = jax.tree_util.keystr(p)
-        if np.size(x) == 0:
+        raw = _raw(x)
+        if np.size(raw) == 0:
             leaves.append(x)
             continue
         if k not in saved:
             raise CheckpointError(f"{path} does not match this run: it has no {k}")
-        if saved[k].shape != tuple(x.shape) or saved[k].dtype != x.dtype:
+        if saved[k].shape != tuple(raw.shape) or saved[k].dtype != raw.dtype:
             raise CheckpointError(f"{path} does not match this run: {k} is {saved[k].dtype}{list(saved[k].shape)}, "
-                                  f"the run needs {x.dtype}{list(x.shape)}")
-        leaves.append(saved[k])
+                                  f"the run needs {raw.dtype}{list(raw.shape)}")
+        leaves.append(_like(saved[k], x))
     return target.replace(**jax.tree_util.tree_unflatten(treedef, leaves)), meta

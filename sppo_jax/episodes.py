@@ -85,7 +85,8 @@ def complete_episodes(stage, done, valid, reward, raw_reward, node_mask, key, *,
 def _planner_offsets(key, length, num_samples: int, max_control_steps: int):
     """int32 [E, S]: control-step offsets per episode, S distinct ones in random order where the episode has at
     least S control steps (the S largest of i.i.d. uniform keys: a uniform S-subset, uniformly ordered), else S
-    draws with replacement (spec §7.1, the reference's EpisodeBatchPlanner)."""
+    draws with replacement (docs/algorithm.md, the update: order of minibatches, the reference's
+    EpisodeBatchPlanner)."""
     e = length.shape[0]
     k_keys, k_draw = jax.random.split(key)
     width = max(max_control_steps, num_samples)

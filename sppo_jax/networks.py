@@ -1,9 +1,10 @@
-"""BodyGen's MoSAT policy and critic: six separate TransformerSimple sub-networks (spec/algorithm.md §3-4).
+"""BodyGen's MoSAT policy and critic: six separate TransformerSimple sub-networks (docs/algorithm.md, networks).
 
 Leader θ_L = {"skeleton", "attribute"} policies, follower θ_F = {"control"} policy, critic = one sub-network per
-stage. No parameters are shared between any two of them (§4), so leader log-probs depend on θ_L only and follower
-log-probs on θ_F only. Everything works on batches with any leading shape: nodes [..., N, D], node_mask [..., N],
-body_index [..., N]; padded nodes (node_mask False) may hold anything, they never change a real node's output.
+stage. No parameters are shared between any two of them (docs/algorithm.md, networks), so leader log-probs depend on θ_L
+only and follower log-probs on θ_F only. Everything works on batches with any leading shape: nodes [..., N, D],
+node_mask [..., N], body_index [..., N]; padded nodes (node_mask False) may hold anything, they never change a real
+node's output.
 """
 
 from __future__ import annotations
@@ -22,10 +23,10 @@ from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, ObsSpec, Observ
 
 STAGES = (SKELETON, ATTRIBUTE, CONTROL)
 STAGE_NAMES = ("skeleton", "attribute", "control")  # keys of the parameter pytrees, by stage id
-HIDDEN, NUM_BLOCKS, FFN_DIM, MAX_INDEX = 64, 3, 256, 256  # §3.2
-NUM_SKELETON_OPS = 3  # no-op, add child, remove (§1)
-ATTRIBUTE_LOG_STD_INIT = -2.3  # §3.3
-CRITIC_HIDDEN = (512, 256)  # §3.4
+HIDDEN, NUM_BLOCKS, FFN_DIM, MAX_INDEX = 64, 3, 256, 256  # docs/algorithm.md, networks
+NUM_SKELETON_OPS = 3  # no-op, add child, remove (docs/algorithm.md, the episode)
+ATTRIBUTE_LOG_STD_INIT = -2.3  # docs/algorithm.md, networks
+CRITIC_HIDDEN = (512, 256)  # docs/algorithm.md, networks
 _HALF_LOG_2PI = 0.5 * math.log(2.0 * math.pi)
 
 
@@ -34,9 +35,9 @@ def _uniform(bound: float):
 
 
 class Linear(nn.Module):
-    """torch.nn.Linear with PyTorch's default init: weight and bias ~ U(±1/√fan_in) (§3.6).
+    """torch.nn.Linear with PyTorch's default init: weight and bias ~ U(±1/√fan_in) (docs/algorithm.md, networks).
 
-    ``head=True`` is the rescaled output head of §3.3-3.4: the default weight ×0.1 and a zero bias.
+    ``head=True`` is the rescaled output head (docs/algorithm.md, networks): the default weight ×0.1 and a zero bias.
     """
 
     features: int
@@ -55,7 +56,7 @@ class Linear(nn.Module):
 
 
 class Block(nn.Module):
-    """Pre-LN block (§3.2): h += Attn(LN1(h)); h += FFN(LN2(h)).
+    """Pre-LN block (docs/algorithm.md, networks): h += Attn(LN1(h)); h += FFN(LN2(h)).
 
     Attn: one head of width 64, q/k/v Linear(64→64), softmax(q·kᵀ/√64) over real keys only, output = weights·v,
     no output projection. FFN: Linear(64→256) → SiLU → Linear(256→64). LayerNorm eps 1e-5, affine.
@@ -79,8 +80,9 @@ class Block(nn.Module):
 
 
 class TransformerSimple(nn.Module):
-    """BodyGen's TransformerSimple (§3.2): per-node Linear(in→64) + Embedding(256, 64)[body_index], 3 pre-LN blocks,
-    no final LayerNorm. Returns [..., N, 64]; rows of padded nodes are computed and meaningless."""
+    """BodyGen's TransformerSimple (docs/algorithm.md, networks): per-node Linear(in→64) + Embedding(256,
+    64)[body_index], 3 pre-LN blocks, no final LayerNorm. Returns [..., N, 64]; rows of padded nodes are computed and
+    meaningless."""
 
     param_dtype: Any = jnp.float32
 
@@ -97,8 +99,8 @@ class TransformerSimple(nn.Module):
 
 
 class Policy(nn.Module):
-    """One stage's policy (§3.1, §3.3): TransformerSimple on the node-row ``columns`` (None = full row) + a per-node
-    Linear head; with ``log_std_shape`` it also returns a learnable state-independent log-std."""
+    """One stage's policy (docs/algorithm.md, networks): TransformerSimple on the node-row ``columns`` (None = full row)
+    + a per-node Linear head; with ``log_std_shape`` it also returns a learnable state-independent log-std."""
 
     columns: tuple | None
     features: int
@@ -120,8 +122,9 @@ class Policy(nn.Module):
 
 
 class Critic(nn.Module):
-    """One stage's critic (§3.4): TransformerSimple(full row) → Linear(64→512) → tanh → Linear(512→256) → tanh →
-    Linear(256→1) (×0.1 head). The state value is the output at node 0, the root; returns [...]."""
+    """One stage's critic (docs/algorithm.md, networks): TransformerSimple(full row) → Linear(64→512) → tanh →
+    Linear(512→256) → tanh → Linear(256→1) (×0.1 head). The state value is the output at node 0, the root; returns
+    [...]."""
 
     param_dtype: Any = jnp.float32
 
@@ -146,8 +149,9 @@ class Networks:
 
 
 def make_networks(obs_spec: ObsSpec, control_log_std_init: float, param_dtype: Any = None) -> Networks:
-    """Build the six sub-networks of §3.1. ``control_log_std_init`` is task dependent (0.0 or -0.5, §3.3);
-    ``param_dtype`` defaults to float32, or float64 when jax_enable_x64 is on (the reference runs in float64)."""
+    """Build the six sub-networks (docs/algorithm.md, networks). ``control_log_std_init`` is task dependent (0.0 or
+    -0.5, docs/algorithm.md, networks); ``param_dtype`` defaults to float32, or float64 when jax_enable_x64 is on (the
+    reference runs in float64)."""
     dtype = jnp.dtype(jax.dtypes.canonicalize_dtype(jnp.float64) if param_dtype is None else param_dtype)
     design = tuple(obs_spec.design_columns)
     return Networks(
@@ -164,8 +168,8 @@ def make_networks(obs_spec: ObsSpec, control_log_std_init: float, param_dtype: A
 
 def init_params(networks: Networks, key: jax.Array) -> tuple[dict, dict, dict]:
     """(leader_params {"skeleton", "attribute"}, follower_params {"control"}, critic_params {"skeleton",
-    "attribute", "control"}) at the PyTorch-default initialisation of §3.6. Jittable, but XLA inlines one
-    threefry per parameter tensor, so a jitted init compiles slowly on CPU (~30 s on a busy 2-core box)."""
+    "attribute", "control"}) at the PyTorch-default initialisation (docs/algorithm.md, networks). Jittable, but XLA
+    inlines one threefry per parameter tensor, so a jitted init compiles slowly on CPU (~30 s on a busy 2-core box)."""
     n, d = networks.obs_spec.num_nodes, networks.obs_spec.feature_dim
     dummy = (jnp.zeros((1, n, d), networks.dtype), jnp.ones((1, n), bool), jnp.zeros((1, n), jnp.int32))
     keys = jax.random.split(key, 6)
@@ -177,7 +181,7 @@ def init_params(networks: Networks, key: jax.Array) -> tuple[dict, dict, dict]:
     return leader, follower, critic
 
 
-# ---- policy heads (§3.3) -------------------------------------------------------------------------------------
+# ---- policy heads (docs/algorithm.md, networks) ----------------------------------------------------------------------
 
 def skeleton_logits(networks: Networks, leader_params, nodes, node_mask, body_index) -> jax.Array:
     """Per-node logits over {no-op, add, remove}: [..., N, 3]."""
@@ -195,7 +199,7 @@ def control_dist(networks: Networks, follower_params, nodes, node_mask, body_ind
     return mean[..., 0], log_std
 
 
-# ---- per-state log-probabilities and entropies: sums over real nodes (§3.3) ------------------------------------
+# ---- per-state log-probabilities and entropies: sums over real nodes (docs/algorithm.md, networks) -------------------
 
 def skeleton_log_prob(logits, ops, node_mask) -> jax.Array:
     """Σ_{real nodes} log Cat(ops | logits): [...]. Ops of padded nodes are ignored."""
@@ -206,7 +210,8 @@ def skeleton_log_prob(logits, ops, node_mask) -> jax.Array:
 
 def gaussian_log_prob(mean, log_std, x, node_mask) -> jax.Array:
     """Σ_{real nodes} Σ_{dims} log N(x | mean, exp(log_std)²): [...]. mean/x are [..., N] or [..., N, A]; log_std
-    broadcasts against them. Root node included (§1: the root's control is sampled and scored, then ignored)."""
+    broadcasts against them. Root node included (docs/algorithm.md, the episode: the root's control is sampled and
+    scored, then ignored)."""
     real = node_mask.reshape(node_mask.shape + (1,) * (jnp.ndim(mean) - node_mask.ndim))
     x = jnp.where(real, x, 0)  # garbage at padded nodes never reaches the gradient
     logp = -0.5 * jnp.square((x - mean) * jnp.exp(-log_std)) - log_std - _HALF_LOG_2PI
@@ -255,16 +260,17 @@ def log_prob(networks: Networks, leader_params, follower_params, obs: Observatio
 
 def sample_actions(networks: Networks, leader_params, follower_params, obs: Observation, key: jax.Array,
                    deterministic: bool | tuple = False, stages: tuple = STAGES) -> tuple[Action, jax.Array]:
-    """(Action, log π(a|s) [...]) for a batch of observations of possibly mixed stages (§1, §3.3).
+    """(Action, log π(a|s) [...]) for a batch of observations of possibly mixed stages (docs/algorithm.md, the episode;
+    networks).
 
     Each state gets its own stage's part of the Action; the other parts and padded nodes are 0 (as in the
     reference). Every stage in the static ``stages`` runs on the whole batch and is selected by obs.stage: in a
     vmapped rollout any env may be in any stage, so the default pays three policy passes per state. A caller that
     knows all states are control states passes ``stages=(CONTROL,)`` (leader_params may then be None); states of
     an omitted stage get a zero action and log-prob 0. The key is split per stage id, so the sample of a state does
-    not depend on ``stages``. ``deterministic`` (evaluation, §9.3): argmax ops, mean attributes, mean control;
-    a tuple of stage ids makes only those stages deterministic (e.g. ``(CONTROL,)``: sampled designs, mean
-    controls), and the sampled stages draw what they would draw with ``deterministic=False``.
+    not depend on ``stages``. ``deterministic`` (docs/algorithm.md, evaluation): argmax ops, mean
+    attributes, mean control; a tuple of stage ids makes only those stages deterministic (e.g. ``(CONTROL,)``: sampled
+    designs, mean controls), and the sampled stages draw what they would draw with ``deterministic=False``.
     """
     graph, mask = (obs.nodes, obs.node_mask, obs.body_index), obs.node_mask
     keys = jax.random.split(key, len(STAGES))
@@ -290,10 +296,11 @@ def sample_actions(networks: Networks, leader_params, follower_params, obs: Obse
     return Action(**parts), logp
 
 
-# ---- critic (§3.4) ----------------------------------------------------------------------------------------------
+# ---- critic (docs/algorithm.md, networks) ----------------------------------------------------------------------------
 
 def stage_value(networks: Networks, critic_params, stage_id: int, nodes, node_mask, body_index) -> jax.Array:
-    """V(s) [...] from the critic of stage ``stage_id`` (static), for stage-sorted batches (normalised units, §5)."""
+    """V(s) [...] from the critic of stage ``stage_id`` (static), for stage-sorted batches (normalised units,
+    docs/algorithm.md, advantages and returns)."""
     return networks.critic.apply({"params": critic_params[STAGE_NAMES[stage_id]]}, nodes, node_mask, body_index)
 
 

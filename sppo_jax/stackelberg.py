@@ -1,17 +1,20 @@
-"""The Stackelberg leader gradient: CG, Fisher-vector products and the implicit term (spec/algorithm.md §7.3-7.7).
+"""The Stackelberg leader gradient: CG, Fisher-vector products and the implicit term (docs/algorithm.md, the clipped
+surrogates).
 
 Everything works on pytrees of parameters and on closures; nothing here knows about networks or envs. Conventions
-follow the reference code (spec §8.1): every surrogate is a LOSS (negated objective), the curvature operator
-A = H + λI stands in for the Hessian of the follower's loss, and the leader descends
+follow the reference code (docs/algorithm.md, where the paper and the reference code disagree): every surrogate is a
+LOSS (negated objective), the curvature operator A = H + λI stands in for the Hessian of the follower's loss, and the
+leader descends
 
     g = ∇_θL ℓ_L − α · ∇²_{θL θF} J_a · (H + λI)⁻¹ ∇_θF J_c        (paper Eq. final surrogate, loss form),
 
 i.e. the implicit-function-theorem total derivative of the leader loss when H = ∇²_θF(follower loss), λ = 0.
 Layers: `conjugate_gradient` (any pytree), `curvature_operator` (u ↦ H u, linearised once), `implicit_correction`
-(generic: s = (H + λI)⁻¹ v, g_δ = K s from closures), `implicit_leader_gradient` (the PPO surrogates of §7.3 on
-top). Global-norm clipping (40) and the Adam step are the caller's.
+(generic: s = (H + λI)⁻¹ v, g_δ = K s from closures), `implicit_leader_gradient` (the PPO surrogates of
+docs/algorithm.md, the clipped surrogates on top). Global-norm clipping (40) and the Adam step are the caller's.
 
-Curvature modes (the paper's Hessian ablation, spec §7.4, §8.9, §13.3); `implicit_correction` adds the λI:
+Curvature modes (the paper's Hessian ablation, docs/algorithm.md, the leader's CG solve; where the paper and the
+reference code disagree); `implicit_correction` adds the λI:
 - "fisher" (default): H = ∇²_θF mean_real_nodes KL(π_θF ‖ stopgrad π_θF) = the Fisher at the current θ_F.
 - "fisher_correct": the reference's `fisher_correct=True`, which differentiates φ = KL − J_c with J_c the clipped
   follower LOSS: H = F − ∇²J_c = F + ∇²(follower objective).
@@ -52,7 +55,7 @@ def _axpy(alpha, x: Params, y: Params) -> Params:
     return jax.tree.map(lambda xi, yi: alpha * xi + yi, x, y)
 
 
-# ------------------------------------------------------------------------------------------- CG (spec §7.4)
+# ------------------------------------------------------------------------ CG (docs/algorithm.md, the leader's CG solve)
 class CGInfo(NamedTuple):
     iterations: jax.Array  # int32: CG steps applied to x
     residual: jax.Array  # final ‖r‖ / (‖b‖ + 1e-12)
@@ -60,7 +63,8 @@ class CGInfo(NamedTuple):
 
 
 def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: float = 1e-3, atol: float = 1e-8):
-    """Solve A x = b for a pytree b, exactly the reference CG (spec §7.4). Returns (x, CGInfo).
+    """Solve A x = b for a pytree b, exactly the reference CG (docs/algorithm.md, the leader's CG solve). Returns (x,
+    CGInfo).
 
     x₀ = 0, r₀ = p₀ = b; per step: Ap; stop (keeping x) if pᵀAp ≤ 0; α = rᵀr/(pᵀAp + 1e-12); x += αp; r −= αAp;
     stop if ‖r‖/(‖b‖ + 1e-12) < rtol or ‖r‖ < atol; β = r'ᵀr'/(rᵀr + 1e-12); stop if β is not finite; p = r + βp.
@@ -109,7 +113,7 @@ def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: flo
     return unravel(x), CGInfo(k, tree_norm(r) / (b_norm + 1e-12), curv)
 
 
-# ------------------------------------------------------------------------------ curvature operators (§7.4)
+# -------------------------------------------------------------------------------------------------- curvature operators
 def hessian_vector_product(f: Callable[[Params], jax.Array], x: Params) -> Matvec:
     """u ↦ ∇²f(x) u as forward-over-reverse (jvp of grad), linearised once at x (Pearlmutter; paper §4.2)."""
     return jax.linearize(jax.grad(f), x)[1]
@@ -128,14 +132,16 @@ def _node_weights(mask, like):
 
 
 def fisher_vector_product(dist_fn: Callable, theta_F: Params, form: str = "gauss_newton") -> Matvec:
-    """The follower Fisher F as a linear map u ↦ F u, linearised once at theta_F (spec §7.4, §7.6 step 2).
+    """The follower Fisher F as a linear map u ↦ F u, linearised once at theta_F (docs/algorithm.md, the leader's CG
+    solve; the leader's Stackelberg gradient).
 
     F = ∇²_θF mean_{real nodes} Σ_dims KL(π_θF(·|node) ‖ stopgrad π_θF(·|node)) for a per-node Gaussian.
     `dist_fn(theta) -> (mean [S, N, ...], log_std (broadcastable to mean), node_mask [S, N])`; node_mask must be
-    0 on padded nodes AND on every node of padded samples/episodes (the mean is over nodes, not states: §13.9).
-    form="hessian": jvp of grad of the self-KL (the reference's double backward).
-    form="gauss_newton" (default, cheaper, PSD by construction, exact at the reference point because the KL's
-    output gradient vanishes there): F u = J_μᵀ diag(w/σ²) J_μ u + 2 J_ℓᵀ diag(w) J_ℓ u, one jvp + one vjp.
+    0 on padded nodes AND on every node of padded samples/episodes (the mean is over nodes, not states:
+    docs/algorithm.md, where the paper and the reference code disagree). form="hessian": jvp of grad of the self-KL (the
+    reference's double backward). form="gauss_newton" (default, cheaper, PSD by construction, exact at the reference
+    point because the KL's output gradient vanishes there): F u = J_μᵀ diag(w/σ²) J_μ u + 2 J_ℓᵀ diag(w) J_ℓ u, one jvp
+    + one vjp.
     """
     if form == "hessian":
         mean0, log_std0, mask = jax.lax.stop_gradient(dist_fn(theta_F))
@@ -169,7 +175,8 @@ def curvature_operator(
     curvature: str, theta_F: Params, dist_fn: Callable | None = None,
     follower_loss: Callable | None = None, fvp_form: str = "gauss_newton",
 ) -> Matvec:
-    """Undamped follower curvature u ↦ H u for the modes of the module docstring (spec §7.4, paper Fig. Hessian)."""
+    """Undamped follower curvature u ↦ H u for the modes of the module docstring (docs/algorithm.md, the leader's CG
+    solve, paper Fig. Hessian)."""
     if curvature not in CURVATURES:
         raise ValueError(f"curvature must be one of {CURVATURES}, got {curvature!r}")
     if curvature == "fisher":
@@ -181,9 +188,10 @@ def curvature_operator(
     return lambda u: jax.tree.map(jnp.subtract, fvp(u), hess_loss(u))  # ∇²(KL − J_c)
 
 
-# ------------------------------------------------------------------------------- implicit term (§7.5-7.7)
+# ------------------------------------------------- implicit term (docs/algorithm.md, the leader's Stackelberg gradient)
 def _is_static_inf(x) -> bool:
-    """True when x is a Python/NumPy number equal to ±inf (then CG is skipped at trace time, spec §7.7)."""
+    """True when x is a Python/NumPy number equal to ±inf (then CG is skipped at trace time, docs/algorithm.md,
+    decoupled PPO)."""
     return isinstance(x, numbers.Real) and math.isinf(x)
 
 
@@ -193,9 +201,9 @@ def implicit_correction(cross_vjp: Matvec, curvature_matvec: Matvec | None, v: P
 
     Generic over closures: `cross_vjp(s)` returns ∇²_{θL θF}(cross loss)·s as a pytree like θ_L and
     `curvature_matvec(u)` = H u. λ = inf (a Python number) skips CG and returns g_δ = 0 without calling
-    `curvature_matvec` (decoupled PPO, spec §7.7; info: 0 iterations, residual ‖v‖/(‖v‖+1e-12)); a traced inf
-    gives the same result by masking (CG still runs, with λ = 1). λ = 0 is the undamped operator.
-    Returns (g_delta, s, CGInfo).
+    `curvature_matvec` (docs/algorithm.md, decoupled PPO; info: 0 iterations, residual ‖v‖/(‖v‖+1e-12));
+    a traced inf gives the same result by masking (CG still runs, with λ = 1). λ = 0 is the undamped operator. Returns
+    (g_delta, s, CGInfo).
     """
     if _is_static_inf(damping):
         s = jax.tree.map(jnp.zeros_like, v)
@@ -213,7 +221,8 @@ def implicit_correction(cross_vjp: Matvec, curvature_matvec: Matvec | None, v: P
 
 
 class StackelbergBatch(NamedTuple):
-    """Fixed data of one leader minibatch of E episodes, padded to static shapes (spec §7.2-7.3)."""
+    """Fixed data of one leader minibatch of E episodes, padded to static shapes (docs/algorithm.md, the update: order
+    of minibatches)."""
 
     leader_old_logp: jax.Array  # [E, T] per-state log-probs of the design transitions at θ_L,old
     leader_adv: jax.Array  # [E, T] design advantages Â
@@ -236,13 +245,15 @@ def _follower_mean_surrogate(logp_F, batch):
 
 
 def cross_loss(logp_L, logp_F, batch: StackelbergBatch):
-    """J_a = −mean_e l̄_e · f̄_e over real episodes; no clipping, no γ^T, no c (spec §7.3, §8.5)."""
+    """J_a = −mean_e l̄_e · f̄_e over real episodes; no clipping, no γ^T, no c (docs/algorithm.md, the clipped
+    surrogates; where the paper and the reference code disagree)."""
     return -masked_mean(_leader_mean_ratio(logp_L, batch) * _follower_mean_surrogate(logp_F, batch),
                          batch.episode_mask)
 
 
 def cross_term_double_backward(theta_L, theta_F, batch, leader_logp, follower_logp, s):
-    """Reference form of spec §7.5: g_a = ∇_θF J_a, s₂ = ⟨g_a, s⟩, g_δ = ∇_θL s₂ (reverse over reverse)."""
+    """Reference form of docs/algorithm.md, the leader's Stackelberg gradient: g_a = ∇_θF J_a, s₂ = ⟨g_a, s⟩, g_δ = ∇_θL
+    s₂ (reverse over reverse)."""
 
     def s2(t_L):
         g_a = jax.grad(lambda t_F: cross_loss(leader_logp(t_L), follower_logp(t_F), batch))(theta_F)
@@ -258,22 +269,25 @@ def implicit_leader_gradient(
     gradient_ratio_limit=1.0, s_gradient_limit=-1.0, curvature: str = "fisher", fvp_form: str = "gauss_newton",
     cross_form: str = "jvp", cg_max_iters: int = 20, cg_rtol: float = 1e-3, cg_atol: float = 1e-8,
 ):
-    """The leader's Stackelberg LOSS gradient g = g_surr − α g_δ on one leader minibatch (spec §7.3-7.7).
+    """The leader's Stackelberg LOSS gradient g = g_surr − α g_δ on one leader minibatch (docs/algorithm.md, the clipped
+    surrogates).
 
     `leader_logp(θ_L) -> [E, T]` and `follower_logp(θ_F) -> [E, m]` are per-state log-probs (summed over nodes);
     `follower_dist(θ_F) -> (mean, log_std, node_mask)` describes the follower states for the Fisher ("fisher*"
-    modes only). v = ∇J_c; s = CG(H + λI, v); g_δ = ∇²_{θL θF} J_a · s, by `cross_form` "jvp" (§7.6: d_e = JVP of
-    f̄_e along s, g_δ = VJP of −mean_e sg(d_e) l̄_e) or "double_backward" (§7.5); then the norm-ratio cap α
-    (limit ≤ 0: off) and the element-wise `s_gradient_limit` clamp (≤ 0: off). clip=None removes PPO clipping
-    everywhere (the "SID-only" ablation); damping=inf gives g = g_surr exactly (decoupled PPO, §7.7).
-    `damping`, `gradient_ratio_limit`, `s_gradient_limit`, `cg_*` and a float `clip` may be traced (vmap over a
-    hyper-parameter grid); None-ness of clip, `curvature`, `fvp_form` and `cross_form` are static.
-    Cost (spec §12): one leader forward + 2 VJPs, one follower linearisation (v by its transpose, d by its jvp),
-    per CG step one jvp + one vjp of `follower_dist` (Gauss–Newton form).
-    Returns (g like θ_L, metrics dict of scalars; `delta_scale` = α, `*_raw` = before the cap).
+    modes only). v = ∇J_c; s = CG(H + λI, v); g_δ = ∇²_{θL θF} J_a · s, by `cross_form` "jvp" (docs/algorithm.md, the
+    leader's Stackelberg gradient: d_e = JVP of f̄_e along s, g_δ = VJP of −mean_e sg(d_e) l̄_e) or "double_backward"
+    (docs/algorithm.md, the leader's Stackelberg gradient); then the norm-ratio cap α (limit ≤ 0: off) and the
+    element-wise `s_gradient_limit` clamp (≤ 0: off). clip=None removes PPO clipping everywhere (the "SID-only"
+    ablation); damping=inf gives g = g_surr exactly (docs/algorithm.md, decoupled PPO). `damping`,
+    `gradient_ratio_limit`, `s_gradient_limit`, `cg_*` and a float `clip` may be traced (vmap over a hyper-parameter
+    grid); None-ness of clip, `curvature`, `fvp_form` and `cross_form` are static. Cost (docs/algorithm.md, the leader's
+    Stackelberg gradient): one leader forward + 2 VJPs, one follower linearisation (v by its transpose, d by its jvp),
+    per CG step one jvp + one vjp of `follower_dist` (Gauss–Newton form). Returns (g like θ_L, metrics dict of scalars;
+    `delta_scale` = α, `*_raw` = before the cap).
     """
     b = batch
-    # Leader: one forward, two VJPs (g_surr and g_δ) through the same linearisation (spec §12).
+    # Leader: one forward, two VJPs (g_surr and g_δ) through the same linearisation (docs/algorithm.md, the leader's
+    # Stackelberg gradient).
     logp_L, leader_vjp = jax.vjp(leader_logp, theta_L)
     loss_L, dloss_L = jax.value_and_grad(clipped_surrogate)(logp_L, b.leader_old_logp, b.leader_adv, b.leader_mask,
                                                             clip)
@@ -303,7 +317,8 @@ def implicit_leader_gradient(
         matvec = curvature_operator(curvature, theta_F, follower_dist, follower_loss, fvp_form)
     g_delta_raw, s, info = implicit_correction(cross_vjp, matvec, v, damping, cg_max_iters, cg_rtol, cg_atol)
 
-    # Norm-ratio cap, then the element-wise clamp (spec §7.5, §8.2).
+    # Norm-ratio cap, then the element-wise clamp (docs/algorithm.md, the leader's Stackelberg gradient; where the paper
+    # and the reference code disagree).
     g_surr_norm, g_delta_norm_raw = tree_norm(g_surr), tree_norm(g_delta_raw)
     ratio = g_delta_norm_raw / (g_surr_norm + 1e-12)
     scale = jnp.where((gradient_ratio_limit > 0) & (ratio > gradient_ratio_limit),

@@ -38,9 +38,28 @@ class TrainState:
     design_ret_norm: RunningNorm
     control_ret_norm: RunningNorm
     carry: RolloutCarry
-    rng: jax.Array
+    rng: jax.Array  # typed key: the root of the run's key streams (`update_keys`), fixed for the whole run
     update: jax.Array  # iterations done
     transitions: jax.Array  # env steps collected (float: may exceed int32)
+
+
+KEY_PURPOSES = ("reset", "action", "planner", "shuffle", "eval", "design")
+
+
+def as_key(key) -> jax.Array:
+    """A typed PRNG key (`jax.random.key`); raw uint32 key data (`jax.random.PRNGKey`, a checkpoint) is wrapped."""
+    key = jnp.asarray(key) if not isinstance(key, jax.Array) else key
+    return key if jnp.issubdtype(key.dtype, jax.dtypes.prng_key) else jax.random.wrap_key_data(key)
+
+
+def update_keys(rng, update) -> dict:
+    """The keys of update number ``update``, one per purpose of `KEY_PURPOSES`: the training envs' resets, the
+    rollout's action sampling, the leader's follower-sample planner, the minibatch shuffles, the evaluation after
+    the update and the design read-out. Each purpose has its own stream, one key of a single split of the run's
+    root ``rng``, folded with the update index; no stream key is ever split as well as folded, so no two purposes
+    or updates share a key (`jax.random.fold_in(k, i)` equals `jax.random.split(k, n)[i]`)."""
+    streams = jax.random.split(as_key(rng), len(KEY_PURPOSES))
+    return {p: jax.random.fold_in(streams[i], update) for i, p in enumerate(KEY_PURPOSES)}
 
 
 def params_checksum(state: TrainState) -> jax.Array:
@@ -114,7 +133,9 @@ class Trainer:
                             dropped=jnp.zeros((), jnp.int32))
 
     def init(self, key) -> TrainState:
-        k_net, k_env, k_run = jax.random.split(key, 3)
+        """The state before the first update: fresh networks, optimisers and normalisers, the envs reset (lagged
+        layout) and the root of the run's key streams, all from one split of ``key`` (typed or raw)."""
+        k_net, k_env, k_run = jax.random.split(as_key(key), 3)
         leader, follower, critic = nets.init_params(self.learner.networks, k_net)
         d = self.env.obs_spec.feature_dim
         dtype = self.learner.networks.dtype
@@ -134,17 +155,16 @@ class Trainer:
     def update(self, state: TrainState):
         """One iteration (docs/algorithm.md, the training loop): sample, normalise, advantages, update.
         Returns (state, metrics)."""
-        rng, k_reset, k_roll, k_learn = jax.random.split(state.rng, 4)
+        keys = update_keys(state.rng, state.update)
         with jax.named_scope("rollout"):  # scope names label the device profile (sppo bench --parts profile)
-            carry, tr = self._collect(state, k_reset, k_roll)
-        return self.learn(state.replace(rng=rng), carry, tr, k_learn)
+            carry, tr = self._collect(state, keys["reset"], keys["action"])
+        return self.learn(state, carry, tr, keys["planner"], keys["shuffle"])
 
-    def learn(self, state: TrainState, carry: RolloutCarry, tr, key):
+    def learn(self, state: TrainState, carry: RolloutCarry, tr, k_plan, k_shuffle):
         """Everything of an iteration after the rollout ``tr`` [T, B]: normalisers, values and advantages
         (`sppo_jax.batches`), the leader update, the follower update, metrics. Steps with ``valid`` False take part
         in nothing."""
         cfg, net, num_skel = self.config, self.learner.networks, self.env.config.num_skeleton_steps
-        k_plan, k_upd = jax.random.split(key)
         obs_norm = batches.update_obs_norm(state.obs_norm, tr)
         fb, control_ret_norm, adv_std = batches.follower_batch(cfg, net, state.follower, state.critic, obs_norm,
                                                                state.control_ret_norm, carry, tr)
@@ -163,7 +183,7 @@ class Trainer:
         upd = bodygen_update if cfg.method == "bodygen" else sppo_update
         with jax.named_scope("learn"):
             (leader, follower, critic), opt, umet = upd(self.learner, (state.leader, state.follower, state.critic),
-                                                        state.opt, fb, lb, k_upd, num_skel)
+                                                        state.opt, fb, lb, k_shuffle, num_skel)
         n_valid = jnp.sum(tr.valid)
         new = state.replace(leader=leader, follower=follower, critic=critic, opt=opt, obs_norm=obs_norm,
                             design_ret_norm=design_ret_norm, control_ret_norm=control_ret_norm, carry=carry,
@@ -229,15 +249,18 @@ class Trainer:
 
     # ----------------------------------------------------------------------------------------- evaluation
 
-    def evaluate(self, state: TrainState, key, deterministic: bool | tuple = True):
-        """Deterministic evaluation (spec §9.3): ``eval_envs`` whole episodes from the initial body with argmax
-        skeleton ops, mean attribute deltas and mean controls; returns the mean execution return and the
-        designed body of the first env. ``deterministic`` as in ``networks.sample_actions`` (a tuple of stage ids:
-        only those stages deterministic), for diagnosing the gap to the stochastic training episodes."""
+    def evaluate(self, state: TrainState, key=None, deterministic: bool | tuple = True):
+        """Deterministic evaluation (docs/algorithm.md, evaluation): ``eval_envs`` whole episodes from the initial body
+        with argmax skeleton ops, mean attribute deltas and mean controls; returns the mean execution return and the
+        designed body of the first env. ``deterministic`` as in ``networks.sample_actions`` (a tuple of stage ids: only
+        those stages deterministic), for diagnosing the gap to the stochastic training episodes. ``key`` defaults to the
+        state's evaluation key of its update (`update_keys`); it is split into the envs' resets and the action
+        sampling."""
         cfg = self.config
-        carry = self._fresh_carry(key, num_envs=cfg.eval_envs, records=False)
+        k_reset, k_act = jax.random.split(self._key(state, "eval", key))
+        carry = self._fresh_carry(k_reset, num_envs=cfg.eval_envs, records=False)
         carry, tr = unroll(self.env, self.learner.networks, state.leader, state.follower, state.obs_norm, carry,
-                           jax.random.fold_in(key, 1), self.max_episode_steps, cfg.reward_shift, cfg.obs_clip,
+                           k_act, self.max_episode_steps, cfg.reward_shift, cfg.obs_clip,
                            share=1, deterministic=deterministic, loop="while")
         ctrl = tr.valid & (tr.obs.stage == CONTROL)
         ret = jnp.sum(jnp.where(ctrl, tr.raw_reward, 0.0), axis=0)  # one whole episode per env
@@ -248,12 +271,17 @@ class Trainer:
                 "eval/episode_length": jnp.mean(jnp.sum(ctrl, axis=0).astype(jnp.float32)),
                 "eval/num_bodies": jnp.sum(morph_obs.node_mask).astype(jnp.float32)}, tr
 
-    def design(self, state: TrainState, key):
+    def _key(self, state: TrainState, purpose: str, key=None):
+        """``key`` if given, else the state's key of ``purpose`` for its update count."""
+        return update_keys(state.rng, state.update)[purpose] if key is None else as_key(key)
+
+    def design(self, state: TrainState, key=None):
         """The deterministic design (argmax skeleton ops, mean attribute deltas) from the initial body, without
-        stepping the physics: the design stages only edit the body (spec §4)."""
+        stepping the physics: the design stages only edit the body (docs/algorithm.md, the episode)."""
         import morphologies as M
 
         env = self.env
+        key = self._key(state, "design", key)
         morph = M.initial_morphology(env.template)
         data = env._design_data(reset=True)
         for t in range(self.num_design):
@@ -274,12 +302,13 @@ class Trainer:
     def jit_design(self):
         return jax.jit(self.design)
 
-    def episode(self, state: TrainState, key, deterministic: bool = True):
+    def episode(self, state: TrainState, key=None, deterministic: bool = True):
         """One whole episode of one env (deterministic by default), recording the physics state for rendering.
         Returns per step (morphology [T], qpos after the step [T, nq], reward [T], stage of the step [T],
         done [T]); the designed body is the morphology of the first control step."""
         env = self.env
-        s0 = env.reset(key)
+        k_reset, k_act = jax.random.split(self._key(state, "eval", key))
+        s0 = env.reset(k_reset)
 
         def body(s, k):
             batched = jax.tree.map(lambda x: x[None], self._norm_obs(state.obs_norm, s.obs))
@@ -288,7 +317,7 @@ class Trainer:
             s2 = env.step(s, jax.tree.map(lambda x: x[0], action))
             return s2, (s2.data.qpos, s2.reward, s.stage, s2.done, s.morph)
 
-        _, (qpos, rew, stage, done, morphs) = jax.lax.scan(body, s0, jax.random.split(key, self.max_episode_steps))
+        _, (qpos, rew, stage, done, morphs) = jax.lax.scan(body, s0, jax.random.split(k_act, self.max_episode_steps))
         return morphs, qpos, rew, stage, done
 
     @functools.cached_property
@@ -297,17 +326,18 @@ class Trainer:
 
     @functools.cached_property
     def jit_evaluate(self):
-        return jax.jit(lambda s, k: self.evaluate(s, k)[0])
+        return jax.jit(lambda s, k=None: self.evaluate(s, k)[0])
 
     @functools.cached_property
     def jit_evaluate_seeds(self):
-        return jax.jit(jax.vmap(lambda s, k: self.evaluate(s, k)[0]))
+        """`evaluate` over a seed-stacked state; keys [S] or None (each seed's own evaluation key)."""
+        return jax.jit(jax.vmap(lambda s, k=None: self.evaluate(s, k)[0]))
 
     def jit_evaluate_seeds_with(self, deterministic: bool | tuple):
         """``jit_evaluate_seeds`` with another ``deterministic`` (a program per setting, kept by the trainer)."""
         cache = self.__dict__.setdefault("_evaluate_seeds_with", {})
         if deterministic not in cache:
-            cache[deterministic] = jax.jit(jax.vmap(lambda s, k: self.evaluate(s, k, deterministic)[0]))
+            cache[deterministic] = jax.jit(jax.vmap(lambda s, k=None: self.evaluate(s, k, deterministic)[0]))
         return cache[deterministic]
 
 

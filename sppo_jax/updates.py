@@ -1,15 +1,16 @@
 """The policy/critic updates of one iteration, each a pure function of (state, batch, key).
 
-- `sppo_update` (spec/algorithm.md §7): per optimisation epoch, all leader minibatches first (whole episodes:
-  their design transitions + m paired follower samples; one design-critic step and one Stackelberg leader step
-  each), then the follower's PPO minibatches of 2048 control transitions (one control-critic step each).
-  Separate Adam states and grad-norm clips for leader, follower, design critics and control critic (§4).
-  ``damping = inf`` is the decoupled-PPO ablation (§7.7): the same loop with g = g_surr.
-- `bodygen_update` (§6.2): per epoch a design-first ordering of all states, minibatches of 2048 mixing design
-  and control states, one joint clipped-PPO loss, joint grad clip 40, one Adam over all policy parameters, one
-  critic step over all critics -- where, as in the reference (whose per-stage sub-networks run only on the
-  stages present in a minibatch, so PyTorch's Adam skips the others), a stage's sub-network takes an Adam step
-  only in minibatches holding states of its stage.
+- `sppo_update` (docs/algorithm.md, the leader's Stackelberg gradient): per optimisation epoch, all leader minibatches
+  first (whole episodes: their design transitions + m paired follower samples; one design-critic step and one
+  Stackelberg leader step each), then the follower's PPO minibatches of 2048 control transitions (one control-critic
+  step each). Separate Adam states and grad-norm clips for leader, follower, design critics and control critic
+  (docs/algorithm.md, networks). ``damping = inf`` is the decoupled-PPO ablation (docs/algorithm.md, decoupled PPO): the
+  same loop with g = g_surr.
+- `bodygen_update` (docs/algorithm.md, the BodyGen baseline update): per epoch a design-first ordering of all states,
+  minibatches of 2048 mixing design and control states, one joint clipped-PPO loss, joint grad clip 40, one Adam over
+  all policy parameters, one critic step over all critics -- where, as in the reference (whose per-stage sub-networks
+  run only on the stages present in a minibatch, so PyTorch's Adam skips the others), a stage's sub-network takes an
+  Adam step only in minibatches holding states of its stage.
 """
 
 from __future__ import annotations
@@ -55,8 +56,8 @@ class Learner:
         return cls(config, networks, opt(config.policy_lr), opt(config.critic_lr))
 
     def init_opt_states(self, leader, follower, critic) -> dict:
-        """Optimiser states as the reference effectively has them (spec §4). BodyGen: one Adam state per stage
-        sub-network (policy and critic), since PyTorch's Adam skips -- no moments, no step count -- every
+        """Optimiser states as the reference effectively has them (docs/algorithm.md, networks). BodyGen: one Adam state
+        per stage sub-network (policy and critic), since PyTorch's Adam skips -- no moments, no step count -- every
         sub-network that a minibatch holds no states for (`bodygen_update`)."""
         if self.config.method == "bodygen":
             pol = {"skeleton": leader["skeleton"], "attribute": leader["attribute"], "control": follower["control"]}
@@ -102,7 +103,8 @@ def _flat2(tree):
 
 
 def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch, num_skel):
-    """One leader minibatch: a design-critic step, then the (implicit-gradient) leader step (spec §7.2-7.5)."""
+    """One leader minibatch: a design-critic step, then the (implicit-gradient) leader step (docs/algorithm.md, the
+    update: order of minibatches)."""
     cfg = learner.config
     leader, follower, critic = params
     m = cfg.follower_samples
@@ -156,7 +158,8 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
 
 
 def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx):
-    """One follower minibatch of control transitions: control-critic step + clipped PPO step (spec §6.1)."""
+    """One follower minibatch of control transitions: control-critic step + clipped PPO step (docs/algorithm.md, the
+    clipped surrogates)."""
     cfg = learner.config
     leader, follower, critic = params
     obs = _take(fb.obs, idx)
@@ -191,7 +194,8 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
     m_slots = fb.mask.shape[0]
     mb = min(cfg.minibatch_size, m_slots)
     n_f = max(1, m_slots // mb)
-    n_valid_f = jnp.sum(fb.mask) // mb  # whole minibatches only, the remainder is dropped (spec §6.1)
+    # whole minibatches only, the remainder is dropped (docs/algorithm.md, the clipped surrogates)
+    n_valid_f = jnp.sum(fb.mask) // mb
 
     def epoch(carry, xs):
         params, opt = carry
@@ -225,7 +229,8 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
             return (p, o), met
 
         (params, opt), fmet = jax.lax.scan(follower_step, (params, opt), jnp.arange(n_f))
-        # the leader metrics of the last non-empty minibatch (spec §7.5 logging); follower: mean over active
+        # the leader metrics of the last non-empty minibatch (docs/algorithm.md, the leader's Stackelberg gradient);
+        # follower: mean over active
         last = jnp.maximum(jnp.sum(jnp.any(lbp.mask[ep_perm.reshape(n_l, per)], axis=1)) - 1, 0)
         met = {k2: v[last] for k2, v in lmet.items()}
         act = (jnp.arange(n_f) < n_valid_f).astype(jnp.float32)
@@ -267,9 +272,10 @@ def _zero_like_metrics(fn, args):
 
 def _stage_adam_step(lr, max_norm, grads: dict, states: dict, params: dict, present: dict):
     """One step of BodyGen's single Adam over stage sub-networks {name: params}: the gradients clipped jointly to
-    global norm ``max_norm`` (spec §6.2), then each sub-network with ``present[name]`` takes its own Adam step
-    (own moments and step count); the others keep parameters and state (PyTorch Adam on `grad is None`).
-    Each sub-network's Adam runs on its parameters as one flat vector (as `optax.flatten`)."""
+    global norm ``max_norm`` (docs/algorithm.md, the BodyGen baseline update), then each sub-network with
+    ``present[name]`` takes its own Adam step (own moments and step count); the others keep parameters and state
+    (PyTorch Adam on `grad is None`). Each sub-network's Adam runs on its parameters as one flat vector (as
+    `optax.flatten`)."""
     flat_g = {k: ravel_pytree(grads[k])[0] for k in params}
     flat_g, _ = optax.clip_by_global_norm(max_norm).update(flat_g, optax.EmptyState())
     new_p, new_s = {}, {}

@@ -99,7 +99,7 @@ def sanity():
     def update(s, k):
         k_roll, k_learn = jax.random.split(k)
         carry, batch = collect(s, k_roll)
-        return learn(s, carry, batch, k_learn)
+        return learn(s, carry, batch, *jax.random.split(k_learn))
 
     st, _ = update(tr.init(jax.random.PRNGKey(0)), jax.random.PRNGKey(1))
     return tr, st, collect, learn, update
@@ -159,8 +159,8 @@ def test_idle_slots_take_part_in_nothing(sanity):
         return jnp.asarray(np.where(m, junk, x))
 
     dirty = jax.tree.map(garbage, batch).replace(valid=batch.valid)
-    key = jax.random.PRNGKey(9)
-    (clean, m_clean), (dirty_out, _) = learn(st, carry, batch, key), learn(st, carry, dirty, key)
+    keys = jax.random.split(jax.random.key(9))
+    (clean, m_clean), (dirty_out, _) = learn(st, carry, batch, *keys), learn(st, carry, dirty, *keys)
     for a, b in zip(jax.tree.leaves((clean.leader, clean.follower, clean.critic, clean.obs_norm)),
                     jax.tree.leaves((dirty_out.leader, dirty_out.follower, dirty_out.critic, dirty_out.obs_norm))):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))

@@ -66,3 +66,36 @@ def test_make_train_gives_back_the_trainer_of_an_equal_config():
 def test_saved_complete_episode_config_loads_as_the_reference_sampler_with_one_episode_per_env():
     cfg = TrainConfig.from_dict({"task": "crawler", "episode_mode": "complete", "num_envs": 16})
     assert cfg.episode_mode == "reference" and cfg.env_share == 1
+
+
+def test_keys_of_resets_actions_evaluation_and_shuffles_are_all_distinct():
+    """Every purpose draws from its own stream (`update_keys`): over several updates, the keys of the training
+    resets (and the per-env keys split from them), the rollout's per-step action keys, the planner, the minibatch
+    shuffles, the evaluation (its reset and action halves) and the design read-out never coincide, with each other,
+    across updates, or with the keys `Trainer.init` used (networks, first env reset). A raw key converts to the
+    same typed key."""
+    from sppo_jax.train import KEY_PURPOSES, as_key, update_keys
+
+    root = jax.random.key(0)
+    np.testing.assert_array_equal(jax.random.key_data(as_key(jax.random.PRNGKey(0))), jax.random.key_data(root))
+    k_net, k_env, rng = jax.random.split(root, 3)  # as in Trainer.init
+    seen = {"init/net": k_net, "init/env": k_env, "init/rng": rng}
+    for u in range(6):
+        keys = update_keys(rng, u)
+        assert set(keys) == set(KEY_PURPOSES)
+        seen.update({f"{u}/{p}": k for p, k in keys.items()})
+        for b, k in enumerate(jax.random.split(keys["reset"], 4)):
+            seen[f"{u}/reset/env{b}"] = k
+        for t in range(8):  # the rollout's step keys and their three parts
+            step = jax.random.fold_in(keys["action"], t)
+            for i, k in enumerate(jax.random.split(step, 3)):
+                seen[f"{u}/action/{t}/{i}"] = k
+        for i, k in enumerate(jax.random.split(keys["eval"])):  # evaluation: its resets, its actions
+            seen[f"{u}/eval/{i}"] = k
+            seen.update({f"{u}/eval/{i}/env{b}": kb for b, kb in enumerate(jax.random.split(k, 4))})
+    raw = {name: tuple(np.asarray(jax.random.key_data(k)).tolist()) for name, k in seen.items()}
+    by_value = {}
+    for name, v in raw.items():
+        by_value.setdefault(v, []).append(name)
+    clashes = [names for names in by_value.values() if len(names) > 1]
+    assert not clashes, clashes[:5]
