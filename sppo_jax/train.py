@@ -228,7 +228,7 @@ class Trainer:
         """`train_chunk` over a seed-stacked state. Under a plain `jax.vmap` every `lax.cond` of the update
         (skipped leader minibatches, design-free BodyGen minibatches) turns into a select that evaluates both
         branches (the likely reason BodyGen measured 1.6x slower than SPPO per update on an H200,
-        experiments/results/perf_notes.md). So one seed runs unbatched, and several seeds run under a named vmap
+        docs/performance.md). So one seed runs unbatched, and several seeds run under a named vmap
         axis with batch-uniform predicates (`Learner.seed_axis`): a branch runs when any seed needs it."""
         if jax.tree.leaves(state)[0].shape[0] == 1:
             out = self.train_chunk(jax.tree.map(lambda x: x[0], state))
