@@ -193,7 +193,7 @@ class Tally:
         self.transitions += chunk.collected
 
 
-def chunk_loop(trainer, chunk_fn, state, keys, seeds, start: int, sinks, policy: CheckpointPolicy,
+def chunk_loop(trainer, chunk_fn, state, seeds, start: int, sinks, policy: CheckpointPolicy,
                progress: Progress):
     """Train chunk after chunk from update ``start`` to ``config.num_updates``: write each chunk's metrics to
     ``sinks``, evaluate where due, checkpoint by ``policy``, and stop early where a seed's parameters are no longer
@@ -214,7 +214,7 @@ def chunk_loop(trainer, chunk_fn, state, keys, seeds, start: int, sinks, policy:
         nxt = chunk.seconds if tally.updates > chunk.size else 0.0
         out_of_time = policy.out_of_time(u, total, time.time() - tally.start + nxt)
         if _eval_due(trainer.config.eval_interval, u, chunk.size, total, out_of_time):
-            chunk.evaluation = tally.last_eval = _evaluate(trainer, state, keys, u)
+            chunk.evaluation = tally.last_eval = _evaluate(trainer, state)
         sinks.write(chunk.records(seeds))
         _show(progress, chunk, tally, total)
         if tally.diverged:
@@ -236,12 +236,12 @@ def _eval_due(interval: int, u: int, n: int, total: int, out_of_time: bool) -> b
     return bool(interval) and (u % interval < n or u >= total or out_of_time)
 
 
-def _evaluate(trainer, state, keys, u: int) -> dict:
-    """The deterministic evaluation of every seed after update ``u``, {key: [seeds]} on the host."""
+def _evaluate(trainer, state) -> dict:
+    """The deterministic evaluation of every seed at its current update, with each seed's own evaluation key
+    (`sppo_jax.train.update_keys`), {key: [seeds]} on the host."""
     import jax
 
-    ek = jax.vmap(lambda k: jax.random.fold_in(k, u))(keys)
-    return jax.device_get(trainer.jit_evaluate_seeds(state, ek))
+    return jax.device_get(trainer.jit_evaluate_seeds(state))
 
 
 def _show(progress: Progress, chunk: Chunk, tally: Tally, total: int) -> None:
@@ -291,7 +291,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     policy = CheckpointPolicy(rd, meta, checkpoint_every, time_limit_s)
     with MetricSinks(rd.metrics_path, rd.tb_dir) as sinks, \
             Progress(tag, start, cfg.num_updates, log, progress) as bar:
-        state, tally = chunk_loop(trainer, chunk_fn, state, keys, seeds, start, sinks, policy, bar)
+        state, tally = chunk_loop(trainer, chunk_fn, state, seeds, start, sinks, policy, bar)
     if tally.diverged:
         summary["diverged"] = tally.diverged
     if tally.stopped_early:

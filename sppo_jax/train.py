@@ -18,13 +18,12 @@ from jax.flatten_util import ravel_pytree
 
 import envs_mjx
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
-from sppo_jax import episodes
+from sppo_jax import batches, episodes
 from sppo_jax import networks as nets
-from sppo_jax.advantages import RunningNorm, gae, standardize
+from sppo_jax.advantages import RunningNorm
 from sppo_jax.config import TrainConfig
 from sppo_jax.rollout import RolloutCarry, empty_record, unroll
-from sppo_jax.updates import (FollowerBatch, LeaderBatch, Learner, _control_logp, _design_logp, _design_values,
-                              bodygen_update, sppo_update)
+from sppo_jax.updates import Learner, bodygen_update, sppo_update
 
 
 @struct.dataclass
@@ -37,74 +36,28 @@ class TrainState:
     design_ret_norm: RunningNorm
     control_ret_norm: RunningNorm
     carry: RolloutCarry
-    rng: jax.Array
+    rng: jax.Array  # typed key: the root of the run's key streams (`update_keys`), fixed for the whole run
     update: jax.Array  # iterations done
     transitions: jax.Array  # env steps collected (float: may exceed int32)
 
 
-@struct.dataclass
-class LeaderEpisodes:
-    """[E] episode slots for the leader, from either layout: normalised design observations, behaviour
-    log-probs, returns, the update age of the design, and the follower samples as indices into ``samples``."""
-
-    design_obs: object  # Observation [E, T_d]
-    design_action: object  # Action [E, T_d]
-    behaviour_logp: jax.Array  # [E, T_d] log-probs under the policy that sampled the design
-    ret: jax.Array  # [E] design return (undiscounted, shifted control rewards)
-    raw_ret: jax.Array
-    length: jax.Array  # [E] control steps
-    num_bodies: jax.Array
-    age: jax.Array  # [E] updates since the design was sampled (0: by this update's policy)
-    valid: jax.Array
-    samples: FollowerBatch  # flat control transitions that ``sample_idx`` points into
-    sample_idx: jax.Array  # [E, S]
+KEY_PURPOSES = ("reset", "action", "planner", "shuffle", "eval", "design")
 
 
-def _flat(x):
-    return x.reshape((-1,) + x.shape[2:])
+def as_key(key) -> jax.Array:
+    """A typed PRNG key (`jax.random.key`); raw uint32 key data (`jax.random.PRNGKey`, a checkpoint) is wrapped."""
+    key = jnp.asarray(key) if not isinstance(key, jax.Array) else key
+    return key if jnp.issubdtype(key.dtype, jax.dtypes.prng_key) else jax.random.wrap_key_data(key)
 
 
-def _fill_reservoirs(carry: RolloutCarry, flat_adv) -> RolloutCarry:
-    """Lagged records: give every reservoir sample taken in this unroll its standardised GAE advantage."""
-    def fill(rec):
-        src = rec.sample_src
-        new = jnp.where(src >= 0, flat_adv[jnp.maximum(src, 0)], rec.sample_adv)
-        return rec.replace(sample_adv=new, sample_src=-jnp.ones_like(src))
-
-    return carry.replace(record=fill(carry.record), finished=fill(carry.finished))
-
-
-def _leader_metrics(ep: LeaderEpisodes, valid, d_adv, d_mask, lp_d, weight) -> dict:
-    """Per-update statistics of the leader's data (docs/batch-layouts.md): how many episodes and design
-    transitions, how old their designs are and whether age and design advantage go together (the signature of a
-    length-selected, stale batch), and the importance weights a lagged batch would need."""
-    n = jnp.sum(valid)
-    f = d_adv.dtype
-    nf = jnp.maximum(n, 1).astype(f)
-    mean = lambda x: jnp.sum(jnp.where(valid, x, 0.0)) / nf  # noqa: E731
-    nan = jnp.asarray(jnp.nan, f)
-    some = lambda x: jnp.where(n > 0, x, nan)  # noqa: E731
-    age = ep.age.astype(f)
-    adv_e = jnp.sum(jnp.where(d_mask, d_adv, 0.0), axis=1) / jnp.maximum(jnp.sum(d_mask, axis=1), 1)
-    da, dv = age - mean(age), adv_e - mean(adv_e)
-    cov, var_a, var_v = mean(da * dv), mean(da * da), mean(dv * dv)
-    corr = jnp.where((var_a > 0) & (var_v > 0), cov / jnp.sqrt(jnp.maximum(var_a * var_v, 1e-30)), nan)
-    w_sum = jnp.sum(weight)
-    return {
-        "leader/episodes": n.astype(f),
-        "leader/design_transitions": jnp.sum(d_mask).astype(f),
-        "leader/age_mean": some(mean(age)),
-        "leader/age_max": some(jnp.max(jnp.where(valid, age, 0.0))),
-        "leader/age_adv_corr": corr,
-        "leader/is_weight_mean": some(mean(weight)),
-        "leader/is_ess_fraction": some(w_sum ** 2 / jnp.maximum(jnp.sum(weight ** 2), 1e-30) / nf),
-        "leader/staleness_kl": jnp.sum(jnp.where(d_mask, ep.behaviour_logp - lp_d, 0.0))
-        / jnp.maximum(jnp.sum(d_mask), 1),
-        "train/episode_return": some(mean(ep.raw_ret)),
-        "train/episode_length": some(mean(ep.length.astype(f))),
-        "train/episodes": n.astype(f),
-        "design/num_bodies": some(mean(ep.num_bodies.astype(f))),
-    }
+def update_keys(rng, update) -> dict:
+    """The keys of update number ``update``, one per purpose of `KEY_PURPOSES`: the training envs' resets, the
+    rollout's action sampling, the leader's follower-sample planner, the minibatch shuffles, the evaluation after
+    the update and the design read-out. Each purpose has its own stream, one key of a single split of the run's
+    root ``rng``, folded with the update index; no stream key is ever split as well as folded, so no two purposes
+    or updates share a key (`jax.random.fold_in(k, i)` equals `jax.random.split(k, n)[i]`)."""
+    streams = jax.random.split(as_key(rng), len(KEY_PURPOSES))
+    return {p: jax.random.fold_in(streams[i], update) for i, p in enumerate(KEY_PURPOSES)}
 
 
 def params_checksum(state: TrainState) -> jax.Array:
@@ -178,7 +131,9 @@ class Trainer:
                             dropped=jnp.zeros((), jnp.int32))
 
     def init(self, key) -> TrainState:
-        k_net, k_env, k_run = jax.random.split(key, 3)
+        """The state before the first update: fresh networks, optimisers and normalisers, the envs reset (lagged
+        layout) and the root of the run's key streams, all from one split of ``key`` (typed or raw)."""
+        k_net, k_env, k_run = jax.random.split(as_key(key), 3)
         leader, follower, critic = nets.init_params(self.learner.networks, k_net)
         d = self.env.obs_spec.feature_dim
         dtype = self.learner.networks.dtype
@@ -193,54 +148,52 @@ class Trainer:
     # ----------------------------------------------------------------------------------------- one update
 
     def _norm_obs(self, norm: RunningNorm, obs):
-        return obs.replace(nodes=norm.normalize(obs.nodes, clip=self.config.obs_clip))
+        return batches.normalize_obs(norm, obs, self.config.obs_clip)
 
     def update(self, state: TrainState):
-        """One iteration (spec §9.1 steps 1-2): sample, normalise, advantages, update. Returns (state, metrics)."""
-        rng, k_reset, k_roll, k_learn = jax.random.split(state.rng, 4)
+        """One iteration (docs/algorithm.md, the training loop): sample, normalise, advantages, update.
+        Returns (state, metrics)."""
+        keys = update_keys(state.rng, state.update)
         with jax.named_scope("rollout"):  # scope names label the device profile (sppo bench --parts profile)
-            carry, tr = self._collect(state, k_reset, k_roll)
-        return self.learn(state.replace(rng=rng), carry, tr, k_learn)
+            carry, tr = self._collect(state, keys["reset"], keys["action"])
+        return self.learn(state, carry, tr, keys["planner"], keys["shuffle"])
 
-    def learn(self, state: TrainState, carry: RolloutCarry, tr, key):
-        """Everything of an iteration after the rollout ``tr`` [T, B]: normalisers, values, advantages, the
-        leader's episodes and the sppo/bodygen update. Steps with ``valid`` False take part in nothing."""
-        cfg = self.config
-        k_plan, k_upd = jax.random.split(key)
-        # 1. observation normaliser: all node rows of all states of this batch (spec §2, §5.4)
-        rows = tr.obs.nodes.reshape(-1, tr.obs.nodes.shape[-1])
-        row_mask = (tr.obs.node_mask & tr.valid[..., None]).reshape(-1)
-        obs_norm = state.obs_norm.update(rows, row_mask)
-
-        # 2. the follower batch: every control step, GAE advantages and lambda-return targets (spec §5)
-        fb, control_ret_norm, adv_std = self._follower_batch(state, obs_norm, carry, tr)
-
-        # 3. the leader's episodes with their whole returns, and the design advantages (spec §5 steps 4-6)
+    def learn(self, state: TrainState, carry: RolloutCarry, tr, k_plan, k_shuffle):
+        """Everything of an iteration after the rollout ``tr`` [T, B]: normalisers, values and advantages
+        (`sppo_jax.batches`), the leader update, the follower update, metrics. Steps with ``valid`` False take part
+        in nothing."""
+        cfg, net, num_skel = self.config, self.learner.networks, self.env.config.num_skeleton_steps
+        obs_norm = batches.update_obs_norm(state.obs_norm, tr)
+        fb, control_ret_norm, adv_std = batches.follower_batch(cfg, net, state.follower, state.critic, obs_norm,
+                                                               state.control_ret_norm, carry, tr)
         if self.reference:
-            ep = self._reference_episodes(tr, fb, k_plan)
+            ep = batches.reference_episodes(tr, fb, k_plan, num_design=self.num_design,
+                                            capacity=self.leader_capacity, num_samples=self.num_samples,
+                                            max_control_steps=self.env.config.max_control_steps)
         else:
-            carry = _fill_reservoirs(carry, adv_std.reshape(-1))
-            ep = self._lagged_episodes(state, obs_norm, carry)
-        lb, design_ret_norm, lmet = self._leader_batch(state, ep)
-
-        params = (state.leader, state.follower, state.critic)
+            carry = batches.fill_reservoirs(carry, adv_std.reshape(-1))
+            ep = batches.lagged_episodes(net, state.follower, obs_norm, carry, state.update,
+                                         capacity=self.leader_capacity, num_samples=self.num_samples,
+                                         obs_clip=cfg.obs_clip)
+        lb, design_ret_norm, leader_data = batches.leader_batch(cfg, net, state.leader, state.critic,
+                                                                state.design_ret_norm, ep, num_skel=num_skel,
+                                                                num_samples=self.num_samples)
         upd = bodygen_update if cfg.method == "bodygen" else sppo_update
         with jax.named_scope("learn"):
-            (leader, follower, critic), opt, umet = upd(self.learner, params, state.opt, fb, lb, k_upd,
-                                                        self.env.config.num_skeleton_steps)
-
+            (leader, follower, critic), opt, umet = upd(self.learner, (state.leader, state.follower, state.critic),
+                                                        state.opt, fb, lb, k_shuffle, num_skel)
         n_valid = jnp.sum(tr.valid)
         new = state.replace(leader=leader, follower=follower, critic=critic, opt=opt, obs_norm=obs_norm,
                             design_ret_norm=design_ret_norm, control_ret_norm=control_ret_norm, carry=carry,
                             update=state.update + 1, transitions=state.transitions + n_valid.astype(jnp.float32))
         metrics = {
-            **{f"update/{k}": v for k, v in umet.items()}, **lmet,
+            **{f"update/{k}": v for k, v in umet.items()}, **leader_data,
             "train/episodes_dropped": carry.dropped.astype(jnp.float32),
             "train/step_reward": jnp.sum(jnp.where(tr.valid, tr.raw_reward, 0.0)) / jnp.maximum(n_valid, 1),
             "train/valid_transitions": n_valid.astype(jnp.float32),
             "train/transitions": new.transitions,
+            "params_checksum": params_checksum(new),
         }
-        metrics["params_checksum"] = params_checksum(new)
         return new, metrics
 
     def _collect(self, state: TrainState, k_reset, k_roll):
@@ -259,109 +212,6 @@ class Trainer:
                       share=cfg.env_share if self.reference else None, update=state.update,
                       loop=cfg.rollout_loop if self.reference else "scan")
 
-    def _follower_batch(self, state: TrainState, obs_norm: RunningNorm, carry: RolloutCarry, tr):
-        """Control values (normalised units x sigma_C), bootstraps at truncations and at the unroll end, GAE, the
-        control return normaliser and the flat follower batch. Returns (batch, control_ret_norm, adv [T, B])."""
-        cfg, net = self.config, self.learner.networks
-        b = tr.valid.shape[1]
-        nobs = self._norm_obs(obs_norm, tr.obs)
-        sig_c = state.control_ret_norm.scale()[0]
-        value_fn = lambda o: nets.stage_value(net, state.critic, CONTROL, *self._graph(self._norm_obs(obs_norm, o)))
-        v = nets.stage_value(net, state.critic, CONTROL, *self._graph(nobs)) * sig_c  # [T, B]
-        v_trunc = value_fn(carry.trunc_obs) * sig_c  # [B, K]
-        v_last = value_fn(carry.env_state.obs) * sig_c  # [B]
-        is_ctrl = (tr.obs.stage == CONTROL) & tr.valid
-        k_idx = jnp.clip(jnp.cumsum(tr.truncated, axis=0) - 1, 0, v_trunc.shape[1] - 1)  # which truncation
-        v_at_trunc = jax.vmap(lambda kk: v_trunc[jnp.arange(b), kk])(k_idx)  # [T, B]
-        next_v = jnp.concatenate([v[1:], v_last[None]], axis=0)
-        next_v = jnp.where(tr.truncated, v_at_trunc, jnp.where(tr.done, 0.0, next_v))
-        adv = gae(tr.reward, v, next_v, tr.terminated, tr.done, is_ctrl, cfg.gamma, cfg.gae_lambda)
-        ret_c = v + adv
-        control_ret_norm = state.control_ret_norm.update(ret_c.reshape(-1, 1), is_ctrl.reshape(-1))
-        tgt_c = ret_c / control_ret_norm.scale()[0]
-        adv_std = standardize(adv, is_ctrl)
-        f_obs = jax.tree.map(_flat, nobs)
-        control = _flat(tr.action.control)
-        fb = FollowerBatch(obs=f_obs, control=control, old_logp=self._control_logp(state.follower, f_obs, control),
-                           adv=_flat(adv_std), target=_flat(tgt_c), mask=_flat(is_ctrl))
-        return fb, control_ret_norm, adv_std
-
-    def _reference_episodes(self, tr, fb: FollowerBatch, key) -> "LeaderEpisodes":
-        """The reference sampler's complete episodes; their follower samples index the follower batch itself."""
-        env_cfg = self.env.config
-        ep = episodes.complete_episodes(
-            tr.obs.stage, tr.done, tr.valid, tr.reward, tr.raw_reward, tr.obs.node_mask, key,
-            num_design=self.num_design, capacity=self.leader_capacity, num_samples=self.num_samples,
-            max_control_steps=env_cfg.max_control_steps)
-        take = lambda x: _flat(x)[ep.design_idx]  # noqa: E731  ([T, B, ...] batch arrays)
-        return LeaderEpisodes(
-            design_obs=jax.tree.map(lambda x: x[ep.design_idx], fb.obs), design_action=jax.tree.map(take, tr.action),
-            behaviour_logp=take(tr.logp), ret=ep.ret, raw_ret=ep.raw_ret, length=ep.length,
-            num_bodies=ep.num_bodies, age=jnp.zeros_like(ep.length), valid=ep.valid, samples=fb,
-            sample_idx=ep.sample_idx)
-
-    def _lagged_episodes(self, state: TrainState, obs_norm: RunningNorm, carry: RolloutCarry) -> "LeaderEpisodes":
-        """The episodes that finished in this unroll (at most one per env), from the envs' records."""
-        fin = carry.finished
-        e_cap = self.leader_capacity
-        ep = jax.tree.map(lambda x: x[jnp.argsort(~fin.valid, stable=True)[:e_cap]], fin)  # valid first
-        s_obs = self._norm_obs(obs_norm, jax.tree.map(_flat, ep.sample_obs))
-        s_control = _flat(ep.sample_control)
-        n_s = self.num_samples
-        samples = FollowerBatch(obs=s_obs, control=s_control,
-                                old_logp=self._control_logp(state.follower, s_obs, s_control),
-                                adv=_flat(ep.sample_adv), target=jnp.zeros_like(_flat(ep.sample_adv)),
-                                mask=jnp.repeat(ep.valid, n_s))
-        return LeaderEpisodes(
-            design_obs=self._norm_obs(obs_norm, ep.design_obs), design_action=ep.design_action,
-            behaviour_logp=ep.design_logp, ret=ep.ret, raw_ret=ep.raw_ret, length=ep.length,
-            num_bodies=ep.num_bodies, age=state.update - ep.born, valid=ep.valid, samples=samples,
-            sample_idx=jnp.arange(e_cap * n_s, dtype=jnp.int32).reshape(e_cap, n_s))
-
-    def _leader_batch(self, state: TrainState, ep: "LeaderEpisodes"):
-        """Design values, the design return normaliser, standardised design advantages (lagged-is: times the
-        truncated importance weight) and the "old" log-probs after the normaliser update (spec §5, §7.1).
-        Returns (LeaderBatch, design_ret_norm, metrics)."""
-        cfg = self.config
-        num_skel = self.env.config.num_skeleton_steps
-        valid = ep.valid
-        if cfg.episode_mode == "lagged-is" and cfg.leader_max_age is not None:
-            valid = valid & (ep.age <= cfg.leader_max_age)
-        e_cap, t_d = ep.behaviour_logp.shape
-        sig_d = state.design_ret_norm.scale()[0]
-        v_d = self._design_values(state.critic, ep.design_obs, num_skel) * sig_d  # [E, T_d]
-        g = jnp.broadcast_to(ep.ret[:, None], (e_cap, t_d))
-        d_mask = jnp.broadcast_to(valid[:, None], (e_cap, t_d))
-        design_ret_norm = state.design_ret_norm.update(g.reshape(-1, 1), d_mask.reshape(-1))
-        d_adv = standardize(g - v_d, d_mask)
-        lp_d = self._design_logp(state.leader, ep.design_obs, ep.design_action, num_skel)
-        # pi_now / pi_behaviour of the whole design (all its design steps), truncated (lagged-is)
-        log_w = jnp.sum(jnp.where(d_mask, lp_d - ep.behaviour_logp, 0.0), axis=1)
-        weight = jnp.minimum(cfg.leader_is_clip, jnp.exp(jnp.minimum(log_w, 30.0)))
-        weight = jnp.where(valid, weight, 0.0)
-        samples = ep.samples
-        if cfg.episode_mode == "lagged-is":
-            samples = samples.replace(adv=samples.adv * jnp.repeat(weight, self.num_samples))
-            lb_adv = d_adv * weight[:, None]
-        else:
-            lb_adv = d_adv
-        lb = LeaderBatch(design_obs=ep.design_obs, design_action=ep.design_action, design_old_logp=lp_d,
-                         design_adv=lb_adv, design_target=g / design_ret_norm.scale()[0], samples=samples,
-                         sample_idx=ep.sample_idx, mask=valid)
-        return lb, design_ret_norm, _leader_metrics(ep, valid, d_adv, d_mask, lp_d, weight)
-
-    def _graph(self, obs):
-        return obs.nodes, obs.node_mask, obs.body_index
-
-    def _design_values(self, critic, obs, num_skel):
-        return _design_values(self.learner, critic, obs, num_skel)
-
-    def _design_logp(self, leader, obs, action, num_skel):
-        return _design_logp(self.learner, leader, obs, action, num_skel)
-
-    def _control_logp(self, follower, obs, control):
-        return _control_logp(self.learner, follower, obs, control)
-
     # ----------------------------------------------------------------------------------------- chunks
 
     def train_chunk(self, state: TrainState):
@@ -376,7 +226,7 @@ class Trainer:
         """`train_chunk` over a seed-stacked state. Under a plain `jax.vmap` every `lax.cond` of the update
         (skipped leader minibatches, design-free BodyGen minibatches) turns into a select that evaluates both
         branches (the likely reason BodyGen measured 1.6x slower than SPPO per update on an H200,
-        experiments/results/perf_notes.md). So one seed runs unbatched, and several seeds run under a named vmap
+        docs/performance.md). So one seed runs unbatched, and several seeds run under a named vmap
         axis with batch-uniform predicates (`Learner.seed_axis`): a branch runs when any seed needs it."""
         if jax.tree.leaves(state)[0].shape[0] == 1:
             out = self.train_chunk(jax.tree.map(lambda x: x[0], state))
@@ -397,15 +247,18 @@ class Trainer:
 
     # ----------------------------------------------------------------------------------------- evaluation
 
-    def evaluate(self, state: TrainState, key, deterministic: bool | tuple = True):
-        """Deterministic evaluation (spec §9.3): ``eval_envs`` whole episodes from the initial body with argmax
-        skeleton ops, mean attribute deltas and mean controls; returns the mean execution return and the
-        designed body of the first env. ``deterministic`` as in ``networks.sample_actions`` (a tuple of stage ids:
-        only those stages deterministic), for diagnosing the gap to the stochastic training episodes."""
+    def evaluate(self, state: TrainState, key=None, deterministic: bool | tuple = True):
+        """Deterministic evaluation (docs/algorithm.md, evaluation): ``eval_envs`` whole episodes from the initial body
+        with argmax skeleton ops, mean attribute deltas and mean controls; returns the mean execution return and the
+        designed body of the first env. ``deterministic`` as in ``networks.sample_actions`` (a tuple of stage ids: only
+        those stages deterministic), for diagnosing the gap to the stochastic training episodes. ``key`` defaults to the
+        state's evaluation key of its update (`update_keys`); it is split into the envs' resets and the action
+        sampling."""
         cfg = self.config
-        carry = self._fresh_carry(key, num_envs=cfg.eval_envs, records=False)
+        k_reset, k_act = jax.random.split(self._key(state, "eval", key))
+        carry = self._fresh_carry(k_reset, num_envs=cfg.eval_envs, records=False)
         carry, tr = unroll(self.env, self.learner.networks, state.leader, state.follower, state.obs_norm, carry,
-                           jax.random.fold_in(key, 1), self.max_episode_steps, cfg.reward_shift, cfg.obs_clip,
+                           k_act, self.max_episode_steps, cfg.reward_shift, cfg.obs_clip,
                            share=1, deterministic=deterministic, loop="while")
         ctrl = tr.valid & (tr.obs.stage == CONTROL)
         ret = jnp.sum(jnp.where(ctrl, tr.raw_reward, 0.0), axis=0)  # one whole episode per env
@@ -416,12 +269,17 @@ class Trainer:
                 "eval/episode_length": jnp.mean(jnp.sum(ctrl, axis=0).astype(jnp.float32)),
                 "eval/num_bodies": jnp.sum(morph_obs.node_mask).astype(jnp.float32)}, tr
 
-    def design(self, state: TrainState, key):
+    def _key(self, state: TrainState, purpose: str, key=None):
+        """``key`` if given, else the state's key of ``purpose`` for its update count."""
+        return update_keys(state.rng, state.update)[purpose] if key is None else as_key(key)
+
+    def design(self, state: TrainState, key=None):
         """The deterministic design (argmax skeleton ops, mean attribute deltas) from the initial body, without
-        stepping the physics: the design stages only edit the body (spec §4)."""
+        stepping the physics: the design stages only edit the body (docs/algorithm.md, the episode)."""
         import morphologies as M
 
         env = self.env
+        key = self._key(state, "design", key)
         morph = M.initial_morphology(env.template)
         data = env.design_data(reset=True)
         for t in range(self.num_design):
@@ -442,12 +300,13 @@ class Trainer:
     def jit_design(self):
         return jax.jit(self.design)
 
-    def episode(self, state: TrainState, key, deterministic: bool = True):
+    def episode(self, state: TrainState, key=None, deterministic: bool = True):
         """One whole episode of one env (deterministic by default), recording the physics state for rendering.
         Returns per step (morphology [T], qpos after the step [T, nq], reward [T], stage of the step [T],
         done [T]); the designed body is the morphology of the first control step."""
         env = self.env
-        s0 = env.reset(key)
+        k_reset, k_act = jax.random.split(self._key(state, "eval", key))
+        s0 = env.reset(k_reset)
 
         def body(s, k):
             batched = jax.tree.map(lambda x: x[None], self._norm_obs(state.obs_norm, s.obs))
@@ -456,7 +315,7 @@ class Trainer:
             s2 = env.step(s, jax.tree.map(lambda x: x[0], action))
             return s2, (s2.data.qpos, s2.reward, s.stage, s2.done, s.morph)
 
-        _, (qpos, rew, stage, done, morphs) = jax.lax.scan(body, s0, jax.random.split(key, self.max_episode_steps))
+        _, (qpos, rew, stage, done, morphs) = jax.lax.scan(body, s0, jax.random.split(k_act, self.max_episode_steps))
         return morphs, qpos, rew, stage, done
 
     @functools.cached_property
@@ -465,17 +324,18 @@ class Trainer:
 
     @functools.cached_property
     def jit_evaluate(self):
-        return jax.jit(lambda s, k: self.evaluate(s, k)[0])
+        return jax.jit(lambda s, k=None: self.evaluate(s, k)[0])
 
     @functools.cached_property
     def jit_evaluate_seeds(self):
-        return jax.jit(jax.vmap(lambda s, k: self.evaluate(s, k)[0]))
+        """`evaluate` over a seed-stacked state; keys [S] or None (each seed's own evaluation key)."""
+        return jax.jit(jax.vmap(lambda s, k=None: self.evaluate(s, k)[0]))
 
     def jit_evaluate_seeds_with(self, deterministic: bool | tuple):
         """``jit_evaluate_seeds`` with another ``deterministic`` (a program per setting, kept by the trainer)."""
         cache = self.__dict__.setdefault("_evaluate_seeds_with", {})
         if deterministic not in cache:
-            cache[deterministic] = jax.jit(jax.vmap(lambda s, k: self.evaluate(s, k, deterministic)[0]))
+            cache[deterministic] = jax.jit(jax.vmap(lambda s, k=None: self.evaluate(s, k, deterministic)[0]))
         return cache[deterministic]
 
 
