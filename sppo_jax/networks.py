@@ -19,7 +19,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, ObsSpec, Observation
+from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec
 
 STAGES = (SKELETON, ATTRIBUTE, CONTROL)
 STAGE_NAMES = ("skeleton", "attribute", "control")  # keys of the parameter pytrees, by stage id

@@ -119,7 +119,7 @@ def make_fixture(site: str, tasks) -> dict:
 def gap_heightfield(xml: str):
     """TerrainCrosser's exported MJCF with the box course replaced by gap.xml's two heightfield geoms ("floor1"
     at (17, 0, -1.5), "floor2" at (81, 0, -1.5), size 32 32 2 0.1, 496 x 369 samples of gap_terrain.png's red
-    channel / 246; spec/environments.md §1.3), and that heightfield's data."""
+    channel / 246; docs/environments.md, terrains), and that heightfield's data."""
     lines = [ln for ln in xml.splitlines() if 'name="terrain' not in ln]
     cols = worlds._gap_columns() / 246.0
     rows = 369

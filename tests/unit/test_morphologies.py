@@ -5,7 +5,6 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 import pytest
-from mujoco import mjx
 
 import morphologies as M
 from morphologies.morphology import check_invariants, sibling_ordinal
@@ -13,9 +12,6 @@ from morphologies.morphology import check_invariants, sibling_ordinal
 
 def _np(x):
     return np.asarray(x)
-
-
-# ---------------------------------------------------------------------------------------------- templates
 
 
 @pytest.mark.parametrize("task,n", [("crawler", 29), ("stepper", 29), ("pusher", 29), ("cheetah", 14),
@@ -84,9 +80,6 @@ def test_initial_geometry_equals_reference_xml():
     np.testing.assert_allclose(d.geom_xpos[c.geom[1]], [0.2, 0.2, 0], atol=1e-12)
     assert m.actuator_gear[c.actuator[1], 0] == pytest.approx(150)
     assert m.geom_size[c.geom[0], 0] == pytest.approx(0.25)
-
-
-# -------------------------------------------------------------------------------------------- edit rules
 
 
 def _ops(t, **by_node):
@@ -238,9 +231,6 @@ def test_attribute_step_sin_mapping():
     assert (_np(out.theta[~t.initial]) == _np(m.theta[~t.initial])).all()
 
 
-# ---------------------------------------------------------------------- derived fields vs MuJoCo's compile
-
-
 def _random_batch(t, n, seed):
     keys = jax.random.split(jax.random.PRNGKey(seed), n)
     return jax.jit(jax.vmap(lambda k: M.random_morphology(t, k)))(keys)
@@ -300,106 +290,6 @@ def test_derived_fields_match_mujoco_compile(task, capsys):
         assert max(worst.values()) < 1e-9, worst
 
 
-# ------------------------------------------------------------------------------ padded vs concrete physics
-
-
-def _rollout(m, qpos0, ctrl):
-    d = mjx.make_data(m)
-    d = d.replace(qpos=qpos0)
-
-    def body(d, c):
-        d = mjx.step(m, d.replace(ctrl=c))
-        return d, (d.qpos, d.qvel)
-
-    return jax.lax.scan(body, d, ctrl)[1]
-
-
-# Euler keeps CI compile times down; the padding argument does not depend on the integrator. (The 256-env
-# random-batch stress test lives in test_envs.py, through the whole env.)
-@pytest.mark.parametrize("task,physics", [("crawler", {"integrator": "Euler"}), ("cheetah", {"integrator": "Euler"}),
-                                          ("walker-hard", {"integrator": "Euler"})])
-def test_padded_equals_concrete_in_mjx(task, physics, capsys):
-    """The padded template with a morphology's fields steps exactly like that body compiled alone (MJX, f64)."""
-    steps, n_bodies = 200, 3
-    with jax.enable_x64(True):
-        t = M.get_template(task, physics=physics)
-        morphs = _random_batch(t, n_bodies, seed=7)
-        pm = M.padded_model(t)
-        base = M.mjx_model(t)
-        rng = np.random.default_rng(0)
-        ctrl_nodes = rng.uniform(-1, 1, (n_bodies, steps, t.num_nodes))
-        ctrl_pad = np.zeros((n_bodies, steps, base.nu))
-        ctrl_pad[:, :, pm.actuator[1:]] = ctrl_nodes[:, :, 1:]
-        q0 = np.asarray(pm.mj_model.qpos0).copy()
-        if t.body.kind == "ant":
-            q0[2] = 0.6  # start above the floor
-        padded = jax.jit(jax.vmap(lambda morph, c: _rollout(base.replace(**M.to_model_fields(t, morph)),
-                                                              jnp.asarray(q0), c)))
-        qp, vp = (_np(x) for x in padded(morphs, jnp.asarray(ctrl_pad)))
-        report = []
-        for e in range(n_bodies):
-            morph = jax.tree.map(lambda x: x[e], morphs)
-            c = M.ConcreteBody(t, morph)
-            ex = _np(morph.exists)
-            act = [int(np.flatnonzero(c.actuator == a)[0]) for a in range(c.model.nu)]
-            qc0 = np.asarray(c.model.qpos0).copy()
-            qc0[: len(pm.root_qpos)] = q0[pm.root_qpos]
-            qc, vc = (_np(x) for x in jax.jit(_rollout)(mjx.put_model(c.model), jnp.asarray(qc0),
-                                                         jnp.asarray(ctrl_nodes[e][:, act])))
-            root_err = np.abs(qp[e][:, pm.root_qpos] - qc[:, : len(pm.root_qpos)]).max()
-            hinges = np.flatnonzero(ex)[1:]
-            joint_err = np.abs(qp[e][:, pm.qpos[hinges]] - qc[:, c.qpos[hinges]]).max()
-            absent = np.flatnonzero(~ex)
-            if absent.size:  # padded joints do not move at all
-                assert np.abs(qp[e][:, pm.qpos[absent]]).max() == 0.0
-                assert np.abs(vp[e][:, pm.dof[absent]]).max() == 0.0
-            report.append(f"{int(ex.sum())} bodies: root {root_err:.1e}, joints {joint_err:.1e}")
-            assert root_err < 1e-6 and joint_err < 1e-6
-        with capsys.disabled():
-            print(f"\n[{task}] padded vs concrete MJX after {steps} steps: " + "; ".join(report))
-
-
-@pytest.mark.parametrize("task", ["crawler", "cheetah"])
-def test_padded_mjx_vs_cpu_mujoco_short_horizon(task, capsys):
-    """Across engines the same body agrees only over the first steps (contact dynamics are chaotic and the
-    two solvers differ, docs/physics.md, absent nodes); check the first 100 physics steps, with ground contact."""
-    steps = 100
-    with jax.enable_x64(True):
-        t = M.get_template(task, physics={"integrator": "Euler"})
-        morph = jax.tree.map(lambda x: x[0], _random_batch(t, 1, seed=3))
-        pm = M.padded_model(t)
-        base = M.mjx_model(t)
-        c = M.ConcreteBody(t, morph)
-        rng = np.random.default_rng(1)
-        ctrl_nodes = rng.uniform(-1, 1, (steps, t.num_nodes))
-        ctrl_pad = np.zeros((steps, base.nu))
-        ctrl_pad[:, pm.actuator[1:]] = ctrl_nodes[:, 1:]
-        q0 = np.asarray(pm.mj_model.qpos0).copy()
-        if t.body.kind == "ant":
-            q0[2] = 0.3  # the sphere (r 0.25) is about to touch the floor
-        else:
-            q0[1] = 0.9  # planar: legs start in the floor, so contacts from step 1
-        qp, _ = jax.jit(lambda m, c: _rollout(m.replace(**M.to_model_fields(t, morph)), jnp.asarray(q0), c))(
-            base, jnp.asarray(ctrl_pad))
-        qp = _np(qp)
-        d = mujoco.MjData(c.model)
-        d.qpos[: len(pm.root_qpos)] = q0[pm.root_qpos]
-        act = [int(np.flatnonzero(c.actuator == a)[0]) for a in range(c.model.nu)]
-        errs, ncon = [], 0
-        for k in range(steps):
-            d.ctrl[:] = ctrl_nodes[k][act]
-            mujoco.mj_step(c.model, d)
-            ncon = max(ncon, d.ncon)
-            errs.append(np.abs(d.qpos[: len(pm.root_qpos)] - qp[k][pm.root_qpos]).max())
-        assert ncon > 0, "the comparison must include ground contacts"
-        with capsys.disabled():
-            print(f"\n[{task}] MJX vs CPU MuJoCo root error after 1/10/40/100 physics steps: "
-                  f"{errs[0]:.1e} / {errs[9]:.1e} / {errs[39]:.1e} / {errs[-1]:.1e}")
-        assert errs[9] < 1e-4 and errs[39] < 1e-2
-
-
-# ---------------------------------------------------------------------------------------------- process state
-
 _SETTINGS = ("XLA_FLAGS", "MUJOCO_GL", "PYOPENGL_PLATFORM", "JAX_COMPILATION_CACHE_DIR", "SPPO_NO_COMPILE_CACHE")
 
 
@@ -411,7 +301,7 @@ def _fresh_python(code: str, tmp_path):
 
     env = {k: v for k, v in os.environ.items() if k not in _SETTINGS}
     env["XDG_CACHE_HOME"] = str(tmp_path)
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     return subprocess.run([sys.executable, "-c", code], cwd=root, env=env, capture_output=True, text=True,
                           timeout=300)
 

@@ -17,11 +17,7 @@ from sppo_jax.config import TrainConfig
 from sppo_jax.train import make_train
 
 assert jax.device_count() == 4, jax.devices()
-cfg = TrainConfig(task="glider-regular", method="sppo", episode_mode="lagged", num_envs=8, unroll_length=16,
-                  num_updates=2, num_epochs=1,
-                  minibatch_size=32, leader_episodes_per_minibatch=4, follower_samples=2, eval_envs=1,
-                  env={"max_control_steps": 8}, physics={"integrator": "Euler", "solver_iterations": 4,
-                                                         "ls_iterations": 4})
+cfg = TrainConfig.from_dict(json.loads(CONFIG))
 tr = make_train(cfg)
 keys = jax.vmap(jax.random.PRNGKey)(np.arange(2))  # two seeds, vmapped
 s0 = jax.device_get(tr.init_seeds(keys))
@@ -57,11 +53,12 @@ print(json.dumps({"param_diff": diff, "param_moved": moved, "obs_norm_diff": obs
 
 
 @pytest.mark.timeout(1200)
-def test_sharded_update_equals_single_device():
+def test_sharded_update_equals_single_device(tiny_config):
+    script = f"CONFIG = {json.dumps(json.dumps(tiny_config().to_dict()))}\n" + SCRIPT
     env = dict(os.environ)
     env["XLA_FLAGS"] = (env.get("XLA_FLAGS", "") + " --xla_force_host_platform_device_count=4").strip()
     env["JAX_PLATFORMS"] = "cpu"
-    p = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True, timeout=1200, env=env)
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=1200, env=env)
     assert p.returncode == 0, p.stderr[-4000:]
     res = json.loads(p.stdout.strip().splitlines()[-1])
     print(res)

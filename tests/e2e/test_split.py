@@ -11,13 +11,6 @@ from experiments.cli import main
 from experiments.run import train_run
 from experiments.rundir import RunDir
 from sppo_jax import checkpoint as ckpt
-from sppo_jax.config import TrainConfig
-
-TINY = TrainConfig(task="glider-regular", method="sppo", episode_mode="lagged", num_envs=8, unroll_length=16,
-                   num_updates=2, num_epochs=1,
-                   minibatch_size=32, leader_episodes_per_minibatch=4, follower_samples=2, eval_envs=1,
-                   eval_interval=1, env={"max_control_steps": 8},
-                   physics={"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4})
 
 
 def _rows(path):
@@ -25,17 +18,18 @@ def _rows(path):
 
 
 @pytest.mark.timeout(1500)
-def test_split_runs_continue_each_seed_as_the_vmapped_run(capsys, tmp_path):
+def test_split_runs_continue_each_seed_as_the_vmapped_run(capsys, tmp_path, tiny_config):
+    tiny = tiny_config(eval_interval=1)
     run = tmp_path / "runs" / "glider-sppo"
     quiet = lambda *a, **k: None  # noqa: E731
-    train_run(TINY, str(run), seeds=[0, 1], time_limit_s=1e-6, log=quiet)  # stopped after update 1
+    train_run(tiny, str(run), seeds=[0, 1], time_limit_s=1e-6, log=quiet)  # stopped after update 1
     assert ckpt.read_learner_meta(str(run / "learner.npz"))["update"] == 1
 
     # the reference: the 2-seed run continued from its learner file (fresh Adam, reset envs), as a split is
     together = tmp_path / "together"
     shutil.copytree(run, together)
     shutil.rmtree(together / "checkpoints")
-    ref = train_run(TINY, str(together), seeds=[0, 1], resume=True, log=quiet)
+    ref = train_run(tiny, str(together), seeds=[0, 1], resume=True, log=quiet)
 
     assert main(["split", str(run)]) == 0
     out = capsys.readouterr().out
@@ -66,7 +60,7 @@ def test_split_runs_continue_each_seed_as_the_vmapped_run(capsys, tmp_path):
     zero = tmp_path / "runs" / "glider-sppo-seed0"
     assert main(["report", str(zero), str(one), "--out", str(tmp_path / "rep")]) == 0
     rep = json.load(open(tmp_path / "rep" / "glider-regular.json"))["methods"]["sppo"]
-    per_update = TINY.num_envs * TINY.unroll_length
+    per_update = tiny.num_envs * tiny.unroll_length
     assert rep["seeds"] == 2 and rep["transitions"] == 2 * per_update
     assert rep["seed_transitions"] == [per_update, 2 * per_update]  # seed 0 left at update 1, seed 1 continued
     assert f"| {per_update:,}, {2 * per_update:,} |" in (tmp_path / "rep" / "glider-regular.md").read_text()

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy import special, stats
 
-from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, ObsSpec, Observation
+from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec
 from sppo_jax import networks as nw
 
 SPEC = ObsSpec(num_nodes=8, depth_dim=4, sim_dim=5)  # cheetah-like rows, D = 14, design input 9
