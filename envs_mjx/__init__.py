@@ -33,5 +33,16 @@ def make(name: str, physics: dict | None = None, **overrides) -> CoDesignEnv:
     return CoDesignEnv(config, template)
 
 
-__all__ = ["ATTRIBUTE", "CONTROL", "SKELETON", "Action", "CoDesignEnv", "Observation", "ObsSpec", "State",
-           "TaskConfig", "make", "names"]
+__all__ = [
+    "ATTRIBUTE",
+    "CONTROL",
+    "SKELETON",
+    "Action",
+    "CoDesignEnv",
+    "Observation",
+    "ObsSpec",
+    "State",
+    "TaskConfig",
+    "make",
+    "names",
+]

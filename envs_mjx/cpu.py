@@ -28,11 +28,19 @@ class PaddedMap:
         self.qpos0 = np.asarray(pm.mj_model.qpos0, np.float64)
         nr_q, nr_v = len(pm.root_qpos), len(pm.root_dof)
         pq = [pm.root_qpos, pm.cube_qpos]
-        cq = [np.arange(nr_q), np.asarray([m.jnt_qposadr[_joint(m, j)] for j in ("cube_slide", "cube_slide2")
-                                           if _joint(m, j) >= 0], np.int32)]
+        cq = [
+            np.arange(nr_q),
+            np.asarray(
+                [m.jnt_qposadr[_joint(m, j)] for j in ("cube_slide", "cube_slide2") if _joint(m, j) >= 0], np.int32
+            ),
+        ]
         pv = [pm.root_dof, pm.cube_dof]
-        cv = [np.arange(nr_v), np.asarray([m.jnt_dofadr[_joint(m, j)] for j in ("cube_slide", "cube_slide2")
-                                          if _joint(m, j) >= 0], np.int32)]
+        cv = [
+            np.arange(nr_v),
+            np.asarray(
+                [m.jnt_dofadr[_joint(m, j)] for j in ("cube_slide", "cube_slide2") if _joint(m, j) >= 0], np.int32
+            ),
+        ]
         ex = np.flatnonzero(body.qpos >= 0)
         pq.append(pm.qpos[ex])
         cq.append(body.qpos[ex])
@@ -142,8 +150,9 @@ class CPUEnv:
         ex = np.asarray(self.morph.exists)
         theta = np.asarray(self.morph.theta, np.float64)
         ctrl = np.asarray(ctrl, np.float64)
-        reward, terms = tasks.reward_terms(np, self.cfg, self.env.pm, self.env.dt, qp0, qp1, ctrl[1:], ex[1:],
-                                           theta, control_step)
+        reward, terms = tasks.reward_terms(
+            np, self.cfg, self.env.pm, self.env.dt, qp0, qp1, ctrl[1:], ex[1:], theta, control_step
+        )
         terminated = bool(tasks.is_terminated(np, self.cfg, qp1, qv1, theta, control_step))
         if terminated and not (np.isfinite(qp1).all() and np.isfinite(qv1).all()):
             reward, terms = 0.0, {k: 0.0 for k in terms}

@@ -38,8 +38,9 @@ class CoDesignEnv:
         self.pm = M.padded_model(template)
         self.frame_skip = template.physics.frame_skip
         self.dt = template.physics.timestep * self.frame_skip
-        self.obs_spec = ObsSpec(num_nodes=template.num_nodes, depth_dim=template.max_depth,
-                                sim_dim=tasks.SIM_DIMS[config.body])
+        self.obs_spec = ObsSpec(
+            num_nodes=template.num_nodes, depth_dim=template.max_depth, sim_dim=tasks.SIM_DIMS[config.body]
+        )
         nq, nv = self.pm.mj_model.nq, self.pm.mj_model.nv
         self._qpos0 = np.asarray(self.pm.mj_model.qpos0, np.float64)
         self._depth_onehot = np.eye(template.max_depth)[template.depth]
@@ -60,8 +61,10 @@ class CoDesignEnv:
         self._terrain_margin = np.full(box_margin.shape, -robot_margin)  # pair margin 0 in MJX
         cube = mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_GEOM, "cube_geom")
         self._cube_geom = np.asarray([cube] if cube >= 0 else [], np.int32)  # the Pusher's cube, a box too
-        self._cube_size = np.asarray(mj.geom_size[self._cube_geom], np.float64) + (
-            robot_margin + mj.geom_margin[self._cube_geom])[:, None]
+        self._cube_size = (
+            np.asarray(mj.geom_size[self._cube_geom], np.float64)
+            + (robot_margin + mj.geom_margin[self._cube_geom])[:, None]
+        )
 
     # ------------------------------------------------------------------------------------------ public API
 
@@ -91,8 +94,9 @@ class CoDesignEnv:
     def zero_action(self) -> Action:
         n = self.num_nodes
         f = self.model.body_mass.dtype
-        return Action(skeleton=jnp.zeros((n,), jnp.int32), attributes=jnp.zeros((n, M.NUM_ATTRS), f),
-                      control=jnp.zeros((n,), f))
+        return Action(
+            skeleton=jnp.zeros((n,), jnp.int32), attributes=jnp.zeros((n, M.NUM_ATTRS), f), control=jnp.zeros((n,), f)
+        )
 
     def reset(self, key: jax.Array) -> State:
         """The task's initial body at the first skeleton step (no noise; docs/environments.md, resets)."""
@@ -102,10 +106,20 @@ class CoDesignEnv:
         obs = self.observe(morph, data.qpos, data.qvel, jnp.asarray(SKELETON, jnp.int32))
         zero = jnp.zeros((), data.qpos.dtype)
         return State(
-            morph=morph, fields=fields, data=data, stage=jnp.asarray(SKELETON, jnp.int32),
-            design_step=jnp.zeros((), jnp.int32), control_step=jnp.zeros((), jnp.int32), obs=obs,
-            final_obs=obs, reward=zero, done=jnp.zeros((), bool), terminated=jnp.zeros((), bool),
-            truncated=jnp.zeros((), bool), metrics=self._zero_metrics(zero), rng=key,
+            morph=morph,
+            fields=fields,
+            data=data,
+            stage=jnp.asarray(SKELETON, jnp.int32),
+            design_step=jnp.zeros((), jnp.int32),
+            control_step=jnp.zeros((), jnp.int32),
+            obs=obs,
+            final_obs=obs,
+            reward=zero,
+            done=jnp.zeros((), bool),
+            terminated=jnp.zeros((), bool),
+            truncated=jnp.zeros((), bool),
+            metrics=self._zero_metrics(zero),
+            rng=key,
         )
 
     def step(self, state: State, action: Action) -> State:
@@ -153,14 +167,32 @@ class CoDesignEnv:
         metrics = {**terms, "x_position": tasks.root_position(jnp, cfg, qpos)[0]}
 
         new = State(
-            morph=morph, fields=fields, data=data, stage=next_stage, design_step=design_step,
-            control_step=control_step, obs=obs, final_obs=obs, reward=reward, done=done, terminated=terminated,
-            truncated=truncated, metrics=metrics, rng=rng,
+            morph=morph,
+            fields=fields,
+            data=data,
+            stage=next_stage,
+            design_step=design_step,
+            control_step=control_step,
+            obs=obs,
+            final_obs=obs,
+            reward=reward,
+            done=done,
+            terminated=terminated,
+            truncated=truncated,
+            metrics=metrics,
+            rng=rng,
         )
         # auto-reset: the next episode's first state; keep this step's reward/flags and its final obs
         fresh = self.reset(k_reset)
-        fresh = fresh.replace(final_obs=obs, reward=reward, done=done, terminated=terminated,
-                              truncated=truncated, metrics=metrics, rng=rng)
+        fresh = fresh.replace(
+            final_obs=obs,
+            reward=reward,
+            done=done,
+            terminated=terminated,
+            truncated=truncated,
+            metrics=metrics,
+            rng=rng,
+        )
         return _select(done, fresh, new)
 
     def design_data(self, reset: bool) -> mjx.Data:
@@ -172,16 +204,18 @@ class CoDesignEnv:
     def observe(self, morph: M.Morphology, qpos, qvel, stage) -> Observation:
         """The observation of a state: per-node rows (`node_features`), node mask, body index and stage."""
         rows = self.node_features(jnp, morph, qpos, qvel)
-        return Observation(nodes=rows, node_mask=morph.exists, body_index=M.body_index(self.template, morph),
-                           stage=stage)
+        return Observation(
+            nodes=rows, node_mask=morph.exists, body_index=M.body_index(self.template, morph), stage=stage
+        )
 
     def node_features(self, xp, morph: M.Morphology, qpos, qvel):
         """[N, D] rows [depth one-hot | sim | design theta] in ``qpos``'s dtype, absent rows 0, with numpy or
         jax.numpy ``xp`` (docs/environments.md, observations)."""
         dtype = qpos.dtype
         sim = tasks.sim_features(xp, self.config, self.template, self.pm, qpos, qvel)
-        rows = xp.concatenate([xp.asarray(self._depth_onehot, dtype), sim.astype(dtype),
-                               xp.asarray(morph.theta).astype(dtype)], axis=1)
+        rows = xp.concatenate(
+            [xp.asarray(self._depth_onehot, dtype), sim.astype(dtype), xp.asarray(morph.theta).astype(dtype)], axis=1
+        )
         return xp.where(xp.asarray(morph.exists)[:, None], rows, 0.0)
 
     def noise_masks(self, morph: M.Morphology):
@@ -201,8 +235,9 @@ class CoDesignEnv:
         return jax.tree.map(jnp.asarray, _initial_fields_host(self.template, bool(jax.config.jax_enable_x64)))
 
     def _zero_metrics(self, zero) -> dict:
-        terms = tasks.reward_terms(np, self.config, self.pm, self.dt, self._qpos0, self._qpos0,
-                                   np.zeros(1), np.zeros(1, bool))[1]
+        terms = tasks.reward_terms(
+            np, self.config, self.pm, self.dt, self._qpos0, self._qpos0, np.zeros(1), np.zeros(1, bool)
+        )[1]
         return {**{k: zero for k in terms}, "x_position": zero}
 
     def _execution_start(self, fields: dict, morph: M.Morphology, key):
@@ -221,8 +256,7 @@ class CoDesignEnv:
             fields = self._place_terrain(fields, qpos)
         if self._cube_geom.size:
             margin = jnp.full(self._cube_geom.shape, -float(self.template.physics.geom_margin))
-            fields = self._boxes(fields, self._cube_geom, worlds.box_fields(jnp, jnp.asarray(self._cube_size)),
-                                 margin)
+            fields = self._boxes(fields, self._cube_geom, worlds.box_fields(jnp, jnp.asarray(self._cube_size)), margin)
         data = mjx.make_data(self.model).replace(qpos=qpos, qvel=qvel)
         if cfg.lift_until_free:
             m = self.model.replace(**fields)

@@ -32,9 +32,20 @@ from envs_mjx.cpu import PaddedMap, in_contact
 from envs_mjx.env import CoDesignEnv
 from morphologies import worlds
 
-__all__ = ["BACKENDS", "Camera", "default_camera", "execution_start_qpos", "mujoco_available",
-           "mujoco_unavailable_reason", "render_design_png", "render_frame", "render_frames", "render_rollout",
-           "save_mp4", "save_png"]
+__all__ = [
+    "BACKENDS",
+    "Camera",
+    "default_camera",
+    "execution_start_qpos",
+    "mujoco_available",
+    "mujoco_unavailable_reason",
+    "render_design_png",
+    "render_frame",
+    "render_frames",
+    "render_rollout",
+    "save_mp4",
+    "save_png",
+]
 
 BACKENDS = ("auto", "mujoco", "matplotlib")
 
@@ -80,8 +91,10 @@ _VISUAL_XML = (
     '    <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5" specular="0.1 0.1 0.1"/>\n'
     "  </visual>"
 )
-_SKYBOX_XML = ('    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.62 0.74 0.86" rgb2="0.95 0.97 1" '
-               'width="32" height="512"/>')
+_SKYBOX_XML = (
+    '    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.62 0.74 0.86" rgb2="0.95 0.97 1" '
+    'width="32" height="512"/>'
+)
 
 
 class _Scene:
@@ -161,8 +174,10 @@ def _as_env(env) -> CoDesignEnv:
         import envs_mjx
 
         return envs_mjx.make(env)
-    raise TypeError(f"env must be a CoDesignEnv or a task name, got {type(env).__name__}; "
-                    "from a template and task config use CoDesignEnv(config, template)")
+    raise TypeError(
+        f"env must be a CoDesignEnv or a task name, got {type(env).__name__}; "
+        "from a template and task config use CoDesignEnv(config, template)"
+    )
 
 
 def _as_traj(env: CoDesignEnv, qpos_traj) -> np.ndarray:
@@ -171,8 +186,10 @@ def _as_traj(env: CoDesignEnv, qpos_traj) -> np.ndarray:
         q = q[None]
     nq = env.pm.mj_model.nq
     if q.ndim != 2 or q.shape[1] != nq or q.shape[0] == 0:
-        raise ValueError(f"qpos_traj must be padded-layout qpos of shape [T, {nq}] (state.data.qpos of one env "
-                         f"over time) or [{nq}], got {q.shape}")
+        raise ValueError(
+            f"qpos_traj must be padded-layout qpos of shape [T, {nq}] (state.data.qpos of one env "
+            f"over time) or [{nq}], got {q.shape}"
+        )
     q = q.copy()
     last = env.qpos0
     for t in range(len(q)):  # a blown-up state shows the last finite pose
@@ -187,16 +204,25 @@ def _as_morph(env: CoDesignEnv, morph):
     if morph is None:
         return M.initial_morphology(env.template)
     if np.ndim(morph.exists) != 1:
-        raise ValueError("morph must be one env's morphology (exists of shape [N]); for a batched state use "
-                         "jax.tree.map(lambda x: x[i], state.morph)")
+        raise ValueError(
+            "morph must be one env's morphology (exists of shape [N]); for a batched state use "
+            "jax.tree.map(lambda x: x[i], state.morph)"
+        )
     return morph
 
 
 # ------------------------------------------------------------------------------------------- public API
 
 
-def render_frames(env, morph: M.Morphology | None, qpos_traj, width: int = 640, height: int = 480,
-                  camera: Camera | None = None, backend: str | None = None) -> np.ndarray:
+def render_frames(
+    env,
+    morph: M.Morphology | None,
+    qpos_traj,
+    width: int = 640,
+    height: int = 480,
+    camera: Camera | None = None,
+    backend: str | None = None,
+) -> np.ndarray:
     """Render padded-layout qpos (``[T, nq]`` or ``[nq]``) of ``morph`` in ``env``'s task: uint8 ``[T, H, W, 3]``.
 
     ``env``: a ``CoDesignEnv`` or a task name. ``morph`` None: the task's initial body. ``backend``: "auto"
@@ -226,8 +252,10 @@ def _frames(env, morph, traj, width, height, camera, backend):
     scene = _Scene(env, morph)
     cams, radius = scene.cameras(traj, camera)
     if backend == "mujoco" and not mujoco_available():
-        raise RuntimeError(f"MuJoCo rendering unavailable ({_MUJOCO_STATUS}); set MUJOCO_GL=egl (NVIDIA GPU) or "
-                           "osmesa before mujoco is first imported, or use backend='matplotlib'")
+        raise RuntimeError(
+            f"MuJoCo rendering unavailable ({_MUJOCO_STATUS}); set MUJOCO_GL=egl (NVIDIA GPU) or "
+            "osmesa before mujoco is first imported, or use backend='matplotlib'"
+        )
     if backend in ("mujoco", "auto") and mujoco_available():
         frames = _render_mujoco(scene, traj, cams, width, height)
         try:
@@ -268,27 +296,44 @@ def execution_start_qpos(env, morph: M.Morphology | None = None) -> np.ndarray:
     return qp
 
 
-def render_design_png(env, morph: M.Morphology | None, path, width: int = 640, height: int = 480,
-                      camera: Camera | None = None, backend: str | None = None) -> np.ndarray:
+def render_design_png(
+    env,
+    morph: M.Morphology | None,
+    path,
+    width: int = 640,
+    height: int = 480,
+    camera: Camera | None = None,
+    backend: str | None = None,
+) -> np.ndarray:
     """A picture of the design: the body at its (noise-free) execution-start pose, written to ``path``."""
     env = _as_env(env)
     morph = _as_morph(env, morph)
-    frame = render_frame(env, morph, execution_start_qpos(env, morph), width=width, height=height,
-                         camera=camera, backend=backend)
+    frame = render_frame(
+        env, morph, execution_start_qpos(env, morph), width=width, height=height, camera=camera, backend=backend
+    )
     save_png(frame, path)
     return frame
 
 
-def render_rollout(env, morph: M.Morphology | None, qpos_traj, path, fps: float | None = None,
-                   width: int = 640, height: int = 480, camera: Camera | None = None,
-                   backend: str | None = None) -> int:
+def render_rollout(
+    env,
+    morph: M.Morphology | None,
+    qpos_traj,
+    path,
+    fps: float | None = None,
+    width: int = 640,
+    height: int = 480,
+    camera: Camera | None = None,
+    backend: str | None = None,
+) -> int:
     """Render a recorded trajectory straight into an MP4 (frames are streamed, not held in memory).
 
     Default fps: real time, 1 / env.dt (subsample with ``qpos_traj[::k]`` and ``fps / k``). Returns the frame count.
     """
     env, morph, traj, width, height, backend = _check_args(env, morph, qpos_traj, width, height, backend)
-    return save_mp4(_frames(env, morph, traj, width, height, camera, backend), path,
-                    fps=fps if fps is not None else 1.0 / env.dt)
+    return save_mp4(
+        _frames(env, morph, traj, width, height, camera, backend), path, fps=fps if fps is not None else 1.0 / env.dt
+    )
 
 
 def save_png(frame, path) -> None:
@@ -309,8 +354,9 @@ def save_mp4(frames, path, fps: float = 30.0) -> int:
 
     _mkdir(path)
     count = 0
-    with iio.get_writer(os.fspath(path), fps=float(fps), codec="libx264", macro_block_size=2, quality=7,
-                        ffmpeg_log_level="error") as writer:
+    with iio.get_writer(
+        os.fspath(path), fps=float(fps), codec="libx264", macro_block_size=2, quality=7, ffmpeg_log_level="error"
+    ) as writer:
         for f in frames:
             f = np.asarray(f)
             if f.ndim != 3 or f.shape[2] != 3:
@@ -330,8 +376,9 @@ def mujoco_available() -> bool:
         try:
             with warnings.catch_warnings():  # glfw warns (no DISPLAY) before it fails
                 warnings.simplefilter("ignore")
-                m = mujoco.MjModel.from_xml_string('<mujoco><worldbody><geom type="sphere" size="1"/>'
-                                                   "</worldbody></mujoco>")
+                m = mujoco.MjModel.from_xml_string(
+                    '<mujoco><worldbody><geom type="sphere" size="1"/></worldbody></mujoco>'
+                )
                 r = mujoco.Renderer(m, 16, 16)
                 try:
                     d = mujoco.MjData(m)
@@ -361,7 +408,8 @@ def _software_gl() -> bool:
     """OSMesa or a software rasteriser behind EGL (Mesa llvmpipe): shadows and multisampling cost a lot."""
     name = _GL_RENDERER.lower()
     return os.environ.get("MUJOCO_GL", "").lower() == "osmesa" or any(
-        s in name for s in ("llvmpipe", "softpipe", "swrast", "software"))
+        s in name for s in ("llvmpipe", "softpipe", "swrast", "software")
+    )
 
 
 def _reason(e: Exception) -> str:
@@ -373,8 +421,11 @@ def _notice() -> None:
     global _NOTICE_SHOWN
     if not _NOTICE_SHOWN:
         _NOTICE_SHOWN = True
-        print(f"sppo-jax: MuJoCo rendering unavailable (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r}; "
-              f"{_MUJOCO_STATUS}); using the matplotlib renderer", file=sys.stderr)
+        print(
+            f"sppo-jax: MuJoCo rendering unavailable (MUJOCO_GL={os.environ.get('MUJOCO_GL', '')!r}; "
+            f"{_MUJOCO_STATUS}); using the matplotlib renderer",
+            file=sys.stderr,
+        )
 
 
 def mujoco_unavailable_reason() -> str | None:
@@ -488,12 +539,15 @@ def _stadium(ca, ra, cb, rb, n=12):
     ph = np.arcsin((ra - rb) / length)
     back = np.linspace(th + np.pi / 2 + ph, th + 3 * np.pi / 2 - ph, n)
     front = np.linspace(th - np.pi / 2 - ph, th + np.pi / 2 + ph, n)
-    return np.concatenate([ca + ra * np.stack([np.cos(back), np.sin(back)], 1),
-                           cb + rb * np.stack([np.cos(front), np.sin(front)], 1)])
+    return np.concatenate(
+        [ca + ra * np.stack([np.cos(back), np.sin(back)], 1), cb + rb * np.stack([np.cos(front), np.sin(front)], 1)]
+    )
 
 
-_CIRCLE = np.stack([np.cos(np.linspace(0, 2 * np.pi, 24, endpoint=False)),
-                    np.sin(np.linspace(0, 2 * np.pi, 24, endpoint=False))], axis=1)
+_CIRCLE = np.stack(
+    [np.cos(np.linspace(0, 2 * np.pi, 24, endpoint=False)), np.sin(np.linspace(0, 2 * np.pi, 24, endpoint=False))],
+    axis=1,
+)
 
 
 def _blend(c, target, t):
@@ -531,9 +585,14 @@ class _Painter:
 
         if not self.polys:
             return None
-        coll = PolyCollection(self.polys, facecolors=np.concatenate(self.faces),
-                              edgecolors=np.concatenate(self.edges), linewidths=np.concatenate(self.widths),
-                              antialiaseds=True, zorder=zorder)
+        coll = PolyCollection(
+            self.polys,
+            facecolors=np.concatenate(self.faces),
+            edgecolors=np.concatenate(self.edges),
+            linewidths=np.concatenate(self.widths),
+            antialiaseds=True,
+            zorder=zorder,
+        )
         ax.add_collection(coll)
         return coll
 
@@ -577,12 +636,22 @@ def _draw_world(ax, scene: _Scene, view: _View, radius: float) -> list:
         _floor(static, view, float(d.geom_xpos[g, 2]))
     floor_z = max((float(d.geom_xpos[g, 2]) for g in planes), default=None)
     # static boxes (terrain), far to near
-    boxes = [g for g in np.flatnonzero((m.geom_bodyid == 0) & (m.geom_type == int(G.mjGEOM_BOX)))
-             if np.abs(d.geom_xpos[g]).max() < 0.5 * worlds.FAR]
+    boxes = [
+        g
+        for g in np.flatnonzero((m.geom_bodyid == 0) & (m.geom_type == int(G.mjGEOM_BOX)))
+        if np.abs(d.geom_xpos[g]).max() < 0.5 * worlds.FAR
+    ]
     boxes.sort(key=lambda g: -view.cam(d.geom_xpos[g])[2])
     for g in boxes:
-        _box(static, view, d.geom_xpos[g], d.geom_xmat[g].reshape(3, 3), m.geom_size[g], m.geom_rgba[g, :3],
-             above=floor_z)
+        _box(
+            static,
+            view,
+            d.geom_xpos[g],
+            d.geom_xmat[g].reshape(3, 3),
+            m.geom_size[g],
+            m.geom_rgba[g, :3],
+            above=floor_z,
+        )
     drawn = [static.draw(ax, 1)]
     # blob shadows of the robot on the ground below it
     shadow = _Painter()

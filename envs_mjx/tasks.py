@@ -50,13 +50,21 @@ def _registry() -> dict:
     walker = dict(body="walker", min_height=0.7, max_height=2.0, max_angle=60.0)
     ant = dict(ctrl_cost_weight=1e-4, reset_noise=0.1, init_height=0.4, control_log_std=-0.5)
     tasks = {
-        "known-optimum": dict(template="known-optimum", body="optimum", max_control_steps=20, ctrl_cost_weight=1e-3,
-                              reset_noise=0.1),
+        "known-optimum": dict(
+            template="known-optimum", body="optimum", max_control_steps=20, ctrl_cost_weight=1e-3, reset_noise=0.1
+        ),
         "cheetah": dict(template="cheetah", **hopper),
         "crawler": dict(template="crawler", body="ant", min_height=0.0, max_height=2.0, max_angle=60.0, **ant),
         "swimmer": dict(template="swimmer", body="swimmer", ctrl_cost_weight=1e-4, reset_noise=0.1),
-        "terraincrosser": dict(template="terraincrosser", body="gap", min_height=0.7, max_height=2.0,
-                               max_angle=20.0, lift_until_free=True, control_log_std=-0.5),
+        "terraincrosser": dict(
+            template="terraincrosser",
+            body="gap",
+            min_height=0.7,
+            max_height=2.0,
+            max_angle=20.0,
+            lift_until_free=True,
+            control_log_std=-0.5,
+        ),
         "stepper": dict(template="stepper", body="stair", min_height=0.0, max_angle=90.0, **ant),
         "stepper-hard": dict(template="stepper-hard", body="stair", min_height=0.0, max_angle=90.0, **ant),
         "pusher": dict(template="pusher", body="pusher", min_height=0.0, max_height=2.0, max_angle=60.0, **ant),
@@ -166,8 +174,18 @@ def cube_position(xp, pm: PaddedModel, qpos):
 # ---------------------------------------------------------------------------------- reward and termination
 
 
-def reward_terms(xp, cfg: TaskConfig, pm: PaddedModel, dt: float, qpos_before, qpos_after, ctrl, ctrl_mask,
-                 theta=None, control_step=None):
+def reward_terms(
+    xp,
+    cfg: TaskConfig,
+    pm: PaddedModel,
+    dt: float,
+    qpos_before,
+    qpos_after,
+    ctrl,
+    ctrl_mask,
+    theta=None,
+    control_step=None,
+):
     """Per-term execution reward (docs/environments.md, rewards and terminations); returns (total, dict of terms).
     ``theta`` [N, 5] (the body's design vector) and ``control_step`` (control steps taken, this one included) are
     read by the known-optimum task only."""

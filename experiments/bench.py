@@ -54,8 +54,9 @@ def _compile_s(fn, *args) -> float:
     return time.perf_counter() - t0
 
 
-def physics_rate(task: str, num_envs: int, physics: dict, steps: int = 100, repeats: int = 3,
-                 compile_only: bool = False) -> dict:
+def physics_rate(
+    task: str, num_envs: int, physics: dict, steps: int = 100, repeats: int = 3, compile_only: bool = False
+) -> dict:
     """(a) env steps/s: ``steps`` env steps of ``num_envs`` envs with random actions in one scan."""
     import jax
     import jax.numpy as jnp
@@ -69,9 +70,11 @@ def physics_rate(task: str, num_envs: int, physics: dict, steps: int = 100, repe
     def run(s, key):
         def body(s, k):
             k1, k2 = jax.random.split(k)
-            a = envs_mjx.Action(skeleton=jax.random.randint(k1, (num_envs, n), 0, 3),
-                                attributes=jnp.zeros((num_envs, n, M.NUM_ATTRS)),
-                                control=jax.random.uniform(k2, (num_envs, n), minval=-1.0, maxval=1.0))
+            a = envs_mjx.Action(
+                skeleton=jax.random.randint(k1, (num_envs, n), 0, 3),
+                attributes=jnp.zeros((num_envs, n, M.NUM_ATTRS)),
+                control=jax.random.uniform(k2, (num_envs, n), minval=-1.0, maxval=1.0),
+            )
             return jax.vmap(env.step)(s, a), None
 
         return jax.lax.scan(body, s, jax.random.split(key, steps))[0]
@@ -129,18 +132,29 @@ def rollout_rate(task: str, overrides: dict, repeats: int = 3, compile_only: boo
         st, n = fn(st, jax.random.PRNGKey(r + 1))
         collected += int(n)
     dt = (time.perf_counter() - t0) / repeats
-    return {"num_envs": cfg.num_envs, "episode_mode": cfg.episode_mode, "rollout_loop": cfg.rollout_loop,
-            "seconds_per_rollout": dt, "transitions_per_s": collected / repeats / dt, "jit_s": jit}
+    return {
+        "num_envs": cfg.num_envs,
+        "episode_mode": cfg.episode_mode,
+        "rollout_loop": cfg.rollout_loop,
+        "seconds_per_rollout": dt,
+        "transitions_per_s": collected / repeats / dt,
+        "jit_s": jit,
+    }
 
 
-def train_rate(task: str, method: str, overrides: dict, num_seeds: int = 1, repeats: int = 3,
-               compile_only: bool = False) -> dict:
+def train_rate(
+    task: str, method: str, overrides: dict, num_seeds: int = 1, repeats: int = 3, compile_only: bool = False
+) -> dict:
     """(c)/(d) seconds per update of the whole jitted iteration (seeds vmapped), after one warm-up call."""
     tr, st = bench_trainer(task, method, overrides, num_seeds)
     fn = tr.jit_train_chunk_seeds
     if compile_only:
-        return {"method": method, "num_envs": tr.config.num_envs, "num_seeds": num_seeds,
-                "compile_s": _compile_s(fn, st)}
+        return {
+            "method": method,
+            "num_envs": tr.config.num_envs,
+            "num_seeds": num_seeds,
+            "compile_s": _compile_s(fn, st),
+        }
     t0 = time.perf_counter()
     st, m = fn(st)
     _block(st)
@@ -154,10 +168,18 @@ def train_rate(task: str, method: str, overrides: dict, num_seeds: int = 1, repe
 
     cg = np.asarray(m.get("update/cg_iterations", np.zeros(1)))
     per_update = float(np.mean(np.asarray(m["train/valid_transitions"])))  # per seed (reference: varies)
-    return {"method": method, "episode_mode": tr.config.episode_mode, "num_envs": tr.config.num_envs,
-            "unroll_length": tr.unroll_length, "num_seeds": num_seeds, "transitions_per_update": per_update,
-            "seconds_per_update": dt, "transitions_per_s": per_update * num_seeds / dt,
-            "jit_s": jit, "cg_iterations": float(cg.mean())}
+    return {
+        "method": method,
+        "episode_mode": tr.config.episode_mode,
+        "num_envs": tr.config.num_envs,
+        "unroll_length": tr.unroll_length,
+        "num_seeds": num_seeds,
+        "transitions_per_update": per_update,
+        "seconds_per_update": dt,
+        "transitions_per_s": per_update * num_seeds / dt,
+        "jit_s": jit,
+        "cg_iterations": float(cg.mean()),
+    }
 
 
 def run_seconds(per_update: dict) -> float:
@@ -167,9 +189,17 @@ def run_seconds(per_update: dict) -> float:
     return per_update.get("compile_s", per_update["jit_s"]) + updates * per_update["seconds_per_update"]
 
 
-MEASURED = (("physics", "fast"), ("physics", "paper"), ("rollout",), ("train", "sppo"), ("train", "bodygen"),
-            ("seeds7",), ("train_paper_physics",), ("train_big", "sppo"),
-            ("train_big", "bodygen"))  # the parts' entries that carry a jit time
+MEASURED = (
+    ("physics", "fast"),
+    ("physics", "paper"),
+    ("rollout",),
+    ("train", "sppo"),
+    ("train", "bodygen"),
+    ("seeds7",),
+    ("train_paper_physics",),
+    ("train_big", "sppo"),
+    ("train_big", "bodygen"),
+)  # the parts' entries that carry a jit time
 
 
 def _at(d, *path):
@@ -196,17 +226,37 @@ def merge_compile_times(res: dict, compiled: list) -> int:
                     if r["num_envs"] in by_size:
                         r["compile_s"] = by_size[r["num_envs"]]
                         n += 1
-            elif isinstance(mine, dict) and isinstance(theirs, dict) and "compile_s" in theirs \
-                    and theirs.get("num_envs") == mine.get("num_envs"):
+            elif (
+                isinstance(mine, dict)
+                and isinstance(theirs, dict)
+                and "compile_s" in theirs
+                and theirs.get("num_envs") == mine.get("num_envs")
+            ):
                 mine["compile_s"] = theirs["compile_s"]
                 n += 1
     return n
 
 
-PART_KEYS = {"physics": "physics", "rollout": "rollout", "train": "train", "seeds": "seeds7",
-             "paper": "train_paper_physics", "reference": "reference", "big": "train_big"}  # part -> its result key
-SAME = ("device", "platform", "task", "host", "num_envs", "batch", "versions", "xla_flags",
-        "matmul_precision")  # what merged benches must share
+PART_KEYS = {
+    "physics": "physics",
+    "rollout": "rollout",
+    "train": "train",
+    "seeds": "seeds7",
+    "paper": "train_paper_physics",
+    "reference": "reference",
+    "big": "train_big",
+}  # part -> its result key
+SAME = (
+    "device",
+    "platform",
+    "task",
+    "host",
+    "num_envs",
+    "batch",
+    "versions",
+    "xla_flags",
+    "matmul_precision",
+)  # what merged benches must share
 
 
 def merge_results(results: dict) -> dict:
@@ -222,8 +272,10 @@ def merge_results(results: dict) -> dict:
             raise ValueError(f"{name} is not the output of a timed `sppo bench`")
         for k in SAME:
             if r.get(k) != rs[0].get(k):
-                raise ValueError(f"{name} differs from {names[0]} in {k!r} ({r.get(k)!r} vs {rs[0].get(k)!r}): "
-                                 "only benches of one machine and one configuration merge")
+                raise ValueError(
+                    f"{name} differs from {names[0]} in {k!r} ({r.get(k)!r} vs {rs[0].get(k)!r}): "
+                    "only benches of one machine and one configuration merge"
+                )
     out = {k: rs[0][k] for k in SAME + ("compile_only", "compilation_cache") if k in rs[0]}
     for r in rs:
         for k in PART_KEYS.values():
@@ -236,8 +288,14 @@ def merge_results(results: dict) -> dict:
     out["parts"] = [p for p in PARTS if PART_KEYS[p] in out]  # the parts measured, not those asked for
     mem = [r["peak_memory_bytes"] for r in rs if r.get("peak_memory_bytes") is not None]
     out["peak_memory_bytes"] = max(mem) if mem else None
-    out["merged_from"] = [{"file": n, "parts": [p for p in PARTS if PART_KEYS[p] in r],
-                           "compile_times_from": r.get("compile_times_from", [])} for n, r in results.items()]
+    out["merged_from"] = [
+        {
+            "file": n,
+            "parts": [p for p in PARTS if PART_KEYS[p] in r],
+            "compile_times_from": r.get("compile_times_from", []),
+        }
+        for n, r in results.items()
+    ]
     out.update(summarize(out))
     return out
 
@@ -253,8 +311,11 @@ def reference_config(small: bool) -> dict:
     cfg = {**presets.preset_overrides("paper"), "physics": dict(presets.PRESETS["fast"][1]["physics"])}
     if small:
         smoke = presets.preset_overrides("smoke")
-        cfg.update({k: smoke[k] for k in ("num_epochs", "minibatch_size", "leader_episodes_per_minibatch", "env",
-                                          "physics")}, num_envs=8, min_batch_size=512)
+        cfg.update(
+            {k: smoke[k] for k in ("num_epochs", "minibatch_size", "leader_episodes_per_minibatch", "env", "physics")},
+            num_envs=8,
+            min_batch_size=512,
+        )
     return cfg
 
 
@@ -275,8 +336,16 @@ def bench_configs(small: bool, num_envs=None):
     return sizes, batch, fast, paper, big
 
 
-def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=None, log=print,
-              save=None, compile_only: bool = False, methods=("sppo", "bodygen")) -> dict:
+def run_bench(
+    task: str = "crawler",
+    num_envs=None,
+    quick: bool = False,
+    parts=None,
+    log=print,
+    save=None,
+    compile_only: bool = False,
+    methods=("sppo", "bodygen"),
+) -> dict:
     """Measure ``parts`` (default: all) in order of cost; after each one ``save(res)`` is called with the results
     so far, so a run cut short by a time limit still leaves its numbers behind. ``compile_only``: only compile
     each part's programs and record ``compile_s`` (no timing): run beside other jobs to fill the
@@ -296,15 +365,24 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
     fast_phys, paper_phys = fast["physics"], paper["physics"]
     repeats = 2
     co = {"compile_only": True} if compile_only else {}
-    res = {"device": dev.device_kind, "platform": dev.platform, "task": task, "versions": _versions(),
-           "host": platform.node(), "num_envs": batch["num_envs"], "parts": list(parts),
-           "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)},
-           "compile_only": compile_only,
-           "compilation_cache": getattr(jax.config, "jax_compilation_cache_dir", None),
-           "xla_flags": os.environ.get("XLA_FLAGS", ""),
-           "matmul_precision": str(jax.config.jax_default_matmul_precision)}
-    log(f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}"
-        + (" (compile only)" if compile_only else ""))
+    res = {
+        "device": dev.device_kind,
+        "platform": dev.platform,
+        "task": task,
+        "versions": _versions(),
+        "host": platform.node(),
+        "num_envs": batch["num_envs"],
+        "parts": list(parts),
+        "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)},
+        "compile_only": compile_only,
+        "compilation_cache": getattr(jax.config, "jax_compilation_cache_dir", None),
+        "xla_flags": os.environ.get("XLA_FLAGS", ""),
+        "matmul_precision": str(jax.config.jax_default_matmul_precision),
+    }
+    log(
+        f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}"
+        + (" (compile only)" if compile_only else "")
+    )
 
     def done(msg):
         log(msg)
@@ -332,13 +410,20 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
         res["train"] = {}
         for m in methods:
             res["train"][m] = r = train_rate(task, m, fast, repeats=repeats, **co)
-            done(f"(c) train {m} (fast physics): {rate(r)}{jit(r)}"
-                 + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update, CG iterations "
-                                            f"{r['cg_iterations']:.1f}"))
+            done(
+                f"(c) train {m} (fast physics): {rate(r)}{jit(r)}"
+                + (
+                    ""
+                    if compile_only
+                    else f", {r['seconds_per_update']:.3f} s/update, CG iterations {r['cg_iterations']:.1f}"
+                )
+            )
     if "seeds" in parts:
         res["seeds7"] = r = train_rate(task, "sppo", fast, num_seeds=7, repeats=repeats, **co)
-        done(f"(d) 7 seeds sppo: {rate(r)}{jit(r)}"
-             + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update"))
+        done(
+            f"(d) 7 seeds sppo: {rate(r)}{jit(r)}"
+            + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update")
+        )
     if "paper" in parts:
         res["train_paper_physics"] = r = train_rate(task, "sppo", paper, repeats=repeats, **co)
         done(f"(c) train sppo (paper RK4 physics): {rate(r)}{jit(r)}")
@@ -350,19 +435,24 @@ def run_bench(task: str = "crawler", num_envs=None, quick: bool = False, parts=N
             done(f"(ref) rollout, {loop} loop: {rate(r)}{jit(r)}")
         for n in (1, 7):
             out[f"seeds{n}"] = r = train_rate(task, "sppo", ref, num_seeds=n, repeats=repeats, **co)
-            done(f"(ref) {n} seed(s) sppo: {rate(r)}{jit(r)}"
-                 + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update"))
+            done(
+                f"(ref) {n} seed(s) sppo: {rate(r)}{jit(r)}"
+                + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update")
+            )
     if "big" in parts:  # (c) at a batch that fills the GPU: 4x the paper's envs and minibatch
         res["train_big"] = {}
         for m in methods:
             res["train_big"][m] = r = train_rate(task, m, big, repeats=repeats, **co)
-            done(f"(c) train {m} at {big['num_envs']} envs (fast physics): {rate(r)}{jit(r)}"
-                 + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update"))
+            done(
+                f"(c) train {m} at {big['num_envs']} envs (fast physics): {rate(r)}{jit(r)}"
+                + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update")
+            )
     return res
 
 
 def summarize(res: dict) -> dict:
     """The top-level keys of bench.json from the parts measured so far (None where a part is missing)."""
+
     def get(*path):
         return _at(res, *path)
 
@@ -383,27 +473,35 @@ def summarize(res: dict) -> dict:
         "physics_steps_per_s": phys,
         "physics_steps_per_s_paper": at_batch(get("physics", "paper")),
         "rollout_steps_per_s": get("rollout", "transitions_per_s"),
-        "train_steps_per_s": {"bodygen": bodygen and bodygen["transitions_per_s"],
-                              "sppo": sppo and sppo["transitions_per_s"]},
+        "train_steps_per_s": {
+            "bodygen": bodygen and bodygen["transitions_per_s"],
+            "sppo": sppo and sppo["transitions_per_s"],
+        },
         "paper_run_seconds": paper and run_seconds(paper),
         "fast_run_seconds": sppo and run_seconds(sppo),
         "seed7_time_ratio": ratio(seeds7 and seeds7["seconds_per_update"], sppo and sppo["seconds_per_update"]),
         "sppo_over_bodygen": ratio(sppo and sppo["seconds_per_update"], bodygen and bodygen["seconds_per_update"]),
         "sppo_fraction_of_physics": ratio(sppo and sppo["transitions_per_s"], phys),
         "train_steps_per_s_big": {m: r["transitions_per_s"] for m, r in big.items()},
-        "sppo_over_bodygen_big": ratio(sppo_big and sppo_big["seconds_per_update"],
-                                       bodygen_big and bodygen_big["seconds_per_update"]),
-        "sppo_fraction_of_physics_big": ratio(sppo_big and sppo_big["transitions_per_s"],
-                                              sppo_big and at_batch(get("physics", "fast"), sppo_big["num_envs"])),
-        "reference_seconds_per_update": {f"{n}_seeds": get("reference", f"seeds{n}", "seconds_per_update")
-                                         for n in (1, 7)},
-        "reference_seed7_time_ratio": ratio(get("reference", "seeds7", "seconds_per_update"),
-                                            get("reference", "seeds1", "seconds_per_update")),
-        "reference_rollout_seconds": {loop: get("reference", "rollout", loop, "seconds_per_rollout")
-                                      for loop in ("while", "scan")},
+        "sppo_over_bodygen_big": ratio(
+            sppo_big and sppo_big["seconds_per_update"], bodygen_big and bodygen_big["seconds_per_update"]
+        ),
+        "sppo_fraction_of_physics_big": ratio(
+            sppo_big and sppo_big["transitions_per_s"],
+            sppo_big and at_batch(get("physics", "fast"), sppo_big["num_envs"]),
+        ),
+        "reference_seconds_per_update": {
+            f"{n}_seeds": get("reference", f"seeds{n}", "seconds_per_update") for n in (1, 7)
+        },
+        "reference_seed7_time_ratio": ratio(
+            get("reference", "seeds7", "seconds_per_update"), get("reference", "seeds1", "seconds_per_update")
+        ),
+        "reference_rollout_seconds": {
+            loop: get("reference", "rollout", loop, "seconds_per_rollout") for loop in ("while", "scan")
+        },
         "jit_seconds": sppo and sppo.get("compile_s", sppo["jit_s"]),
-        "jit_seconds_source": sppo and ("cold compile (--compile-only bench)" if "compile_s" in sppo
-                                        else "first call in this process"),
+        "jit_seconds_source": sppo
+        and ("cold compile (--compile-only bench)" if "compile_s" in sppo else "first call in this process"),
     }
 
 
@@ -430,21 +528,30 @@ def markdown(res: dict) -> str:
         ("50M transitions, paper physics (s)", f(res.get("paper_run_seconds"))),
         ("50M transitions, fast physics (s)", f(res.get("fast_run_seconds"))),
         ("(d) 7 seeds / 1 seed time per update", f(res.get("seed7_time_ratio"), "{:.2f}")),
-        (f"JIT of the sppo update (s), {res.get('jit_seconds_source') or 'not measured'}",
-         f(res.get("jit_seconds"))),
+        (f"JIT of the sppo update (s), {res.get('jit_seconds_source') or 'not measured'}", f(res.get("jit_seconds"))),
         ("(e) peak memory (GiB)", f(mem and mem / 2**30, "{:.2f}")),
     ]
     flags = " ".join(f for f in (res.get("xla_flags") or "").split() if "concurrency_optimized_scheduler" not in f)
     prec = res.get("matmul_precision")
-    out = [f"# sppo bench: {res['task']} on {res['device']}"
-           + (f" (XLA_FLAGS {flags})" if flags else "") + (f" (matmul precision {prec})" if prec not in
-                                                            (None, "None") else ""), "",
-           f"batch: {res['batch'].get('num_envs')} envs x {res['batch'].get('unroll_length')} steps per update; "
-           f"parts: {', '.join(res.get('parts', []))}", "", "| measure | value |", "|---|---|"]
+    out = [
+        f"# sppo bench: {res['task']} on {res['device']}"
+        + (f" (XLA_FLAGS {flags})" if flags else "")
+        + (f" (matmul precision {prec})" if prec not in (None, "None") else ""),
+        "",
+        f"batch: {res['batch'].get('num_envs')} envs x {res['batch'].get('unroll_length')} steps per update; "
+        f"parts: {', '.join(res.get('parts', []))}",
+        "",
+        "| measure | value |",
+        "|---|---|",
+    ]
     out += [f"| {a} | {b} |" for a, b in rows]
     if res.get("merged_from"):
-        out.insert(3, "merged from (one machine, in the order run): " + "; ".join(
-            f"{m['file']} ({', '.join(m['parts'])})" for m in res["merged_from"]) + "\n")
+        out.insert(
+            3,
+            "merged from (one machine, in the order run): "
+            + "; ".join(f"{m['file']} ({', '.join(m['parts'])})" for m in res["merged_from"])
+            + "\n",
+        )
     for m, tb in (res.get("train_big") or {}).items():
         out.append(f"| (c) train {m} at {tb['num_envs']} envs, transitions/s | {tb['transitions_per_s']:,.0f} |")
     if res.get("sppo_over_bodygen_big") is not None:
@@ -455,14 +562,18 @@ def markdown(res: dict) -> str:
     for n in (1, 7):
         if f"seeds{n}" in ref:
             r = ref[f"seeds{n}"]
-            out.append(f"| reference sampler, {n} seed(s), {r['num_envs']} envs each: s/update "
-                       f"({r['transitions_per_update']:,.0f} transitions per seed) | {r['seconds_per_update']:.3f} |")
+            out.append(
+                f"| reference sampler, {n} seed(s), {r['num_envs']} envs each: s/update "
+                f"({r['transitions_per_update']:,.0f} transitions per seed) | {r['seconds_per_update']:.3f} |"
+            )
     for loop, r in (ref.get("rollout") or {}).items():
         out.append(f"| reference sampler rollout, {loop} loop (s) | {r['seconds_per_rollout']:.3f} |")
     out.append("")
     for name, rs in (res.get("physics") or {}).items():
-        out.append(f"physics {name}: " + ", ".join(
-            f"{r['num_envs']} envs {r['steps_per_s']:,.0f}/s (jit {r['jit_s']:.0f} s)" for r in rs))
+        out.append(
+            f"physics {name}: "
+            + ", ".join(f"{r['num_envs']} envs {r['steps_per_s']:,.0f}/s (jit {r['jit_s']:.0f} s)" for r in rs)
+        )
         out.append("")
     return "\n".join(out)
 
@@ -502,8 +613,15 @@ def main(args, compiled: dict | None = None) -> int:
         return 0
     parts = [p.strip() for p in args.parts.split(",")] if getattr(args, "parts", None) else None
     methods = [m.strip() for m in args.methods.split(",")] if getattr(args, "methods", None) else ("sppo", "bodygen")
-    res = run_bench(task=args.task, num_envs=args.num_envs, quick=args.quick, parts=parts, save=save,
-                    compile_only=compile_only, methods=methods)
+    res = run_bench(
+        task=args.task,
+        num_envs=args.num_envs,
+        quick=args.quick,
+        parts=parts,
+        save=save,
+        compile_only=compile_only,
+        methods=methods,
+    )
     save(res)
     if compile_only:
         print(f"wrote {out}")

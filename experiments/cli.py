@@ -72,8 +72,10 @@ def apply_overrides(base: dict, sets: list) -> dict:
             continue
         key = ALIASES.get(key, key)
         if key not in fields:
-            raise UsageError(f"unknown override key {key!r}; valid keys: {', '.join(sorted(fields))} "
-                             "(and env.<option>, physics.<option>)")
+            raise UsageError(
+                f"unknown override key {key!r}; valid keys: {', '.join(sorted(fields))} "
+                "(and env.<option>, physics.<option>)"
+            )
         out[key] = val
     return out
 
@@ -133,11 +135,26 @@ def cmd_train(args) -> int:
     if args.time_limit is not None and not args.time_limit > 0:
         raise UsageError(f"--time-limit must be > 0 minutes (got {args.time_limit})")
     limit = args.time_limit * 60.0 if args.time_limit else None
-    summary = train_run(cfg, out, seeds=seeds, resume=bool(args.resume), force=args.force,
-                        checkpoint_every=args.checkpoint_every, devices=args.devices, time_limit_s=limit)
-    print(json.dumps({k: summary[k] for k in ("updates", "wall_clock_s", "jit_s", "transitions_per_s",
-                                              "final_eval_return", "stopped_early") if k in summary},
-                     default=str))
+    summary = train_run(
+        cfg,
+        out,
+        seeds=seeds,
+        resume=bool(args.resume),
+        force=args.force,
+        checkpoint_every=args.checkpoint_every,
+        devices=args.devices,
+        time_limit_s=limit,
+    )
+    print(
+        json.dumps(
+            {
+                k: summary[k]
+                for k in ("updates", "wall_clock_s", "jit_s", "transitions_per_s", "final_eval_return", "stopped_early")
+                if k in summary
+            },
+            default=str,
+        )
+    )
     return 0
 
 
@@ -158,8 +175,14 @@ def _train_experiment(args, seeds) -> int:
             continue
         cfg = _config_from_args(sub, task, method, extra)
         tag = "-".join([task, method] + [f"{k}={v}" for k, v in sorted(_flatten(extra).items())])
-        train_run(cfg, os.path.join(out_root, tag.replace("/", "_")), seeds=seeds, force=args.force,
-                  checkpoint_every=args.checkpoint_every, devices=args.devices)
+        train_run(
+            cfg,
+            os.path.join(out_root, tag.replace("/", "_")),
+            seeds=seeds,
+            force=args.force,
+            checkpoint_every=args.checkpoint_every,
+            devices=args.devices,
+        )
     return 0
 
 
@@ -207,24 +230,39 @@ def cmd_eval(args) -> int:
         trainer = dataclasses.replace(trainer, config=trainer.config.replace(eval_envs=args.episodes))
     keys = seed_keys(seeds, 10_000)
     # which stages act deterministically (all: the paper's evaluation, or all but the sampled ones), and the words
-    det, how = {"none": (True, ""), "design": ((CONTROL,), " (sampled designs, mean controls)"),
-                "control": ((SKELETON, ATTRIBUTE), " (deterministic design, sampled controls)"),
-                "all": (False, " (sampled designs and controls)")}[args.sample]
+    det, how = {
+        "none": (True, ""),
+        "design": ((CONTROL,), " (sampled designs, mean controls)"),
+        "control": ((SKELETON, ATTRIBUTE), " (deterministic design, sampled controls)"),
+        "all": (False, " (sampled designs and controls)"),
+    }[args.sample]
     evaluate = trainer.jit_evaluate_seeds if det is True else trainer.jit_evaluate_seeds_with(det)
     ev = jax.device_get(evaluate(state, keys))
-    out = {"run": args.run, "task": trainer.config.task, "method": trainer.config.method,
-           "update": int(np.asarray(state.update)[0]), "episodes_per_seed": trainer.config.eval_envs,
-           "sampled": args.sample, "physics": _engine(trainer),
-           "trained_physics": meta["config"].get("physics") or {}, "seeds": seeds,
-           **{k: [float(x) for x in np.asarray(v)] for k, v in ev.items()}}
+    out = {
+        "run": args.run,
+        "task": trainer.config.task,
+        "method": trainer.config.method,
+        "update": int(np.asarray(state.update)[0]),
+        "episodes_per_seed": trainer.config.eval_envs,
+        "sampled": args.sample,
+        "physics": _engine(trainer),
+        "trained_physics": meta["config"].get("physics") or {},
+        "seeds": seeds,
+        **{k: [float(x) for x in np.asarray(v)] for k, v in ev.items()},
+    }
     r = np.asarray(ev["eval/episode_return"])
     if args.physics is not None:
         how += f" in {args.physics} physics"
-    print(f"{trainer.config.task}/{trainer.config.method} update {out['update']}: eval return{how} "
-          f"{np.nanmean(r):.2f} +- {np.nanstd(r):.2f} over seeds {seeds}; per seed "
-          + ", ".join(f"{x:.2f}" for x in r))
-    name = "eval" + ("" if args.sample == "none" else f"_sampled_{args.sample}") \
-        + ("" if args.physics is None else f"_physics_{args.physics}") + ".json"
+    print(
+        f"{trainer.config.task}/{trainer.config.method} update {out['update']}: eval return{how} "
+        f"{np.nanmean(r):.2f} +- {np.nanstd(r):.2f} over seeds {seeds}; per seed " + ", ".join(f"{x:.2f}" for x in r)
+    )
+    name = (
+        "eval"
+        + ("" if args.sample == "none" else f"_sampled_{args.sample}")
+        + ("" if args.physics is None else f"_physics_{args.physics}")
+        + ".json"
+    )
     with open(os.path.join(args.run, name), "w") as f:
         json.dump(out, f, indent=2)
     return 0
@@ -265,8 +303,10 @@ def cmd_export(args) -> int:
     with open(paths["json"], "w") as f:
         json.dump(d, f, indent=2)
     render.render_design_png(trainer.env, morph, paths["png"], width=args.width, height=args.height)
-    print(f"exported the design of seed {seeds[i]} (eval return {ret:.2f}, {d['num_bodies']} bodies): "
-          + ", ".join(paths.values()))
+    print(
+        f"exported the design of seed {seeds[i]} (eval return {ret:.2f}, {d['num_bodies']} bodies): "
+        + ", ".join(paths.values())
+    )
     return 0
 
 
@@ -290,8 +330,9 @@ def cmd_render(args) -> int:
     if args.steps:
         frames = frames[: args.steps]
     morph = jax.tree.map(lambda x: x[frames[0]], morphs)
-    n = render.render_rollout(trainer.env, morph, np.asarray(qpos)[frames], args.out, width=args.width,
-                              height=args.height)
+    n = render.render_rollout(
+        trainer.env, morph, np.asarray(qpos)[frames], args.out, width=args.width, height=args.height
+    )
     print(f"rendered {n} frames of seed {seeds[i]} (return {float(np.asarray(rew)[frames].sum()):.2f}) -> {args.out}")
     return 0
 
@@ -358,22 +399,35 @@ def _add_train(sub, presets) -> None:
     p = sub.add_parser("train", help="train a policy (a run directory with metrics, checkpoints, designs)")
     p.add_argument("task", nargs="?", default="crawler", help="task name (see `sppo list`); default crawler")
     p.add_argument("--method", default="sppo", help="sppo (default), bodygen or ppo-decoupled")
-    p.add_argument("--preset", default="smoke",
-                   help=f"settings preset ({', '.join(presets.PRESETS)}) or a paper experiment "
-                        f"({', '.join(presets.EXPERIMENTS)}); default smoke")
+    p.add_argument(
+        "--preset",
+        default="smoke",
+        help=f"settings preset ({', '.join(presets.PRESETS)}) or a paper experiment "
+        f"({', '.join(presets.EXPERIMENTS)}); default smoke",
+    )
     p.add_argument("--base", default="paper", help="batch preset an experiment preset runs with (default paper)")
     p.add_argument("--seed", type=int, default=None, help="one seed (default 0)")
     p.add_argument("--seeds", default=None, help="several seeds trained vmapped in one process: 0-6 or 0,2,5")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="override a config value "
-                   "(e.g. --set lambda=10 --set clip=0.4 --set env.max_control_steps=200)")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a config value (e.g. --set lambda=10 --set clip=0.4 --set env.max_control_steps=200)",
+    )
     p.add_argument("--out", default=None, help="run directory (default runs/<task>-<method>-<time>)")
     p.add_argument("--resume", default=None, metavar="RUN", help="continue the run in this directory")
     p.add_argument("--force", action="store_true", help="overwrite an existing run directory")
     p.add_argument("--checkpoint-every", type=int, default=10, help="updates between checkpoints (default 10)")
-    p.add_argument("--devices", type=int, default=None,
-                   help="split the env batch over this many devices (default: all visible)")
-    p.add_argument("--time-limit", type=float, default=None, metavar="MINUTES",
-                   help="stop (checkpointed, resumable) before a chunk would end past this many minutes")
+    p.add_argument(
+        "--devices", type=int, default=None, help="split the env batch over this many devices (default: all visible)"
+    )
+    p.add_argument(
+        "--time-limit",
+        type=float,
+        default=None,
+        metavar="MINUTES",
+        help="stop (checkpointed, resumable) before a chunk would end past this many minutes",
+    )
     p.set_defaults(func=cmd_train)
 
 
@@ -383,14 +437,22 @@ def _add_eval(sub) -> None:
     p = sub.add_parser("eval", help="evaluate a run's latest checkpoint with deterministic actions")
     p.add_argument("run")
     p.add_argument("--episodes", type=int, default=0, help="episodes per seed (default: the run's eval_envs)")
-    p.add_argument("--sample", choices=("none", "design", "control", "all"), default="none",
-                   help="stages that sample their actions instead of acting deterministically: the leader's design "
-                        "actions, the follower's controls, or all (as in training); written to "
-                        "eval_sampled_<what>.json (default none: the paper's deterministic evaluation, eval.json)")
-    p.add_argument("--physics", default=None, metavar="PRESET",
-                   help="evaluate in another preset's engine (paper: the template's own, RK4 as the reference; "
-                        "fast or smoke: Euler, 4 solver iterations; the run's other physics overrides stay), e.g. a "
-                        "policy trained with fast physics in the faithful one; adds _physics_<PRESET> to the file name")
+    p.add_argument(
+        "--sample",
+        choices=("none", "design", "control", "all"),
+        default="none",
+        help="stages that sample their actions instead of acting deterministically: the leader's design "
+        "actions, the follower's controls, or all (as in training); written to "
+        "eval_sampled_<what>.json (default none: the paper's deterministic evaluation, eval.json)",
+    )
+    p.add_argument(
+        "--physics",
+        default=None,
+        metavar="PRESET",
+        help="evaluate in another preset's engine (paper: the template's own, RK4 as the reference; "
+        "fast or smoke: Euler, 4 solver iterations; the run's other physics overrides stay), e.g. a "
+        "policy trained with fast physics in the faithful one; adds _physics_<PRESET> to the file name",
+    )
     p.set_defaults(func=cmd_eval)
 
 
@@ -418,12 +480,16 @@ def _add_report_split(sub) -> None:
     p = sub.add_parser("report", help="learning curves and a results table (paper layout) of one or more runs")
     p.add_argument("runs", nargs="+")
     p.add_argument("--out", required=True)
-    p.add_argument("--note", default=None,
-                   help="a provenance line written into every table (e.g. how far the runs got)")
+    p.add_argument(
+        "--note", default=None, help="a provenance line written into every table (e.g. how far the runs got)"
+    )
     p.set_defaults(func=cmd_report)
 
-    p = sub.add_parser("split", help="split a multi-seed run into one run directory per seed (to continue the "
-                       "seeds one at a time where they do not fit in memory together)")
+    p = sub.add_parser(
+        "split",
+        help="split a multi-seed run into one run directory per seed (to continue the "
+        "seeds one at a time where they do not fit in memory together)",
+    )
     p.add_argument("run")
     p.add_argument("--out", default=None, help="where the <run>-seed<N> directories go (default: beside the run)")
     p.add_argument("--force", action="store_true", help="overwrite existing split directories")
@@ -434,8 +500,9 @@ def build_parser() -> argparse.ArgumentParser:
     """The ``sppo`` parser: one subcommand per job."""
     from experiments import presets
 
-    parser = argparse.ArgumentParser(prog="sppo", description="Stackelberg PPO for morphology-control co-design "
-                                     "(JAX + MuJoCo MJX).")
+    parser = argparse.ArgumentParser(
+        prog="sppo", description="Stackelberg PPO for morphology-control co-design (JAX + MuJoCo MJX)."
+    )
     parser.add_argument("--version", action="version", version=f"sppo-jax {_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
@@ -447,21 +514,41 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="measure physics / rollout / training throughput on this device")
     p.add_argument("--task", default="crawler")
     p.add_argument("--num-envs", type=int, nargs="+", default=None)
-    p.add_argument("--out", default=os.path.join("runs", "bench"),
-                   help="folder for bench.json and bench.md (default runs/bench), or a .json file name")
+    p.add_argument(
+        "--out",
+        default=os.path.join("runs", "bench"),
+        help="folder for bench.json and bench.md (default runs/bench), or a .json file name",
+    )
     p.add_argument("--quick", action="store_true", help="small sizes (CPU smoke check)")
-    p.add_argument("--parts", default=None, help="comma-separated subset of physics,rollout,train,seeds,paper,"
-                   "reference,big (default: all, in this order); results are saved after each part")
+    p.add_argument(
+        "--parts",
+        default=None,
+        help="comma-separated subset of physics,rollout,train,seeds,paper,"
+        "reference,big (default: all, in this order); results are saved after each part",
+    )
     p.add_argument("--methods", default=None, help="methods of the train and big parts (default sppo,bodygen)")
-    p.add_argument("--compile-only", action="store_true",
-                   help="only compile each part's programs and write their compile seconds (fills the persistent "
-                   "compilation cache, JAX_COMPILATION_CACHE_DIR, for a later timed bench)")
-    p.add_argument("--compile-times", nargs="+", default=None, metavar="JSON",
-                   help="outputs of `--compile-only` benches on this machine: their cold compile times replace "
-                   "this process's (cache-loaded) JIT times in bench.json")
-    p.add_argument("--merge", nargs="+", default=None, metavar="JSON",
-                   help="measure nothing: merge timed bench.json files of one machine (e.g. the parts of a bench "
-                   "split over several GPU commands, in the order run) into --out, recomputing the summary")
+    p.add_argument(
+        "--compile-only",
+        action="store_true",
+        help="only compile each part's programs and write their compile seconds (fills the persistent "
+        "compilation cache, JAX_COMPILATION_CACHE_DIR, for a later timed bench)",
+    )
+    p.add_argument(
+        "--compile-times",
+        nargs="+",
+        default=None,
+        metavar="JSON",
+        help="outputs of `--compile-only` benches on this machine: their cold compile times replace "
+        "this process's (cache-loaded) JIT times in bench.json",
+    )
+    p.add_argument(
+        "--merge",
+        nargs="+",
+        default=None,
+        metavar="JSON",
+        help="measure nothing: merge timed bench.json files of one machine (e.g. the parts of a bench "
+        "split over several GPU commands, in the order run) into --out, recomputing the summary",
+    )
     p.set_defaults(func=cmd_bench)
 
     p = sub.add_parser("list", help="list the registered tasks, presets and paper experiments")

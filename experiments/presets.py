@@ -9,25 +9,55 @@ from __future__ import annotations
 
 import math
 
-PAPER_TASKS = ("crawler", "cheetah", "swimmer", "walker-hard", "glider-hard", "terraincrosser", "pusher",
-               "stepper", "stepper-hard")
+PAPER_TASKS = (
+    "crawler",
+    "cheetah",
+    "swimmer",
+    "walker-hard",
+    "glider-hard",
+    "terraincrosser",
+    "pusher",
+    "stepper",
+    "stepper-hard",
+)
 
 _FAST_PHYSICS = {"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}
 
 PRESETS = {
     "smoke": (
         "minutes on a laptop CPU: 8 envs, 100-step episodes, Euler physics, 10 small updates, larger steps",
-        dict(num_envs=8, unroll_length=64, episode_mode="lagged", num_updates=10, num_epochs=2,
-             minibatch_size=256, leader_episodes_per_minibatch=8, eval_envs=2, eval_interval=5,
-             policy_lr=1e-3, critic_lr=1e-3,  # 512-transition batches: larger steps so a few updates show learning
-             env={"max_control_steps": 100}, physics=dict(_FAST_PHYSICS)),
+        dict(
+            num_envs=8,
+            unroll_length=64,
+            episode_mode="lagged",
+            num_updates=10,
+            num_epochs=2,
+            minibatch_size=256,
+            leader_episodes_per_minibatch=8,
+            eval_envs=2,
+            eval_interval=5,
+            policy_lr=1e-3,
+            critic_lr=1e-3,  # 512-transition batches: larger steps so a few updates show learning
+            env={"max_control_steps": 100},
+            physics=dict(_FAST_PHYSICS),
+        ),
     ),
     "sanity": (
         "the leader's CPU feedback loop (task known-optimum): reference sampler, 16 envs, >= 512 transitions per "
         "update, 40 updates, a larger leader step",
-        dict(episode_mode="reference", num_envs=16, min_batch_size=512, num_updates=40, num_epochs=10,
-             minibatch_size=128, leader_episodes_per_minibatch=32, eval_envs=4, eval_interval=5,
-             policy_lr=2e-4, critic_lr=1e-3),
+        dict(
+            episode_mode="reference",
+            num_envs=16,
+            min_batch_size=512,
+            num_updates=40,
+            num_epochs=10,
+            minibatch_size=128,
+            leader_episodes_per_minibatch=32,
+            eval_envs=4,
+            eval_interval=5,
+            policy_lr=2e-4,
+            critic_lr=1e-3,
+        ),
     ),
     "paper": (
         "the paper's batch: the reference sampler, 64 envs collecting >= 50,000 transitions of whole on-policy "
@@ -37,43 +67,85 @@ PRESETS = {
     "gpu": (
         "one GPU: the paper's batch (reference sampler, 64 envs per seed), updates in chunks of 10; fill the GPU "
         "with vmapped seeds (--seeds 0-6)",
-        dict(episode_mode="reference", num_envs=64, min_batch_size=50_000, num_updates=1000, updates_per_chunk=10,
-             eval_interval=10, eval_envs=16),
+        dict(
+            episode_mode="reference",
+            num_envs=64,
+            min_batch_size=50_000,
+            num_updates=1000,
+            updates_per_chunk=10,
+            eval_interval=10,
+            eval_envs=16,
+        ),
     ),
     "fast": (
         "the gpu preset with fast physics (Euler, 4 solver iterations)",
-        dict(episode_mode="reference", num_envs=64, min_batch_size=50_000, num_updates=1000, updates_per_chunk=10,
-             eval_interval=10, eval_envs=16, physics=dict(_FAST_PHYSICS)),
+        dict(
+            episode_mode="reference",
+            num_envs=64,
+            min_batch_size=50_000,
+            num_updates=1000,
+            updates_per_chunk=10,
+            eval_interval=10,
+            eval_envs=16,
+            physics=dict(_FAST_PHYSICS),
+        ),
     ),
     "fast-lagged": (
         "lagged records, 2048 envs x 25 steps (~51k transitions per update), fast physics: a stale, length-mixed "
         "leader batch (docs/batch-layouts.md), kept for comparison",
-        dict(episode_mode="lagged", num_envs=2048, unroll_length=25, num_updates=1000, updates_per_chunk=10,
-             eval_interval=10, eval_envs=16, physics=dict(_FAST_PHYSICS)),
+        dict(
+            episode_mode="lagged",
+            num_envs=2048,
+            unroll_length=25,
+            num_updates=1000,
+            updates_per_chunk=10,
+            eval_interval=10,
+            eval_envs=16,
+            physics=dict(_FAST_PHYSICS),
+        ),
     ),
     "fast-lagged-is": (
         "fast-lagged with the leader's data reweighted to the current leader (truncated importance weights)",
-        dict(episode_mode="lagged-is", num_envs=2048, unroll_length=25, num_updates=1000, updates_per_chunk=10,
-             eval_interval=10, eval_envs=16, physics=dict(_FAST_PHYSICS)),
+        dict(
+            episode_mode="lagged-is",
+            num_envs=2048,
+            unroll_length=25,
+            num_updates=1000,
+            updates_per_chunk=10,
+            eval_interval=10,
+            eval_envs=16,
+            physics=dict(_FAST_PHYSICS),
+        ),
     ),
 }
 
 # Paper experiments: (description, [(task, method, overrides), ...]); "{task}" runs use the task given on the
 # command line (default: the paper's task for that figure).
 EXPERIMENTS = {
-    "main-table": ("Table 1: 9 tasks x {sppo, bodygen}, 7 seeds",
-                   [(t, m, {}) for t in PAPER_TASKS for m in ("sppo", "bodygen")]),
-    "lambda-sweep": ("Fisher damping lambda in {0, 0.5, 1, 5, 10, inf} (inf = decoupled PPO)",
-                     [("{task}", "sppo" if not math.isinf(lam) else "ppo-decoupled", {"damping": lam})
-                      for lam in (0.0, 0.5, 1.0, 5.0, 10.0, math.inf)]),
-    "clip-sweep": ("PPO clip epsilon in {0.1, 0.2, 0.4, 0.6, 0.8, none} on stepper",
-                   [("stepper", "sppo", {"clip": c}) for c in (0.1, 0.2, 0.4, 0.6, 0.8, None)]),
-    "fisher": ("curvature: Fisher vs Fisher-corrected vs analytic Hessian",
-               [("{task}", "sppo", {"curvature": c}) for c in ("fisher", "fisher_correct", "analytic")]),
-    "horizon": ("leader horizon T (skeleton steps) in {3, 5, 7, 9, 11}",
-                [("{task}", "sppo", {"env": {"num_skeleton_steps": t}}) for t in (3, 5, 7, 9, 11)]),
-    "sid-only": ("SID only: the Stackelberg gradient without PPO clipping",
-                 [("{task}", "sppo", {"clip": None})]),
+    "main-table": (
+        "Table 1: 9 tasks x {sppo, bodygen}, 7 seeds",
+        [(t, m, {}) for t in PAPER_TASKS for m in ("sppo", "bodygen")],
+    ),
+    "lambda-sweep": (
+        "Fisher damping lambda in {0, 0.5, 1, 5, 10, inf} (inf = decoupled PPO)",
+        [
+            ("{task}", "sppo" if not math.isinf(lam) else "ppo-decoupled", {"damping": lam})
+            for lam in (0.0, 0.5, 1.0, 5.0, 10.0, math.inf)
+        ],
+    ),
+    "clip-sweep": (
+        "PPO clip epsilon in {0.1, 0.2, 0.4, 0.6, 0.8, none} on stepper",
+        [("stepper", "sppo", {"clip": c}) for c in (0.1, 0.2, 0.4, 0.6, 0.8, None)],
+    ),
+    "fisher": (
+        "curvature: Fisher vs Fisher-corrected vs analytic Hessian",
+        [("{task}", "sppo", {"curvature": c}) for c in ("fisher", "fisher_correct", "analytic")],
+    ),
+    "horizon": (
+        "leader horizon T (skeleton steps) in {3, 5, 7, 9, 11}",
+        [("{task}", "sppo", {"env": {"num_skeleton_steps": t}}) for t in (3, 5, 7, 9, 11)],
+    ),
+    "sid-only": ("SID only: the Stackelberg gradient without PPO clipping", [("{task}", "sppo", {"clip": None})]),
 }
 
 

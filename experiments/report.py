@@ -88,17 +88,27 @@ def _common_budget(rs_by_method: dict) -> dict | None:
     budget, and the training return of the update that reached it)."""
     if len(rs_by_method) < 2:
         return None
-    budget = min(max(t for t, _ in curve) for rs in rs_by_method.values() for r in rs
-                 for curve in _per_seed(r["rows"], "transitions").values())
+    budget = min(
+        max(t for t, _ in curve)
+        for rs in rs_by_method.values()
+        for r in rs
+        for curve in _per_seed(r["rows"], "transitions").values()
+    )
     out = {}
     for m, rs in sorted(rs_by_method.items()):
         ev = [p for r in rs for _, p in sorted(_last_at(r["rows"], "eval/episode_return", budget).items())]
         tr = [p for r in rs for _, p in sorted(_last_at(r["rows"], "train/episode_return", budget).items())]
         e, t = np.asarray([v for _, v in ev], float), np.asarray([v for _, v in tr], float)
-        out[m] = {"eval_return": e.tolist(), "eval_transitions": [int(x) for x, _ in ev],
-                  "eval_mean": float(e.mean()) if e.size else None, "eval_std": float(e.std()) if e.size else None,
-                  "train_return": t.tolist(), "train_transitions": [int(x) for x, _ in tr],
-                  "train_mean": float(t.mean()) if t.size else None, "train_std": float(t.std()) if t.size else None}
+        out[m] = {
+            "eval_return": e.tolist(),
+            "eval_transitions": [int(x) for x, _ in ev],
+            "eval_mean": float(e.mean()) if e.size else None,
+            "eval_std": float(e.std()) if e.size else None,
+            "train_return": t.tolist(),
+            "train_transitions": [int(x) for x, _ in tr],
+            "train_mean": float(t.mean()) if t.size else None,
+            "train_std": float(t.std()) if t.size else None,
+        }
     return {"transitions": int(budget), "methods": out}
 
 
@@ -157,12 +167,15 @@ def method_result(task: str, rs: list) -> dict:
             walls.append(wall)
     f = np.asarray(finals, float)
     return {
-        "final_return": [float(x) for x in f], "mean": float(np.mean(f)) if f.size else None,
-        "std": float(np.std(f)) if f.size else None, "seeds": int(f.size),
+        "final_return": [float(x) for x in f],
+        "mean": float(np.mean(f)) if f.size else None,
+        "std": float(np.std(f)) if f.size else None,
+        "seeds": int(f.size),
         "transitions": int(max(transitions)) if transitions else 0,
         "seed_transitions": [int(t) for t in transitions],  # per seed, in the order of final_return
         "wall_clock_s": float(max(walls)) if walls else None,
-        "transitions_to_threshold": to_thr, "threshold": thr,
+        "transitions_to_threshold": to_thr,
+        "threshold": thr,
         "runs": [r["path"] for r in rs],
         "learner_resumes": sorted({int(u) for r in rs for u in r["summary"].get("learner_resumes", [])}),
     }
@@ -273,16 +286,25 @@ def _fmt(mu, sd) -> str:
 
 def results_markdown(results: dict, methods: list, plots: list, note: str | None) -> str:
     """results.md: one row per task, our methods' final returns beside the paper's, and the curves."""
-    lines = ["| task | " + " | ".join(f"{m} (ours)" for m in methods) + " | "
-             + " | ".join(f"{m} (paper)" for m in ("sppo", "bodygen")) + " | transitions |",
-             "|---" * (2 + len(methods) + 2) + "|"]
+    lines = [
+        "| task | "
+        + " | ".join(f"{m} (ours)" for m in methods)
+        + " | "
+        + " | ".join(f"{m} (paper)" for m in ("sppo", "bodygen"))
+        + " | transitions |",
+        "|---" * (2 + len(methods) + 2) + "|",
+    ]
     for task, res in sorted(results.items()):
         ours = [_fmt(res[m]["mean"], res[m]["std"]) if m in res else "-" for m in methods]
         paper = [_fmt(*PAPER[task][m]) if task in PAPER and m in PAPER[task] else "-" for m in ("sppo", "bodygen")]
         tr = max(r["transitions"] for r in res.values())
         lines.append(f"| {task} | " + " | ".join(ours) + " | " + " | ".join(paper) + f" | {tr:,} |")
-    md = "# Results\n\n" + (f"**{note}**\n\n" if note else "") + \
-        "Final evaluation return (deterministic policy), mean ± std over seeds.\n\n" + "\n".join(lines)
+    md = (
+        "# Results\n\n"
+        + (f"**{note}**\n\n" if note else "")
+        + "Final evaluation return (deterministic policy), mean ± std over seeds.\n\n"
+        + "\n".join(lines)
+    )
     return md + "\n\n" + "\n".join(f"![{os.path.basename(p)}]({os.path.basename(p)})" for p in plots) + "\n"
 
 
@@ -290,52 +312,73 @@ def write_task_tables(task: str, res: dict, task_runs: dict, out_dir: str, note:
     """<task>.json and <task>.md: our numbers per method, where they came from, the paper's beside them, and every
     method at a common budget (`_common_budget`)."""
     common = _common_budget(task_runs)
-    per_task = {"task": task, "device": _task_device(task_runs), "note": note, "methods": res,
-                "common_budget": common,
-                "paper": {m: {"mean": mu, "std": sd} for m, (mu, sd) in PAPER.get(task, {}).items()}}
+    per_task = {
+        "task": task,
+        "device": _task_device(task_runs),
+        "note": note,
+        "methods": res,
+        "common_budget": common,
+        "paper": {m: {"mean": mu, "std": sd} for m, (mu, sd) in PAPER.get(task, {}).items()},
+    }
     with open(os.path.join(out_dir, f"{task}.json"), "w") as f:
         json.dump(per_task, f, indent=2)
-    rows = [f"# {task}: final evaluation return ({per_task['device']})", "",
-            *([f"**{note}**", ""] if note else []), *_final_table(task, res)]
+    rows = [
+        f"# {task}: final evaluation return ({per_task['device']})",
+        "",
+        *([f"**{note}**", ""] if note else []),
+        *_final_table(task, res),
+    ]
     for m, r in sorted(res.items()):
         if r["learner_resumes"]:
-            rows += ["", f"{m}: resumed from its learner file (fresh Adam states, reset envs; dotted lines in the "
-                     f"curve) after update {', '.join(str(u) for u in r['learner_resumes'])}."]
+            rows += [
+                "",
+                f"{m}: resumed from its learner file (fresh Adam states, reset envs; dotted lines in the "
+                f"curve) after update {', '.join(str(u) for u in r['learner_resumes'])}.",
+            ]
     if common:
         rows += _common_table(common)
     rows += ["", f"![{task}_curve.png]({task}_curve.png)", ""]
     for m, r in sorted(res.items()):
         if r.get("designs"):
-            rows += [f"Evolved designs, {m} (seeds in order):", "",
-                     " ".join(f"![{p}]({p})" for p in r["designs"]), ""]
+            rows += [f"Evolved designs, {m} (seeds in order):", "", " ".join(f"![{p}]({p})" for p in r["designs"]), ""]
     with open(os.path.join(out_dir, f"{task}.md"), "w") as f:
         f.write("\n".join(rows))
 
 
 def _final_table(task: str, res: dict) -> list:
     """The Markdown rows of a task's final returns, one per method."""
-    rows = ["| method | ours (mean ± std) | seeds | per seed | transitions per run | wall-clock per run (s) "
-            f"| transitions to {THRESHOLDS.get(task)} | paper |", "|---|---|---|---|---|---|---|---|"]
+    rows = [
+        "| method | ours (mean ± std) | seeds | per seed | transitions per run | wall-clock per run (s) "
+        f"| transitions to {THRESHOLDS.get(task)} | paper |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for m, r in sorted(res.items()):
         hits = ", ".join("-" if h is None else f"{h:,}" for h in r["transitions_to_threshold"])
         wall = "-" if r["wall_clock_s"] is None else f"{r['wall_clock_s']:.0f}"
         pm = PAPER.get(task, {}).get(m)
         per = r["seed_transitions"]  # seeds trained for unequal lengths (e.g. splits continued apart): each one's
         trained = f"{r['transitions']:,}" if len(set(per)) <= 1 else ", ".join(f"{t:,}" for t in per)
-        rows.append(f"| {m} | {_fmt(r['mean'], r['std'])} | {r['seeds']} | "
-                    + ", ".join(f"{x:.1f}" for x in r["final_return"])
-                    + f" | {trained} | {wall} | {hits} | {_fmt(*pm) if pm else '-'} |")
+        rows.append(
+            f"| {m} | {_fmt(r['mean'], r['std'])} | {r['seeds']} | "
+            + ", ".join(f"{x:.1f}" for x in r["final_return"])
+            + f" | {trained} | {wall} | {hits} | {_fmt(*pm) if pm else '-'} |"
+        )
     return rows
 
 
 def _common_table(common: dict) -> list:
     """The Markdown rows of every method at the common budget: the last evaluation and the training return there."""
-    rows = ["", f"At a common budget, {common['transitions']:,} transitions per seed (the shortest run's): "
-            "the last evaluation at or before it (at transitions) and the training return there.", "",
-            "| method | eval (mean ± std) | per seed (at transitions) | train return (mean ± std) |",
-            "|---|---|---|---|"]
+    rows = [
+        "",
+        f"At a common budget, {common['transitions']:,} transitions per seed (the shortest run's): "
+        "the last evaluation at or before it (at transitions) and the training return there.",
+        "",
+        "| method | eval (mean ± std) | per seed (at transitions) | train return (mean ± std) |",
+        "|---|---|---|---|",
+    ]
     for m, c in common["methods"].items():
         per = ", ".join(f"{v:.1f} ({t:,})" for v, t in zip(c["eval_return"], c["eval_transitions"]))
-        rows.append(f"| {m} | {_fmt(c['eval_mean'], c['eval_std'])} | {per or '-'} | "
-                    f"{_fmt(c['train_mean'], c['train_std'])} |")
+        rows.append(
+            f"| {m} | {_fmt(c['eval_mean'], c['eval_std'])} | {per or '-'} | {_fmt(c['train_mean'], c['train_std'])} |"
+        )
     return rows

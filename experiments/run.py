@@ -25,7 +25,7 @@ from sppo_jax.config import ConfigError, TrainConfig
 
 
 def parse_seeds(spec: str | int | None) -> list:
-    """"3" -> [3]; "0-6" -> [0..6]; "0,2,5" -> [0, 2, 5]."""
+    """ "3" -> [3]; "0-6" -> [0..6]; "0,2,5" -> [0, 2, 5]."""
     if spec is None:
         return [0]
     if isinstance(spec, int):
@@ -95,7 +95,7 @@ def split_run(path: str, out_dir: str, force: bool = False) -> list:
             f.writelines(json.dumps(r) + "\n" for r in rows if r.get("seed", 0) == seed)
         if summary:
             write_json(one.summary_path, _seed_summary(summary, i, seeds))
-        part = {k: a[i:i + 1] for k, a in arrays.items()}
+        part = {k: a[i : i + 1] for k, a in arrays.items()}
         ckpt.write_learner_arrays(one.learner_path, part, {**lmeta, "seeds": [seed], "split_from": origin})
         if os.path.isdir(rd.designs_dir):
             for fn in sorted(os.listdir(rd.designs_dir)):
@@ -110,15 +110,17 @@ def _latest_learner(rd: RunDir, seeds: list) -> tuple[dict, dict, int]:
     from sppo_jax import checkpoint as ckpt
 
     source, upd = rd.resume_source()
-    if source != "learner" and not (os.path.exists(rd.learner_path)
-                                    and int(ckpt.read_learner_meta(rd.learner_path)["update"]) == upd):
-        raise RunError(f"{rd.path}: learner.npz is missing or older than checkpoint {upd}; a split needs the "
-                       "learner file of the latest update")
+    if source != "learner" and not (
+        os.path.exists(rd.learner_path) and int(ckpt.read_learner_meta(rd.learner_path)["update"]) == upd
+    ):
+        raise RunError(
+            f"{rd.path}: learner.npz is missing or older than checkpoint {upd}; a split needs the "
+            "learner file of the latest update"
+        )
     arrays, lmeta = ckpt.read_learner(rd.learner_path)
     for k, a in arrays.items():  # the file holds only non-empty arrays (`checkpoint._flat`)
         if a.ndim == 0 or a.shape[0] != len(seeds):
-            raise RunError(f"{rd.learner_path}: {k} has shape {list(a.shape)}, not one entry per seed "
-                           f"({len(seeds)})")
+            raise RunError(f"{rd.learner_path}: {k} has shape {list(a.shape)}, not one entry per seed ({len(seeds)})")
     return arrays, lmeta, upd
 
 
@@ -193,8 +195,7 @@ class Tally:
         self.transitions += chunk.collected
 
 
-def chunk_loop(trainer, chunk_fn, state, seeds, start: int, sinks, policy: CheckpointPolicy,
-               progress: Progress):
+def chunk_loop(trainer, chunk_fn, state, seeds, start: int, sinks, policy: CheckpointPolicy, progress: Progress):
     """Train chunk after chunk from update ``start`` to ``config.num_updates``: write each chunk's metrics to
     ``sinks``, evaluate where due, checkpoint by ``policy``, and stop early where a seed's parameters are no longer
     finite (before checkpointing them) or the next chunk would pass the time limit. Returns (state, Tally)."""
@@ -218,14 +219,18 @@ def chunk_loop(trainer, chunk_fn, state, seeds, start: int, sinks, policy: Check
         sinks.write(chunk.records(seeds))
         _show(progress, chunk, tally, total)
         if tally.diverged:
-            progress.log(f"{progress.tag} seed {tally.diverged['seed']}: parameters are not finite after update "
-                         f"{tally.diverged['update']}; stopping (the last checkpoint holds the state before)")
+            progress.log(
+                f"{progress.tag} seed {tally.diverged['seed']}: parameters are not finite after update "
+                f"{tally.diverged['update']}; stopping (the last checkpoint holds the state before)"
+            )
             break
         policy.after_chunk(u, chunk.size, total, state, out_of_time)
         if out_of_time:
             tally.stopped_early = True
-            progress.log(f"{progress.tag} time limit: stopped after update {u}/{total}; continue with "
-                         f"`sppo train --resume {policy.run.path}`")
+            progress.log(
+                f"{progress.tag} time limit: stopped after update {u}/{total}; continue with "
+                f"`sppo train --resume {policy.run.path}`"
+            )
             break
     return state, tally
 
@@ -251,14 +256,28 @@ def _show(progress: Progress, chunk: Chunk, tally: Tally, total: int) -> None:
     el = time.time() - tally.start
     tr = np.asarray(chunk.metrics["train/episode_return"])[:, -1]
     ev = np.nanmean(np.asarray(tally.last_eval["eval/episode_return"])) if tally.last_eval else None
-    progress.update(chunk.end, chunk.size, rate=tally.transitions / max(el, 1e-9),
-                    eta=(total - chunk.end) * el / max(tally.updates, 1),
-                    train_return=np.nanmean(tr) if np.isfinite(tr).any() else float("nan"), eval_return=ev)
+    progress.update(
+        chunk.end,
+        chunk.size,
+        rate=tally.transitions / max(el, 1e-9),
+        eta=(total - chunk.end) * el / max(tally.updates, 1),
+        train_return=np.nanmean(tr) if np.isfinite(tr).any() else float("nan"),
+        eval_return=ev,
+    )
 
 
-def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = False, force: bool = False,
-              checkpoint_every: int = 10, progress: bool = True, devices: int | None = None,
-              time_limit_s: float | None = None, log=print) -> dict:
+def train_run(
+    config: TrainConfig,
+    run_dir: str,
+    seeds=(0,),
+    resume: bool = False,
+    force: bool = False,
+    checkpoint_every: int = 10,
+    progress: bool = True,
+    devices: int | None = None,
+    time_limit_s: float | None = None,
+    log=print,
+) -> dict:
     """Train ``config`` for every seed in ``seeds`` (vmapped in one process) into ``run_dir``.
 
     Returns a summary dict (final train/eval returns per seed, wall-clock, transitions/s, jit seconds).
@@ -289,8 +308,7 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     if source == "learner":
         _note_learner_resume(summary, trainer, start, tag, log)
     policy = CheckpointPolicy(rd, meta, checkpoint_every, time_limit_s)
-    with MetricSinks(rd.metrics_path, rd.tb_dir) as sinks, \
-            Progress(tag, start, cfg.num_updates, log, progress) as bar:
+    with MetricSinks(rd.metrics_path, rd.tb_dir) as sinks, Progress(tag, start, cfg.num_updates, log, progress) as bar:
         state, tally = chunk_loop(trainer, chunk_fn, state, seeds, start, sinks, policy, bar)
     if tally.diverged:
         summary["diverged"] = tally.diverged
@@ -302,16 +320,20 @@ def train_run(config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = Fals
     write_json(rd.summary_path, summary)
     if tally.diverged:
         d = tally.diverged
-        raise RunError(f"training diverged: seed {d['seed']} has non-finite parameters after update {d['update']} "
-                       f"(metrics up to there are in {rd.metrics_path})")
+        raise RunError(
+            f"training diverged: seed {d['seed']} has non-finite parameters after update {d['update']} "
+            f"(metrics up to there are in {rd.metrics_path})"
+        )
     return summary
 
 
 def _checked(config: TrainConfig, mesh) -> TrainConfig:
     """``config`` (validated on construction), with an env batch that splits evenly over the mesh's devices."""
     if mesh.devices.size > 1 and config.num_envs % mesh.devices.size:
-        raise ConfigError(f"num_envs ({config.num_envs}) must be divisible by the number of devices "
-                          f"({mesh.devices.size}); pick --devices or num_envs accordingly")
+        raise ConfigError(
+            f"num_envs ({config.num_envs}) must be divisible by the number of devices "
+            f"({mesh.devices.size}); pick --devices or num_envs accordingly"
+        )
     return config
 
 
@@ -320,10 +342,19 @@ def run_meta(trainer, seeds: list, mesh) -> dict:
     import jax
 
     cfg = trainer.config
-    return {"config": cfg.to_dict(), "seeds": seeds, "task": cfg.task, "method": cfg.method,
-            "versions": versions(), "git_revision": git_revision(), "platform": platform.platform(),
-            "device": str(jax.devices()[0].device_kind), "created": datetime.datetime.now().isoformat(),
-            "transitions_per_update": trainer.transitions_per_update, "num_devices": int(mesh.devices.size)}
+    return {
+        "config": cfg.to_dict(),
+        "seeds": seeds,
+        "task": cfg.task,
+        "method": cfg.method,
+        "versions": versions(),
+        "git_revision": git_revision(),
+        "platform": platform.platform(),
+        "device": str(jax.devices()[0].device_kind),
+        "created": datetime.datetime.now().isoformat(),
+        "transitions_per_update": trainer.transitions_per_update,
+        "num_devices": int(mesh.devices.size),
+    }
 
 
 def _initial_state(trainer, rd: RunDir, keys, meta: dict, resume: bool, log):
@@ -371,9 +402,11 @@ def _note_learner_resume(summary: dict, trainer, start: int, tag: str, log) -> N
     refill = pipeline_refill(trainer, start, trainer.config.num_updates)
     if refill:
         summary["pipeline_refill"] = summary.get("pipeline_refill", []) + [refill]
-        log(f"{tag} warning: the envs restart from the initial body, so updates "
+        log(
+            f"{tag} warning: the envs restart from the initial body, so updates "
             f"{refill[0]}-{refill[1]} see only episodes that began after the resume (length-truncated "
-            "leader batches, listed in summary.json as pipeline_refill); a full checkpoint keeps the envs")
+            "leader batches, listed in summary.json as pipeline_refill); a full checkpoint keeps the envs"
+        )
 
 
 def _call_results(state, seeds: list, tally: Tally, prev_wall: float, init_s: float, calls: int) -> dict:
@@ -386,11 +419,17 @@ def _call_results(state, seeds: list, tally: Tally, prev_wall: float, init_s: fl
 
     wall = time.time() - tally.start
     final = tally.last_eval.get("eval/episode_return", [np.nan] * len(seeds))
-    return {"updates": int(np.asarray(state.update)[0]), "wall_clock_s": wall, "wall_clock_total_s": prev_wall + wall,
-            "calls": calls, "init_s": init_s, "jit_s": tally.jit_s,
-            "transitions_per_s": tally.transitions / max(wall, 1e-9),
-            "params_checksum": [float(x) for x in np.asarray(jax.vmap(params_checksum)(state))],
-            "final_eval_return": [clean(x) for x in np.asarray(final)]}
+    return {
+        "updates": int(np.asarray(state.update)[0]),
+        "wall_clock_s": wall,
+        "wall_clock_total_s": prev_wall + wall,
+        "calls": calls,
+        "init_s": init_s,
+        "jit_s": tally.jit_s,
+        "transitions_per_s": tally.transitions / max(wall, 1e-9),
+        "params_checksum": [float(x) for x in np.asarray(jax.vmap(params_checksum)(state))],
+        "final_eval_return": [clean(x) for x in np.asarray(final)],
+    }
 
 
 def load_run(path: str):
@@ -455,8 +494,13 @@ def design_json(template, morph) -> dict:
     bodies = []
     for i in M.body_list(template, morph):
         p = template.parent[i]
-        entry = {"name": names[i], "node": i, "parent": names[p] if p >= 0 else None, "depth": int(template.depth[i]),
-                 "theta": np.asarray(morph.theta[i]).tolist()}
+        entry = {
+            "name": names[i],
+            "node": i,
+            "parent": names[p] if p >= 0 else None,
+            "depth": int(template.depth[i]),
+            "theta": np.asarray(morph.theta[i]).tolist(),
+        }
         for k, name in enumerate(M.ATTR_NAMES):
             if template.attr_mask[i, k]:
                 entry[name] = float(params[i, k])

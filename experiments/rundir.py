@@ -173,8 +173,10 @@ class RunDir:
             raise RunError(f"{self.learner_path} is for task {lmeta.get('task')!r}, not {task!r}")
         opt = jax.jit(jax.vmap(trainer.learner.init_opt_states))(state.leader, state.follower, state.critic)
         if log:
-            log(f"[{task}] resuming from {self.learner_path} at update {upd}: parameters, normalisers and rng; "
-                "fresh optimiser states and envs (as the reference's resume, docs/algorithm.md)")
+            log(
+                f"[{task}] resuming from {self.learner_path} at update {upd}: parameters, normalisers and rng; "
+                "fresh optimiser states and envs (as the reference's resume, docs/algorithm.md)"
+            )
         return state.replace(opt=opt), source, upd
 
     def save(self, update: int, state, meta: dict) -> None:

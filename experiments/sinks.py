@@ -52,9 +52,13 @@ class Chunk:
         out = []
         for si, seed in enumerate(seeds):
             for j in range(n):
-                rec = {"update": self.start + j + 1, "seed": seed,
-                       "transitions": float(np.asarray(m["train/transitions"])[si, j]),
-                       "time/chunk_s": self.seconds, "time/transitions_per_s": rate}
+                rec = {
+                    "update": self.start + j + 1,
+                    "seed": seed,
+                    "transitions": float(np.asarray(m["train/transitions"])[si, j]),
+                    "time/chunk_s": self.seconds,
+                    "time/transitions_per_s": rate,
+                }
                 rec.update({k: clean(v[si, j]) for k, v in m.items()})
                 if self.evaluation is not None and j == n - 1:
                     rec.update({k: clean(v[si]) for k, v in self.evaluation.items()})
@@ -147,8 +151,10 @@ class Progress:
             self.bar.update(n)
         else:
             ev = f" eval {eval_return:9.2f}" if eval_return is not None else ""
-            self._log(f"{self.tag} update {u:5d}/{self.total}  {rate:8.0f} transitions/s  "
-                      f"train return {train_return:9.2f}{ev}  ETA {fmt_s(eta)}")
+            self._log(
+                f"{self.tag} update {u:5d}/{self.total}  {rate:8.0f} transitions/s  "
+                f"train return {train_return:9.2f}{ev}  ETA {fmt_s(eta)}"
+            )
 
     def __enter__(self):
         return self

@@ -29,9 +29,22 @@ ABSENT_MARGIN = -1.0e4  # geom margin/rbound of absent nodes: dist - margin > 0 
 
 # the fields `to_model_fields` returns (all full-size arrays of the padded model)
 FIELDS = (
-    "body_pos", "body_mass", "body_inertia", "body_ipos", "body_iquat", "body_subtreemass",
-    "body_invweight0", "dof_invweight0", "geom_size", "geom_pos", "geom_quat", "geom_rbound", "geom_aabb",
-    "geom_margin", "actuator_gear", "actuator_acc0",
+    "body_pos",
+    "body_mass",
+    "body_inertia",
+    "body_ipos",
+    "body_iquat",
+    "body_subtreemass",
+    "body_invweight0",
+    "dof_invweight0",
+    "geom_size",
+    "geom_pos",
+    "geom_quat",
+    "geom_rbound",
+    "geom_aabb",
+    "geom_margin",
+    "actuator_gear",
+    "actuator_acc0",
 )
 
 
@@ -76,14 +89,27 @@ def padded_model(template: Template) -> PaddedModel:
     root_dof = np.concatenate([np.arange(m.jnt_dofadr[j], m.jnt_dofadr[j] + _nv(m.jnt_type[j])) for j in root_j])
     robot_bodies = set(body.tolist())
     robot_dofs = np.array([m.dof_bodyid[v] in robot_bodies for v in range(m.nv)])
-    terr = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"terrain{k}")
-            for k in range(worlds.TERRAIN_WINDOW.get(template.world, 0))]
+    terr = [
+        mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"terrain{k}")
+        for k in range(worlds.TERRAIN_WINDOW.get(template.world, 0))
+    ]
     cube = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in ("cube_slide", "cube_slide2")]
     cube = [j for j in cube if j >= 0]
-    return PaddedModel(m, body, geom, jnt, dof, qpos, act, root_qpos.astype(np.int32),
-                       root_dof.astype(np.int32), robot_dofs, np.asarray(terr, np.int32),
-                       np.asarray([m.jnt_qposadr[j] for j in cube], np.int32),
-                       np.asarray([m.jnt_dofadr[j] for j in cube], np.int32))
+    return PaddedModel(
+        m,
+        body,
+        geom,
+        jnt,
+        dof,
+        qpos,
+        act,
+        root_qpos.astype(np.int32),
+        root_dof.astype(np.int32),
+        robot_dofs,
+        np.asarray(terr, np.int32),
+        np.asarray([m.jnt_qposadr[j] for j in cube], np.int32),
+        np.asarray([m.jnt_dofadr[j] for j in cube], np.int32),
+    )
 
 
 def _nq(t):
@@ -150,8 +176,7 @@ def to_model_fields(template: Template, morph: Morphology) -> dict:
     f["geom_quat"] = base.geom_quat.at[g].set(gquat)
     f["geom_size"] = base.geom_size.at[g].set(size)
     f["geom_rbound"] = base.geom_rbound.at[g].set(jnp.where(exists, rbound, ABSENT_MARGIN))
-    f["geom_aabb"] = base.geom_aabb.at[g].set(
-        jnp.concatenate([jnp.zeros_like(aabb_half), aabb_half], axis=1))
+    f["geom_aabb"] = base.geom_aabb.at[g].set(jnp.concatenate([jnp.zeros_like(aabb_half), aabb_half], axis=1))
     f["geom_margin"] = base.geom_margin.at[g].set(jnp.where(exists, ph.geom_margin, ABSENT_MARGIN))
     gear = jnp.where(exists, geo["gear"], 0.0)
     a = pm.actuator[1:]

@@ -24,8 +24,9 @@ def padded_node_name(i: int) -> str:
     return f"node{i}"
 
 
-def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool = False,
-            whole_terrain: bool = False) -> str:
+def to_mjcf(
+    template: Template, morph: Morphology | None = None, *, padded: bool = False, whole_terrain: bool = False
+) -> str:
     """The body as an MJCF string.
 
     ``padded=False`` (default): only the existing nodes, children in creation order, bodies named as in the
@@ -64,8 +65,10 @@ def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool
 
     lines = []
     w = lines.append
-    opt = f'timestep="{ph.timestep:g}" integrator="{ph.integrator}" iterations="{ph.solver_iterations}" ' \
-          f'ls_iterations="{ph.ls_iterations}"'
+    opt = (
+        f'timestep="{ph.timestep:g}" integrator="{ph.integrator}" iterations="{ph.solver_iterations}" '
+        f'ls_iterations="{ph.ls_iterations}"'
+    )
     if ph.fluid_density or ph.fluid_viscosity:
         opt += f' density="{ph.fluid_density:g}" viscosity="{ph.fluid_viscosity:g}"'
     w(f'<mujoco model="sppo-{template.name}">')
@@ -73,8 +76,10 @@ def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool
     w(f"  <option {opt}/>")
     w("  <default>")
     w(f'    <joint armature="{ph.joint_armature:g}" damping="{ph.joint_damping:g}"/>')
-    g = (f'contype="1" conaffinity="0" condim="{ph.geom_condim}" density="{ph.geom_density:g}" '
-         f'friction="{_f(ph.geom_friction)}" margin="{ph.geom_margin:g}"')
+    g = (
+        f'contype="1" conaffinity="0" condim="{ph.geom_condim}" density="{ph.geom_density:g}" '
+        f'friction="{_f(ph.geom_friction)}" margin="{ph.geom_margin:g}"'
+    )
     if ph.geom_solimp is not None:
         g += f' solimp="{_f(ph.geom_solimp)}"'
     if ph.geom_solref is not None:
@@ -95,15 +100,19 @@ def to_mjcf(template: Template, morph: Morphology | None = None, *, padded: bool
                 w(f"{indent}  {j}")
         else:
             lo, hi = template.joint_range[i]
-            w(f'{indent}  <joint name="{name}_joint" type="hinge" pos="0 0 0" axis="{_f(template.joint_axis[i])}" '
-              f'limited="true" range="{lo:g} {hi:g}"/>')
+            w(
+                f'{indent}  <joint name="{name}_joint" type="hinge" pos="0 0 0" axis="{_f(template.joint_axis[i])}" '
+                f'limited="true" range="{lo:g} {hi:g}"/>'
+            )
         fr = template.body.root_friction if i == 0 else template.body.limb_friction
         fr = "" if fr is None else f' friction="{fr:g}"'
         if i == 0 and template.body.kind == "ant":
             w(f'{indent}  <geom name="{name}_geom" type="sphere" pos="0 0 0" size="{_f(geo["radius"][0])}"{fr}/>')
         else:
-            w(f'{indent}  <geom name="{name}_geom" type="capsule" fromto="{_f(geo["cap_from"][i])} '
-              f'{_f(geo["cap_to"][i])}" size="{_f(geo["radius"][i])}"{fr}/>')
+            w(
+                f'{indent}  <geom name="{name}_geom" type="capsule" fromto="{_f(geo["cap_from"][i])} '
+                f'{_f(geo["cap_to"][i])}" size="{_f(geo["radius"][i])}"{fr}/>'
+            )
         for c in kids[i]:
             body_xml(c, indent + "  ")
         w(f"{indent}</body>")

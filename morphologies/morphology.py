@@ -64,8 +64,7 @@ def apply_skeleton(template: Template, morph: Morphology, ops: jax.Array) -> Mor
     exists = morph.exists
     nchild = num_children(template, exists)
 
-    can_add = (exists & (ops == ADD) & (depth >= 1) & (depth < template.max_depth - 1)
-               & (nchild < template.max_children))
+    can_add = exists & (ops == ADD) & (depth >= 1) & (depth < template.max_depth - 1) & (nchild < template.max_children)
     remove = exists & (ops == REMOVE) & (depth >= 2) & (nchild == 0)
 
     # New child of an adding node B: its first free child slot; a clone of B (theta copied), appended to the

@@ -210,10 +210,12 @@ def build_template(
         joint_range[i] = body.limb_range
 
     names = ATTR_NAMES
-    lo = np.array([bounds["offset"][0], bounds["offset"][0], bounds["gear"][0], bounds["size"][0],
-                   bounds["ext_start"][0]])
-    hi = np.array([bounds["offset"][1], bounds["offset"][1], bounds["gear"][1], bounds["size"][1],
-                   bounds["ext_start"][1]])
+    lo = np.array(
+        [bounds["offset"][0], bounds["offset"][0], bounds["gear"][0], bounds["size"][0], bounds["ext_start"][0]]
+    )
+    hi = np.array(
+        [bounds["offset"][1], bounds["offset"][1], bounds["gear"][1], bounds["size"][1], bounds["ext_start"][1]]
+    )
     attr_lo = np.tile(lo, (n, 1))
     attr_hi = np.tile(hi, (n, 1))
     assert len(names) == NUM_ATTRS
@@ -235,11 +237,30 @@ def build_template(
         theta0[i] = theta_of(body.limb_offsets[k], body.limb_gear, body.limb_size, 0.0)
 
     return Template(
-        name=name, body=body, physics=physics, max_depth=max_depth, max_children=max_children,
-        offset_axes=axes, no_root_offset=no_root_offset, index_base=index_base, bounds=dict(bounds),
-        world=world, parent=parent, depth=depth, slot=slot, limb=limb, children=children,
-        ancestors=ancestors, initial=initial, initial_order=initial_order, joint_axis=joint_axis,
-        joint_range=joint_range, attr_lo=attr_lo, attr_hi=attr_hi, attr_mask=attr_mask, theta0=theta0,
+        name=name,
+        body=body,
+        physics=physics,
+        max_depth=max_depth,
+        max_children=max_children,
+        offset_axes=axes,
+        no_root_offset=no_root_offset,
+        index_base=index_base,
+        bounds=dict(bounds),
+        world=world,
+        parent=parent,
+        depth=depth,
+        slot=slot,
+        limb=limb,
+        children=children,
+        ancestors=ancestors,
+        initial=initial,
+        initial_order=initial_order,
+        joint_axis=joint_axis,
+        joint_range=joint_range,
+        attr_lo=attr_lo,
+        attr_hi=attr_hi,
+        attr_mask=attr_mask,
+        theta0=theta0,
     )
 
 
@@ -249,25 +270,50 @@ def build_template(
 _S = 0.70710678118654757  # 1/sqrt(2), the reference XML's 0.7071 axes, normalised exactly
 
 HOPPER = BodySpec(
-    kind="hopper", root_pos=(0.0, 0.0, 1.25), root_offset=(0.0, 0.0, -0.2), root_size=0.05, root_ext=0.2,
-    root_friction=0.9, limb_offsets=((0.0, 0.0, -0.45),), limb_axes=((0.0, -1.0, 0.0),),
-    limb_range=(-360.0, 360.0), limb_size=0.05, limb_gear=200.0, limb_friction=2.0,
+    kind="hopper",
+    root_pos=(0.0, 0.0, 1.25),
+    root_offset=(0.0, 0.0, -0.2),
+    root_size=0.05,
+    root_ext=0.2,
+    root_friction=0.9,
+    limb_offsets=((0.0, 0.0, -0.45),),
+    limb_axes=((0.0, -1.0, 0.0),),
+    limb_range=(-360.0, 360.0),
+    limb_size=0.05,
+    limb_gear=200.0,
+    limb_friction=2.0,
 )
 WALKER = dataclasses.replace(
     HOPPER, limb_offsets=((0.0, 0.0, -0.45),) * 2, limb_axes=((0.0, -1.0, 0.0),) * 2, limb_range=(-180.0, 180.0)
 )
 GAP = dataclasses.replace(HOPPER, limb_range=(-60.0, 60.0))
 ANT = BodySpec(
-    kind="ant", root_pos=(0.0, 0.0, 0.0), root_offset=(0.0, 0.0, 0.0), root_size=0.25, root_ext=0.0,
+    kind="ant",
+    root_pos=(0.0, 0.0, 0.0),
+    root_offset=(0.0, 0.0, 0.0),
+    root_size=0.25,
+    root_ext=0.0,
     root_friction=None,
     limb_offsets=((0.4, 0.4, 0.0), (-0.4, 0.4, 0.0), (-0.4, -0.4, 0.0), (0.4, -0.4, 0.0)),
     limb_axes=((-_S, _S, 0.0), (-_S, -_S, 0.0), (_S, -_S, 0.0), (_S, _S, 0.0)),
-    limb_range=(-30.0, 30.0), limb_size=0.08, limb_gear=150.0, limb_friction=None,
+    limb_range=(-30.0, 30.0),
+    limb_size=0.08,
+    limb_gear=150.0,
+    limb_friction=None,
 )
 SWIMMER = BodySpec(
-    kind="swimmer", root_pos=(0.0, 0.0, 0.0), root_offset=(0.0, -1.0, 0.0), root_size=0.08, root_ext=0.0,
-    root_friction=None, limb_offsets=((0.0, -1.0, 0.0),), limb_axes=((0.0, 0.0, 1.0),),
-    limb_range=(-100.0, 100.0), limb_size=0.08, limb_gear=150.0, limb_friction=None,
+    kind="swimmer",
+    root_pos=(0.0, 0.0, 0.0),
+    root_offset=(0.0, -1.0, 0.0),
+    root_size=0.08,
+    root_ext=0.0,
+    root_friction=None,
+    limb_offsets=((0.0, -1.0, 0.0),),
+    limb_axes=((0.0, 0.0, 1.0),),
+    limb_range=(-100.0, 100.0),
+    limb_size=0.08,
+    limb_gear=150.0,
+    limb_friction=None,
 )
 
 # The known-optimum task's body (envs_mjx.tasks): a two-capsule swimmer-type chain moving in the horizontal plane
@@ -275,16 +321,30 @@ SWIMMER = BodySpec(
 OPTIMUM = dataclasses.replace(SWIMMER, root_offset=(0.0, -0.5, 0.0), limb_offsets=((0.0, -0.5, 0.0),))
 
 _PLANAR = Physics(  # hopper.xml / walker.xml / gap.xml
-    timestep=0.002, geom_condim=1, geom_density=1000.0, geom_friction=(1.0, 0.005, 0.0001),
-    geom_margin=0.001, geom_solimp=(0.8, 0.8, 0.01), geom_solref=(0.02, 1.0),
+    timestep=0.002,
+    geom_condim=1,
+    geom_density=1000.0,
+    geom_friction=(1.0, 0.005, 0.0001),
+    geom_margin=0.001,
+    geom_solimp=(0.8, 0.8, 0.01),
+    geom_solref=(0.02, 1.0),
     floor_friction=(1.0, 0.005, 0.0001),
 )
 _ANT = Physics(timestep=0.01, geom_condim=3, geom_density=5.0, geom_friction=(1.0, 0.5, 0.5), geom_margin=0.01)
 _STAIR = dataclasses.replace(_ANT, timestep=0.002, floor="terrain")
 _SWIM = Physics(
-    timestep=0.01, joint_armature=0.1, joint_damping=0.0, joint_limited=False, geom_condim=1,
-    geom_density=1000.0, geom_friction=(1.0, 0.005, 0.0001), geom_margin=0.001, fluid_density=4000.0,
-    fluid_viscosity=0.1, floor="none", floor_z=-0.1,
+    timestep=0.01,
+    joint_armature=0.1,
+    joint_damping=0.0,
+    joint_limited=False,
+    geom_condim=1,
+    geom_density=1000.0,
+    geom_friction=(1.0, 0.005, 0.0001),
+    geom_margin=0.001,
+    fluid_density=4000.0,
+    fluid_viscosity=0.1,
+    floor="none",
+    floor_z=-0.1,
 )
 
 _OPT = dataclasses.replace(_SWIM, integrator="Euler", fluid_density=0.0, fluid_viscosity=0.0)
@@ -297,28 +357,113 @@ _BSWIM = {"offset": (-1.5, 1.5), "size": (0.06, 0.20), "ext_start": (0.0, 0.2), 
 def _task_table() -> dict:
     """Per-config design spaces (docs/environments.md, design space; observations for the index base)."""
     t = {}
-    t["cheetah"] = dict(body=HOPPER, physics=_PLANAR, max_depth=4, max_children=3, offset_type="xz",
-                        no_root_offset=False, index_base=4, bounds=_B2D)
-    t["crawler"] = dict(body=ANT, physics=_ANT, max_depth=4, max_children=2, offset_type="xy",
-                        no_root_offset=True, index_base=5, bounds=_B3D)
+    t["cheetah"] = dict(
+        body=HOPPER,
+        physics=_PLANAR,
+        max_depth=4,
+        max_children=3,
+        offset_type="xz",
+        no_root_offset=False,
+        index_base=4,
+        bounds=_B2D,
+    )
+    t["crawler"] = dict(
+        body=ANT,
+        physics=_ANT,
+        max_depth=4,
+        max_children=2,
+        offset_type="xy",
+        no_root_offset=True,
+        index_base=5,
+        bounds=_B3D,
+    )
     for level, c in (("regular", 1), ("medium", 2), ("hard", 3)):
-        t[f"glider-{level}"] = dict(body=WALKER, physics=_PLANAR, max_depth=3, max_children=c,
-                                    offset_type="xz", no_root_offset=False, index_base=5, bounds=_B2D)
-        t[f"walker-{level}"] = dict(body=WALKER, physics=_PLANAR, max_depth=4, max_children=c,
-                                    offset_type="xz", no_root_offset=False, index_base=5, bounds=_B2D)
-    t["swimmer"] = dict(body=SWIMMER, physics=_SWIM, max_depth=4, max_children=3, offset_type="xy",
-                        no_root_offset=False, index_base=4, bounds=_BSWIM, world="swimmer")
-    t["terraincrosser"] = dict(body=GAP, physics=dataclasses.replace(_PLANAR, floor="terrain"), max_depth=4,
-                               max_children=3, offset_type="xz", no_root_offset=False, index_base=4,
-                               bounds=_B2D, world="gap")
-    t["stepper"] = dict(body=ANT, physics=_STAIR, max_depth=4, max_children=2, offset_type="xy",
-                        no_root_offset=True, index_base=5, bounds=_B3D, world="stairs")
-    t["stepper-hard"] = dict(body=ANT, physics=_STAIR, max_depth=4, max_children=2, offset_type="xy",
-                             no_root_offset=True, index_base=5, bounds=_B3D, world="stairs-hard")
-    t["pusher"] = dict(body=ANT, physics=_ANT, max_depth=4, max_children=2, offset_type="xy",
-                       no_root_offset=True, index_base=5, bounds=_B3D, world="pusher")
-    t["known-optimum"] = dict(body=OPTIMUM, physics=_OPT, max_depth=3, max_children=1, offset_type="xy",
-                              no_root_offset=False, index_base=4, bounds=_BSWIM, world="swimmer")
+        t[f"glider-{level}"] = dict(
+            body=WALKER,
+            physics=_PLANAR,
+            max_depth=3,
+            max_children=c,
+            offset_type="xz",
+            no_root_offset=False,
+            index_base=5,
+            bounds=_B2D,
+        )
+        t[f"walker-{level}"] = dict(
+            body=WALKER,
+            physics=_PLANAR,
+            max_depth=4,
+            max_children=c,
+            offset_type="xz",
+            no_root_offset=False,
+            index_base=5,
+            bounds=_B2D,
+        )
+    t["swimmer"] = dict(
+        body=SWIMMER,
+        physics=_SWIM,
+        max_depth=4,
+        max_children=3,
+        offset_type="xy",
+        no_root_offset=False,
+        index_base=4,
+        bounds=_BSWIM,
+        world="swimmer",
+    )
+    t["terraincrosser"] = dict(
+        body=GAP,
+        physics=dataclasses.replace(_PLANAR, floor="terrain"),
+        max_depth=4,
+        max_children=3,
+        offset_type="xz",
+        no_root_offset=False,
+        index_base=4,
+        bounds=_B2D,
+        world="gap",
+    )
+    t["stepper"] = dict(
+        body=ANT,
+        physics=_STAIR,
+        max_depth=4,
+        max_children=2,
+        offset_type="xy",
+        no_root_offset=True,
+        index_base=5,
+        bounds=_B3D,
+        world="stairs",
+    )
+    t["stepper-hard"] = dict(
+        body=ANT,
+        physics=_STAIR,
+        max_depth=4,
+        max_children=2,
+        offset_type="xy",
+        no_root_offset=True,
+        index_base=5,
+        bounds=_B3D,
+        world="stairs-hard",
+    )
+    t["pusher"] = dict(
+        body=ANT,
+        physics=_ANT,
+        max_depth=4,
+        max_children=2,
+        offset_type="xy",
+        no_root_offset=True,
+        index_base=5,
+        bounds=_B3D,
+        world="pusher",
+    )
+    t["known-optimum"] = dict(
+        body=OPTIMUM,
+        physics=_OPT,
+        max_depth=3,
+        max_children=1,
+        offset_type="xy",
+        no_root_offset=False,
+        index_base=4,
+        bounds=_BSWIM,
+        world="swimmer",
+    )
     return t
 
 

@@ -37,7 +37,7 @@ def _gap_columns() -> np.ndarray:
     for item in _GAP_RLE.split(";"):
         cols, val = item.strip().split(":")
         a, _, b = cols.partition("-")
-        red[int(a): int(b or a) + 1] = float(val)
+        red[int(a) : int(b or a) + 1] = float(val)
     assert (red >= 0).all()
     return red
 
@@ -153,7 +153,7 @@ def _box_geoms(xp, rows, half_y):
 
 def _take_rows(xp, table, start, k):
     if xp is np:
-        return table[int(start): int(start) + k]
+        return table[int(start) : int(start) + k]
     import jax
 
     return jax.lax.dynamic_slice_in_dim(table, start, k, axis=0)
@@ -228,13 +228,17 @@ def floor_xml(template: Template, whole_terrain: bool = False) -> str:
     ph = template.physics
     world = template.world
     if world == "swimmer":  # nothing collides with the swimmer's floor (conaffinity 0)
-        return (f'    <geom name="floor" type="plane" pos="0 0 {ph.floor_z:g}" size="40 40 0.1" '
-                'conaffinity="0" condim="3" material="grid"/>')
+        return (
+            f'    <geom name="floor" type="plane" pos="0 0 {ph.floor_z:g}" size="40 40 0.1" '
+            'conaffinity="0" condim="3" material="grid"/>'
+        )
     fr = "" if ph.floor_friction is None else f' friction="{" ".join(f"{v:g}" for v in ph.floor_friction)}"'
     parts = []
     if world != "gap":  # the gap course has no plane: off the terrain the robot falls
-        parts.append(f'    <geom name="floor" type="plane" pos="0 0 0" size="200 200 0.125" conaffinity="1" '
-                     f'condim="3" margin="{WORLD_MARGIN:g}"{fr} material="grid"/>')
+        parts.append(
+            f'    <geom name="floor" type="plane" pos="0 0 0" size="200 200 0.125" conaffinity="1" '
+            f'condim="3" margin="{WORLD_MARGIN:g}"{fr} material="grid"/>'
+        )
     if world in TERRAIN_WINDOW:
         if whole_terrain:
             pos, quat, size = _box_geoms(np, terrain_boxes(world), terrain_profile(world)[2])

@@ -51,8 +51,18 @@ class LeaderBatch:
         """One more (invalid) episode slot at index E, for minibatches that run past the last episode; the
         sample store is shared, not copied."""
         pad = lambda x: jnp.concatenate([x, jnp.zeros_like(x[:1])])  # noqa: E731
-        per_episode = {k: jax.tree.map(pad, getattr(self, k)) for k in (
-            "design_obs", "design_action", "design_old_logp", "design_adv", "design_target", "sample_idx", "mask")}
+        per_episode = {
+            k: jax.tree.map(pad, getattr(self, k))
+            for k in (
+                "design_obs",
+                "design_action",
+                "design_old_logp",
+                "design_adv",
+                "design_target",
+                "sample_idx",
+                "mask",
+            )
+        }
         return self.replace(**per_episode)
 
 
@@ -100,8 +110,10 @@ def design_values(net, critic, obs: Observation, num_skel: int):
     """Design critic values [E, T_d] (skeleton critic, then the attribute critic), in normalised units."""
     sk = jax.tree.map(lambda x: x[:, :num_skel], obs)
     at = jax.tree.map(lambda x: x[:, num_skel:], obs)
-    return jnp.concatenate([nets.stage_value(net, critic, SKELETON, *graph(sk)),
-                            nets.stage_value(net, critic, ATTRIBUTE, *graph(at))], axis=1)
+    return jnp.concatenate(
+        [nets.stage_value(net, critic, SKELETON, *graph(sk)), nets.stage_value(net, critic, ATTRIBUTE, *graph(at))],
+        axis=1,
+    )
 
 
 def control_logp(net, follower, obs: Observation, control):
@@ -124,8 +136,16 @@ def update_obs_norm(norm: RunningNorm, tr: Transition) -> RunningNorm:
     return norm.update(rows, row_mask)
 
 
-def follower_batch(cfg, net, follower, critic, obs_norm: RunningNorm, control_ret_norm: RunningNorm,
-                   carry: RolloutCarry, tr: Transition):
+def follower_batch(
+    cfg,
+    net,
+    follower,
+    critic,
+    obs_norm: RunningNorm,
+    control_ret_norm: RunningNorm,
+    carry: RolloutCarry,
+    tr: Transition,
+):
     """Control values (normalised units x sigma_C), bootstraps at truncations and at the unroll end, GAE, the
     control return normaliser and the flat follower batch (docs/algorithm.md, advantages and normalisers).
     Returns (batch, updated control_ret_norm, standardised advantages [T, B])."""
@@ -150,27 +170,53 @@ def follower_batch(cfg, net, follower, critic, obs_norm: RunningNorm, control_re
     adv_std = standardize(adv, is_ctrl)
     f_obs = jax.tree.map(flat, nobs)
     control = flat(tr.action.control)
-    fb = FollowerBatch(obs=f_obs, control=control, old_logp=control_logp(net, follower, f_obs, control),
-                       adv=flat(adv_std), target=flat(ret_c / control_ret_norm.scale()[0]), mask=flat(is_ctrl))
+    fb = FollowerBatch(
+        obs=f_obs,
+        control=control,
+        old_logp=control_logp(net, follower, f_obs, control),
+        adv=flat(adv_std),
+        target=flat(ret_c / control_ret_norm.scale()[0]),
+        mask=flat(is_ctrl),
+    )
     return fb, control_ret_norm, adv_std
 
 
-def reference_episodes(tr: Transition, fb: FollowerBatch, key, *, num_design: int, capacity: int, num_samples: int,
-                       max_control_steps: int) -> LeaderEpisodes:
+def reference_episodes(
+    tr: Transition, fb: FollowerBatch, key, *, num_design: int, capacity: int, num_samples: int, max_control_steps: int
+) -> LeaderEpisodes:
     """The reference sampler's complete episodes; their follower samples index the follower batch itself."""
     ep = episodes.complete_episodes(
-        tr.obs.stage, tr.done, tr.valid, tr.reward, tr.raw_reward, tr.obs.node_mask, key,
-        num_design=num_design, capacity=capacity, num_samples=num_samples, max_control_steps=max_control_steps)
+        tr.obs.stage,
+        tr.done,
+        tr.valid,
+        tr.reward,
+        tr.raw_reward,
+        tr.obs.node_mask,
+        key,
+        num_design=num_design,
+        capacity=capacity,
+        num_samples=num_samples,
+        max_control_steps=max_control_steps,
+    )
     take = lambda x: flat(x)[ep.design_idx]  # noqa: E731  ([T, B, ...] batch arrays)
     return LeaderEpisodes(
-        design_obs=jax.tree.map(lambda x: x[ep.design_idx], fb.obs), design_action=jax.tree.map(take, tr.action),
-        behaviour_logp=take(tr.logp), ret=ep.ret, raw_ret=ep.raw_ret, length=ep.length,
-        num_bodies=ep.num_bodies, age=jnp.zeros_like(ep.length), valid=ep.valid, samples=fb,
-        sample_idx=ep.sample_idx)
+        design_obs=jax.tree.map(lambda x: x[ep.design_idx], fb.obs),
+        design_action=jax.tree.map(take, tr.action),
+        behaviour_logp=take(tr.logp),
+        ret=ep.ret,
+        raw_ret=ep.raw_ret,
+        length=ep.length,
+        num_bodies=ep.num_bodies,
+        age=jnp.zeros_like(ep.length),
+        valid=ep.valid,
+        samples=fb,
+        sample_idx=ep.sample_idx,
+    )
 
 
 def fill_reservoirs(carry: RolloutCarry, flat_adv) -> RolloutCarry:
     """Lagged records: give every reservoir sample taken in this unroll its standardised GAE advantage."""
+
     def fill(rec):
         src = rec.sample_src
         new = jnp.where(src >= 0, flat_adv[jnp.maximum(src, 0)], rec.sample_adv)
@@ -179,25 +225,48 @@ def fill_reservoirs(carry: RolloutCarry, flat_adv) -> RolloutCarry:
     return carry.replace(record=fill(carry.record), finished=fill(carry.finished))
 
 
-def lagged_episodes(net, follower, obs_norm: RunningNorm, carry: RolloutCarry, update, *, capacity: int,
-                    num_samples: int, obs_clip: float) -> LeaderEpisodes:
+def lagged_episodes(
+    net,
+    follower,
+    obs_norm: RunningNorm,
+    carry: RolloutCarry,
+    update,
+    *,
+    capacity: int,
+    num_samples: int,
+    obs_clip: float,
+) -> LeaderEpisodes:
     """The episodes that finished in this unroll (at most one per env), from the envs' records, valid first."""
     fin = carry.finished
     ep = jax.tree.map(lambda x: x[jnp.argsort(~fin.valid, stable=True)[:capacity]], fin)
     s_obs = normalize_obs(obs_norm, jax.tree.map(flat, ep.sample_obs), obs_clip)
     s_control = flat(ep.sample_control)
-    samples = FollowerBatch(obs=s_obs, control=s_control, old_logp=control_logp(net, follower, s_obs, s_control),
-                            adv=flat(ep.sample_adv), target=jnp.zeros_like(flat(ep.sample_adv)),
-                            mask=jnp.repeat(ep.valid, num_samples))
+    samples = FollowerBatch(
+        obs=s_obs,
+        control=s_control,
+        old_logp=control_logp(net, follower, s_obs, s_control),
+        adv=flat(ep.sample_adv),
+        target=jnp.zeros_like(flat(ep.sample_adv)),
+        mask=jnp.repeat(ep.valid, num_samples),
+    )
     return LeaderEpisodes(
-        design_obs=normalize_obs(obs_norm, ep.design_obs, obs_clip), design_action=ep.design_action,
-        behaviour_logp=ep.design_logp, ret=ep.ret, raw_ret=ep.raw_ret, length=ep.length,
-        num_bodies=ep.num_bodies, age=update - ep.born, valid=ep.valid, samples=samples,
-        sample_idx=jnp.arange(capacity * num_samples, dtype=jnp.int32).reshape(capacity, num_samples))
+        design_obs=normalize_obs(obs_norm, ep.design_obs, obs_clip),
+        design_action=ep.design_action,
+        behaviour_logp=ep.design_logp,
+        ret=ep.ret,
+        raw_ret=ep.raw_ret,
+        length=ep.length,
+        num_bodies=ep.num_bodies,
+        age=update - ep.born,
+        valid=ep.valid,
+        samples=samples,
+        sample_idx=jnp.arange(capacity * num_samples, dtype=jnp.int32).reshape(capacity, num_samples),
+    )
 
 
-def leader_batch(cfg, net, leader, critic, design_ret_norm: RunningNorm, ep: LeaderEpisodes, *, num_skel: int,
-                 num_samples: int):
+def leader_batch(
+    cfg, net, leader, critic, design_ret_norm: RunningNorm, ep: LeaderEpisodes, *, num_skel: int, num_samples: int
+):
     """Design values, the design return normaliser, standardised design advantages (``lagged-is``: times the
     truncated importance weight) and the "old" log-probs after the normaliser update (docs/algorithm.md,
     advantages and normalisers; docs/batch-layouts.md). Returns (LeaderBatch, design_ret_norm, metrics)."""
@@ -219,9 +288,16 @@ def leader_batch(cfg, net, leader, critic, design_ret_norm: RunningNorm, ep: Lea
     if cfg.episode_mode == "lagged-is":
         samples = samples.replace(adv=samples.adv * jnp.repeat(weight, num_samples))
         lb_adv = d_adv * weight[:, None]
-    lb = LeaderBatch(design_obs=ep.design_obs, design_action=ep.design_action, design_old_logp=lp_d,
-                     design_adv=lb_adv, design_target=g / design_ret_norm.scale()[0], samples=samples,
-                     sample_idx=ep.sample_idx, mask=valid)
+    lb = LeaderBatch(
+        design_obs=ep.design_obs,
+        design_action=ep.design_action,
+        design_old_logp=lp_d,
+        design_adv=lb_adv,
+        design_target=g / design_ret_norm.scale()[0],
+        samples=samples,
+        sample_idx=ep.sample_idx,
+        mask=valid,
+    )
     return lb, design_ret_norm, leader_metrics(ep, valid, d_adv, d_mask, lp_d, weight)
 
 
@@ -248,7 +324,7 @@ def leader_metrics(ep: LeaderEpisodes, valid, d_adv, d_mask, lp_d, weight) -> di
         "leader/age_max": some(jnp.max(jnp.where(valid, age, 0.0))),
         "leader/age_adv_corr": corr,
         "leader/is_weight_mean": some(mean(weight)),
-        "leader/is_ess_fraction": some(w_sum ** 2 / jnp.maximum(jnp.sum(weight ** 2), 1e-30) / nf),
+        "leader/is_ess_fraction": some(w_sum**2 / jnp.maximum(jnp.sum(weight**2), 1e-30) / nf),
         "leader/staleness_kl": jnp.sum(jnp.where(d_mask, ep.behaviour_logp - lp_d, 0.0))
         / jnp.maximum(jnp.sum(d_mask), 1),
         "train/episode_return": some(mean(ep.raw_ret)),

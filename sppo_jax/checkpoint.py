@@ -26,8 +26,7 @@ class CheckpointError(RuntimeError):
 
 def _manager(directory: str, max_to_keep: int | None = 3) -> ocp.CheckpointManager:
     options = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=True)
-    return ocp.CheckpointManager(os.path.abspath(directory), options=options,
-                                 item_names=("state", "meta"))
+    return ocp.CheckpointManager(os.path.abspath(directory), options=options, item_names=("state", "meta"))
 
 
 def _is_key(x) -> bool:
@@ -58,8 +57,9 @@ def save(directory: str, step: int, state, meta: dict, max_to_keep: int | None =
     """Write ``state`` (any pytree of arrays) and ``meta`` (JSON: config, task, versions) as checkpoint ``step``."""
     mngr = _manager(directory, max_to_keep)
     state = _flat(jax.device_get(state))
-    mngr.save(step, args=ocp.args.Composite(state=ocp.args.StandardSave(state),
-                                            meta=ocp.args.JsonSave(meta)), force=True)
+    mngr.save(
+        step, args=ocp.args.Composite(state=ocp.args.StandardSave(state), meta=ocp.args.JsonSave(meta)), force=True
+    )
     mngr.wait_until_finished()
     mngr.close()
 
@@ -93,15 +93,21 @@ def restore(directory: str, target, step: int | None = None):
     if step is None:
         raise CheckpointError(f"no checkpoint found in {directory}")
     paths, treedef = jax.tree_util.tree_flatten_with_path(target)
-    abstract = {jax.tree_util.keystr(p): jax.ShapeDtypeStruct(_raw(x).shape, _raw(x).dtype) for p, x in paths
-                if int(np.prod(_raw(x).shape)) > 0}
+    abstract = {
+        jax.tree_util.keystr(p): jax.ShapeDtypeStruct(_raw(x).shape, _raw(x).dtype)
+        for p, x in paths
+        if int(np.prod(_raw(x).shape)) > 0
+    }
     mngr = _manager(directory)
     try:
-        out = mngr.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract),
-                                                         meta=ocp.args.JsonRestore()))
+        out = mngr.restore(
+            step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract), meta=ocp.args.JsonRestore())
+        )
     except Exception as e:  # orbax raises many kinds: structure mismatch, missing files, bad data
-        raise CheckpointError(f"cannot restore checkpoint {directory}/{step}: {type(e).__name__}: "
-                              f"{str(e).splitlines()[0] if str(e) else ''}") from e
+        raise CheckpointError(
+            f"cannot restore checkpoint {directory}/{step}: {type(e).__name__}: "
+            f"{str(e).splitlines()[0] if str(e) else ''}"
+        ) from e
     finally:
         mngr.close()
     flat = out["state"]
@@ -112,8 +118,17 @@ def restore(directory: str, target, step: int | None = None):
     return jax.tree_util.tree_unflatten(treedef, leaves), out["meta"]
 
 
-LEARNER_FIELDS = ("leader", "follower", "critic", "obs_norm", "design_ret_norm", "control_ret_norm", "rng", "update",
-                  "transitions")
+LEARNER_FIELDS = (
+    "leader",
+    "follower",
+    "critic",
+    "obs_norm",
+    "design_ret_norm",
+    "control_ret_norm",
+    "rng",
+    "update",
+    "transitions",
+)
 
 
 def save_learner(path: str, state, meta: dict) -> None:
@@ -125,8 +140,12 @@ def save_learner(path: str, state, meta: dict) -> None:
 def write_learner_arrays(path: str, arrays: dict, meta: dict) -> None:
     """A learner file of ``arrays`` ({tree path: array}, as `read_learner` gives them) and ``meta``, atomically."""
     tmp = path + ".tmp.npz"
-    np.savez(tmp, **{f"a{i}": np.asarray(v) for i, v in enumerate(arrays.values())},
-             __keys__=np.asarray(json.dumps(list(arrays))), __meta__=np.asarray(json.dumps(meta)))
+    np.savez(
+        tmp,
+        **{f"a{i}": np.asarray(v) for i, v in enumerate(arrays.values())},
+        __keys__=np.asarray(json.dumps(list(arrays))),
+        __meta__=np.asarray(json.dumps(meta)),
+    )
     os.replace(tmp, path)
 
 
@@ -170,7 +189,9 @@ def load_learner(path: str, target):
         if k not in saved:
             raise CheckpointError(f"{path} does not match this run: it has no {k}")
         if saved[k].shape != tuple(raw.shape) or saved[k].dtype != raw.dtype:
-            raise CheckpointError(f"{path} does not match this run: {k} is {saved[k].dtype}{list(saved[k].shape)}, "
-                                  f"the run needs {raw.dtype}{list(raw.shape)}")
+            raise CheckpointError(
+                f"{path} does not match this run: {k} is {saved[k].dtype}{list(saved[k].shape)}, "
+                f"the run needs {raw.dtype}{list(raw.shape)}"
+            )
         leaves.append(_like(saved[k], x))
     return target.replace(**jax.tree_util.tree_unflatten(treedef, leaves)), meta

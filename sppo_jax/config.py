@@ -30,8 +30,13 @@ def _bad(msg: str):
     raise ConfigError(msg)
 
 
-_WHAT = {float: "a number", int: "an integer", bool: "a boolean (true or false)", str: "a string",
-         tuple: "a list of numbers"}
+_WHAT = {
+    float: "a number",
+    int: "an integer",
+    bool: "a boolean (true or false)",
+    str: "a string",
+    tuple: "a list of numbers",
+}
 
 
 def _check_type(where: str, value, base: type, optional: bool):
@@ -45,8 +50,11 @@ def _check_type(where: str, value, base: type, optional: bool):
         return float(value)
     if base is int and isinstance(value, int) and not isinstance(value, bool):
         return value
-    if base is tuple and isinstance(value, (tuple, list)) and all(
-            isinstance(x, (int, float)) and not isinstance(x, bool) for x in value):
+    if (
+        base is tuple
+        and isinstance(value, (tuple, list))
+        and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in value)
+    ):
         return tuple(float(x) for x in value)
     if base in (bool, str) and isinstance(value, base):
         return value
@@ -286,24 +294,45 @@ class TrainConfig:
         self. Construction calls it, so every `TrainConfig` in existence is valid."""
         import envs_mjx
 
-        for k, valid in (("method", METHODS), ("episode_mode", EPISODE_MODES), ("rollout_loop", ROLLOUT_LOOPS),
-                         ("curvature", CURVATURES), ("task", envs_mjx.names())):
+        for k, valid in (
+            ("method", METHODS),
+            ("episode_mode", EPISODE_MODES),
+            ("rollout_loop", ROLLOUT_LOOPS),
+            ("curvature", CURVATURES),
+            ("task", envs_mjx.names()),
+        ):
             if getattr(self, k) not in valid:
                 _bad(f"unknown {k} {getattr(self, k)!r}; valid{' tasks' if k == 'task' else ''}: {', '.join(valid)}")
-        for k in ("num_envs", "min_batch_size", "unroll_length", "num_updates", "updates_per_chunk", "num_epochs",
-                  "minibatch_size", "follower_samples", "leader_episodes_per_minibatch", "cg_max_iters",
-                  "eval_envs"):
+        for k in (
+            "num_envs",
+            "min_batch_size",
+            "unroll_length",
+            "num_updates",
+            "updates_per_chunk",
+            "num_epochs",
+            "minibatch_size",
+            "follower_samples",
+            "leader_episodes_per_minibatch",
+            "cg_max_iters",
+            "eval_envs",
+        ):
             if getattr(self, k) < 1:
                 _bad(f"{k} must be >= 1 (got {getattr(self, k)})")
-        for k, low, what in (("eval_interval", 1, "never evaluate"), ("leader_max_age", 0, "no age cap"),
-                             ("leader_episodes_cap", 1, "min(num_envs, 3 leader minibatches)")):
+        for k, low, what in (
+            ("eval_interval", 1, "never evaluate"),
+            ("leader_max_age", 0, "no age cap"),
+            ("leader_episodes_cap", 1, "min(num_envs, 3 leader minibatches)"),
+        ):
             if getattr(self, k) is not None and getattr(self, k) < low:
                 _bad(f"{k} must be an integer >= {low}, or none: {what} (got {getattr(self, k)})")
         for k in ("gamma", "gae_lambda"):
             if not 0.0 <= getattr(self, k) <= 1.0:
                 _bad(f"{k} must lie in [0, 1] (got {getattr(self, k)})")
-        for k, what in (("clip", "no PPO clipping"), ("gradient_ratio_limit", "no ratio cap"),
-                        ("s_gradient_limit", "no clamp")):
+        for k, what in (
+            ("clip", "no PPO clipping"),
+            ("gradient_ratio_limit", "no ratio cap"),
+            ("s_gradient_limit", "no clamp"),
+        ):
             if getattr(self, k) is not None and not 0 < getattr(self, k) < math.inf:
                 _bad(f"{k} must be > 0 and finite, or none: {what} (got {getattr(self, k)})")
         if not self.damping >= 0:
@@ -316,14 +345,20 @@ class TrainConfig:
         if not self.cg_atol >= 0:
             _bad(f"cg_atol must be >= 0 (got {self.cg_atol})")
         if self.leader_episodes_cap is not None and not self.lagged:
-            _bad("leader_episodes_cap applies to the lagged modes only: the reference sampler's leader batch holds "
-                 "every episode of the update")
+            _bad(
+                "leader_episodes_cap applies to the lagged modes only: the reference sampler's leader batch holds "
+                "every episode of the update"
+            )
         if (self.leader_episodes_cap or 0) > self.num_envs:  # one finished-episode slot per env and update
-            _bad(f"leader_episodes_cap ({self.leader_episodes_cap}) must be <= num_envs ({self.num_envs}): at most "
-                 "one finished episode per env and update reaches the leader")
+            _bad(
+                f"leader_episodes_cap ({self.leader_episodes_cap}) must be <= num_envs ({self.num_envs}): at most "
+                "one finished episode per env and update reaches the leader"
+            )
         if self.num_updates % self.updates_per_chunk:  # a chunk is one compiled scan of updates_per_chunk updates
-            _bad(f"num_updates ({self.num_updates}) must be a multiple of updates_per_chunk ({self.updates_per_chunk})"
-                 f", else the last chunk would train past it")
+            _bad(
+                f"num_updates ({self.num_updates}) must be a multiple of updates_per_chunk ({self.updates_per_chunk})"
+                f", else the last chunk would train past it"
+            )
         return self
 
     # ---------------------------------------------------------------------------------------- config.json

@@ -44,8 +44,20 @@ def buffer_length(share: int, max_episode_steps: int) -> int:
     return share - 1 + max_episode_steps
 
 
-def complete_episodes(stage, done, valid, reward, raw_reward, node_mask, key, *, num_design: int, capacity: int,
-                      num_samples: int, max_control_steps: int) -> Episodes:
+def complete_episodes(
+    stage,
+    done,
+    valid,
+    reward,
+    raw_reward,
+    node_mask,
+    key,
+    *,
+    num_design: int,
+    capacity: int,
+    num_samples: int,
+    max_control_steps: int,
+) -> Episodes:
     """The episode table of a [T, B] batch (arrays [T, B]; ``node_mask`` [T, B, N])."""
     t_len, b = done.shape
     valid = valid.astype(bool)
@@ -78,8 +90,15 @@ def complete_episodes(stage, done, valid, reward, raw_reward, node_mask, key, *,
     design_idx = jnp.where(ok[:, None], design_idx, 0)
     sample_idx = jnp.where(ok[:, None], sample_idx, 0)
     bodies = jnp.sum(node_mask.reshape(t_len * b, -1)[design_idx[:, -1]], axis=-1).astype(jnp.int32)
-    return Episodes(design_idx=design_idx, sample_idx=sample_idx, ret=ret, raw_ret=raw_ret, length=length,
-                    num_bodies=jnp.where(ok, bodies, 0), valid=ok)
+    return Episodes(
+        design_idx=design_idx,
+        sample_idx=sample_idx,
+        ret=ret,
+        raw_ret=raw_ret,
+        length=length,
+        num_bodies=jnp.where(ok, bodies, 0),
+        valid=ok,
+    )
 
 
 def _planner_offsets(key, length, num_samples: int, max_control_steps: int):

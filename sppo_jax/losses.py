@@ -61,6 +61,7 @@ def ratio_metrics(logp, old_logp, mask, clip):
     r = ratio(logp, old_logp, mask)
     log_r = jnp.where(mask > 0, logp - old_logp, 0.0)
     out = {"approx_kl": masked_mean(old_logp - logp, mask), "kl3": masked_mean(r - 1.0 - log_r, mask)}
-    out["clip_frac"] = (masked_mean((jnp.abs(r - 1.0) > clip).astype(r.dtype), mask) if clip is not None
-                        else jnp.zeros((), r.dtype))
+    out["clip_frac"] = (
+        masked_mean((jnp.abs(r - 1.0) > clip).astype(r.dtype), mask) if clip is not None else jnp.zeros((), r.dtype)
+    )
     return out

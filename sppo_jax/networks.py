@@ -48,10 +48,12 @@ class Linear(nn.Module):
     def __call__(self, x):
         fan_in = x.shape[-1]
         bound = 1.0 / math.sqrt(fan_in)
-        w = self.param("kernel", _uniform(bound * (0.1 if self.head else 1.0)), (fan_in, self.features),
-                       self.param_dtype)
-        b = self.param("bias", nn.initializers.zeros if self.head else _uniform(bound), (self.features,),
-                       self.param_dtype)
+        w = self.param(
+            "kernel", _uniform(bound * (0.1 if self.head else 1.0)), (fan_in, self.features), self.param_dtype
+        )
+        b = self.param(
+            "bias", nn.initializers.zeros if self.head else _uniform(bound), (self.features,), self.param_dtype
+        )
         return x @ w + b
 
 
@@ -91,8 +93,13 @@ class TransformerSimple(nn.Module):
         x = jnp.where(node_mask[..., None], x, 0)  # padded rows are content-free: garbage (even NaN) cannot leak
         body_index = jnp.where(node_mask, body_index, 0)
         h = Linear(HIDDEN, param_dtype=self.param_dtype, name="input_proj")(x)
-        h = h + nn.Embed(MAX_INDEX, HIDDEN, embedding_init=nn.initializers.normal(1.0),
-                         param_dtype=self.param_dtype, name="index_embed")(body_index)
+        h = h + nn.Embed(
+            MAX_INDEX,
+            HIDDEN,
+            embedding_init=nn.initializers.normal(1.0),
+            param_dtype=self.param_dtype,
+            name="index_embed",
+        )(body_index)
         for i in range(NUM_BLOCKS):
             h = Block(self.param_dtype, name=f"block_{i}")(h, node_mask)
         return h
@@ -117,8 +124,9 @@ class Policy(nn.Module):
         out = Linear(self.features, head=self.mean_head, param_dtype=self.param_dtype, name=self.head_name)(h)
         if self.log_std_shape is None:
             return out
-        return out, self.param("action_log_std", nn.initializers.constant(self.log_std_init), self.log_std_shape,
-                               self.param_dtype)
+        return out, self.param(
+            "action_log_std", nn.initializers.constant(self.log_std_init), self.log_std_shape, self.param_dtype
+        )
 
 
 class Critic(nn.Module):
@@ -157,10 +165,24 @@ def make_networks(obs_spec: ObsSpec, control_log_std_init: float, param_dtype: A
     return Networks(
         obs_spec=obs_spec,
         skeleton=Policy(design, NUM_SKELETON_OPS, "action_logits", param_dtype=dtype),
-        attribute=Policy(design, obs_spec.design_dim, "action_mean", mean_head=True,
-                         log_std_shape=(obs_spec.design_dim,), log_std_init=ATTRIBUTE_LOG_STD_INIT, param_dtype=dtype),
-        control=Policy(None, 1, "action_mean", mean_head=True, log_std_shape=(),
-                       log_std_init=float(control_log_std_init), param_dtype=dtype),
+        attribute=Policy(
+            design,
+            obs_spec.design_dim,
+            "action_mean",
+            mean_head=True,
+            log_std_shape=(obs_spec.design_dim,),
+            log_std_init=ATTRIBUTE_LOG_STD_INIT,
+            param_dtype=dtype,
+        ),
+        control=Policy(
+            None,
+            1,
+            "action_mean",
+            mean_head=True,
+            log_std_shape=(),
+            log_std_init=float(control_log_std_init),
+            param_dtype=dtype,
+        ),
         critic=Critic(dtype),
         dtype=dtype,
     )
@@ -183,6 +205,7 @@ def init_params(networks: Networks, key: jax.Array) -> tuple[dict, dict, dict]:
 
 # ---- policy heads (docs/algorithm.md, networks) ----------------------------------------------------------------------
 
+
 def skeleton_logits(networks: Networks, leader_params, nodes, node_mask, body_index) -> jax.Array:
     """Per-node logits over {no-op, add, remove}: [..., N, 3]."""
     return networks.skeleton.apply({"params": leader_params["skeleton"]}, nodes, node_mask, body_index)
@@ -200,6 +223,7 @@ def control_dist(networks: Networks, follower_params, nodes, node_mask, body_ind
 
 
 # ---- per-state log-probabilities and entropies: sums over real nodes (docs/algorithm.md, networks) -------------------
+
 
 def skeleton_log_prob(logits, ops, node_mask) -> jax.Array:
     """Σ_{real nodes} log Cat(ops | logits): [...]. Ops of padded nodes are ignored."""
@@ -232,6 +256,7 @@ def gaussian_entropy(log_std, node_mask) -> jax.Array:
 
 # ---- whole-policy functions on Observation / Action batches ----------------------------------------------------
 
+
 def _stage_params(stage_id: int, leader_params, follower_params):
     return follower_params if stage_id == CONTROL else leader_params
 
@@ -247,8 +272,9 @@ def stage_log_prob(networks: Networks, params, stage_id: int, obs: Observation, 
     return gaussian_log_prob(*control_dist(networks, params, *graph), action.control, obs.node_mask)
 
 
-def log_prob(networks: Networks, leader_params, follower_params, obs: Observation, action: Action,
-             stages: tuple = STAGES) -> jax.Array:
+def log_prob(
+    networks: Networks, leader_params, follower_params, obs: Observation, action: Action, stages: tuple = STAGES
+) -> jax.Array:
     """log π(a|s) [...] of each state's own stage for a mixed-stage batch: runs the sub-network of every stage in
     the static ``stages`` on the whole batch and selects by obs.stage (states of other stages get 0)."""
     out = jnp.zeros(obs.stage.shape, networks.dtype)
@@ -258,8 +284,15 @@ def log_prob(networks: Networks, leader_params, follower_params, obs: Observatio
     return out
 
 
-def sample_actions(networks: Networks, leader_params, follower_params, obs: Observation, key: jax.Array,
-                   deterministic: bool | tuple = False, stages: tuple = STAGES) -> tuple[Action, jax.Array]:
+def sample_actions(
+    networks: Networks,
+    leader_params,
+    follower_params,
+    obs: Observation,
+    key: jax.Array,
+    deterministic: bool | tuple = False,
+    stages: tuple = STAGES,
+) -> tuple[Action, jax.Array]:
     """(Action, log π(a|s) [...]) for a batch of observations of possibly mixed stages (docs/algorithm.md, the episode;
     networks).
 
@@ -274,9 +307,11 @@ def sample_actions(networks: Networks, leader_params, follower_params, obs: Obse
     """
     graph, mask = (obs.nodes, obs.node_mask, obs.body_index), obs.node_mask
     keys = jax.random.split(key, len(STAGES))
-    parts = {"skeleton": jnp.zeros(mask.shape, jnp.int32),
-             "attributes": jnp.zeros(mask.shape + (networks.obs_spec.design_dim,), networks.dtype),
-             "control": jnp.zeros(mask.shape, networks.dtype)}
+    parts = {
+        "skeleton": jnp.zeros(mask.shape, jnp.int32),
+        "attributes": jnp.zeros(mask.shape + (networks.obs_spec.design_dim,), networks.dtype),
+        "control": jnp.zeros(mask.shape, networks.dtype),
+    }
     logp = jnp.zeros(obs.stage.shape, networks.dtype)
     for s in stages:
         params = _stage_params(s, leader_params, follower_params)
@@ -297,6 +332,7 @@ def sample_actions(networks: Networks, leader_params, follower_params, obs: Obse
 
 
 # ---- critic (docs/algorithm.md, networks) ----------------------------------------------------------------------------
+
 
 def stage_value(networks: Networks, critic_params, stage_id: int, nodes, node_mask, body_index) -> jax.Array:
     """V(s) [...] from the critic of stage ``stage_id`` (static), for stage-sorted batches (normalised units,

@@ -64,9 +64,11 @@ class EpisodeRecord:
     valid: jax.Array  # a finished, usable episode (finished slot only)
 
 
-def empty_record(obs: Observation, control_dim_like: jax.Array, num_design: int, num_samples: int,
-                 attr_dim: int = 5) -> EpisodeRecord:
+def empty_record(
+    obs: Observation, control_dim_like: jax.Array, num_design: int, num_samples: int, attr_dim: int = 5
+) -> EpisodeRecord:
     """A zero record shaped after one (unbatched) observation."""
+
     def tile(x, k):
         return jnp.zeros((k,) + x.shape, x.dtype)
 
@@ -75,13 +77,17 @@ def empty_record(obs: Observation, control_dim_like: jax.Array, num_design: int,
     zero = jnp.zeros((), f)
     return EpisodeRecord(
         design_obs=jax.tree.map(lambda x: tile(x, num_design), obs),
-        design_action=Action(skeleton=jnp.zeros((num_design, n), jnp.int32),
-                             attributes=jnp.zeros((num_design, n, attr_dim), f),
-                             control=jnp.zeros((num_design, n), f)),
+        design_action=Action(
+            skeleton=jnp.zeros((num_design, n), jnp.int32),
+            attributes=jnp.zeros((num_design, n, attr_dim), f),
+            control=jnp.zeros((num_design, n), f),
+        ),
         design_logp=jnp.zeros((num_design,), f),
         design_count=jnp.zeros((), jnp.int32),
         born=jnp.zeros((), jnp.int32),
-        ret=zero, raw_ret=zero, length=jnp.zeros((), jnp.int32),
+        ret=zero,
+        raw_ret=zero,
+        length=jnp.zeros((), jnp.int32),
         sample_obs=jax.tree.map(lambda x: tile(x, num_samples), obs),
         sample_control=jnp.zeros((num_samples, n), f),
         sample_logp=jnp.zeros((num_samples,), f),
@@ -92,8 +98,9 @@ def empty_record(obs: Observation, control_dim_like: jax.Array, num_design: int,
     )
 
 
-def record_step(rec: EpisodeRecord, obs: Observation, action: Action, logp, reward, raw_reward, src, key,
-                num_design: int, update=0) -> EpisodeRecord:
+def record_step(
+    rec: EpisodeRecord, obs: Observation, action: Action, logp, reward, raw_reward, src, key, num_design: int, update=0
+) -> EpisodeRecord:
     """Add one transition of this env to its current record (design step or control step); ``update`` is the
     index of the update running the policy (kept as the record's ``born`` at its first design step)."""
     is_design = obs.stage != CONTROL
@@ -101,9 +108,11 @@ def record_step(rec: EpisodeRecord, obs: Observation, action: Action, logp, rewa
     i = jnp.minimum(rec.design_count, num_design - 1)
     upd = lambda buf, x: jnp.where(is_design, buf.at[i].set(x), buf)  # noqa: E731
     design_obs = jax.tree.map(upd, rec.design_obs, obs)
-    design_action = Action(skeleton=upd(rec.design_action.skeleton, action.skeleton),
-                           attributes=upd(rec.design_action.attributes, action.attributes),
-                           control=rec.design_action.control)
+    design_action = Action(
+        skeleton=upd(rec.design_action.skeleton, action.skeleton),
+        attributes=upd(rec.design_action.attributes, action.attributes),
+        control=rec.design_action.control,
+    )
     design_logp = upd(rec.design_logp, logp)
     # control transition: reservoir sampling (Algorithm R) over the episode's control steps
     s = rec.sample_logp.shape[0]
@@ -113,7 +122,9 @@ def record_step(rec: EpisodeRecord, obs: Observation, action: Action, logp, rewa
     take = ~is_design & (slot < s)
     put = lambda buf, x: jnp.where(take, buf.at[slot].set(x), buf)  # noqa: E731
     return rec.replace(
-        design_obs=design_obs, design_action=design_action, design_logp=design_logp,
+        design_obs=design_obs,
+        design_action=design_action,
+        design_logp=design_logp,
         design_count=rec.design_count + is_design.astype(jnp.int32),
         born=jnp.where(is_design & (rec.design_count == 0), jnp.asarray(update, jnp.int32), rec.born),
         ret=rec.ret + jnp.where(is_design, 0.0, reward),
@@ -160,9 +171,22 @@ class RolloutCarry:
     dropped: jax.Array  # finished episodes overwritten before an update could use them
 
 
-def unroll(env, networks, leader_params, follower_params, obs_norm, carry: RolloutCarry, key, num_steps: int,
-           reward_shift: float, obs_clip: float, share: int | None = None, update=0, deterministic=False,
-           loop: str = "scan"):
+def unroll(
+    env,
+    networks,
+    leader_params,
+    follower_params,
+    obs_norm,
+    carry: RolloutCarry,
+    key,
+    num_steps: int,
+    reward_shift: float,
+    obs_clip: float,
+    share: int | None = None,
+    update=0,
+    deterministic=False,
+    loop: str = "scan",
+):
     """Run up to ``num_steps`` steps of the policy in every env (observations normalised with the frozen
     ``obs_norm``). ``share``: the reference sampler's per-env transition budget (None: envs never idle).
     ``update`` labels the designs sampled now (lagged records). ``loop="while"`` stops as soon as every env
@@ -186,19 +210,30 @@ def unroll(env, networks, leader_params, follower_params, obs_norm, carry: Rollo
         count = c.count + valid.astype(jnp.int32)
         new = c.replace(env_state=state, count=count)
         if c.record is not None:
-            new = _advance_records(new, c, obs, action, logp, shifted, state.reward, done & valid, t * b, k_rec,
-                                   k_fin, num_design, update)
+            new = _advance_records(
+                new, c, obs, action, logp, shifted, state.reward, done & valid, t * b, k_rec, k_fin, num_design, update
+            )
         # final observations of truncated episodes, for bootstrapping
         slot = jnp.minimum(c.trunc_count, k_trunc - 1)
         put = state.truncated & valid
 
         written = jax.tree.map(lambda buf, x: buf.at[jnp.arange(b), slot].set(x), c.trunc_obs, state.final_obs)
-        new = new.replace(trunc_obs=tree_where(put, written, c.trunc_obs),
-                          trunc_count=c.trunc_count + put.astype(jnp.int32))
+        new = new.replace(
+            trunc_obs=tree_where(put, written, c.trunc_obs), trunc_count=c.trunc_count + put.astype(jnp.int32)
+        )
         if share is not None:  # the reference sampler: idle once the share is full and the episode is over
             new = new.replace(alive=c.alive & ~(done & (count >= share)))
-        tr = Transition(obs=obs, action=action, logp=logp, reward=shifted, raw_reward=state.reward, done=done,
-                        terminated=state.terminated, truncated=state.truncated, valid=valid)
+        tr = Transition(
+            obs=obs,
+            action=action,
+            logp=logp,
+            reward=shifted,
+            raw_reward=state.reward,
+            done=done,
+            terminated=state.terminated,
+            truncated=state.truncated,
+            valid=valid,
+        )
         return new, tr
 
     if loop == "scan":
@@ -224,13 +259,27 @@ def unroll(env, networks, leader_params, follower_params, obs_norm, carry: Rollo
     return carry, buf
 
 
-def _advance_records(new: RolloutCarry, c: RolloutCarry, obs, action, logp, shifted, raw, finished_now, src0,
-                     k_rec, k_fin, num_design, update) -> RolloutCarry:
+def _advance_records(
+    new: RolloutCarry,
+    c: RolloutCarry,
+    obs,
+    action,
+    logp,
+    shifted,
+    raw,
+    finished_now,
+    src0,
+    k_rec,
+    k_fin,
+    num_design,
+    update,
+) -> RolloutCarry:
     """Lagged records: add this step to every env's current record; move finished ones to the finished slot."""
     b = c.alive.shape[0]
     src = (src0 + jnp.arange(b)).astype(jnp.int32)
     rec = jax.vmap(record_step, in_axes=(0, 0, 0, 0, 0, 0, 0, 0, None, None))(
-        c.record, obs, action, logp, shifted, raw, src, jax.random.split(k_rec, b), num_design, update)
+        c.record, obs, action, logp, shifted, raw, src, jax.random.split(k_rec, b), num_design, update
+    )
     fin = jax.vmap(finish_record, in_axes=(0, 0, None))(rec, jax.random.split(k_fin, b), num_design)
     dropped = c.dropped + jnp.sum(finished_now & c.finished.valid)
     finished = tree_where(finished_now, fin, c.finished)
@@ -239,4 +288,3 @@ def _advance_records(new: RolloutCarry, c: RolloutCarry, obs, action, logp, shif
     done = new.env_state.done
     rec = tree_where(done, fresh, rec)
     return new.replace(record=rec, finished=finished, dropped=dropped)
-

@@ -103,8 +103,10 @@ def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: flo
         converged = (r_norm / (b_norm + 1e-12) < rtol) | (r_norm < atol)
         beta = rr_new / (rr + 1e-12)
         step = active & ok
-        state_new = (k + step.astype(jnp.int32), *tree_where(step, (x_new, r_new, _axpy(beta, p, r_new), rr_new),
-                                                         (x, r, p, rr)))
+        state_new = (
+            k + step.astype(jnp.int32),
+            *tree_where(step, (x_new, r_new, _axpy(beta, p, r_new), rr_new), (x, r, p, rr)),
+        )
         curv = curv | (active & ~ok & (rr > 0))
         active = step & ~converged & jnp.isfinite(beta)
         return (*state_new, active, curv)
@@ -172,8 +174,11 @@ def fisher_vector_product(dist_fn: Callable, theta_F: Params, form: str = "gauss
 
 
 def curvature_operator(
-    curvature: str, theta_F: Params, dist_fn: Callable | None = None,
-    follower_loss: Callable | None = None, fvp_form: str = "gauss_newton",
+    curvature: str,
+    theta_F: Params,
+    dist_fn: Callable | None = None,
+    follower_loss: Callable | None = None,
+    fvp_form: str = "gauss_newton",
 ) -> Matvec:
     """Undamped follower curvature u ↦ H u for the modes of the module docstring (docs/algorithm.md, the leader's CG
     solve, paper Fig. Hessian)."""
@@ -195,8 +200,15 @@ def _is_static_inf(x) -> bool:
     return isinstance(x, numbers.Real) and math.isinf(x)
 
 
-def implicit_correction(cross_vjp: Matvec, curvature_matvec: Matvec | None, v: Params, damping=5.0,
-                        max_iters: int = 20, rtol: float = 1e-3, atol: float = 1e-8):
+def implicit_correction(
+    cross_vjp: Matvec,
+    curvature_matvec: Matvec | None,
+    v: Params,
+    damping=5.0,
+    max_iters: int = 20,
+    rtol: float = 1e-3,
+    atol: float = 1e-8,
+):
     """g_δ = K s with s = (H + λI)⁻¹ v, K the leader-follower cross-derivative (paper Eq. final surrogate).
 
     Generic over closures: `cross_vjp(s)` returns ∇²_{θL θF}(cross loss)·s as a pytree like θ_L and
@@ -215,8 +227,9 @@ def implicit_correction(cross_vjp: Matvec, curvature_matvec: Matvec | None, v: P
     with jax.named_scope("cg"):
         s, info = conjugate_gradient(lambda u: _axpy(lam, u, curvature_matvec(u)), v, max_iters, rtol, atol)
     s = jax.tree.map(lambda x: jnp.where(skip, jnp.zeros_like(x), x), jax.lax.stop_gradient(s))
-    info = info._replace(iterations=jnp.where(skip, 0, info.iterations),
-                         stopped_on_curvature=info.stopped_on_curvature & ~skip)
+    info = info._replace(
+        iterations=jnp.where(skip, 0, info.iterations), stopped_on_curvature=info.stopped_on_curvature & ~skip
+    )
     return cross_vjp(s), s, info
 
 
@@ -247,8 +260,7 @@ def _follower_mean_surrogate(logp_F, batch):
 def cross_loss(logp_L, logp_F, batch: StackelbergBatch):
     """J_a = −mean_e l̄_e · f̄_e over real episodes; no clipping, no γ^T, no c (docs/algorithm.md, the clipped
     surrogates; where the paper and the reference code disagree)."""
-    return -masked_mean(_leader_mean_ratio(logp_L, batch) * _follower_mean_surrogate(logp_F, batch),
-                         batch.episode_mask)
+    return -masked_mean(_leader_mean_ratio(logp_L, batch) * _follower_mean_surrogate(logp_F, batch), batch.episode_mask)
 
 
 def cross_term_double_backward(theta_L, theta_F, batch, leader_logp, follower_logp, s):
@@ -263,11 +275,23 @@ def cross_term_double_backward(theta_L, theta_F, batch, leader_logp, follower_lo
 
 
 def implicit_leader_gradient(
-    theta_L: Params, theta_F: Params, batch: StackelbergBatch,
-    leader_logp: Callable[[Params], jax.Array], follower_logp: Callable[[Params], jax.Array],
-    follower_dist: Callable | None = None, *, clip: float | None = 0.2, damping=5.0,
-    gradient_ratio_limit=1.0, s_gradient_limit=-1.0, curvature: str = "fisher", fvp_form: str = "gauss_newton",
-    cross_form: str = "jvp", cg_max_iters: int = 20, cg_rtol: float = 1e-3, cg_atol: float = 1e-8,
+    theta_L: Params,
+    theta_F: Params,
+    batch: StackelbergBatch,
+    leader_logp: Callable[[Params], jax.Array],
+    follower_logp: Callable[[Params], jax.Array],
+    follower_dist: Callable | None = None,
+    *,
+    clip: float | None = 0.2,
+    damping=5.0,
+    gradient_ratio_limit=1.0,
+    s_gradient_limit=-1.0,
+    curvature: str = "fisher",
+    fvp_form: str = "gauss_newton",
+    cross_form: str = "jvp",
+    cg_max_iters: int = 20,
+    cg_rtol: float = 1e-3,
+    cg_atol: float = 1e-8,
 ):
     """The leader's Stackelberg LOSS gradient g = g_surr − α g_δ on one leader minibatch (docs/algorithm.md, the clipped
     surrogates).
@@ -289,19 +313,22 @@ def implicit_leader_gradient(
     # Leader: one forward, two VJPs (g_surr and g_δ) through the same linearisation (docs/algorithm.md, the leader's
     # Stackelberg gradient).
     logp_L, leader_vjp = jax.vjp(leader_logp, theta_L)
-    loss_L, dloss_L = jax.value_and_grad(clipped_surrogate)(logp_L, b.leader_old_logp, b.leader_adv, b.leader_mask,
-                                                            clip)
+    loss_L, dloss_L = jax.value_and_grad(clipped_surrogate)(
+        logp_L, b.leader_old_logp, b.leader_adv, b.leader_mask, clip
+    )
     g_surr = leader_vjp(dloss_L)[0]
     # Follower: one linearisation gives v (transpose) and d_e (jvp).
     logp_F, follower_jvp = jax.linearize(follower_logp, theta_F)
-    loss_F, dloss_F = jax.value_and_grad(clipped_surrogate)(logp_F, b.follower_old_logp, b.follower_adv,
-                                                   b.follower_mask, clip)
+    loss_F, dloss_F = jax.value_and_grad(clipped_surrogate)(
+        logp_F, b.follower_old_logp, b.follower_adv, b.follower_mask, clip
+    )
     v = jax.linear_transpose(follower_jvp, theta_F)(dloss_F)[0]
 
     def cross_vjp(s):
         if cross_form == "double_backward":
             return cross_term_double_backward(theta_L, theta_F, b, leader_logp, follower_logp, s)
         d = jax.jvp(lambda lp: _follower_mean_surrogate(lp, b), (logp_F,), (follower_jvp(s),))[1]
+
         def weighted(lp):
             return -masked_mean(jax.lax.stop_gradient(d) * _leader_mean_ratio(lp, b), b.episode_mask)
 
@@ -311,6 +338,7 @@ def implicit_leader_gradient(
         raise ValueError(f"unknown cross_form {cross_form!r}")
     matvec = None
     if not _is_static_inf(damping):
+
         def follower_loss(t_F):
             return clipped_surrogate(follower_logp(t_F), b.follower_old_logp, b.follower_adv, b.follower_mask, clip)
 
@@ -321,23 +349,34 @@ def implicit_leader_gradient(
     # and the reference code disagree).
     g_surr_norm, g_delta_norm_raw = tree_norm(g_surr), tree_norm(g_delta_raw)
     ratio = g_delta_norm_raw / (g_surr_norm + 1e-12)
-    scale = jnp.where((gradient_ratio_limit > 0) & (ratio > gradient_ratio_limit),
-                      gradient_ratio_limit / (ratio + 1e-12), 1.0)
+    scale = jnp.where(
+        (gradient_ratio_limit > 0) & (ratio > gradient_ratio_limit), gradient_ratio_limit / (ratio + 1e-12), 1.0
+    )
     g_delta = jax.tree.map(lambda x: x * scale.astype(x.dtype), g_delta_raw)
-    g_delta = jax.tree.map(lambda x: jnp.where(s_gradient_limit > 0, jnp.clip(x, -s_gradient_limit,
-                                                                              s_gradient_limit), x), g_delta)
+    g_delta = jax.tree.map(
+        lambda x: jnp.where(s_gradient_limit > 0, jnp.clip(x, -s_gradient_limit, s_gradient_limit), x), g_delta
+    )
     g = jax.tree.map(jnp.subtract, g_surr, g_delta)
 
     g_delta_norm = tree_norm(g_delta)
     metrics = {
-        "leader_loss": loss_L, "follower_loss": loss_F, "cross_loss": cross_loss(logp_L, logp_F, b),
-        "cg_iterations": info.iterations, "cg_residual": info.residual,
+        "leader_loss": loss_L,
+        "follower_loss": loss_F,
+        "cross_loss": cross_loss(logp_L, logp_F, b),
+        "cg_iterations": info.iterations,
+        "cg_residual": info.residual,
         "cg_stopped_on_curvature": info.stopped_on_curvature,
-        "v_norm": tree_norm(v), "s_norm": tree_norm(s), "g_surr_norm": g_surr_norm,
-        "g_delta_norm_raw": g_delta_norm_raw, "g_delta_norm": g_delta_norm, "delta_scale": scale,
+        "v_norm": tree_norm(v),
+        "s_norm": tree_norm(s),
+        "g_surr_norm": g_surr_norm,
+        "g_delta_norm_raw": g_delta_norm_raw,
+        "g_delta_norm": g_delta_norm,
+        "delta_scale": scale,
         "cos_surr_delta": tree_vdot(g_surr, g_delta) / (g_surr_norm * g_delta_norm + 1e-12),
     }
-    for who, logp, old, mask in (("leader", logp_L, b.leader_old_logp, b.leader_mask),
-                                 ("follower", logp_F, b.follower_old_logp, b.follower_mask)):
+    for who, logp, old, mask in (
+        ("leader", logp_L, b.leader_old_logp, b.leader_mask),
+        ("follower", logp_F, b.follower_old_logp, b.follower_mask),
+    ):
         metrics.update({f"{who}_{k}": x for k, x in ratio_metrics(logp, old, mask, clip).items()})
     return g, metrics

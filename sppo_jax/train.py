@@ -126,9 +126,16 @@ class Trainer:
             recs = jax.tree.map(lambda x: jnp.broadcast_to(x, (b,) + x.shape), rec)
         k = self.unroll_length // self.max_episode_steps + 1
         trunc = jax.tree.map(lambda x: jnp.zeros((b, k) + x.shape, x.dtype), one)
-        return RolloutCarry(env_state=states, record=recs, finished=recs, alive=jnp.ones((b,), bool),
-                            count=jnp.zeros((b,), jnp.int32), trunc_obs=trunc, trunc_count=jnp.zeros((b,), jnp.int32),
-                            dropped=jnp.zeros((), jnp.int32))
+        return RolloutCarry(
+            env_state=states,
+            record=recs,
+            finished=recs,
+            alive=jnp.ones((b,), bool),
+            count=jnp.zeros((b,), jnp.int32),
+            trunc_obs=trunc,
+            trunc_count=jnp.zeros((b,), jnp.int32),
+            dropped=jnp.zeros((), jnp.int32),
+        )
 
     def init(self, key) -> TrainState:
         """The state before the first update: fresh networks, optimisers and normalisers, the envs reset (lagged
@@ -138,11 +145,17 @@ class Trainer:
         d = self.env.obs_spec.feature_dim
         dtype = self.learner.networks.dtype
         return TrainState(
-            leader=leader, follower=follower, critic=critic,
+            leader=leader,
+            follower=follower,
+            critic=critic,
             opt=self.learner.init_opt_states(leader, follower, critic),
-            obs_norm=RunningNorm.create(d, dtype), design_ret_norm=RunningNorm.create(1, dtype),
-            control_ret_norm=RunningNorm.create(1, dtype), carry=self._fresh_carry(k_env), rng=k_run,
-            update=jnp.zeros((), jnp.int32), transitions=jnp.zeros((), jnp.float32),
+            obs_norm=RunningNorm.create(d, dtype),
+            design_ret_norm=RunningNorm.create(1, dtype),
+            control_ret_norm=RunningNorm.create(1, dtype),
+            carry=self._fresh_carry(k_env),
+            rng=k_run,
+            update=jnp.zeros((), jnp.int32),
+            transitions=jnp.zeros((), jnp.float32),
         )
 
     # ----------------------------------------------------------------------------------------- one update
@@ -164,30 +177,62 @@ class Trainer:
         in nothing."""
         cfg, net, num_skel = self.config, self.learner.networks, self.env.config.num_skeleton_steps
         obs_norm = batches.update_obs_norm(state.obs_norm, tr)
-        fb, control_ret_norm, adv_std = batches.follower_batch(cfg, net, state.follower, state.critic, obs_norm,
-                                                               state.control_ret_norm, carry, tr)
+        fb, control_ret_norm, adv_std = batches.follower_batch(
+            cfg, net, state.follower, state.critic, obs_norm, state.control_ret_norm, carry, tr
+        )
         if self.reference:
-            ep = batches.reference_episodes(tr, fb, k_plan, num_design=self.num_design,
-                                            capacity=self.leader_capacity, num_samples=self.num_samples,
-                                            max_control_steps=self.env.config.max_control_steps)
+            ep = batches.reference_episodes(
+                tr,
+                fb,
+                k_plan,
+                num_design=self.num_design,
+                capacity=self.leader_capacity,
+                num_samples=self.num_samples,
+                max_control_steps=self.env.config.max_control_steps,
+            )
         else:
             carry = batches.fill_reservoirs(carry, adv_std.reshape(-1))
-            ep = batches.lagged_episodes(net, state.follower, obs_norm, carry, state.update,
-                                         capacity=self.leader_capacity, num_samples=self.num_samples,
-                                         obs_clip=cfg.obs_clip)
-        lb, design_ret_norm, leader_data = batches.leader_batch(cfg, net, state.leader, state.critic,
-                                                                state.design_ret_norm, ep, num_skel=num_skel,
-                                                                num_samples=self.num_samples)
+            ep = batches.lagged_episodes(
+                net,
+                state.follower,
+                obs_norm,
+                carry,
+                state.update,
+                capacity=self.leader_capacity,
+                num_samples=self.num_samples,
+                obs_clip=cfg.obs_clip,
+            )
+        lb, design_ret_norm, leader_data = batches.leader_batch(
+            cfg,
+            net,
+            state.leader,
+            state.critic,
+            state.design_ret_norm,
+            ep,
+            num_skel=num_skel,
+            num_samples=self.num_samples,
+        )
         upd = bodygen_update if cfg.method == "bodygen" else sppo_update
         with jax.named_scope("learn"):
-            (leader, follower, critic), opt, umet = upd(self.learner, (state.leader, state.follower, state.critic),
-                                                        state.opt, fb, lb, k_shuffle, num_skel)
+            (leader, follower, critic), opt, umet = upd(
+                self.learner, (state.leader, state.follower, state.critic), state.opt, fb, lb, k_shuffle, num_skel
+            )
         n_valid = jnp.sum(tr.valid)
-        new = state.replace(leader=leader, follower=follower, critic=critic, opt=opt, obs_norm=obs_norm,
-                            design_ret_norm=design_ret_norm, control_ret_norm=control_ret_norm, carry=carry,
-                            update=state.update + 1, transitions=state.transitions + n_valid.astype(jnp.float32))
+        new = state.replace(
+            leader=leader,
+            follower=follower,
+            critic=critic,
+            opt=opt,
+            obs_norm=obs_norm,
+            design_ret_norm=design_ret_norm,
+            control_ret_norm=control_ret_norm,
+            carry=carry,
+            update=state.update + 1,
+            transitions=state.transitions + n_valid.astype(jnp.float32),
+        )
         metrics = {
-            **{f"update/{k}": v for k, v in umet.items()}, **leader_data,
+            **{f"update/{k}": v for k, v in umet.items()},
+            **leader_data,
             "train/episodes_dropped": carry.dropped.astype(jnp.float32),
             "train/step_reward": jnp.sum(jnp.where(tr.valid, tr.raw_reward, 0.0)) / jnp.maximum(n_valid, 1),
             "train/valid_transitions": n_valid.astype(jnp.float32),
@@ -205,12 +250,26 @@ class Trainer:
             carry = self._fresh_carry(k_reset)
         else:
             carry = carry.replace(finished=carry.finished.replace(valid=jnp.zeros_like(carry.finished.valid)))
-        carry = carry.replace(trunc_count=jnp.zeros_like(carry.trunc_count), dropped=jnp.zeros_like(carry.dropped),
-                              count=jnp.zeros_like(carry.count))
-        return unroll(self.env, self.learner.networks, state.leader, state.follower, state.obs_norm, carry, k_roll,
-                      self.unroll_length, cfg.reward_shift, cfg.obs_clip,
-                      share=cfg.env_share if self.reference else None, update=state.update,
-                      loop=cfg.rollout_loop if self.reference else "scan")
+        carry = carry.replace(
+            trunc_count=jnp.zeros_like(carry.trunc_count),
+            dropped=jnp.zeros_like(carry.dropped),
+            count=jnp.zeros_like(carry.count),
+        )
+        return unroll(
+            self.env,
+            self.learner.networks,
+            state.leader,
+            state.follower,
+            state.obs_norm,
+            carry,
+            k_roll,
+            self.unroll_length,
+            cfg.reward_shift,
+            cfg.obs_clip,
+            share=cfg.env_share if self.reference else None,
+            update=state.update,
+            loop=cfg.rollout_loop if self.reference else "scan",
+        )
 
     # ----------------------------------------------------------------------------------------- chunks
 
@@ -257,17 +316,32 @@ class Trainer:
         cfg = self.config
         k_reset, k_act = jax.random.split(self._key(state, "eval", key))
         carry = self._fresh_carry(k_reset, num_envs=cfg.eval_envs, records=False)
-        carry, tr = unroll(self.env, self.learner.networks, state.leader, state.follower, state.obs_norm, carry,
-                           k_act, self.max_episode_steps, cfg.reward_shift, cfg.obs_clip,
-                           share=1, deterministic=deterministic, loop="while")
+        carry, tr = unroll(
+            self.env,
+            self.learner.networks,
+            state.leader,
+            state.follower,
+            state.obs_norm,
+            carry,
+            k_act,
+            self.max_episode_steps,
+            cfg.reward_shift,
+            cfg.obs_clip,
+            share=1,
+            deterministic=deterministic,
+            loop="while",
+        )
         ctrl = tr.valid & (tr.obs.stage == CONTROL)
         ret = jnp.sum(jnp.where(ctrl, tr.raw_reward, 0.0), axis=0)  # one whole episode per env
         # the designed body: the morphology at the first control step of env 0
         first_ctrl = jnp.argmax(tr.obs.stage[:, 0] == CONTROL)
         morph_obs = jax.tree.map(lambda x: x[first_ctrl, 0], tr.obs)
-        return {"eval/episode_return": jnp.mean(ret), "eval/episode_return_std": jnp.std(ret),
-                "eval/episode_length": jnp.mean(jnp.sum(ctrl, axis=0).astype(jnp.float32)),
-                "eval/num_bodies": jnp.sum(morph_obs.node_mask).astype(jnp.float32)}, tr
+        return {
+            "eval/episode_return": jnp.mean(ret),
+            "eval/episode_return_std": jnp.std(ret),
+            "eval/episode_length": jnp.mean(jnp.sum(ctrl, axis=0).astype(jnp.float32)),
+            "eval/num_bodies": jnp.sum(morph_obs.node_mask).astype(jnp.float32),
+        }, tr
 
     def _key(self, state: TrainState, purpose: str, key=None):
         """``key`` if given, else the state's key of ``purpose`` for its update count."""
@@ -286,8 +360,15 @@ class Trainer:
             stage = jnp.asarray(SKELETON if t < self.num_design - 1 else ATTRIBUTE, jnp.int32)
             obs = env.observe(morph, data.qpos, data.qvel, stage)
             batched = jax.tree.map(lambda x: x[None], self._norm_obs(state.obs_norm, obs))
-            action, _ = nets.sample_actions(self.learner.networks, state.leader, None, batched, key,
-                                            deterministic=True, stages=(SKELETON, ATTRIBUTE))
+            action, _ = nets.sample_actions(
+                self.learner.networks,
+                state.leader,
+                None,
+                batched,
+                key,
+                deterministic=True,
+                stages=(SKELETON, ATTRIBUTE),
+            )
             action = jax.tree.map(lambda x: x[0], action)
             if t < self.num_design - 1:
                 morph = M.apply_skeleton(env.template, morph, action.skeleton)
@@ -310,8 +391,9 @@ class Trainer:
 
         def body(s, k):
             batched = jax.tree.map(lambda x: x[None], self._norm_obs(state.obs_norm, s.obs))
-            action, _ = nets.sample_actions(self.learner.networks, state.leader, state.follower, batched, k,
-                                            deterministic=deterministic)
+            action, _ = nets.sample_actions(
+                self.learner.networks, state.leader, state.follower, batched, k, deterministic=deterministic
+            )
             s2 = env.step(s, jax.tree.map(lambda x: x[0], action))
             return s2, (s2.data.qpos, s2.reward, s.stage, s2.done, s.morph)
 

@@ -61,12 +61,17 @@ class Learner:
         sub-network that a minibatch holds no states for (`bodygen_update`)."""
         if self.config.method == "bodygen":
             pol = {"skeleton": leader["skeleton"], "attribute": leader["attribute"], "control": follower["control"]}
-            return {"policy": {k: _adam(self.config.policy_lr).init(ravel_pytree(v)[0]) for k, v in pol.items()},
-                    "critic": {k: _adam(self.config.critic_lr).init(ravel_pytree(v)[0]) for k, v in critic.items()}}
+            return {
+                "policy": {k: _adam(self.config.policy_lr).init(ravel_pytree(v)[0]) for k, v in pol.items()},
+                "critic": {k: _adam(self.config.critic_lr).init(ravel_pytree(v)[0]) for k, v in critic.items()},
+            }
         design_critic = {k: critic[k] for k in ("skeleton", "attribute")}
-        return {"leader": self.policy_opt.init(leader), "follower": self.policy_opt.init(follower),
-                "design_critic": self.critic_opt.init(design_critic),
-                "control_critic": self.critic_opt.init({"control": critic["control"]})}
+        return {
+            "leader": self.policy_opt.init(leader),
+            "follower": self.policy_opt.init(follower),
+            "design_critic": self.critic_opt.init(design_critic),
+            "control_critic": self.critic_opt.init({"control": critic["control"]}),
+        }
 
 
 def _adam(lr):
@@ -129,9 +134,14 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     ctrl_f = lb.samples.control[sidx]
     f_mask = jnp.broadcast_to(ep_mask[:, None], (idx.shape[0], m))
     batch = sb.StackelbergBatch(
-        leader_old_logp=lb.design_old_logp[idx], leader_adv=lb.design_adv[idx], leader_mask=d_mask,
-        follower_old_logp=lb.samples.old_logp[sidx], follower_adv=lb.samples.adv[sidx], follower_mask=f_mask,
-        episode_mask=ep_mask)
+        leader_old_logp=lb.design_old_logp[idx],
+        leader_adv=lb.design_adv[idx],
+        leader_mask=d_mask,
+        follower_old_logp=lb.samples.old_logp[sidx],
+        follower_adv=lb.samples.adv[sidx],
+        follower_mask=f_mask,
+        episode_mask=ep_mask,
+    )
     flat_obs_f = _flat2(obs_f)
 
     def leader_logp(theta_l):
@@ -146,11 +156,21 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
         return mean, log_std, node_mask
 
     g_lead, sm = sb.implicit_leader_gradient(
-        leader, follower, batch, leader_logp, follower_logp, follower_dist, clip=cfg.clip,
-        damping=cfg.effective_damping, curvature=cfg.curvature, cg_max_iters=cfg.cg_max_iters,
+        leader,
+        follower,
+        batch,
+        leader_logp,
+        follower_logp,
+        follower_dist,
+        clip=cfg.clip,
+        damping=cfg.effective_damping,
+        curvature=cfg.curvature,
+        cg_max_iters=cfg.cg_max_iters,
         gradient_ratio_limit=-1.0 if cfg.gradient_ratio_limit is None else cfg.gradient_ratio_limit,  # <= 0: off
         s_gradient_limit=-1.0 if cfg.s_gradient_limit is None else cfg.s_gradient_limit,
-        cg_rtol=cfg.cg_rtol, cg_atol=cfg.cg_atol)
+        cg_rtol=cfg.cg_rtol,
+        cg_atol=cfg.cg_atol,
+    )
     leader, opt_l = _apply(learner.policy_opt, g_lead, opt["leader"], leader)
     critic = {**critic, **dcrit}
     opt = {**opt, "leader": opt_l, "design_critic": opt_dc}
@@ -181,8 +201,12 @@ def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx):
     follower, opt_f = _apply(learner.policy_opt, g, opt["follower"], follower)
     critic = {**critic, "control": new_cc["control"]}
     opt = {**opt, "follower": opt_f, "control_critic": opt_cc}
-    met = {"follower_ppo_loss": ploss, "control_value_loss": vloss, "follower_grad_norm": optax.global_norm(g),
-           **{f"follower_ppo_{k}": v for k, v in ratio_metrics(lp, fb.old_logp[idx], mask, cfg.clip).items()}}
+    met = {
+        "follower_ppo_loss": ploss,
+        "control_value_loss": vloss,
+        "follower_grad_norm": optax.global_norm(g),
+        **{f"follower_ppo_{k}": v for k, v in ratio_metrics(lp, fb.old_logp[idx], mask, cfg.clip).items()},
+    }
     return (leader, follower, critic), opt, met
 
 
@@ -251,6 +275,7 @@ def _run_if(learner: Learner, run, step, params, opt):
     metrics, as a `lax.cond`: a skipped minibatch (an empty leader minibatch, a follower or BodyGen minibatch past
     the batch's whole minibatches) costs nothing. Under the named seed axis the branch runs when any seed needs it,
     and a seed that does not keeps its parameters and optimiser state (an Adam step on zero gradients would not)."""
+
     def go(args):
         p2, o2, m2 = step(*args)
         if learner.seed_axis is None:
@@ -303,8 +328,14 @@ class DesignTransitions:
     @classmethod
     def of(cls, lb: LeaderBatch) -> "DesignTransitions":
         t_d = lb.design_old_logp.shape[1]
-        return cls(obs=_flat2(lb.design_obs), action=_flat2(lb.design_action), old_logp=lb.design_old_logp.reshape(-1),
-                   adv=lb.design_adv.reshape(-1), target=lb.design_target.reshape(-1), mask=jnp.repeat(lb.mask, t_d))
+        return cls(
+            obs=_flat2(lb.design_obs),
+            action=_flat2(lb.design_action),
+            old_logp=lb.design_old_logp.reshape(-1),
+            adv=lb.design_adv.reshape(-1),
+            target=lb.design_target.reshape(-1),
+            mask=jnp.repeat(lb.mask, t_d),
+        )
 
 
 @struct.dataclass
@@ -339,9 +370,16 @@ def design_first_minibatch(dperm, cperm, d_mask, c_mask, j, mb: int):
 def _mixed_minibatch(design: DesignTransitions, fb: FollowerBatch, dperm, cperm, j, mb: int) -> MixedMinibatch:
     _, di, ci, dm, cm = design_first_minibatch(dperm, cperm, design.mask, fb.mask, j, mb)
     return MixedMinibatch(
-        design_obs=_take(design.obs, di), design_action=_take(design.action, di), control_obs=_take(fb.obs, ci),
-        control=fb.control[ci], dm=dm, cm=cm, old_logp=jnp.where(dm, design.old_logp[di], fb.old_logp[ci]),
-        adv=jnp.where(dm, design.adv[di], fb.adv[ci]), target=jnp.where(dm, design.target[di], fb.target[ci]))
+        design_obs=_take(design.obs, di),
+        design_action=_take(design.action, di),
+        control_obs=_take(fb.obs, ci),
+        control=fb.control[ci],
+        dm=dm,
+        cm=cm,
+        old_logp=jnp.where(dm, design.old_logp[di], fb.old_logp[ci]),
+        adv=jnp.where(dm, design.adv[di], fb.adv[ci]),
+        target=jnp.where(dm, design.target[di], fb.target[ci]),
+    )
 
 
 def _design_terms(net, leader, critic, mm: MixedMinibatch):
@@ -363,8 +401,9 @@ def _maybe_design_terms(learner: Learner, leader, critic, mm: MixedMinibatch):
     def none(*_):
         return jnp.zeros(mm.dm.shape, net.dtype), jnp.zeros(mm.dm.shape, net.dtype)
 
-    return jax.lax.cond(_any_seed(learner, jnp.any(mm.dm)), lambda lp_, cr_: _design_terms(net, lp_, cr_, mm), none,
-                        leader, critic)
+    return jax.lax.cond(
+        _any_seed(learner, jnp.any(mm.dm)), lambda lp_, cr_: _design_terms(net, lp_, cr_, mm), none, leader, critic
+    )
 
 
 def _bodygen_policy_loss(policy, learner: Learner, critic, mm: MixedMinibatch):
@@ -393,24 +432,36 @@ def _bodygen_minibatch(learner: Learner, params, opt, mm: MixedMinibatch):
     leader, follower, critic = params
     vloss, gc = jax.value_and_grad(_bodygen_critic_loss)(critic, learner, leader, mm)
     (ploss, (lp, mask)), gp = jax.value_and_grad(_bodygen_policy_loss, has_aux=True)(
-        (leader, follower), learner, critic, mm)
+        (leader, follower), learner, critic, mm
+    )
     stage = mm.design_obs.stage
-    present = {"skeleton": jnp.any(mm.dm & (stage == SKELETON)), "attribute": jnp.any(mm.dm & (stage == ATTRIBUTE)),
-               "control": jnp.any(mm.cm)}
+    present = {
+        "skeleton": jnp.any(mm.dm & (stage == SKELETON)),
+        "attribute": jnp.any(mm.dm & (stage == ATTRIBUTE)),
+        "control": jnp.any(mm.cm),
+    }
     pol = {"skeleton": leader["skeleton"], "attribute": leader["attribute"], "control": follower["control"]}
     g_pol = {"skeleton": gp[0]["skeleton"], "attribute": gp[0]["attribute"], "control": gp[1]["control"]}
     new_pol, o_p = _stage_adam_step(cfg.policy_lr, cfg.max_grad_norm, g_pol, opt["policy"], pol, present)
     new_critic, o_c = _stage_adam_step(cfg.critic_lr, cfg.max_grad_norm, gc, opt["critic"], critic, present)
-    params = ({"skeleton": new_pol["skeleton"], "attribute": new_pol["attribute"]}, {"control": new_pol["control"]},
-              new_critic)
-    met = {"bodygen_ppo_loss": ploss, "value_loss": vloss, "policy_grad_norm": optax.global_norm(gp),
-           **{f"ppo_{k}": v for k, v in ratio_metrics(lp, mm.old_logp, mask, cfg.clip).items()},
-           "design_in_minibatch": jnp.sum(mm.dm).astype(learner.networks.dtype)}
+    params = (
+        {"skeleton": new_pol["skeleton"], "attribute": new_pol["attribute"]},
+        {"control": new_pol["control"]},
+        new_critic,
+    )
+    met = {
+        "bodygen_ppo_loss": ploss,
+        "value_loss": vloss,
+        "policy_grad_norm": optax.global_norm(gp),
+        **{f"ppo_{k}": v for k, v in ratio_metrics(lp, mm.old_logp, mask, cfg.clip).items()},
+        "design_in_minibatch": jnp.sum(mm.dm).astype(learner.networks.dtype),
+    }
     return params, {"policy": o_p, "critic": o_c}, met
 
 
-def _bodygen_epoch(learner: Learner, design: DesignTransitions, fb: FollowerBatch, mb: int, n_mb: int, n_valid,
-                   carry, key):
+def _bodygen_epoch(
+    learner: Learner, design: DesignTransitions, fb: FollowerBatch, mb: int, n_mb: int, n_valid, carry, key
+):
     """One optimisation epoch: fresh design and control orders, then ``n_mb`` minibatches, those past the
     batch's ``n_valid`` whole minibatches skipped. Returns ((params, opt), metrics averaged over the active)."""
     kd, kc = jax.random.split(key)

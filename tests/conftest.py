@@ -12,10 +12,21 @@ from sppo_jax.config import TrainConfig  # noqa: E402  (after configure: jax mus
 
 # Glider-Regular in Euler physics with 8-step episodes: 8 envs x 16 steps, so several episodes finish per update and
 # the leader batch, the CG solve and the follower epochs all run.
-TINY = dict(task="glider-regular", method="sppo", episode_mode="lagged", num_envs=8, unroll_length=16,
-            num_updates=2, num_epochs=1, minibatch_size=32, leader_episodes_per_minibatch=4, follower_samples=2,
-            eval_envs=1, env={"max_control_steps": 8},
-            physics={"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4})
+TINY = dict(
+    task="glider-regular",
+    method="sppo",
+    episode_mode="lagged",
+    num_envs=8,
+    unroll_length=16,
+    num_updates=2,
+    num_epochs=1,
+    minibatch_size=32,
+    leader_episodes_per_minibatch=4,
+    follower_samples=2,
+    eval_envs=1,
+    env={"max_control_steps": 8},
+    physics={"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4},
+)
 
 
 @pytest.fixture

@@ -74,15 +74,33 @@ class CompileLog(logging.Handler):
         elif m := _SKIP.search(msg):
             key, parts = self._missed.pop(m[1], (None, {}))
             if not m[2].startswith("it took <"):  # (compiled faster than the cache's threshold: not listed)
-                self.events.append({"phase": self.phase, "program": m[1], "cache": "compiled", "seconds": None,
-                                    "key": key, "key_parts": parts, "written": False, "not_written": m[2]})
+                self.events.append(
+                    {
+                        "phase": self.phase,
+                        "program": m[1],
+                        "cache": "compiled",
+                        "seconds": None,
+                        "key": key,
+                        "key_parts": parts,
+                        "written": False,
+                        "not_written": m[2],
+                    }
+                )
         elif m := _HIT.search(msg):
             self.events.append({"phase": self.phase, "program": m[1], "cache": "hit", "key": _short(m[2])})
             self._parts = {}
         elif m := _SLOW.search(msg):
             key, parts = self._missed.pop(m[1], (None, {}))
-            self.events.append({"phase": self.phase, "program": m[1], "cache": "compiled", "seconds": float(m[2]),
-                                "key": key, "key_parts": parts})
+            self.events.append(
+                {
+                    "phase": self.phase,
+                    "program": m[1],
+                    "cache": "compiled",
+                    "seconds": float(m[2]),
+                    "key": key,
+                    "key_parts": parts,
+                }
+            )
         elif m := _WRITE.search(msg):  # the compiled program just listed went into the cache
             self._mark(_short(m[1]), written=True)
         elif m := _NO_WRITE.search(msg):  # ... or did not (cache not initialised, entry too small)
@@ -98,10 +116,13 @@ class CompileLog(logging.Handler):
         """One line per phase: ``init: jit_init compiled (41 s, key 3fa2...), jit_to_model_fields from the cache``."""
         phases: dict[str, list[str]] = {}
         for e in self.events:
-            what = (f"{e['program']} from the cache" if e["cache"] == "hit"
-                    else f"{e['program']} compiled ("
-                         f"{'' if e['seconds'] is None else format(e['seconds'], '.0f') + ' s, '}key {e['key']}"
-                         f"{'' if e.get('written', True) else ', not cached: ' + e.get('not_written', '?')})")
+            what = (
+                f"{e['program']} from the cache"
+                if e["cache"] == "hit"
+                else f"{e['program']} compiled ("
+                f"{'' if e['seconds'] is None else format(e['seconds'], '.0f') + ' s, '}key {e['key']}"
+                f"{'' if e.get('written', True) else ', not cached: ' + e.get('not_written', '?')})"
+            )
             phases.setdefault(e["phase"], []).append(what)
         return [f"{phase}: {', '.join(items)}" for phase, items in phases.items()]
 

@@ -102,8 +102,13 @@ def make_fixture(site: str, tasks) -> dict:
         env, cpu, q0, v0 = execution_start(task)
         control = fixed_control(HORIZON, env.num_nodes, **CONTROL)
         xml = M.to_mjcf(env.template, cpu.morph, whole_terrain=True)
-        cases[task] = {"xml": np.asarray(xml), "qpos": q0, "qvel": v0, "ctrl": concrete_control(cpu, control),
-                       "frame_skip": np.asarray(env.frame_skip)}
+        cases[task] = {
+            "xml": np.asarray(xml),
+            "qpos": q0,
+            "qvel": v0,
+            "ctrl": concrete_control(cpu, control),
+            "frame_skip": np.asarray(env.frame_skip),
+        }
         starts[task] = (env, cpu, q0, control)
         print(f"[{task}] exported: {int(np.asarray(cpu.morph.exists).sum())} bodies", flush=True)
     version, states = mujoco2_states(cases, site)
@@ -124,8 +129,11 @@ def gap_heightfield(xml: str):
     cols = worlds._gap_columns() / 246.0
     rows = 369
     asset = f'    <hfield name="floor" nrow="{rows}" ncol="{len(cols)}" size="32 32 2 0.1"/>'
-    geoms = [f'    <geom name="floor{i}" type="hfield" hfield="floor" pos="{x} 0 -1.5" conaffinity="1" condim="3" '
-             f'margin="{worlds.WORLD_MARGIN:g}"/>' for i, x in ((1, 17), (2, 81))]
+    geoms = [
+        f'    <geom name="floor{i}" type="hfield" hfield="floor" pos="{x} 0 -1.5" conaffinity="1" condim="3" '
+        f'margin="{worlds.WORLD_MARGIN:g}"/>'
+        for i, x in ((1, 17), (2, 81))
+    ]
     out = []
     for ln in lines:
         out.append(ln)
@@ -153,9 +161,14 @@ def terrain_check(site: str, steps: int = 300) -> dict:
     for name, c in controls.items():
         (rb, eb), (rh, eh) = (score(cpu, *states[f"{w}-{name}"], c, q0) for w in ("boxes", "hfield"))
         m = min(len(rb), len(rh))
-        out[name] = {"steps": steps, "boxes_return": float(np.sum(rb)), "hfield_return": float(np.sum(rh)),
-                     "boxes_end": eb, "hfield_end": eh,
-                     "max_reward_diff": float(np.max(np.abs(np.subtract(rb[:m], rh[:m]))))}
+        out[name] = {
+            "steps": steps,
+            "boxes_return": float(np.sum(rb)),
+            "hfield_return": float(np.sum(rh)),
+            "boxes_end": eb,
+            "hfield_end": eh,
+            "max_reward_diff": float(np.max(np.abs(np.subtract(rb[:m], rh[:m])))),
+        }
         print(f"[terraincrosser, {name} control] MuJoCo 2.3.3 boxes vs heightfield: {out[name]}", flush=True)
     return out
 
@@ -210,10 +223,19 @@ def compare(fixture: dict) -> dict:
         for name, (rewards, end) in project_engines(task, len(r_ref)).items():
             m = min(window, len(rewards), len(r_ref))
             err = np.abs(np.asarray(rewards[:m]) - r_ref[:m])
-            rows[task][name] = {"max_rel_error": float(err.max() / scale), "mean_rel_error": float(err.mean() / scale),
-                                "end": end}
-        print(f"[{task}] " + ", ".join(f"{k} {v['max_rel_error']:.1e} (end {v['end']})" for k, v in rows[task].items()
-                                      if isinstance(v, dict)) + f"; reference end {ref['terminated_at']}", flush=True)
+            rows[task][name] = {
+                "max_rel_error": float(err.max() / scale),
+                "mean_rel_error": float(err.mean() / scale),
+                "end": end,
+            }
+        print(
+            f"[{task}] "
+            + ", ".join(
+                f"{k} {v['max_rel_error']:.1e} (end {v['end']})" for k, v in rows[task].items() if isinstance(v, dict)
+            )
+            + f"; reference end {ref['terminated_at']}",
+            flush=True,
+        )
     return rows
 
 
@@ -221,22 +243,32 @@ def write_comparison(rows: dict, terrain: dict, version: str, path: str) -> None
     with open(path + ".json", "w") as f:
         json.dump({"mujoco_reference": version, "tasks": rows, "terraincrosser_heightfield": terrain}, f, indent=1)
     engines = ("cpu-3.17", "mjx-f64", "mjx-f32", "mjx-f32-fast")
-    lines = [f"# The project's engines against MuJoCo {version} (`tools/contact_reference.py --compare`)", "",
-             f"Initial bodies, fixed open-loop control, up to {HORIZON} control steps. Reward error: the largest "
-             f"|reward - reference| over the first {WINDOW_S} s, relative to the reference's largest |reward| there. "
-             "End: the control step at which the episode terminated (- : not within the horizon).", "",
-             "| task | " + " | ".join(f"{e} error | {e} end" for e in engines) + " | reference end |",
-             "|---|" + "---|---|" * len(engines) + "---|"]
+    lines = [
+        f"# The project's engines against MuJoCo {version} (`tools/contact_reference.py --compare`)",
+        "",
+        f"Initial bodies, fixed open-loop control, up to {HORIZON} control steps. Reward error: the largest "
+        f"|reward - reference| over the first {WINDOW_S} s, relative to the reference's largest |reward| there. "
+        "End: the control step at which the episode terminated (- : not within the horizon).",
+        "",
+        "| task | " + " | ".join(f"{e} error | {e} end" for e in engines) + " | reference end |",
+        "|---|" + "---|---|" * len(engines) + "---|",
+    ]
     for task, r in rows.items():
         cells = [f"{r[e]['max_rel_error'] * 100:.3g}% | {r[e]['end'] or '-'}" for e in engines]
         lines.append(f"| {task} | " + " | ".join(cells) + f" | {r['reference_end'] or '-'} |")
-    lines += ["", f"TerrainCrosser in MuJoCo {version}, the project's box course against the reference's heightfield "
-              f"(gap.xml's two hfield geoms), {next(iter(terrain.values()))['steps']} control steps:", "",
-              "| control | return, boxes | return, heightfield | largest reward difference | end, boxes | "
-              "end, heightfield |", "|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        f"TerrainCrosser in MuJoCo {version}, the project's box course against the reference's heightfield "
+        f"(gap.xml's two hfield geoms), {next(iter(terrain.values()))['steps']} control steps:",
+        "",
+        "| control | return, boxes | return, heightfield | largest reward difference | end, boxes | end, heightfield |",
+        "|---|---|---|---|---|---|",
+    ]
     for name, t in terrain.items():
-        lines.append(f"| {name} | {t['boxes_return']:.2f} | {t['hfield_return']:.2f} | {t['max_reward_diff']:.3f} | "
-                     f"{t['boxes_end'] or '-'} | {t['hfield_end'] or '-'} |")
+        lines.append(
+            f"| {name} | {t['boxes_return']:.2f} | {t['hfield_return']:.2f} | {t['max_reward_diff']:.3f} | "
+            f"{t['boxes_end'] or '-'} | {t['hfield_end'] or '-'} |"
+        )
     with open(path + ".md", "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -248,8 +280,11 @@ def main(argv=None):
     p.add_argument("--tasks", default=",".join(envs_mjx.names()), help="comma-separated (default: all)")
     p.add_argument("--out", default=FIXTURE)
     p.add_argument("--compare", action="store_true", help="also compare the project's engines with it")
-    p.add_argument("--results", default=os.path.join("runs", "contact_reference"),
-                   help="<results>.json|md of --compare (experiments/results/contact_reference is the curated copy)")
+    p.add_argument(
+        "--results",
+        default=os.path.join("runs", "contact_reference"),
+        help="<results>.json|md of --compare (experiments/results/contact_reference is the curated copy)",
+    )
     a = p.parse_args(argv)
     jax.config.update("jax_enable_x64", True)  # float64 bodies, as the tests build them (the designs' theta)
     fixture = make_fixture(a.mujoco2, a.tasks.split(","))

@@ -21,8 +21,16 @@ import time
 import numpy as np
 
 TOL = 0.15  # |u| within this counts as "at the optimum" (return >= 97.7% of the best)
-KEYS = ("leader/age_mean", "leader/age_max", "leader/age_adv_corr", "leader/episodes", "update/leader_approx_kl",
-        "leader/is_weight_mean", "train/episode_return", "train/valid_transitions")
+KEYS = (
+    "leader/age_mean",
+    "leader/age_max",
+    "leader/age_adv_corr",
+    "leader/episodes",
+    "update/leader_approx_kl",
+    "leader/is_weight_mean",
+    "train/episode_return",
+    "train/valid_transitions",
+)
 
 
 def layout_config(mode: str, lagged_envs: int = 64):
@@ -52,8 +60,10 @@ def run(mode: str, updates: int, seeds: list, lagged_envs: int = 64, log=lambda 
     def probe(st, u):
         morph = design(st, jax.random.PRNGKey(0))
         ev = evaluate(st, jax.vmap(jax.random.PRNGKey)(np.asarray(seeds) + 1000 + u))
-        return (np.sin(np.asarray(morph.theta)[:, 1, 3] * np.pi / 2).tolist(),
-                np.asarray(ev["eval/episode_return"]).tolist())
+        return (
+            np.sin(np.asarray(morph.theta)[:, 1, 3] * np.pi / 2).tolist(),
+            np.asarray(ev["eval/episode_return"]).tolist(),
+        )
 
     u0, r0 = probe(st, 0)
     rows = [{"update": 0, "u": u0, "eval_return": r0}]
@@ -62,11 +72,19 @@ def run(mode: str, updates: int, seeds: list, lagged_envs: int = 64, log=lambda 
         st, m = tr.jit_train_chunk_seeds(st)
         m = jax.device_get(m)
         u, r = probe(st, k)
-        rows.append({"update": k, "u": u, "eval_return": r,
-                     **{key: [float(x) for x in np.asarray(m[key])[:, -1]] for key in KEYS}})
+        rows.append(
+            {
+                "update": k,
+                "u": u,
+                "eval_return": r,
+                **{key: [float(x) for x in np.asarray(m[key])[:, -1]] for key in KEYS},
+            }
+        )
         if k % 5 == 0 or k == updates:
-            log(f"[{mode}] update {k}/{updates} ({time.time() - t0:.0f} s): u {np.round(u, 3).tolist()}, "
-                f"eval return {np.round(r, 2).tolist()}")
+            log(
+                f"[{mode}] update {k}/{updates} ({time.time() - t0:.0f} s): u {np.round(u, 3).tolist()}, "
+                f"eval return {np.round(r, 2).tolist()}"
+            )
     return {"mode": mode, "seeds": seeds, "config": tr.config.to_dict(), "wall_s": time.time() - t0, "rows": rows}
 
 
@@ -79,29 +97,40 @@ def summarise(result: dict) -> dict:
     episodes = np.asarray([r["leader/episodes"] for r in result["rows"][1:]])  # [updates, seeds]
     age = np.asarray([r.get("leader/age_mean", [np.nan] * u.shape[1]) for r in result["rows"][1:]])
     corr = np.asarray([r.get("leader/age_adv_corr", [np.nan] * u.shape[1]) for r in result["rows"][1:]])
-    return {"mode": result["mode"], "first_update_at_optimum": first, "stays_last_10": stay,
-            "u_last10_mean": np.mean(last, axis=0).round(3).tolist(),
-            "u_last10_absmax": np.max(np.abs(last), axis=0).round(3).tolist(),
-            "eval_return_last10": np.mean([r["eval_return"] for r in result["rows"][-10:]], axis=0).round(2).tolist(),
-            "updates_with_leader_data": np.sum(episodes > 0, axis=0).tolist(),
-            "leader_episodes": np.sum(episodes, axis=0).astype(int).tolist(),
-            "age_mean": float(np.nanmean(age)), "age_adv_corr": float(np.nanmean(corr)) if np.isfinite(corr).any()
-            else None, "wall_s": round(result["wall_s"], 1)}
+    return {
+        "mode": result["mode"],
+        "first_update_at_optimum": first,
+        "stays_last_10": stay,
+        "u_last10_mean": np.mean(last, axis=0).round(3).tolist(),
+        "u_last10_absmax": np.max(np.abs(last), axis=0).round(3).tolist(),
+        "eval_return_last10": np.mean([r["eval_return"] for r in result["rows"][-10:]], axis=0).round(2).tolist(),
+        "updates_with_leader_data": np.sum(episodes > 0, axis=0).tolist(),
+        "leader_episodes": np.sum(episodes, axis=0).astype(int).tolist(),
+        "age_mean": float(np.nanmean(age)),
+        "age_adv_corr": float(np.nanmean(corr)) if np.isfinite(corr).any() else None,
+        "wall_s": round(result["wall_s"], 1),
+    }
 
 
 def markdown(summaries: list, meta: dict) -> str:
-    lines = [f"# Leader sanity: the known-optimum task ({meta['host']}, {meta['updates']} updates, "
-             f"seeds {meta['seeds']})", "",
-             f"Optimum u = 0 (return {meta['best_return']:.1f}); initial u = {meta['u0']:+.3f}. "
-             f"\"At the optimum\": |u| <= {TOL} for the deterministic design.", "",
-             "| layout | first update at the optimum (per seed) | stays there, last 10 | u, last 10 (mean) | "
-             "eval return, last 10 | updates with leader data | episodes to the leader | mean leader age | "
-             "age/advantage corr. |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"# Leader sanity: the known-optimum task ({meta['host']}, {meta['updates']} updates, seeds {meta['seeds']})",
+        "",
+        f"Optimum u = 0 (return {meta['best_return']:.1f}); initial u = {meta['u0']:+.3f}. "
+        f'"At the optimum": |u| <= {TOL} for the deterministic design.',
+        "",
+        "| layout | first update at the optimum (per seed) | stays there, last 10 | u, last 10 (mean) | "
+        "eval return, last 10 | updates with leader data | episodes to the leader | mean leader age | "
+        "age/advantage corr. |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for s in summaries:
         corr = "n/a" if s["age_adv_corr"] is None else f"{s['age_adv_corr']:+.2f}"
-        lines.append(f"| {s['mode']} | {s['first_update_at_optimum']} | {s['stays_last_10']} | {s['u_last10_mean']} "
-                     f"| {s['eval_return_last10']} | {s['updates_with_leader_data']} | {s['leader_episodes']} "
-                     f"| {s['age_mean']:.2f} | {corr} |")
+        lines.append(
+            f"| {s['mode']} | {s['first_update_at_optimum']} | {s['stays_last_10']} | {s['u_last10_mean']} "
+            f"| {s['eval_return_last10']} | {s['updates_with_leader_data']} | {s['leader_episodes']} "
+            f"| {s['age_mean']:.2f} | {corr} |"
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -117,24 +146,40 @@ def main(argv=None):
     p.add_argument("--modes", nargs="+", default=["reference", "lagged", "lagged-is"])
     p.add_argument("--updates", type=int, default=40)
     p.add_argument("--seeds", default="0-2")
-    p.add_argument("--lagged-envs", type=int, nargs="+", default=[64],
-                   help="envs of the lagged layouts (each at the same transitions per update)")
-    p.add_argument("--merge", nargs="+", default=None, metavar="JSON",
-                   help="train nothing: join the runs of earlier outputs (same updates and seeds) into --out")
-    p.add_argument("--out", default="runs/leader_sanity", help="<out>.json|md (default runs/leader_sanity; "
-                   "experiments/results/leader_sanity is the curated copy)")
+    p.add_argument(
+        "--lagged-envs",
+        type=int,
+        nargs="+",
+        default=[64],
+        help="envs of the lagged layouts (each at the same transitions per update)",
+    )
+    p.add_argument(
+        "--merge",
+        nargs="+",
+        default=None,
+        metavar="JSON",
+        help="train nothing: join the runs of earlier outputs (same updates and seeds) into --out",
+    )
+    p.add_argument(
+        "--out",
+        default="runs/leader_sanity",
+        help="<out>.json|md (default runs/leader_sanity; experiments/results/leader_sanity is the curated copy)",
+    )
     a = p.parse_args(argv)
     seeds = parse_seeds(a.seeds)
     if a.merge:
         results = [r for path in a.merge for r in json.load(open(path))["runs"]]
         a.updates, seeds = len(results[0]["rows"]) - 1, results[0]["seeds"]
     else:
-        results = [run(m, a.updates, seeds, n) for m in a.modes
-                   for n in (a.lagged_envs if m != "reference" else [64])]
+        results = [run(m, a.updates, seeds, n) for m in a.modes for n in (a.lagged_envs if m != "reference" else [64])]
     env = envs_mjx.make("known-optimum")
-    meta = {"host": f"{platform.machine()} CPU, {platform.python_version()}", "updates": a.updates, "seeds": seeds,
-            "best_return": float(tasks.optimum_return(env.config, 0.0)),
-            "u0": float(np.sin(env.template.theta0[1, 3] * np.pi / 2))}
+    meta = {
+        "host": f"{platform.machine()} CPU, {platform.python_version()}",
+        "updates": a.updates,
+        "seeds": seeds,
+        "best_return": float(tasks.optimum_return(env.config, 0.0)),
+        "u0": float(np.sin(env.template.theta0[1, 3] * np.pi / 2)),
+    }
     summaries = [summarise(r) for r in results]
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     with open(a.out + ".json", "w") as f:

@@ -53,8 +53,9 @@ def main(src, dst):
     out = {"version": np.asarray(mujoco.__version__)}
     for c in cases:
         hfield = inp[f"{c}/hfield"] if f"{c}/hfield" in inp.files else None
-        q, v = run(str(inp[f"{c}/xml"]), inp[f"{c}/qpos"], inp[f"{c}/qvel"], inp[f"{c}/ctrl"],
-                   inp[f"{c}/frame_skip"], hfield)
+        q, v = run(
+            str(inp[f"{c}/xml"]), inp[f"{c}/qpos"], inp[f"{c}/qvel"], inp[f"{c}/ctrl"], inp[f"{c}/frame_skip"], hfield
+        )
         out[f"{c}/qpos"], out[f"{c}/qvel"] = q, v
     np.savez(dst, **out)
 

@@ -30,8 +30,7 @@ def _scope_in(text: str) -> str:
     found = [s for s in SCOPES if s in text]
     if not found:
         return "other"
-    order = {"cg": 0, "leader_minibatch": 1, "follower_minibatch": 1, "bodygen_minibatch": 1, "rollout": 1,
-             "learn": 2}
+    order = {"cg": 0, "leader_minibatch": 1, "follower_minibatch": 1, "bodygen_minibatch": 1, "rollout": 1, "learn": 2}
     return min(found, key=order.get)
 
 
@@ -66,10 +65,16 @@ def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | No
     from collections import defaultdict
 
     events = trace.get("traceEvents", trace if isinstance(trace, list) else [])
-    pname = {e["pid"]: e.get("args", {}).get("name", "") for e in events
-             if e.get("ph") == "M" and e.get("name") == "process_name"}
-    tname = {(e["pid"], e.get("tid")): e.get("args", {}).get("name", "") for e in events
-             if e.get("ph") == "M" and e.get("name") == "thread_name"}
+    pname = {
+        e["pid"]: e.get("args", {}).get("name", "")
+        for e in events
+        if e.get("ph") == "M" and e.get("name") == "process_name"
+    }
+    tname = {
+        (e["pid"], e.get("tid")): e.get("args", {}).get("name", "")
+        for e in events
+        if e.get("ph") == "M" and e.get("name") == "thread_name"
+    }
     dev = {p for p, n in pname.items() if "/device:gpu" in n.lower() or "/device:tpu" in n.lower()}
     per_thread = defaultdict(lambda: [0.0, 0])
     for e in events:
@@ -77,10 +82,16 @@ def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | No
             t = per_thread[f"{pname[e['pid']]} | {tname.get((e['pid'], e.get('tid')), '')}"]
             t[0] += float(e.get("dur", 0.0)) * 1e-6
             t[1] += 1
-    kernels = [e for e in events if e.get("ph") == "X" and e.get("pid") in dev
-               and "stream" in tname.get((e["pid"], e.get("tid")), "").lower()]
-    ops = [e for e in events if e.get("ph") == "X" and e.get("pid") in dev
-           and "xla ops" in tname.get((e["pid"], e.get("tid")), "").lower()]
+    kernels = [
+        e
+        for e in events
+        if e.get("ph") == "X" and e.get("pid") in dev and "stream" in tname.get((e["pid"], e.get("tid")), "").lower()
+    ]
+    ops = [
+        e
+        for e in events
+        if e.get("ph") == "X" and e.get("pid") in dev and "xla ops" in tname.get((e["pid"], e.get("tid")), "").lower()
+    ]
     by_scope, by_name, by_scope_ops = (defaultdict(lambda: [0.0, 0]) for _ in range(3))
     for e in kernels:
         d = float(e.get("dur", 0.0)) * 1e-6
@@ -92,17 +103,22 @@ def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | No
         t[0] += float(e.get("dur", 0.0)) * 1e-6
         t[1] += 1
     busy = sum(v[0] for v in by_scope.values())
-    return {"wall_s": wall_s, "kernel_s": busy, "kernels": len(kernels),
-            "busy_fraction": busy / wall_s if wall_s else None,
-            "mean_kernel_us": 1e6 * busy / max(len(kernels), 1),
-            "threads": {k: {"s": v[0], "events": v[1]} for k, v in per_thread.items()},
-            "example_args": [{k: str(v)[:300] for k, v in list((e.get("args") or {}).items())[:6]}
-                             for e in kernels[:2] + ops[:2]],
-            "by_scope_ops": {k: {"s": v[0], "ops": v[1]} for k, v in sorted(by_scope_ops.items(),
-                                                                             key=lambda x: -x[1][0])},
-            "by_scope": {k: {"s": v[0], "kernels": v[1]} for k, v in sorted(by_scope.items(), key=lambda x: -x[1][0])},
-            "top_kernels": [{"name": k, "s": v[0], "count": v[1]}
-                            for k, v in sorted(by_name.items(), key=lambda x: -x[1][0])[:top]]}
+    return {
+        "wall_s": wall_s,
+        "kernel_s": busy,
+        "kernels": len(kernels),
+        "busy_fraction": busy / wall_s if wall_s else None,
+        "mean_kernel_us": 1e6 * busy / max(len(kernels), 1),
+        "threads": {k: {"s": v[0], "events": v[1]} for k, v in per_thread.items()},
+        "example_args": [
+            {k: str(v)[:300] for k, v in list((e.get("args") or {}).items())[:6]} for e in kernels[:2] + ops[:2]
+        ],
+        "by_scope_ops": {k: {"s": v[0], "ops": v[1]} for k, v in sorted(by_scope_ops.items(), key=lambda x: -x[1][0])},
+        "by_scope": {k: {"s": v[0], "kernels": v[1]} for k, v in sorted(by_scope.items(), key=lambda x: -x[1][0])},
+        "top_kernels": [
+            {"name": k, "s": v[0], "count": v[1]} for k, v in sorted(by_name.items(), key=lambda x: -x[1][0])[:top]
+        ],
+    }
 
 
 def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> dict:
@@ -147,8 +163,11 @@ def main(argv=None) -> int:
     p.add_argument("--task", default="crawler")
     p.add_argument("--methods", default="sppo,bodygen", help="comma-separated (default sppo,bodygen)")
     p.add_argument("--quick", action="store_true", help="the smoke batch (the default on a CPU)")
-    p.add_argument("--trace-dir", default=os.path.join("runs", "profile", "trace"),
-                   help="where jax.profiler writes its trace (one folder per method)")
+    p.add_argument(
+        "--trace-dir",
+        default=os.path.join("runs", "profile", "trace"),
+        help="where jax.profiler writes its trace (one folder per method)",
+    )
     p.add_argument("--out", default=os.path.join("runs", "profile", "profile.json"))
     args = p.parse_args(argv)
 
@@ -163,8 +182,11 @@ def main(argv=None) -> int:
     for m in (s.strip() for s in args.methods.split(",")):
         res["profile"][m] = r = profile_update(args.task, m, fast, args.trace_dir)
         shares = ", ".join(f"{k} {v['s']:.3f} s" for k, v in list((r.get("by_scope") or {}).items())[:6])
-        print(f"{m}: wall {r['wall_s']:.3f} s, device kernels {r.get('kernel_s', 0):.3f} s in "
-              f"{r.get('kernels', 0)} launches ({r.get('mean_kernel_us', 0):.1f} us each); {shares}", flush=True)
+        print(
+            f"{m}: wall {r['wall_s']:.3f} s, device kernels {r.get('kernel_s', 0):.3f} s in "
+            f"{r.get('kernels', 0)} launches ({r.get('mean_kernel_us', 0):.1f} us each); {shares}",
+            flush=True,
+        )
         with open(args.out, "w") as fh:  # after each method: a run cut short keeps the finished ones
             json.dump(res, fh, indent=2)
     print(f"wrote {args.out}")

@@ -14,10 +14,12 @@ from experiments.bench import bench_configs
 
 def test_summarize_derives_the_issue_keys():
     per = {"transitions_per_update": 50_000, "seconds_per_update": 2.0, "jit_s": 100.0, "transitions_per_s": 25_000}
-    res = {"num_envs": 2048,
-           "physics": {"fast": [{"num_envs": 2048, "steps_per_s": 100_000.0, "jit_s": 1.0}], "paper": []},
-           "train": {"sppo": per, "bodygen": {**per, "seconds_per_update": 1.6, "transitions_per_s": 31_250}},
-           "seeds7": {**per, "seconds_per_update": 5.0}}
+    res = {
+        "num_envs": 2048,
+        "physics": {"fast": [{"num_envs": 2048, "steps_per_s": 100_000.0, "jit_s": 1.0}], "paper": []},
+        "train": {"sppo": per, "bodygen": {**per, "seconds_per_update": 1.6, "transitions_per_s": 31_250}},
+        "seeds7": {**per, "seconds_per_update": 5.0},
+    }
     out = bench.summarize(res)
     assert out["fast_run_seconds"] == 100.0 + 1000 * 2.0
     assert out["paper_run_seconds"] is None  # not measured: never invented
@@ -57,17 +59,36 @@ def test_compile_times_of_a_compile_only_bench_replace_the_cached_jit_times():
     """`sppo bench --compile-times`: the cold compile of a `--compile-only` bench (run beside other jobs to fill the
     compilation cache) replaces the cache-loaded first-call time in the run-time extrapolation and `jit_seconds`;
     entries of another batch size or task are never matched."""
-    per = {"num_envs": 2048, "transitions_per_update": 50_000, "seconds_per_update": 2.0, "jit_s": 10.0,
-           "transitions_per_s": 25_000}
-    res = {"task": "crawler", "num_envs": 2048,
-           "physics": {"fast": [{"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 1.0},
-                                {"num_envs": 8192, "steps_per_s": 2e5, "jit_s": 1.0}], "paper": []},
-           "train": {"sppo": dict(per), "bodygen": dict(per)}, "train_big": {"sppo": {**per, "num_envs": 8192}}}
-    compiled = [{"task": "crawler", "compile_only": True,
-                 "physics": {"fast": [{"num_envs": 8192, "compile_s": 7.0}]},
-                 "train": {"sppo": {"num_envs": 2048, "compile_s": 150.0}},
-                 "train_big": {"sppo": {"num_envs": 4096, "compile_s": 99.0}}},  # another batch: not this entry
-                {"task": "stepper", "compile_only": True, "train": {"bodygen": {"num_envs": 2048, "compile_s": 1.0}}}]
+    per = {
+        "num_envs": 2048,
+        "transitions_per_update": 50_000,
+        "seconds_per_update": 2.0,
+        "jit_s": 10.0,
+        "transitions_per_s": 25_000,
+    }
+    res = {
+        "task": "crawler",
+        "num_envs": 2048,
+        "physics": {
+            "fast": [
+                {"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 1.0},
+                {"num_envs": 8192, "steps_per_s": 2e5, "jit_s": 1.0},
+            ],
+            "paper": [],
+        },
+        "train": {"sppo": dict(per), "bodygen": dict(per)},
+        "train_big": {"sppo": {**per, "num_envs": 8192}},
+    }
+    compiled = [
+        {
+            "task": "crawler",
+            "compile_only": True,
+            "physics": {"fast": [{"num_envs": 8192, "compile_s": 7.0}]},
+            "train": {"sppo": {"num_envs": 2048, "compile_s": 150.0}},
+            "train_big": {"sppo": {"num_envs": 4096, "compile_s": 99.0}},
+        },  # another batch: not this entry
+        {"task": "stepper", "compile_only": True, "train": {"bodygen": {"num_envs": 2048, "compile_s": 1.0}}},
+    ]
     assert bench.summarize(res)["jit_seconds_source"] == "first call in this process"
     assert bench.merge_compile_times(res, compiled) == 2
     assert res["physics"]["fast"][1]["compile_s"] == 7.0 and "compile_s" not in res["physics"]["fast"][0]
@@ -84,24 +105,37 @@ def test_bench_cli_rejects_compile_times_that_are_not_compile_only_results(tmp_p
     bad.write_text('{"task": "crawler", "compile_only": false}')
     assert cli.main(["bench", "--quick", "--compile-times", str(bad), "--out", str(tmp_path / "b.json")]) == 2
     assert "not the output of `sppo bench --compile-only`" in capsys.readouterr().err
-    assert cli.main(["bench", "--quick", "--compile-times", str(tmp_path / "missing.json"),
-                     "--out", str(tmp_path / "b.json")]) == 2
+    assert (
+        cli.main(
+            ["bench", "--quick", "--compile-times", str(tmp_path / "missing.json"), "--out", str(tmp_path / "b.json")]
+        )
+        == 2
+    )
     assert "cannot read" in capsys.readouterr().err
 
 
 def test_compile_only_bench_compiles_without_timing(tmp_path):
     """The `--compile-only` branch (the GPU warm-up) on a tiny physics part: compile seconds, no rates."""
-    res = bench.run_bench(task="crawler", num_envs=[2], quick=True, parts=["physics"], log=lambda m: None,
-                          compile_only=True)
+    res = bench.run_bench(
+        task="crawler", num_envs=[2], quick=True, parts=["physics"], log=lambda m: None, compile_only=True
+    )
     assert res["compile_only"] and "physics_steps_per_s" not in res
     rows = res["physics"]["fast"] + res["physics"]["paper"]
     assert len(rows) == 2 and all(r["compile_s"] > 0 and "steps_per_s" not in r for r in rows)
 
 
 def _timed(parts, **kw):
-    base = {"device": "NVIDIA H100 80GB HBM3", "platform": "gpu", "task": "crawler", "host": "vm",
-            "num_envs": 2048, "batch": {"num_envs": 2048, "unroll_length": 25}, "versions": {"jax": "0.10.0"},
-            "compile_only": False, "parts": parts}
+    base = {
+        "device": "NVIDIA H100 80GB HBM3",
+        "platform": "gpu",
+        "task": "crawler",
+        "host": "vm",
+        "num_envs": 2048,
+        "batch": {"num_envs": 2048, "unroll_length": 25},
+        "versions": {"jax": "0.10.0"},
+        "compile_only": False,
+        "parts": parts,
+    }
     return {**base, **kw}
 
 
@@ -110,12 +144,26 @@ def test_merged_benches_of_one_machine_give_the_summary_of_all_their_parts(tmp_p
     becomes one bench.json whose ratios use numbers from both; a part measured twice keeps the later numbers."""
     from experiments import cli
 
-    per = lambda s: {"num_envs": 2048, "transitions_per_update": 51_200, "seconds_per_update": s,  # noqa: E731
-                     "jit_s": 50.0, "transitions_per_s": 51_200 / s}
-    first = _timed(["physics", "train"], physics={"fast": [{"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 7.0}]},
-                   train={"sppo": per(3.0), "bodygen": per(4.0)}, peak_memory_bytes=8e9)
-    second = _timed(["train", "seeds", "paper", "big"], train={"sppo": per(2.0)}, seeds7=per(14.0),
-                    train_paper_physics=per(6.0), peak_memory_bytes=36e9)
+    per = lambda s: {
+        "num_envs": 2048,
+        "transitions_per_update": 51_200,
+        "seconds_per_update": s,  # noqa: E731
+        "jit_s": 50.0,
+        "transitions_per_s": 51_200 / s,
+    }
+    first = _timed(
+        ["physics", "train"],
+        physics={"fast": [{"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 7.0}]},
+        train={"sppo": per(3.0), "bodygen": per(4.0)},
+        peak_memory_bytes=8e9,
+    )
+    second = _timed(
+        ["train", "seeds", "paper", "big"],
+        train={"sppo": per(2.0)},
+        seeds7=per(14.0),
+        train_paper_physics=per(6.0),
+        peak_memory_bytes=36e9,
+    )
     a, b = tmp_path / "a.json", tmp_path / "b.json"
     a.write_text(json.dumps(first))
     b.write_text(json.dumps(second))
@@ -139,10 +187,19 @@ def test_the_big_batch_part_of_each_method_merges_per_method_and_gives_its_own_r
     from experiments import bench as bench_mod
     from experiments import cli
 
-    per = lambda s: {"num_envs": 8192, "transitions_per_update": 204_800, "seconds_per_update": s,  # noqa: E731
-                     "jit_s": 90.0, "transitions_per_s": 204_800 / s}
-    phys = {"fast": [{"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 7.0},
-                     {"num_envs": 8192, "steps_per_s": 2.048e5, "jit_s": 7.0}]}
+    per = lambda s: {
+        "num_envs": 8192,
+        "transitions_per_update": 204_800,
+        "seconds_per_update": s,  # noqa: E731
+        "jit_s": 90.0,
+        "transitions_per_s": 204_800 / s,
+    }
+    phys = {
+        "fast": [
+            {"num_envs": 2048, "steps_per_s": 1e5, "jit_s": 7.0},
+            {"num_envs": 8192, "steps_per_s": 2.048e5, "jit_s": 7.0},
+        ]
+    }
     a, b = tmp_path / "a.json", tmp_path / "b.json"
     a.write_text(json.dumps(_timed(["physics", "big"], physics=phys, train_big={"sppo": per(4.0)})))
     b.write_text(json.dumps(_timed(["big"], train_big={"bodygen": per(3.2)})))
@@ -191,8 +248,7 @@ def test_bench_writes_into_the_folder_it_is_given_and_by_default_outside_the_sou
     assert bench.output_paths("runs/bench") == ("runs/bench/bench.json", "runs/bench/bench.md")
     assert bench.output_paths("/tmp/warm/physics.json") == ("/tmp/warm/physics.json", "/tmp/warm/physics.md")
     a = tmp_path / "a.json"
-    a.write_text(json.dumps(_timed(["rollout"], rollout={"num_envs": 2048, "transitions_per_s": 1e5,
-                                                         "jit_s": 7.0})))
+    a.write_text(json.dumps(_timed(["rollout"], rollout={"num_envs": 2048, "transitions_per_s": 1e5, "jit_s": 7.0})))
     out = tmp_path / "some" / "folder"
     assert cli.main(["bench", "--merge", str(a), "--out", str(out)]) == 0
     assert sorted(os.listdir(out)) == ["bench.json", "bench.md"]

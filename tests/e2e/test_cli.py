@@ -23,8 +23,13 @@ SMOKE = ["--preset", "smoke", "--set", "num_updates=4", "--set", "eval_interval=
 
 def _sppo(*argv):
     """Run the CLI in a subprocess, as a user would; returns (exit code, stdout, stderr)."""
-    p = subprocess.run([sys.executable, "-m", "experiments.cli", *argv], capture_output=True, text=True,
-                       timeout=900, cwd=os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+    p = subprocess.run(
+        [sys.executable, "-m", "experiments.cli", *argv],
+        capture_output=True,
+        text=True,
+        timeout=900,
+        cwd=os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+    )
     return p.returncode, p.stdout, p.stderr
 
 
@@ -105,8 +110,9 @@ def test_eval_export_render_report(capsys, smoke_run, tmp_path):
     assert (exp / "design.png").stat().st_size > 1000
 
     video = tmp_path / "rollout.mp4"
-    code, stdout = _main(capsys, ["render", out, "--out", str(video), "--steps", "12", "--width", "160",
-                                  "--height", "120"])
+    code, stdout = _main(
+        capsys, ["render", out, "--out", str(video), "--steps", "12", "--width", "160", "--height", "120"]
+    )
     assert code == 0
     frames = int(re.search(r"rendered (\d+) frames", stdout).group(1))
     assert 1 <= frames <= 12 and video.stat().st_size > 1000, stdout  # the episode may end before 12 steps

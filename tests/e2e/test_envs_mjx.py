@@ -29,8 +29,17 @@ def _fixture_control(steps, num_nodes):
 
 
 # per-node feature widths (docs/environments.md, observations), by task family
-WIDTHS = {"known": 12, "cheetah": 14, "crawler": 22, "glider": 13, "walker": 14, "swimmer": 13, "terraincrosser": 15,
-          "stepper": 22, "pusher": 26}
+WIDTHS = {
+    "known": 12,
+    "cheetah": 14,
+    "crawler": 22,
+    "glider": 13,
+    "walker": 14,
+    "swimmer": 13,
+    "terraincrosser": 15,
+    "stepper": 22,
+    "pusher": 26,
+}
 
 
 # MJX vs CPU MuJoCo: max |reward difference| over the first control steps of a random designed body.
@@ -126,7 +135,8 @@ def test_task_jit_stages_shapes_and_mjx_vs_cpu(task, capsys):
                     end0 = length0 if bool(s.terminated[0]) else None
                     assert bool(s.truncated[0]) != bool(s.terminated[0])
                     assert int(s.stage[0]) == 0 and int(s.obs.node_mask[0].sum()) == int(
-                        M.initial_morphology(env.template).exists.sum()), "auto-reset to the initial body"
+                        M.initial_morphology(env.template).exists.sum()
+                    ), "auto-reset to the initial body"
             if k < len(ctrl) and not cpu_done:
                 r_mjx.append(float(s.reward[1]))
                 _, r, cpu_done, _, _ = cpu.step(control=c1)
@@ -139,9 +149,11 @@ def test_task_jit_stages_shapes_and_mjx_vs_cpu(task, capsys):
         err0 = float(np.max(np.abs(np.asarray(r0[:window]) - want)) / np.max(np.abs(want)))
         ref_end = ref["terminated_at"]
         with capsys.disabled():
-            print(f"\n[{task}] {nb}-body random design: MJX vs CPU reward max err over {len(r_mjx)} control "
-                  f"steps {err:.1e}; initial body vs MuJoCo {MUJOCO2['mujoco']}: reward error {err0:.1e} of the "
-                  f"scale over {window} steps, terminated at {end0} (reference {ref_end})")
+            print(
+                f"\n[{task}] {nb}-body random design: MJX vs CPU reward max err over {len(r_mjx)} control "
+                f"steps {err:.1e}; initial body vs MuJoCo {MUJOCO2['mujoco']}: reward error {err0:.1e} of the "
+                f"scale over {window} steps, terminated at {end0} (reference {ref_end})"
+            )
         assert err <= REWARD_TOL.get(task, 1e-6) * max(1.0, np.max(np.abs(r_cpu)))
         assert len(r0) >= min(window, len(want)) and err0 <= 0.01
         ref_end = MJX_END.get(task, ref_end)
@@ -157,8 +169,12 @@ def test_task_jit_stages_shapes_and_mjx_vs_cpu(task, capsys):
 # top of our box platform the noise-free body balances at pitch 0 for all 1000 steps; docs/contacts.md) and
 # Pusher (below).
 REFERENCE = {
-    "cheetah": (42, 0.0), "walker-regular": (42, 0.0),
-    "crawler": (None, 0.0), "stepper": (None, 0.0), "stepper-hard": (None, 0.0), "swimmer": (None, 0.0),
+    "cheetah": (42, 0.0),
+    "walker-regular": (42, 0.0),
+    "crawler": (None, 0.0),
+    "stepper": (None, 0.0),
+    "stepper-hard": (None, 0.0),
+    "swimmer": (None, 0.0),
 }
 
 
@@ -206,12 +222,17 @@ def test_random_batch_of_crawlers_for_a_whole_episode():
 
         def body(s, k):
             k1, k2, k3 = jax.random.split(k, 3)
-            a = envs_mjx.Action(skeleton=jax.random.randint(k1, (b, n), 0, 3),
-                                attributes=jax.random.normal(k2, (b, n, M.NUM_ATTRS)),
-                                control=jax.random.uniform(k3, (b, n), minval=-1.0, maxval=1.0))
+            a = envs_mjx.Action(
+                skeleton=jax.random.randint(k1, (b, n), 0, 3),
+                attributes=jax.random.normal(k2, (b, n, M.NUM_ATTRS)),
+                control=jax.random.uniform(k3, (b, n), minval=-1.0, maxval=1.0),
+            )
             s = jax.vmap(env.step)(s, a)
-            bad = ~(jnp.all(jnp.isfinite(s.data.qpos), axis=-1) & jnp.all(jnp.isfinite(s.obs.nodes), axis=(1, 2))
-                    & jnp.isfinite(s.reward))
+            bad = ~(
+                jnp.all(jnp.isfinite(s.data.qpos), axis=-1)
+                & jnp.all(jnp.isfinite(s.obs.nodes), axis=(1, 2))
+                & jnp.isfinite(s.reward)
+            )
             return s, (jnp.sum(bad), jnp.sum(s.done), jnp.sum(s.obs.node_mask, axis=1).max())
 
         return jax.lax.scan(body, s, jax.random.split(key, steps))[1]

@@ -14,18 +14,29 @@ def _tiny_learner(tiny_config, method, seed):
     below share this config and their batch shapes, so their compiled updates are shared through the cache."""
     from sppo_jax.train import make_train
 
-    tr = make_train(tiny_config(task="crawler", method=method, num_envs=2, unroll_length=8, num_epochs=2,
-                                minibatch_size=16, env={"max_control_steps": 20}))
+    tr = make_train(
+        tiny_config(
+            task="crawler",
+            method=method,
+            num_envs=2,
+            unroll_length=8,
+            num_epochs=2,
+            minibatch_size=16,
+            env={"max_control_steps": 20},
+        )
+    )
     st = tr.init(jax.random.PRNGKey(0))
     one = jax.tree.map(lambda x: x[0], st.carry.env_state.obs)
     rng = np.random.default_rng(seed)
 
     def obs(shape, stage):
         n = one.nodes.shape[0]
-        return Observation(nodes=jnp.asarray(rng.normal(size=shape + one.nodes.shape)),
-                           node_mask=jnp.broadcast_to(one.node_mask, shape + (n,)),
-                           body_index=jnp.broadcast_to(one.body_index, shape + (n,)),
-                           stage=jnp.full(shape, stage, jnp.int32))
+        return Observation(
+            nodes=jnp.asarray(rng.normal(size=shape + one.nodes.shape)),
+            node_mask=jnp.broadcast_to(one.node_mask, shape + (n,)),
+            body_index=jnp.broadcast_to(one.body_index, shape + (n,)),
+            stage=jnp.full(shape, stage, jnp.int32),
+        )
 
     return tr, st, rng, obs
 
@@ -36,8 +47,14 @@ def _sample_store(obs, control, old_logp, adv):
 
     e, s = old_logp.shape
     flat = lambda x: x.reshape((-1,) + x.shape[2:])  # noqa: E731
-    store = FollowerBatch(obs=jax.tree.map(flat, obs), control=flat(control), old_logp=flat(old_logp), adv=flat(adv),
-                          target=jnp.zeros(e * s), mask=jnp.ones(e * s, bool))
+    store = FollowerBatch(
+        obs=jax.tree.map(flat, obs),
+        control=flat(control),
+        old_logp=flat(old_logp),
+        adv=flat(adv),
+        target=jnp.zeros(e * s),
+        mask=jnp.ones(e * s, bool),
+    )
     return {"samples": store, "sample_idx": jnp.arange(e * s, dtype=jnp.int32).reshape(e, s)}
 
 
@@ -60,22 +77,37 @@ def test_vmapped_seeds_with_uniform_conds_match_each_seed_alone(tiny_config, met
 
     def batches(has_episodes):
         f_obs, ctrl = obs((m_slots,), CONTROL), jnp.asarray(0.3 * rng.normal(size=(m_slots, n)))
-        fb = FollowerBatch(obs=f_obs, control=ctrl, old_logp=control_logp(learner.networks, st.follower, f_obs, ctrl) - 0.01,
-                           adv=jnp.asarray(rng.normal(size=m_slots)), target=jnp.asarray(rng.normal(size=m_slots)),
-                           mask=jnp.ones(m_slots, bool))
+        fb = FollowerBatch(
+            obs=f_obs,
+            control=ctrl,
+            old_logp=control_logp(learner.networks, st.follower, f_obs, ctrl) - 0.01,
+            adv=jnp.asarray(rng.normal(size=m_slots)),
+            target=jnp.asarray(rng.normal(size=m_slots)),
+            mask=jnp.ones(m_slots, bool),
+        )
         d_obs = obs((e, t_d), SKELETON)
         d_obs = d_obs.replace(stage=d_obs.stage.at[:, num_skel:].set(ATTRIBUTE))
-        act = Action(skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),
-                     attributes=jnp.asarray(0.1 * rng.normal(size=(e, t_d, n, 5))), control=jnp.zeros((e, t_d, n)))
+        act = Action(
+            skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),
+            attributes=jnp.asarray(0.1 * rng.normal(size=(e, t_d, n, 5))),
+            control=jnp.zeros((e, t_d, n)),
+        )
         s_obs, s_ctrl = obs((e, s), CONTROL), jnp.asarray(0.3 * rng.normal(size=(e, s, n)))
-        s_lp = control_logp(learner.networks, st.follower, jax.tree.map(lambda x: x.reshape((-1,) + x.shape[2:]), s_obs),
-                             s_ctrl.reshape(-1, n)).reshape(e, s)
-        lb = LeaderBatch(design_obs=d_obs, design_action=act,
-                         design_old_logp=design_logp(learner.networks, st.leader, d_obs, act, num_skel) + 0.01,
-                         design_adv=jnp.asarray(rng.normal(size=(e, t_d))),
-                         design_target=jnp.asarray(rng.normal(size=(e, t_d))),
-                         **_sample_store(s_obs, s_ctrl, s_lp, jnp.asarray(rng.normal(size=(e, s)))),
-                         mask=jnp.full((e,), has_episodes))
+        s_lp = control_logp(
+            learner.networks,
+            st.follower,
+            jax.tree.map(lambda x: x.reshape((-1,) + x.shape[2:]), s_obs),
+            s_ctrl.reshape(-1, n),
+        ).reshape(e, s)
+        lb = LeaderBatch(
+            design_obs=d_obs,
+            design_action=act,
+            design_old_logp=design_logp(learner.networks, st.leader, d_obs, act, num_skel) + 0.01,
+            design_adv=jnp.asarray(rng.normal(size=(e, t_d))),
+            design_target=jnp.asarray(rng.normal(size=(e, t_d))),
+            **_sample_store(s_obs, s_ctrl, s_lp, jnp.asarray(rng.normal(size=(e, s)))),
+            mask=jnp.full((e,), has_episodes),
+        )
         return fb, lb
 
     upd = bodygen_update if method == "bodygen" else sppo_update
@@ -121,25 +153,47 @@ def test_bodygen_steps_only_the_stage_networks_present_in_a_minibatch(tiny_confi
 
     d_obs = obs((e, t_d), SKELETON)
     d_obs = d_obs.replace(stage=d_obs.stage.at[:, num_skel:].set(ATTRIBUTE))
-    act = Action(skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),
-                 attributes=0.1 * normal(e, t_d, n, 5), control=jnp.zeros((e, t_d, n)))
-    fb = FollowerBatch(obs=obs((m_slots,), CONTROL), control=0.3 * normal(m_slots, n), old_logp=normal(m_slots),
-                       adv=normal(m_slots), target=normal(m_slots), mask=jnp.ones(m_slots, bool))
-    lb = LeaderBatch(design_obs=d_obs, design_action=act, design_old_logp=normal(e, t_d), design_adv=normal(e, t_d),
-                     design_target=normal(e, t_d),
-                     **_sample_store(obs((e, s), CONTROL), normal(e, s, n), normal(e, s), normal(e, s)),
-                     mask=jnp.asarray([True, True, False, False]))
+    act = Action(
+        skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),
+        attributes=0.1 * normal(e, t_d, n, 5),
+        control=jnp.zeros((e, t_d, n)),
+    )
+    fb = FollowerBatch(
+        obs=obs((m_slots,), CONTROL),
+        control=0.3 * normal(m_slots, n),
+        old_logp=normal(m_slots),
+        adv=normal(m_slots),
+        target=normal(m_slots),
+        mask=jnp.ones(m_slots, bool),
+    )
+    lb = LeaderBatch(
+        design_obs=d_obs,
+        design_action=act,
+        design_old_logp=normal(e, t_d),
+        design_adv=normal(e, t_d),
+        design_target=normal(e, t_d),
+        **_sample_store(obs((e, s), CONTROL), normal(e, s, n), normal(e, s), normal(e, s)),
+        mask=jnp.asarray([True, True, False, False]),
+    )
     update = jax.jit(functools.partial(bodygen_update, tr.learner, num_skel=num_skel))
-    (leader, follower, critic), opt, met = update((st.leader, st.follower, st.critic), st.opt, fb, lb,
-                                                  jax.random.PRNGKey(2))
+    (leader, follower, critic), opt, met = update(
+        (st.leader, st.follower, st.critic), st.opt, fb, lb, jax.random.PRNGKey(2)
+    )
     assert float(met["minibatches"]) == 2
     count = lambda state: int(state[0].count)  # noqa: E731  (scale_by_adam state of the optax.adam chain)
     for group in ("policy", "critic"):
         assert count(opt[group]["skeleton"]) == 2 and count(opt[group]["attribute"]) == 2, group
         assert count(opt[group]["control"]) == 4, group
-    (leader2, _, critic2), opt2, _ = update((leader, follower, critic), opt, fb.replace(adv=-fb.adv),
-                                            lb.replace(mask=jnp.zeros(e, bool)), jax.random.PRNGKey(3))
-    for a, b in zip(jax.tree.leaves((leader2, critic2["skeleton"], critic2["attribute"])),
-                    jax.tree.leaves((leader, critic["skeleton"], critic["attribute"]))):
+    (leader2, _, critic2), opt2, _ = update(
+        (leader, follower, critic),
+        opt,
+        fb.replace(adv=-fb.adv),
+        lb.replace(mask=jnp.zeros(e, bool)),
+        jax.random.PRNGKey(3),
+    )
+    for a, b in zip(
+        jax.tree.leaves((leader2, critic2["skeleton"], critic2["attribute"])),
+        jax.tree.leaves((leader, critic["skeleton"], critic["attribute"])),
+    ):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
     assert count(opt2["policy"]["control"]) == 8 and count(opt2["policy"]["skeleton"]) == 2

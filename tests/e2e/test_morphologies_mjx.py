@@ -33,8 +33,14 @@ def _rollout(m, qpos0, ctrl):
 
 # Euler keeps CI compile times down; the padding argument does not depend on the integrator. (The 256-env
 # random-batch stress test lives in test_envs.py, through the whole env.)
-@pytest.mark.parametrize("task,physics", [("crawler", {"integrator": "Euler"}), ("cheetah", {"integrator": "Euler"}),
-                                          ("walker-hard", {"integrator": "Euler"})])
+@pytest.mark.parametrize(
+    "task,physics",
+    [
+        ("crawler", {"integrator": "Euler"}),
+        ("cheetah", {"integrator": "Euler"}),
+        ("walker-hard", {"integrator": "Euler"}),
+    ],
+)
 def test_padded_equals_concrete_in_mjx(task, physics, capsys):
     """The padded template with a morphology's fields steps exactly like that body compiled alone (MJX, f64)."""
     steps, n_bodies = 200, 3
@@ -50,8 +56,9 @@ def test_padded_equals_concrete_in_mjx(task, physics, capsys):
         q0 = np.asarray(pm.mj_model.qpos0).copy()
         if t.body.kind == "ant":
             q0[2] = 0.6  # start above the floor
-        padded = jax.jit(jax.vmap(lambda morph, c: _rollout(base.replace(**M.to_model_fields(t, morph)),
-                                                              jnp.asarray(q0), c)))
+        padded = jax.jit(
+            jax.vmap(lambda morph, c: _rollout(base.replace(**M.to_model_fields(t, morph)), jnp.asarray(q0), c))
+        )
         qp, vp = (_np(x) for x in padded(morphs, jnp.asarray(ctrl_pad)))
         report = []
         for e in range(n_bodies):
@@ -61,8 +68,10 @@ def test_padded_equals_concrete_in_mjx(task, physics, capsys):
             act = [int(np.flatnonzero(c.actuator == a)[0]) for a in range(c.model.nu)]
             qc0 = np.asarray(c.model.qpos0).copy()
             qc0[: len(pm.root_qpos)] = q0[pm.root_qpos]
-            qc, vc = (_np(x) for x in jax.jit(_rollout)(mjx.put_model(c.model), jnp.asarray(qc0),
-                                                         jnp.asarray(ctrl_nodes[e][:, act])))
+            qc, vc = (
+                _np(x)
+                for x in jax.jit(_rollout)(mjx.put_model(c.model), jnp.asarray(qc0), jnp.asarray(ctrl_nodes[e][:, act]))
+            )
             root_err = np.abs(qp[e][:, pm.root_qpos] - qc[:, : len(pm.root_qpos)]).max()
             hinges = np.flatnonzero(ex)[1:]
             joint_err = np.abs(qp[e][:, pm.qpos[hinges]] - qc[:, c.qpos[hinges]]).max()
@@ -97,7 +106,8 @@ def test_padded_mjx_vs_cpu_mujoco_short_horizon(task, capsys):
         else:
             q0[1] = 0.9  # planar: legs start in the floor, so contacts from step 1
         qp, _ = jax.jit(lambda m, c: _rollout(m.replace(**M.to_model_fields(t, morph)), jnp.asarray(q0), c))(
-            base, jnp.asarray(ctrl_pad))
+            base, jnp.asarray(ctrl_pad)
+        )
         qp = _np(qp)
         d = mujoco.MjData(c.model)
         d.qpos[: len(pm.root_qpos)] = q0[pm.root_qpos]
@@ -110,6 +120,8 @@ def test_padded_mjx_vs_cpu_mujoco_short_horizon(task, capsys):
             errs.append(np.abs(d.qpos[: len(pm.root_qpos)] - qp[k][pm.root_qpos]).max())
         assert ncon > 0, "the comparison must include ground contacts"
         with capsys.disabled():
-            print(f"\n[{task}] MJX vs CPU MuJoCo root error after 1/10/40/100 physics steps: "
-                  f"{errs[0]:.1e} / {errs[9]:.1e} / {errs[39]:.1e} / {errs[-1]:.1e}")
+            print(
+                f"\n[{task}] MJX vs CPU MuJoCo root error after 1/10/40/100 physics steps: "
+                f"{errs[0]:.1e} / {errs[9]:.1e} / {errs[39]:.1e} / {errs[-1]:.1e}"
+            )
         assert errs[9] < 1e-4 and errs[39] < 1e-2

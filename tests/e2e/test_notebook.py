@@ -6,8 +6,12 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
-NB = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), "experiments", "notebooks",
-                  "quickstart.ipynb")
+NB = os.path.join(
+    os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+    "experiments",
+    "notebooks",
+    "quickstart.ipynb",
+)
 
 pytestmark = pytest.mark.xdist_group("cli")  # shares the smoke preset's compiled programs with test_cli
 

@@ -25,8 +25,12 @@ def sanity():
     from sppo_jax.train import make_train
 
     tr = make_train(TrainConfig(task="known-optimum", **presets.preset_overrides("sanity")))
-    collect = jax.jit(lambda s, k, loop="while": dataclasses.replace(
-        tr, config=tr.config.replace(rollout_loop=loop))._collect(s, *jax.random.split(k)), static_argnums=2)
+    collect = jax.jit(
+        lambda s, k, loop="while": dataclasses.replace(tr, config=tr.config.replace(rollout_loop=loop))._collect(
+            s, *jax.random.split(k)
+        ),
+        static_argnums=2,
+    )
     learn = jax.jit(tr.learn)
 
     def update(s, k):
@@ -94,8 +98,10 @@ def test_idle_slots_take_part_in_nothing(sanity):
     dirty = jax.tree.map(garbage, batch).replace(valid=batch.valid)
     keys = jax.random.split(jax.random.key(9))
     (clean, m_clean), (dirty_out, _) = learn(st, carry, batch, *keys), learn(st, carry, dirty, *keys)
-    for a, b in zip(jax.tree.leaves((clean.leader, clean.follower, clean.critic, clean.obs_norm)),
-                    jax.tree.leaves((dirty_out.leader, dirty_out.follower, dirty_out.critic, dirty_out.obs_norm))):
+    for a, b in zip(
+        jax.tree.leaves((clean.leader, clean.follower, clean.critic, clean.obs_norm)),
+        jax.tree.leaves((dirty_out.leader, dirty_out.follower, dirty_out.critic, dirty_out.obs_norm)),
+    ):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
     assert float(m_clean["update/leader_episodes"]) > 0 and float(m_clean["leader/age_max"]) == 0.0
 
@@ -117,8 +123,10 @@ def test_reference_sampler_finds_the_known_optimum(sanity, capsys):
         us.append(u_of(st))
     ret = float(evaluate(st))
     with capsys.disabled():
-        print(f"\n[known-optimum, reference sampler] u after updates 1..12: {np.round(us, 3).tolist()}; "
-              f"deterministic return {ret:.2f} (best {tasks.optimum_return(tr.env.config, 0.0):.1f})")
+        print(
+            f"\n[known-optimum, reference sampler] u after updates 1..12: {np.round(us, 3).tolist()}; "
+            f"deterministic return {ret:.2f} (best {tasks.optimum_return(tr.env.config, 0.0):.1f})"
+        )
     first = next((i for i, u in enumerate(us) if abs(u) <= 0.15), None)
     assert first is not None and first <= 9, us
     assert all(abs(u) <= 0.15 for u in us[first:]), us

@@ -17,11 +17,15 @@ def test_smoke_run_learns(capsys):
     # the config of tests/test_cli.py's smoke runs (4 updates, evaluated every 2; this test steps the trainer
     # itself, 12 times): one process of the suite gets the same trainer back, its programs already traced
     cfg = TrainConfig(task="crawler", method="sppo", **presets.preset_overrides("smoke")).replace(
-        num_updates=4, eval_interval=2)
+        num_updates=4, eval_interval=2
+    )
     tr = make_train(cfg)
     st = tr.init_seeds(jax.vmap(jax.random.PRNGKey)(np.arange(1)))
-    ev = lambda s: float(tr.jit_evaluate_seeds(s, jax.vmap(jax.random.PRNGKey)(np.arange(1) + 100))[  # noqa: E731
-        "eval/episode_return"][0])
+    ev = lambda s: float(
+        tr.jit_evaluate_seeds(s, jax.vmap(jax.random.PRNGKey)(np.arange(1) + 100))[  # noqa: E731
+            "eval/episode_return"
+        ][0]
+    )
     start = ev(st)
     evals, train, checks = [], [], [float(jax.vmap(params_checksum)(st)[0])]
     for u in range(12):
@@ -32,9 +36,11 @@ def test_smoke_run_learns(capsys):
         if u % 2 == 1:
             evals.append(ev(st))
     with capsys.disabled():
-        print(f"\n[smoke crawler sppo] eval return: start {start:.2f} -> {[round(x, 2) for x in evals]}; "
-              f"train return {[round(x, 2) for x in train]}")
+        print(
+            f"\n[smoke crawler sppo] eval return: start {start:.2f} -> {[round(x, 2) for x in evals]}; "
+            f"train return {[round(x, 2) for x in train]}"
+        )
     assert len(set(checks)) == len(checks), "every update changes the parameters"
-    late = np.mean(evals[len(evals) // 2:])
+    late = np.mean(evals[len(evals) // 2 :])
     assert late > start + 2.0, (start, evals)
     assert np.nanmean(train[-4:]) > np.nanmean(train[:2]) + 2.0, train

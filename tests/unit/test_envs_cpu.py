@@ -56,7 +56,7 @@ def test_pusher_starts_at_mujoco_2_depth_and_is_pushed_back():
         cpu = CPUEnv(env, seed=0)
         cpu.start_initial_body()
         cube = mujoco.mj_name2id(cpu.model, mujoco.mjtObj.mjOBJ_GEOM, "cube_geom")
-        con = cpu.data.contact[:cpu.data.ncon]
+        con = cpu.data.contact[: cpu.data.ncon]
         depth = max(-c.dist for c in con if cube in (c.geom1, c.geom2))
         assert abs(depth - env.template.body.limb_size) < 1e-6, depth
         end, ret, cpu = _zero_control_episode("pusher")
@@ -100,8 +100,12 @@ def test_exported_pair_margins_are_mujoco_2s(task):
     m = mujoco.MjModel.from_xml_string(M.to_mjcf(t, whole_terrain=True))
     robot = np.flatnonzero(m.body_rootid[m.geom_bodyid] == 1)
     world = np.setdiff1d(np.arange(m.ngeom), robot)
-    pairs = [(a, b) for a in robot for b in world
-             if (m.geom_contype[a] & m.geom_conaffinity[b]) or (m.geom_contype[b] & m.geom_conaffinity[a])]
+    pairs = [
+        (a, b)
+        for a in robot
+        for b in world
+        if (m.geom_contype[a] & m.geom_conaffinity[b]) or (m.geom_contype[b] & m.geom_conaffinity[a])
+    ]
     assert np.allclose(m.geom_margin[robot], t.physics.geom_margin)
     assert all(m.geom_margin[a] + m.geom_margin[b] == t.physics.geom_margin for a, b in pairs)
     assert bool(pairs) == (t.world not in ("swimmer",)), "only the swimmer's floor collides with nothing"

@@ -68,8 +68,18 @@ def test_gae_matches_per_episode_reference():
     next_v = np.concatenate([v[1:], boot[-1:]], axis=0)
     next_v = np.where(trunc, boot, np.where(done, 0.0, next_v))
     r = np.where(valid, r, 0.0)
-    adv = np.asarray(gae(jnp.asarray(r), jnp.asarray(v), jnp.asarray(next_v), jnp.asarray(term), jnp.asarray(done),
-                         jnp.asarray(valid), GAMMA, LAM))
+    adv = np.asarray(
+        gae(
+            jnp.asarray(r),
+            jnp.asarray(v),
+            jnp.asarray(next_v),
+            jnp.asarray(term),
+            jnp.asarray(done),
+            jnp.asarray(valid),
+            GAMMA,
+            LAM,
+        )
+    )
     for e in range(b):
         want = _episodes_gae(r[:, e], v[:, e], kinds[e], boot[:, e])
         np.testing.assert_allclose(adv[:, e], want, rtol=1e-10, atol=1e-12)
@@ -106,8 +116,12 @@ def test_standardize_uses_unbiased_std_over_the_mask():
 
 
 def _obs(stage, n=3, d=4, value=0.0):
-    return Observation(nodes=jnp.full((n, d), value), node_mask=jnp.array([True, True, False]),
-                       body_index=jnp.zeros((n,), jnp.int32), stage=jnp.asarray(stage, jnp.int32))
+    return Observation(
+        nodes=jnp.full((n, d), value),
+        node_mask=jnp.array([True, True, False]),
+        body_index=jnp.zeros((n,), jnp.int32),
+        stage=jnp.asarray(stage, jnp.int32),
+    )
 
 
 def test_episode_record_design_return_and_reservoir():
@@ -119,10 +133,22 @@ def test_episode_record_design_return_and_reservoir():
     rewards = [0.0, 0.0, 0.0] + list(np.arange(1.0, 10.0))
     step = jax.jit(record_step, static_argnums=8)
     for t, (st, rw) in enumerate(zip(stages, rewards)):
-        act = Action(skeleton=jnp.full((n,), t % 3, jnp.int32), attributes=jnp.full((n, 5), float(t)),
-                     control=jnp.full((n,), float(t)))
-        rec = step(rec, _obs(st, value=float(t)), act, jnp.asarray(-float(t)), jnp.asarray(rw + 0.5 * (st == CONTROL)),
-                   jnp.asarray(rw), jnp.asarray(t, jnp.int32), jax.random.PRNGKey(t), n_design)
+        act = Action(
+            skeleton=jnp.full((n,), t % 3, jnp.int32),
+            attributes=jnp.full((n, 5), float(t)),
+            control=jnp.full((n,), float(t)),
+        )
+        rec = step(
+            rec,
+            _obs(st, value=float(t)),
+            act,
+            jnp.asarray(-float(t)),
+            jnp.asarray(rw + 0.5 * (st == CONTROL)),
+            jnp.asarray(rw),
+            jnp.asarray(t, jnp.int32),
+            jax.random.PRNGKey(t),
+            n_design,
+        )
     assert int(rec.design_count) == 3 and int(rec.length) == 9
     assert float(rec.ret) == sum(rewards) + 0.5 * 9  # design return: sum of shifted control rewards
     assert float(rec.raw_ret) == sum(rewards)
@@ -144,8 +170,17 @@ def test_short_episode_reservoir_draws_with_replacement():
     rec = empty_record(_obs(ATTRIBUTE), jnp.zeros((n,)), n_design, n_samples)
     za = Action(skeleton=jnp.zeros((n,), jnp.int32), attributes=jnp.zeros((n, 5)), control=jnp.zeros((n,)))
     for t, st in enumerate([ATTRIBUTE, CONTROL, CONTROL]):
-        rec = record_step(rec, _obs(st), za, jnp.asarray(0.0), jnp.asarray(1.0), jnp.asarray(1.0),
-                          jnp.asarray(t, jnp.int32), jax.random.PRNGKey(t), n_design)
+        rec = record_step(
+            rec,
+            _obs(st),
+            za,
+            jnp.asarray(0.0),
+            jnp.asarray(1.0),
+            jnp.asarray(1.0),
+            jnp.asarray(t, jnp.int32),
+            jax.random.PRNGKey(t),
+            n_design,
+        )
     fin = finish_record(rec, jax.random.PRNGKey(3), n_design)
     src = np.asarray(fin.sample_src)
     assert set(src.tolist()) <= {1, 2} and len(src) == n_samples
@@ -153,8 +188,17 @@ def test_short_episode_reservoir_draws_with_replacement():
     assert bool(fin.valid)
     # an episode without its design steps (it started before the record) is not valid for the leader
     rec2 = empty_record(_obs(CONTROL), jnp.zeros((n,)), n_design, n_samples)
-    rec2 = record_step(rec2, _obs(CONTROL), za, jnp.asarray(0.0), jnp.asarray(1.0), jnp.asarray(1.0),
-                       jnp.asarray(0, jnp.int32), jax.random.PRNGKey(0), n_design)
+    rec2 = record_step(
+        rec2,
+        _obs(CONTROL),
+        za,
+        jnp.asarray(0.0),
+        jnp.asarray(1.0),
+        jnp.asarray(1.0),
+        jnp.asarray(0, jnp.int32),
+        jax.random.PRNGKey(0),
+        n_design,
+    )
     assert not bool(finish_record(rec2, jax.random.PRNGKey(0), n_design).valid)
 
 
@@ -167,16 +211,18 @@ def test_bodygen_minibatches_are_design_first():
     mb = 8
     dperm = _valid_first_perm(jax.random.PRNGKey(0), jnp.asarray(d_mask))
     cperm = _valid_first_perm(jax.random.PRNGKey(1), jnp.asarray(c_mask))
-    order = [("d", int(i)) for i in np.asarray(dperm)[: d_mask.sum()]] + \
-            [("c", int(i)) for i in np.asarray(cperm)[: c_mask.sum()]]
+    order = [("d", int(i)) for i in np.asarray(dperm)[: d_mask.sum()]] + [
+        ("c", int(i)) for i in np.asarray(cperm)[: c_mask.sum()]
+    ]
     n_mb = len(order) // mb
     assert n_mb >= 2
     for j in range(n_mb):
-        in_d, di, ci, dm, cm = (np.asarray(x) for x in design_first_minibatch(
-            dperm, cperm, jnp.asarray(d_mask), jnp.asarray(c_mask), j, mb))
+        in_d, di, ci, dm, cm = (
+            np.asarray(x) for x in design_first_minibatch(dperm, cperm, jnp.asarray(d_mask), jnp.asarray(c_mask), j, mb)
+        )
         got = [("d", int(di[k])) if dm[k] else ("c", int(ci[k])) for k in range(mb)]
         assert np.all(dm | cm)
-        assert got == order[j * mb:(j + 1) * mb]
+        assert got == order[j * mb : (j + 1) * mb]
     # permutations put valid entries first, in random order
     assert set(np.asarray(dperm)[: d_mask.sum()].tolist()) == set(np.flatnonzero(d_mask).tolist())
 
@@ -206,8 +252,9 @@ def test_clipped_surrogate_is_the_ppo_objective_over_valid_entries():
     mask = jnp.asarray([True, True, True, False])
     want = -np.mean([min(0.5, 0.8), min(-1.1, -1.1), min(1.5, 1.2)])
     np.testing.assert_allclose(float(clipped_surrogate(logp, old, adv, mask, 0.2)), want, rtol=1e-12)
-    np.testing.assert_allclose(float(clipped_surrogate(logp, old, adv, mask, None)), -np.mean([0.5, -1.1, 1.5]),
-                               rtol=1e-12)
+    np.testing.assert_allclose(
+        float(clipped_surrogate(logp, old, adv, mask, None)), -np.mean([0.5, -1.1, 1.5]), rtol=1e-12
+    )
     a, b = {"x": jnp.ones((2, 3)), "y": jnp.ones(2)}, {"x": jnp.zeros((2, 3)), "y": jnp.zeros(2)}
     picked = tree_where(jnp.asarray([True, False]), a, b)
     np.testing.assert_array_equal(np.asarray(picked["x"]), [[1, 1, 1], [0, 0, 0]])

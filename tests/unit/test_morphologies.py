@@ -14,10 +14,23 @@ def _np(x):
     return np.asarray(x)
 
 
-@pytest.mark.parametrize("task,n", [("crawler", 29), ("stepper", 29), ("pusher", 29), ("cheetah", 14),
-                                    ("swimmer", 14), ("terraincrosser", 14), ("walker-hard", 27),
-                                    ("walker-medium", 15), ("walker-regular", 7), ("glider-hard", 9),
-                                    ("glider-medium", 7), ("glider-regular", 5)])
+@pytest.mark.parametrize(
+    "task,n",
+    [
+        ("crawler", 29),
+        ("stepper", 29),
+        ("pusher", 29),
+        ("cheetah", 14),
+        ("swimmer", 14),
+        ("terraincrosser", 14),
+        ("walker-hard", 27),
+        ("walker-medium", 15),
+        ("walker-regular", 7),
+        ("glider-hard", 9),
+        ("glider-medium", 7),
+        ("glider-regular", 5),
+    ],
+)
 def test_template_sizes(task, n):
     t = M.get_template(task)
     assert t.num_nodes == n
@@ -32,8 +45,9 @@ def test_initial_theta_matches_reference():
     np.testing.assert_allclose(M.get_template("cheetah").theta0[0], [0, -0.2620, 0, -0.1282, -0.1282], atol=1e-4)
     np.testing.assert_allclose(M.get_template("walker-hard").theta0[1], [0, -0.7129, -0.0335, -0.1282, -1], atol=1e-4)
     np.testing.assert_allclose(M.get_template("crawler").theta0[0], 0.0)
-    np.testing.assert_allclose(np.abs(M.get_template("crawler").theta0[1]), [0.5903, 0.5903, 0.2045, 0.2820, 1],
-                               atol=1e-4)
+    np.testing.assert_allclose(
+        np.abs(M.get_template("crawler").theta0[1]), [0.5903, 0.5903, 0.2045, 0.2820, 1], atol=1e-4
+    )
     np.testing.assert_allclose(M.get_template("swimmer").theta0[0], [0, -0.4646, 0, -0.5065, -1], atol=1e-4)
     np.testing.assert_allclose(M.get_template("swimmer").theta0[1], [0, -0.4646, -0.0455, -0.5065, -1], atol=1e-4)
 
@@ -48,10 +62,18 @@ def _compiled(task, morph=None):
     return t, M.ConcreteBody(t, morph if morph is not None else M.initial_morphology(t))
 
 
-@pytest.mark.parametrize("task,root,limb", [("cheetah", 3.6652, 4.0579), ("walker-hard", 3.6652, 4.0579),
-                                            ("terraincrosser", 3.6652, 4.0579), ("crawler", 0.3272, 0.0676),
-                                            ("stepper", 0.3272, 0.0676), ("pusher", 0.3272, 0.0676),
-                                            ("swimmer", 22.251, 22.251)])
+@pytest.mark.parametrize(
+    "task,root,limb",
+    [
+        ("cheetah", 3.6652, 4.0579),
+        ("walker-hard", 3.6652, 4.0579),
+        ("terraincrosser", 3.6652, 4.0579),
+        ("crawler", 0.3272, 0.0676),
+        ("stepper", 0.3272, 0.0676),
+        ("pusher", 0.3272, 0.0676),
+        ("swimmer", 22.251, 22.251),
+    ],
+)
 def test_initial_body_masses(task, root, limb):
     """The initial bodies reproduce the reference's compiled masses (docs/environments.md, initial bodies)."""
     t, c = _compiled(task)
@@ -162,9 +184,14 @@ def test_clone_rule_and_one_child_per_step():
 
 
 REACHABLE = {  # docs/environments.md, design space: body count after skeleton steps 0..5 when always adding
-    "cheetah": [2, 3, 5, 8, 11, 13], "swimmer": [2, 3, 5, 8, 11, 13], "crawler": [5, 9, 17, 25, 29, 29],
-    "walker-hard": [3, 5, 9, 15, 21, 25], "walker-medium": [3, 5, 9, 13, 15, 15],
-    "walker-regular": [3, 5, 7, 7, 7, 7], "glider-hard": [3, 5, 7, 9, 9, 9], "glider-medium": [3, 5, 7, 7, 7, 7],
+    "cheetah": [2, 3, 5, 8, 11, 13],
+    "swimmer": [2, 3, 5, 8, 11, 13],
+    "crawler": [5, 9, 17, 25, 29, 29],
+    "walker-hard": [3, 5, 9, 15, 21, 25],
+    "walker-medium": [3, 5, 9, 13, 15, 15],
+    "walker-regular": [3, 5, 7, 7, 7, 7],
+    "glider-hard": [3, 5, 7, 9, 9, 9],
+    "glider-medium": [3, 5, 7, 7, 7, 7],
     "glider-regular": [3, 5, 5, 5, 5, 5],
 }
 
@@ -264,12 +291,19 @@ def test_derived_fields_match_mujoco_compile(task, capsys):
             m = c.model
             for i in np.flatnonzero(_np(morph.exists)):
                 pb, cb, pg, cg = pm.body[i], c.body[i], pm.geom[i], c.geom[i]
-                errs = {k: _rel(f[k][pb], getattr(m, k)[cb])
-                        for k in ("body_pos", "body_mass", "body_ipos", "body_subtreemass", "body_invweight0")}
-                errs["inertia"] = _rel(_tensor(f["body_iquat"][pb], f["body_inertia"][pb]),
-                                       _tensor(m.body_iquat[cb], m.body_inertia[cb]))
-                errs.update({k: _rel(f[k][pg], getattr(m, k)[cg])
-                             for k in ("geom_size", "geom_pos", "geom_quat", "geom_rbound", "geom_aabb")})
+                errs = {
+                    k: _rel(f[k][pb], getattr(m, k)[cb])
+                    for k in ("body_pos", "body_mass", "body_ipos", "body_subtreemass", "body_invweight0")
+                }
+                errs["inertia"] = _rel(
+                    _tensor(f["body_iquat"][pb], f["body_inertia"][pb]), _tensor(m.body_iquat[cb], m.body_inertia[cb])
+                )
+                errs.update(
+                    {
+                        k: _rel(f[k][pg], getattr(m, k)[cg])
+                        for k in ("geom_size", "geom_pos", "geom_quat", "geom_rbound", "geom_aabb")
+                    }
+                )
                 if i > 0:
                     pa, ca = pm.actuator[i], c.actuator[i]
                     errs["actuator_gear"] = _rel(f["actuator_gear"][pa], m.actuator_gear[ca])
@@ -278,15 +312,18 @@ def test_derived_fields_match_mujoco_compile(task, capsys):
                 for k, v in errs.items():
                     worst[k] = max(worst.get(k, 0.0), v)
             nr = len(pm.root_dof)  # the root's joints come first in both models
-            worst["dof_invweight0"] = max(worst.get("dof_invweight0", 0.0),
-                                          _rel(f["dof_invweight0"][pm.root_dof], m.dof_invweight0[:nr]))
+            worst["dof_invweight0"] = max(
+                worst.get("dof_invweight0", 0.0), _rel(f["dof_invweight0"][pm.root_dof], m.dof_invweight0[:nr])
+            )
             # absent nodes are inert
             ab = ~_np(morph.exists)
             assert (f["body_mass"][pm.body[ab]] == 0).all() and (f["geom_margin"][pm.geom[ab]] < -1e3).all()
             assert (f["actuator_gear"][pm.actuator[np.flatnonzero(ab)], 0] == 0).all()
         with capsys.disabled():
-            print(f"\n[{task}] max relative error per field over 20 random bodies: "
-                  + ", ".join(f"{k} {v:.1e}" for k, v in sorted(worst.items())))
+            print(
+                f"\n[{task}] max relative error per field over 20 random bodies: "
+                + ", ".join(f"{k} {v:.1e}" for k, v in sorted(worst.items()))
+            )
         assert max(worst.values()) < 1e-9, worst
 
 
@@ -302,8 +339,7 @@ def _fresh_python(code: str, tmp_path):
     env = {k: v for k, v in os.environ.items() if k not in _SETTINGS}
     env["XDG_CACHE_HOME"] = str(tmp_path)
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    return subprocess.run([sys.executable, "-c", code], cwd=root, env=env, capture_output=True, text=True,
-                          timeout=300)
+    return subprocess.run([sys.executable, "-c", code], cwd=root, env=env, capture_output=True, text=True, timeout=300)
 
 
 def test_imports_change_no_process_state_and_configure_sets_it(tmp_path):

@@ -34,8 +34,11 @@ def make_obs(n_pad, seed=0, garbage=True, stage=(SKELETON, ATTRIBUTE, CONTROL)):
     real_nodes = rng.normal(size=(b, n_max, d)).astype(np.float32)
     real_index = rng.integers(0, 256, size=(b, n_max)).astype(np.int32)
     junk = np.random.default_rng(1000 + n_pad)
-    nodes = junk.normal(scale=50.0, size=(b, n_pad, d)).astype(np.float32) if garbage else np.zeros((b, n_pad, d),
-                                                                                                  np.float32)
+    nodes = (
+        junk.normal(scale=50.0, size=(b, n_pad, d)).astype(np.float32)
+        if garbage
+        else np.zeros((b, n_pad, d), np.float32)
+    )
     index = junk.integers(-999, 999, size=(b, n_pad)).astype(np.int32) if garbage else np.zeros((b, n_pad), np.int32)
     mask = np.arange(n_pad)[None] < REAL[:, None]
     nodes[:, :n_max][mask[:, :n_max]] = real_nodes[mask[:, :n_max]]
@@ -48,8 +51,11 @@ def make_obs(n_pad, seed=0, garbage=True, stage=(SKELETON, ATTRIBUTE, CONTROL)):
 def make_action(obs, seed=0):
     rng = np.random.default_rng(seed)
     b, n = obs.node_mask.shape
-    return Action(jnp.asarray(rng.integers(0, 3, (b, n)), jnp.int32),
-                  jnp.asarray(rng.normal(size=(b, n, 5)), jnp.float32), jnp.asarray(rng.normal(size=(b, n)), jnp.float32))
+    return Action(
+        jnp.asarray(rng.integers(0, 3, (b, n)), jnp.int32),
+        jnp.asarray(rng.normal(size=(b, n, 5)), jnp.float32),
+        jnp.asarray(rng.normal(size=(b, n)), jnp.float32),
+    )
 
 
 def graph(obs):
@@ -61,12 +67,15 @@ def forward(nets, params, obs, act):
     """Every network output the tests read, in one jitted program (compiled once per batch shape)."""
     leader, follower, critic = params
     g = graph(obs)
-    return dict(logits=nw.skeleton_logits(nets, leader, *g), attr=nw.attribute_dist(nets, leader, *g),
-                ctrl=nw.control_dist(nets, follower, *g),
-                stage_log_prob=[nw.stage_log_prob(nets, follower if s == CONTROL else leader, s, obs, act)
-                                for s in nw.STAGES],
-                stage_value=[nw.stage_value(nets, critic, s, *g) for s in nw.STAGES],
-                log_prob=nw.log_prob(nets, leader, follower, obs, act), value=nw.value(nets, critic, obs.stage, *g))
+    return dict(
+        logits=nw.skeleton_logits(nets, leader, *g),
+        attr=nw.attribute_dist(nets, leader, *g),
+        ctrl=nw.control_dist(nets, follower, *g),
+        stage_log_prob=[nw.stage_log_prob(nets, follower if s == CONTROL else leader, s, obs, act) for s in nw.STAGES],
+        stage_value=[nw.stage_value(nets, critic, s, *g) for s in nw.STAGES],
+        log_prob=nw.log_prob(nets, leader, follower, obs, act),
+        value=nw.value(nets, critic, obs.stage, *g),
+    )
 
 
 def transformer_params(n_in):
@@ -96,7 +105,9 @@ def test_parameter_counts_match_spec():
 
 def test_init_matches_pytorch_defaults(nets, params):
     leader, follower, critic = params
-    assert np.allclose(leader["attribute"]["action_log_std"], -2.3) and leader["attribute"]["action_log_std"].shape == (5,)
+    assert np.allclose(leader["attribute"]["action_log_std"], -2.3) and leader["attribute"]["action_log_std"].shape == (
+        5,
+    )
     assert follower["control"]["action_log_std"].shape == () and float(follower["control"]["action_log_std"]) == -0.5
     other = nw.init_params(nw.make_networks(SPEC, 0.0), jax.random.key(1))[1]
     assert float(other["control"]["action_log_std"]) == 0.0
@@ -165,8 +176,11 @@ def test_log_probs_match_scipy(nets, params):
     gauss_a = stats.norm.logpdf(np.asarray(act.attributes), mean_a, np.exp(std_a)).sum(-1)
     gauss_c = stats.norm.logpdf(np.asarray(act.control), mean_c, np.exp(std_c))  # root (node 0) included
     expected = [np.where(mask, x, 0).sum(-1) for x in (cat, gauss_a, gauss_c)]
-    got = [nw.skeleton_log_prob(logits, ops, mask), nw.gaussian_log_prob(mean_a, std_a, act.attributes, mask),
-           nw.gaussian_log_prob(mean_c, std_c, act.control, mask)]
+    got = [
+        nw.skeleton_log_prob(logits, ops, mask),
+        nw.gaussian_log_prob(mean_a, std_a, act.attributes, mask),
+        nw.gaussian_log_prob(mean_c, std_c, act.control, mask),
+    ]
     for g, s, e in zip(got, out["stage_log_prob"], expected):
         np.testing.assert_allclose(g, e, rtol=1e-5, atol=1e-4)
         np.testing.assert_allclose(s, e, rtol=1e-5, atol=1e-4)
@@ -174,8 +188,9 @@ def test_log_probs_match_scipy(nets, params):
     np.testing.assert_allclose(out["log_prob"], mixed, rtol=1e-5, atol=1e-4)
     ent = np.where(mask, -(special.softmax(logits, -1) * special.log_softmax(logits, -1)).sum(-1), 0).sum(-1)
     np.testing.assert_allclose(nw.skeleton_entropy(logits, mask), ent, rtol=1e-5)
-    np.testing.assert_allclose(nw.gaussian_entropy(std_a, mask), REAL * stats.norm(0, np.exp(std_a)).entropy().sum(),
-                               rtol=1e-5)
+    np.testing.assert_allclose(
+        nw.gaussian_entropy(std_a, mask), REAL * stats.norm(0, np.exp(std_a)).entropy().sum(), rtol=1e-5
+    )
 
 
 def test_sampling(nets, params):
@@ -229,8 +244,9 @@ def test_gradients_separate_and_finite(nets, params):
         design = stage[0] != CONTROL
         assert not any(nonzero(g_f if design else g_l))
         assert any(nonzero(g_l["skeleton"] if design else g_f)) and (not design or any(nonzero(g_l["attribute"])))
-        assert any(nonzero(g_c["skeleton" if design else "control"])) and not any(nonzero(g_c["attribute" if not
-                                                                                            design else "control"]))
+        assert any(nonzero(g_c["skeleton" if design else "control"])) and not any(
+            nonzero(g_c["attribute" if not design else "control"])
+        )
 
 
 def test_vmap_and_float64(nets, params):
@@ -243,7 +259,9 @@ def test_vmap_and_float64(nets, params):
         nets64 = nw.make_networks(SPEC, -0.5)
         shapes = jax.eval_shape(functools.partial(nw.init_params, nets64), jax.random.key(0))
         assert {x.dtype for x in jax.tree.leaves(shapes)} == {jnp.dtype(jnp.float64)}
-        to64 = lambda t: jax.tree.map(lambda x: x.astype(jnp.float64) if jnp.issubdtype(x.dtype, jnp.floating) else x, t)
+        to64 = lambda t: jax.tree.map(
+            lambda x: x.astype(jnp.float64) if jnp.issubdtype(x.dtype, jnp.floating) else x, t
+        )
         out = forward(nets64, to64(params), to64(obs), to64(act))
         assert {x.dtype for x in jax.tree.leaves(out)} == {jnp.dtype(jnp.float64)}
         np.testing.assert_allclose(out["log_prob"], forward(nets, params, obs, act)["log_prob"], rtol=1e-4)

@@ -28,13 +28,18 @@ def _env(task):
 @functools.lru_cache(maxsize=None)
 def _case(name):
     """(env, morph, padded qpos [T, nq]): the body driven by a sine control for a few steps from its start."""
-    task, random = {"crawler": ("crawler", False), "cheetah": ("cheetah", False),
-                    "random-crawler": ("crawler", True), "terraincrosser": ("terraincrosser", False)}[name]
+    task, random = {
+        "crawler": ("crawler", False),
+        "cheetah": ("cheetah", False),
+        "random-crawler": ("crawler", True),
+        "terraincrosser": ("terraincrosser", False),
+    }[name]
     env = _env(task)
     if random:
         # jitted at -O0: eager edits would compile op by op (slow on a small shared CPU)
-        fn = jax.jit(lambda k: M.random_morphology(env.template, k),
-                     compiler_options={"xla_backend_optimization_level": 0})
+        fn = jax.jit(
+            lambda k: M.random_morphology(env.template, k), compiler_options={"xla_backend_optimization_level": 0}
+        )
         morph = jax.tree.map(np.asarray, fn(jax.random.PRNGKey(3)))
     else:
         morph = M.initial_morphology(env.template)
@@ -121,7 +126,7 @@ def test_png_mp4_roundtrip(tmp_path):
     finally:
         reader.close()
     assert first.shape[:2] == (H + 2, W + 2)  # padded to even for yuv420p
-    assert np.abs(first[:H + 1, :W + 1].astype(int) - frames[0].astype(int)).mean() < 12  # lossy, but close
+    assert np.abs(first[: H + 1, : W + 1].astype(int) - frames[0].astype(int)).mean() < 12  # lossy, but close
     out = R.render_design_png(env, morph, tmp_path / "design.png", width=W, height=H, backend="matplotlib")
     assert iio.imread(tmp_path / "design.png").shape[:2] == (H, W) and _robot_pixels(out) > 0.005
     assert R.render_rollout(env, morph, traj[:3], tmp_path / "r.mp4", width=W, height=H, backend="matplotlib") == 3

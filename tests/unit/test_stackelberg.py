@@ -108,8 +108,13 @@ def test_cg_zero_rhs_and_indefinite_stop():
 def mlp_policy(seed, d=3, h=4, a=1, s=3, n=4):
     """Tiny per-node MLP Gaussian policy over [s, n] nodes; the last node of every other state is padding."""
     rng = np.random.default_rng(seed)
-    theta = {"w1": rng.normal(size=(d, h)), "b1": 0.1 * rng.normal(size=h), "w2": rng.normal(size=(h, a)),
-             "b2": np.zeros(a), "log_std": np.full(a, -0.4)}
+    theta = {
+        "w1": rng.normal(size=(d, h)),
+        "b1": 0.1 * rng.normal(size=h),
+        "w2": rng.normal(size=(h, a)),
+        "b2": np.zeros(a),
+        "log_std": np.full(a, -0.4),
+    }
     theta = jax.tree.map(jnp.asarray, theta)
     obs = jnp.asarray(rng.normal(size=(s, n, d)))
     mask = np.ones((s, n), bool)
@@ -173,16 +178,25 @@ def make_problem(seed, e=4, t=6, m=6, n=3, d_l=3, k=3, d_f=3):
     ep = np.arange(e) < REAL
     node_mask = np.ones((e, m, n), bool)
     node_mask[:, ::2, -1] = False  # every other state has a padded last node
-    data = {"l_obs": rng.normal(size=(e, t, d_l)), "l_act": rng.integers(0, k, (e, t)),
-            "f_obs": rng.normal(size=(e, m, n, d_f)), "f_act": rng.normal(size=(e, m, n)),
-            "node_mask": node_mask & ep[:, None, None]}  # the Fisher sees real nodes of real episodes only
+    data = {
+        "l_obs": rng.normal(size=(e, t, d_l)),
+        "l_act": rng.integers(0, k, (e, t)),
+        "f_obs": rng.normal(size=(e, m, n, d_f)),
+        "f_act": rng.normal(size=(e, m, n)),
+        "node_mask": node_mask & ep[:, None, None],
+    }  # the Fisher sees real nodes of real episodes only
     perturb = lambda th, scale: jax.tree.map(lambda x: x + scale * rng.normal(size=np.shape(x)), th)
     old_l, old_f = _logps(perturb(theta_L, 0.1), perturb(theta_F, 0.03), data)  # some ratios leave [0.8, 1.2]
     garbage = lambda x: np.where(ep[:, None], x, 50.0)  # padding holds nonsense that must never matter
     batch = st.StackelbergBatch(
-        leader_old_logp=garbage(old_l), leader_adv=rng.normal(size=(e, t)),
-        leader_mask=np.broadcast_to(ep[:, None], (e, t)), follower_old_logp=garbage(old_f),
-        follower_adv=rng.normal(size=(e, m)), follower_mask=np.broadcast_to(ep[:, None], (e, m)), episode_mask=ep)
+        leader_old_logp=garbage(old_l),
+        leader_adv=rng.normal(size=(e, t)),
+        leader_mask=np.broadcast_to(ep[:, None], (e, t)),
+        follower_old_logp=garbage(old_f),
+        follower_adv=rng.normal(size=(e, m)),
+        follower_mask=np.broadcast_to(ep[:, None], (e, m)),
+        episode_mask=ep,
+    )
     return jax.tree.map(jnp.asarray, (theta_L, theta_F, batch, data))
 
 
@@ -226,18 +240,22 @@ def reference(theta_L, theta_F, batch, data, clip):
         return -jnp.mean(obj)
 
     loss_l = lambda x: ppo(real(leader_logp(unravel_l(x))), real(batch.leader_old_logp), real(batch.leader_adv))
-    loss_f = lambda x: ppo(real(follower_logp(unravel_f(x))), real(batch.follower_old_logp),
-                           real(batch.follower_adv))
+    loss_f = lambda x: ppo(real(follower_logp(unravel_f(x))), real(batch.follower_old_logp), real(batch.follower_adv))
 
     def j_a(x_l, x_f):
         lbar = jnp.mean(jnp.exp(real(leader_logp(unravel_l(x_l))) - real(batch.leader_old_logp)), 1)
         rho = jnp.exp(real(follower_logp(unravel_f(x_f))) - real(batch.follower_old_logp))
         return -jnp.mean(lbar * jnp.mean(rho * real(batch.follower_adv), 1))
 
-    return {"g_surr": jax.grad(loss_l)(xl), "cross": jax.jacfwd(jax.grad(j_a, argnums=1), argnums=0)(xl, xf),
-            "fisher": jax.hessian(lambda x: self_kl_reference(follower_dist, theta_F)(unravel_f(x)))(xf),
-            "v": jax.grad(loss_f)(xf), "hess_loss_f": jax.hessian(loss_f)(xf), "loss_l": loss_l(xl),
-            "loss_f": loss_f(xf)}
+    return {
+        "g_surr": jax.grad(loss_l)(xl),
+        "cross": jax.jacfwd(jax.grad(j_a, argnums=1), argnums=0)(xl, xf),
+        "fisher": jax.hessian(lambda x: self_kl_reference(follower_dist, theta_F)(unravel_f(x)))(xf),
+        "v": jax.grad(loss_f)(xf),
+        "hess_loss_f": jax.hessian(loss_f)(xf),
+        "loss_l": loss_l(xl),
+        "loss_f": loss_f(xf),
+    }
 
 
 def dense_step(ref, damping):
@@ -248,21 +266,72 @@ def dense_step(ref, damping):
     return ref["g_surr"] - g_delta, g_delta
 
 
-def run(theta_L, theta_F, batch, data, damping, gradient_ratio_limit=-1.0, s_gradient_limit=-1.0, clip=0.2,
-        curvature="fisher", fvp_form="gauss_newton", cross_form="jvp", cg_rtol=1e-10):
+def run(
+    theta_L,
+    theta_F,
+    batch,
+    data,
+    damping,
+    gradient_ratio_limit=-1.0,
+    s_gradient_limit=-1.0,
+    clip=0.2,
+    curvature="fisher",
+    fvp_form="gauss_newton",
+    cross_form="jvp",
+    cg_rtol=1e-10,
+):
     """implicit_leader_gradient on a test problem; damping, limits and rtol traced (one compile per config)."""
-    return _run(theta_L, theta_F, batch, data, damping, gradient_ratio_limit, s_gradient_limit, cg_rtol,
-                clip=clip, curvature=curvature, fvp_form=fvp_form, cross_form=cross_form)
+    return _run(
+        theta_L,
+        theta_F,
+        batch,
+        data,
+        damping,
+        gradient_ratio_limit,
+        s_gradient_limit,
+        cg_rtol,
+        clip=clip,
+        curvature=curvature,
+        fvp_form=fvp_form,
+        cross_form=cross_form,
+    )
 
 
 @functools.partial(jit, static_argnames=("clip", "curvature", "fvp_form", "cross_form"))
-def _run(theta_L, theta_F, batch, data, damping, gradient_ratio_limit, s_gradient_limit, cg_rtol, *, clip,
-         curvature, fvp_form, cross_form):
+def _run(
+    theta_L,
+    theta_F,
+    batch,
+    data,
+    damping,
+    gradient_ratio_limit,
+    s_gradient_limit,
+    cg_rtol,
+    *,
+    clip,
+    curvature,
+    fvp_form,
+    cross_form,
+):
     leader_logp, follower_logp, follower_dist = closures(data)
     return st.implicit_leader_gradient(
-        theta_L, theta_F, batch, leader_logp, follower_logp, follower_dist, clip=clip, damping=damping,
-        gradient_ratio_limit=gradient_ratio_limit, s_gradient_limit=s_gradient_limit, curvature=curvature,
-        fvp_form=fvp_form, cross_form=cross_form, cg_max_iters=40, cg_rtol=cg_rtol, cg_atol=0.0)
+        theta_L,
+        theta_F,
+        batch,
+        leader_logp,
+        follower_logp,
+        follower_dist,
+        clip=clip,
+        damping=damping,
+        gradient_ratio_limit=gradient_ratio_limit,
+        s_gradient_limit=s_gradient_limit,
+        curvature=curvature,
+        fvp_form=fvp_form,
+        cross_form=cross_form,
+        cg_max_iters=40,
+        cg_rtol=cg_rtol,
+        cg_atol=0.0,
+    )
 
 
 flat = lambda tree: ravel_pytree(tree)[0]
@@ -340,8 +409,11 @@ def test_ratio_cap_and_element_clamp():
         g_delta = g_surr - flat(g)
         assert float(jnp.linalg.norm(g_delta)) <= limit * float(jnp.linalg.norm(g_surr)) * (1 + 1e-9)
         np.testing.assert_allclose(g_delta, float(m["delta_scale"]) * g_delta_raw, rtol=1e-9, atol=1e-13)
-        np.testing.assert_allclose(m["cos_surr_delta"], g_surr @ g_delta_raw
-                                   / (jnp.linalg.norm(g_surr) * jnp.linalg.norm(g_delta_raw)), rtol=1e-9)
+        np.testing.assert_allclose(
+            m["cos_surr_delta"],
+            g_surr @ g_delta_raw / (jnp.linalg.norm(g_surr) * jnp.linalg.norm(g_delta_raw)),
+            rtol=1e-9,
+        )
     lim = 0.3 * float(jnp.max(jnp.abs(g_delta_raw)))
     g, _ = run(*problem, 0.01, s_gradient_limit=lim)
     np.testing.assert_allclose(g_surr - flat(g), jnp.clip(g_delta_raw, -lim, lim), rtol=1e-9, atol=1e-13)
@@ -354,10 +426,13 @@ def test_curvature_modes_and_analytic_indefinite():
     @jit
     def operators(theta_F, batch, data):
         _, follower_logp, follower_dist = closures(data)
-        loss_f = lambda th: losses.clipped_surrogate(follower_logp(th), batch.follower_old_logp, batch.follower_adv,
-                                        batch.follower_mask, 0.2)
-        return [dense(st.curvature_operator(mode, theta_F, follower_dist, loss_f), theta_F)
-                for mode in ("analytic", "fisher_correct")]
+        loss_f = lambda th: losses.clipped_surrogate(
+            follower_logp(th), batch.follower_old_logp, batch.follower_adv, batch.follower_mask, 0.2
+        )
+        return [
+            dense(st.curvature_operator(mode, theta_F, follower_dist, loss_f), theta_F)
+            for mode in ("analytic", "fisher_correct")
+        ]
 
     analytic, fisher_correct = operators(theta_F, batch, data)
     np.testing.assert_allclose(analytic, ref["hess_loss_f"], atol=1e-11)

@@ -26,8 +26,9 @@ print(json.dumps(log.events))
 
 
 def _events(cache_dir):
-    p = subprocess.run([sys.executable, "-c", SCRIPT, str(cache_dir)], capture_output=True, text=True, cwd=TOOLS,
-                       timeout=300)
+    p = subprocess.run(
+        [sys.executable, "-c", SCRIPT, str(cache_dir)], capture_output=True, text=True, cwd=TOOLS, timeout=300
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     return {e["program"]: e for e in json.loads(p.stdout.strip().splitlines()[-1])}
 
@@ -69,23 +70,44 @@ def test_capture_restores_the_loggers_and_passes_warnings_on():
             compiler.debug("'jit_g' took at least 1.00 seconds to compile (2.50s)")
             logging.getLogger("jax._src.compilation_cache").debug(
                 "Not writing persistent cache entry with key %r since cache is disabled/not initialized",
-                "jit_g-" + "cd" * 32)
+                "jit_g-" + "cd" * 32,
+            )
             # a program with host callbacks is never written (jax says so before it logs the compile time)
             compiler.debug("PERSISTENT COMPILATION CACHE MISS for 'jit_h' with key 'jit_h-%s'", "ef" * 32)
-            compiler.debug("Not writing persistent cache entry for 'jit_h' because it uses host callbacks "
-                           "(e.g. from jax.debug.print or breakpoint)")
+            compiler.debug(
+                "Not writing persistent cache entry for 'jit_h' because it uses host callbacks "
+                "(e.g. from jax.debug.print or breakpoint)"
+            )
             compiler.debug("Not writing persistent cache entry for 'jit_small' because it took < 1.00 seconds")
         assert log.events == [
             {"phase": "start", "program": "jit_f", "cache": "hit", "key": "ab" * 8},
-            {"phase": "later", "program": "jit_g", "cache": "compiled", "seconds": 2.5, "key": "cd" * 8,
-             "key_parts": {}, "written": False, "not_written": "cache is disabled/not initialized"},
-            {"phase": "later", "program": "jit_h", "cache": "compiled", "seconds": None, "key": "ef" * 8,
-             "key_parts": {}, "written": False,
-             "not_written": "it uses host callbacks (e.g. from jax.debug.print or breakpoint)"}]
-        assert log.lines() == ["start: jit_f from the cache",
-                               "later: jit_g compiled (2 s, key cdcdcdcdcdcdcdcd, not cached: cache is disabled/not "
-                               "initialized), jit_h compiled (key efefefefefefefef, not cached: it uses host callbacks "
-                               "(e.g. from jax.debug.print or breakpoint))"]
+            {
+                "phase": "later",
+                "program": "jit_g",
+                "cache": "compiled",
+                "seconds": 2.5,
+                "key": "cd" * 8,
+                "key_parts": {},
+                "written": False,
+                "not_written": "cache is disabled/not initialized",
+            },
+            {
+                "phase": "later",
+                "program": "jit_h",
+                "cache": "compiled",
+                "seconds": None,
+                "key": "ef" * 8,
+                "key_parts": {},
+                "written": False,
+                "not_written": "it uses host callbacks (e.g. from jax.debug.print or breakpoint)",
+            },
+        ]
+        assert log.lines() == [
+            "start: jit_f from the cache",
+            "later: jit_g compiled (2 s, key cdcdcdcdcdcdcdcd, not cached: cache is disabled/not "
+            "initialized), jit_h compiled (key efefefefefefefef, not cached: it uses host callbacks "
+            "(e.g. from jax.debug.print or breakpoint))",
+        ]
         # the DEBUG message stayed with the log; the warning reached the handlers above, once
         assert seen == ["Error reading persistent compilation cache entry for 'jit_f'"]
         assert (compiler.level, compiler.propagate) == before and log not in compiler.handlers
@@ -97,11 +119,25 @@ def test_the_command_line_runs_a_script_and_appends_its_events(tmp_path):
     """`python tools/compile_log.py --out FILE SCRIPT ARGS`: the script runs as __main__ with its own arguments and
     exit status, and what it compiled lands in FILE as JSON lines."""
     script = tmp_path / "job.py"
-    script.write_text("import sys\n" + SCRIPT.split("with compile_log")[0].replace("import compile_log\n", "")
-                      + "jax.jit(lambda x: jnp.cos(x) + 3.0)(jnp.ones(5)).block_until_ready()\nsys.exit(3)\n")
+    script.write_text(
+        "import sys\n"
+        + SCRIPT.split("with compile_log")[0].replace("import compile_log\n", "")
+        + "jax.jit(lambda x: jnp.cos(x) + 3.0)(jnp.ones(5)).block_until_ready()\nsys.exit(3)\n"
+    )
     out = tmp_path / "compile.jsonl"
-    p = subprocess.run([sys.executable, os.path.join(TOOLS, "compile_log.py"), "--out", str(out), str(script),
-                        str(tmp_path / "cache")], capture_output=True, text=True, timeout=300)
+    p = subprocess.run(
+        [
+            sys.executable,
+            os.path.join(TOOLS, "compile_log.py"),
+            "--out",
+            str(out),
+            str(script),
+            str(tmp_path / "cache"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert p.returncode == 3, p.stderr[-3000:]
     events = [json.loads(x) for x in out.read_text().splitlines()]
     lam = [e for e in events if e["program"] == "jit__lambda"]

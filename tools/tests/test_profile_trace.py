@@ -14,15 +14,24 @@ def _trace():
         {"ph": "M", "pid": 2, "name": "process_name", "args": {"name": "/host:CPU"}},
         {"ph": "M", "pid": 2, "tid": 9, "name": "thread_name", "args": {"name": "python"}},
     ]
-    k = lambda name, dur, scope, tid=7, pid=1: {"ph": "X", "pid": pid, "tid": tid, "ts": 0, "dur": dur,  # noqa
-                                               "name": name, "args": {"tf_op": f"jit(train_chunk)/{scope}/dot"}}
-    ev = [k("gemm_a", 300.0, "while/body/learn/follower_minibatch"),
-          k("gemm_a", 100.0, "while/body/learn/leader_minibatch/cg/while/body"),
-          k("fusion_1", 50.0, "while/body/rollout/while/body"),
-          k("fusion_2", 50.0, "learn/leader_minibatch"),
-          k("copy", 25.0, "somewhere"),
-          k("fusion.9", 400.0, "learn/follower_minibatch", tid=8),  # an HLO-op event: not a kernel
-          k("host_work", 1e6, "learn", tid=9, pid=2)]  # host events are never device time
+    k = lambda name, dur, scope, tid=7, pid=1: {
+        "ph": "X",
+        "pid": pid,
+        "tid": tid,
+        "ts": 0,
+        "dur": dur,  # noqa
+        "name": name,
+        "args": {"tf_op": f"jit(train_chunk)/{scope}/dot"},
+    }
+    ev = [
+        k("gemm_a", 300.0, "while/body/learn/follower_minibatch"),
+        k("gemm_a", 100.0, "while/body/learn/leader_minibatch/cg/while/body"),
+        k("fusion_1", 50.0, "while/body/rollout/while/body"),
+        k("fusion_2", 50.0, "learn/leader_minibatch"),
+        k("copy", 25.0, "somewhere"),
+        k("fusion.9", 400.0, "learn/follower_minibatch", tid=8),  # an HLO-op event: not a kernel
+        k("host_work", 1e6, "learn", tid=9, pid=2),
+    ]  # host events are never device time
     return {"traceEvents": meta + ev}
 
 
@@ -56,21 +65,33 @@ def test_kernels_inside_cuda_graphs_get_their_scope_from_the_compiled_hlo():
 
     hlo = jax.jit(f).lower(jnp.ones((8, 4)), jnp.ones((4, 4))).compile().as_text()
     scopes = pt.kernel_scopes(hlo)
-    entry = hlo[hlo.index("ENTRY"):]
+    entry = hlo[hlo.index("ENTRY") :]
     fusions = {ln.split("=")[0].strip().lstrip("%"): ln for ln in entry.splitlines() if " fusion(" in ln}
     assert fusions, "the CPU compile fuses nothing: this test's premise changed"
     for name, line in fusions.items():
         want = "cg" if "/cg/" in line else "follower_minibatch"
         assert scopes[name.replace(".", "_")] == want
 
-    meta = [{"ph": "M", "pid": 1, "name": "process_name", "args": {"name": "/device:GPU:0"}},
-            {"ph": "M", "pid": 1, "tid": 7, "name": "thread_name", "args": {"name": "Stream #14(Compute)"}}]
-    graph = lambda name, dur: {"ph": "X", "pid": 1, "tid": 7, "ts": 0, "dur": dur, "name": name,  # noqa: E731
-                               "args": {"hlo_op": "command_buffer_3", "hlo_module": "jit_train_chunk_seeds"}}
-    trace = {"traceEvents": meta + [graph("loop_add_fusion_39", 30.0), graph("gemm_fusion_dot_7", 20.0),
-                                    graph("sm90_xmma_gemm_f32f32", 5.0)]}
-    s = pt.summarize_trace(trace, wall_s=1e-4, scopes={"loop_add_fusion_39": "cg",
-                                                          "gemm_fusion_dot_7": "follower_minibatch"})
+    meta = [
+        {"ph": "M", "pid": 1, "name": "process_name", "args": {"name": "/device:GPU:0"}},
+        {"ph": "M", "pid": 1, "tid": 7, "name": "thread_name", "args": {"name": "Stream #14(Compute)"}},
+    ]
+    graph = lambda name, dur: {
+        "ph": "X",
+        "pid": 1,
+        "tid": 7,
+        "ts": 0,
+        "dur": dur,
+        "name": name,  # noqa: E731
+        "args": {"hlo_op": "command_buffer_3", "hlo_module": "jit_train_chunk_seeds"},
+    }
+    trace = {
+        "traceEvents": meta
+        + [graph("loop_add_fusion_39", 30.0), graph("gemm_fusion_dot_7", 20.0), graph("sm90_xmma_gemm_f32f32", 5.0)]
+    }
+    s = pt.summarize_trace(
+        trace, wall_s=1e-4, scopes={"loop_add_fusion_39": "cg", "gemm_fusion_dot_7": "follower_minibatch"}
+    )
     sc = s["by_scope"]
     assert math.isclose(sc["cg"]["s"], 30e-6) and math.isclose(sc["follower_minibatch"]["s"], 20e-6)
     assert sc["other"]["kernels"] == 1  # a library kernel: no fusion of that name
