@@ -202,8 +202,7 @@ def test_zero_control_reference_behaviour(task):
         assert end is None
     else:
         assert end is not None and abs(end - want_end) <= 3, end
-    if want_ret is not None:
-        assert abs(ret) < 5.0, ret
+    assert abs(ret - want_ret) < 5.0, (ret, want_ret)
 
 
 @pytest.mark.timeout(1500)

@@ -1,12 +1,19 @@
 """Whole learner updates on small crawler batches: vmapped seeds against each seed alone, and BodyGen steps only
 the stage networks present in a minibatch (docs/algorithm.md, the BodyGen baseline update)."""
 
+import chex
 import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation
+
+
+@pytest.fixture(autouse=True)
+def _float64():
+    with jax.enable_x64(True):
+        yield
 
 
 def _tiny_learner(tiny_config, method, seed):
@@ -121,12 +128,9 @@ def test_vmapped_seeds_with_uniform_conds_match_each_seed_alone(tiny_config, met
     stack = lambda *xs: jax.tree.map(lambda *a: jnp.stack(a), *xs)  # noqa: E731
     out = both(stack(*[d[0] for d in data]), stack(*[d[1] for d in data]), keys)
     for i, ref in enumerate(singles):
-        got = jax.tree.map(lambda x: x[i], out)
-        for a, b in zip(jax.tree.leaves(got), jax.tree.leaves(ref)):
-            np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=1e-9, atol=1e-12)
+        chex.assert_trees_all_close(jax.tree.map(lambda x: x[i], out), ref, rtol=1e-9, atol=1e-12)
     if method == "sppo":  # the empty leader minibatch moved nothing of seed 1's leader
-        for a, b in zip(jax.tree.leaves(singles[1][0][0]), jax.tree.leaves(st.leader)):
-            np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+        chex.assert_trees_all_equal(singles[1][0][0], st.leader)
     changed = [not np.array_equal(a, b) for a, b in zip(jax.tree.leaves(singles[0][0][0]), jax.tree.leaves(st.leader))]
     assert any(changed), "seed 0's leader learns"
 

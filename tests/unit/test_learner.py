@@ -4,6 +4,7 @@
 import jax
 import jax.numpy as jnp
 import numpy as np
+import pytest
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation
 from sppo_jax.advantages import RunningNorm, gae, standardize
@@ -11,6 +12,12 @@ from sppo_jax.rollout import empty_record, finish_record, record_step
 from sppo_jax.updates import _valid_first_perm, design_first_minibatch
 
 GAMMA, LAM = 0.995, 0.95
+
+
+@pytest.fixture(autouse=True)
+def _float64():
+    with jax.enable_x64(True):
+        yield
 
 
 def _episodes_gae(rewards, values, kinds, boot):
