@@ -4,7 +4,7 @@ The reference sampler leaves a time-major [T, B] batch in which every env ran wh
 body and then idled. `complete_episodes` finds them with static shapes only: per env, the episodes are the runs of
 valid steps that end in ``done``; each gets a slot of a fixed-capacity table (env after env, in time order) that
 holds flat indices ``t * B + b`` into the batch: its design steps, and the reference's episode planner's
-follower samples (spec: ``stack_follower_steps`` m per optimisation epoch, m x epochs in all; distinct control
+follower samples (the reference's ``stack_follower_steps`` m per optimisation epoch, m x epochs in all; distinct control
 steps when the episode has that many, drawn with replacement otherwise). A run of valid steps that does not end
 in ``done`` (a buffer too short for the sampler) is no episode and never reaches the leader.
 """

@@ -163,8 +163,8 @@ def test_task_jit_stages_shapes_and_mjx_vs_cpu(task, capsys):
             assert end0 is not None and abs(end0 - ref_end) <= 3, (end0, ref_end)
 
 
-# Zero-control rollouts of the initial bodies without reset noise, on the CPU reference path (spec
-# environments.md §6: measured with MuJoCo 2.3.3): (terminates at control step, return) or (None: survives).
+# Zero-control rollouts of the initial bodies without reset noise, on the CPU reference path (docs/environments.md,
+# terminations; measured with MuJoCo 2.3.3): (terminates at control step, return) or (None: survives).
 # Not listed: TerrainCrosser (the reference tips over at step 185 on its heightfield's triangles; on the flat
 # top of our box platform the noise-free body balances at pitch 0 for all 1000 steps; docs/contacts.md) and
 # Pusher (below).

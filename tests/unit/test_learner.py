@@ -1,5 +1,5 @@
 """Advantages, normalisers, episode records and minibatch composition against small numpy references
-(spec/algorithm.md §5-6, §7.1)."""
+(docs/algorithm.md: advantages and returns, observation normaliser, the update: order of minibatches)."""
 
 import jax
 import jax.numpy as jnp
@@ -211,7 +211,7 @@ def test_short_episode_reservoir_draws_with_replacement():
 
 def test_bodygen_minibatches_are_design_first():
     """Valid design transitions first, then valid control transitions, cut into minibatches; the remainder
-    that does not fill a minibatch is dropped (spec §6.2)."""
+    that does not fill a minibatch is dropped (docs/algorithm.md, the BodyGen baseline update)."""
     rng = np.random.default_rng(4)
     d_mask = rng.random(12) < 0.5
     c_mask = rng.random(40) < 0.7

@@ -1,4 +1,5 @@
-"""The MoSAT networks pinned to spec/algorithm.md §3-4: sizes, init, padding invariance, equivariance, log-probs."""
+"""The MoSAT networks pinned to docs/algorithm.md, networks: sizes, init, padding invariance, equivariance,
+log-probs."""
 
 import functools
 import math
@@ -79,7 +80,7 @@ def forward(nets, params, obs, act):
 
 
 def transformer_params(n_in):
-    """One TransformerSimple's size (§3.6): embedding + 3 blocks + input projection."""
+    """One TransformerSimple's size: embedding + 3 blocks + input projection."""
     block = 2 * 128 + 3 * (64 * 64 + 64) + (64 * 256 + 256) + (256 * 64 + 64)
     assert block == 45_824
     return 256 * 64 + 3 * block + 64 * n_in + 64
@@ -128,7 +129,7 @@ def test_init_matches_pytorch_defaults(nets, params):
 
 
 def test_padding_invariance(nets, params):
-    """Real nodes padded to 8 or to 14 nodes (garbage, even NaN, in the padding) give the same outputs (§3.2)."""
+    """Real nodes padded to 8 or to 14 nodes (garbage, even NaN, in the padding) give the same outputs."""
     small, big = make_obs(8), make_obs(14)
     act_small = make_action(small)
     act_big = jax.tree.map(lambda x, y: x.at[:, :8].set(y), make_action(big), act_small)
@@ -234,7 +235,7 @@ def _grads(nets, params, obs, act):
 
 
 def test_gradients_separate_and_finite(nets, params):
-    """Design log-probs move only θ_L, control only θ_F (§4); graph 0 has a single real node: no NaN anywhere."""
+    """Design log-probs move only θ_L, control only θ_F; graph 0 has a single real node: no NaN anywhere."""
     obs = make_obs(8)
     act = make_action(obs)
     nonzero = lambda t: [bool(np.any(np.asarray(x) != 0)) for x in jax.tree.leaves(t)]

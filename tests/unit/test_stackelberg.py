@@ -1,4 +1,5 @@
-"""Pins the Stackelberg math of sppo_jax/stackelberg.py against dense linear algebra (spec/algorithm.md §7.3-7.7)."""
+"""Pins the Stackelberg math of sppo_jax/stackelberg.py against dense linear algebra (docs/algorithm.md, the
+leader's Stackelberg gradient and the leader's CG solve)."""
 
 import functools
 
