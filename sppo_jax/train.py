@@ -129,7 +129,7 @@ class Trainer:
         return RolloutCarry(
             env_state=states,
             record=recs,
-            finished=recs,
+            finished=jax.tree.map(jnp.copy, recs),  # its own buffers: a jitted update donates the state
             alive=jnp.ones((b,), bool),
             count=jnp.zeros((b,), jnp.int32),
             trunc_obs=trunc,

@@ -44,3 +44,12 @@ def test_smoke_run_learns(capsys):
     late = np.mean(evals[len(evals) // 2 :])
     assert late > start + 2.0, (start, evals)
     assert np.nanmean(train[-4:]) > np.nanmean(train[:2]) + 2.0, train
+
+
+def test_an_unjitted_init_state_can_be_donated(tiny_config):
+    """`Trainer.init` called eagerly gives a state whose leaves own their buffers, so the donating
+    `jit_train_chunk` accepts it (two leaves on one buffer: "donate the same buffer twice")."""
+    tr = make_train(tiny_config())
+    state = tr.init(jax.random.key(0))
+    pointers = [x.unsafe_buffer_pointer() for x in jax.tree.leaves(state)]
+    assert len(set(pointers)) == len(pointers)
