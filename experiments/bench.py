@@ -22,6 +22,9 @@ import math
 import os
 import platform
 import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
 
 PAPER_TRANSITIONS = 50_000_000
 
@@ -336,6 +339,147 @@ def bench_configs(small: bool, num_envs=None):
     return sizes, batch, fast, paper, big
 
 
+@dataclass
+class _Bench:
+    """What every part of one `run_bench` call shares: the task, the device, the batch configurations, the
+    results so far and how to report them. ``done`` logs a part's line and saves the results after each
+    measurement, so a run cut short keeps what it measured; ``rate``/``jit``/``per_update`` format a result's
+    numbers, or its compile time alone when ``compile_only``."""
+
+    task: str
+    device: Any
+    small: bool
+    sizes: list
+    batch: dict
+    fast: dict
+    paper: dict
+    big: dict
+    methods: Sequence[str]
+    res: dict
+    log: Callable[[str], Any]
+    save: Callable[[dict], Any]
+    compile_only: bool
+    repeats: int = 2
+
+    @property
+    def co(self) -> dict:
+        """The keyword arguments that make a measuring function only compile."""
+        return {"compile_only": True} if self.compile_only else {}
+
+    def done(self, msg: str) -> None:
+        """Log ``msg``, update the peak memory and summary keys, and save the results so far."""
+        self.log(msg)
+        self.res["peak_memory_bytes"] = _peak_memory()
+        if not self.compile_only:
+            self.res.update(summarize(self.res))
+        self.save(self.res)
+
+    def jit(self, r: dict) -> str:
+        return f"compile {r['compile_s']:.0f} s" if self.compile_only else f"jit {r['jit_s']:.0f} s"
+
+    def rate(self, r: dict, key: str = "transitions_per_s", unit: str = "transitions/s") -> str:
+        return "" if self.compile_only else f"{r[key]:.0f} {unit}, "
+
+    def per_update(self, r: dict) -> str:
+        return "" if self.compile_only else f", {r['seconds_per_update']:.3f} s/update"
+
+
+def _physics_part(b: _Bench) -> None:
+    """(a) env steps/s of the fast physics at every batch size and of the paper physics at the first."""
+    b.res["physics"] = {"fast": [], "paper": []}
+    for name, ph, sizes in (("fast", b.fast["physics"], b.sizes), ("paper", b.paper["physics"], b.sizes[:1])):
+        for n in sizes:
+            b.res["physics"][name].append(r := physics_rate(b.task, n, ph, steps=25, repeats=b.repeats, **b.co))
+            b.done(f"(a) physics {name}: {n} envs {b.rate(r, 'steps_per_s', 'env steps/s')}{b.jit(r)}")
+
+
+def _rollout_part(b: _Bench) -> None:
+    """(b) transitions/s of one update's rollout in the fast physics."""
+    b.res["rollout"] = r = rollout_rate(b.task, b.fast, repeats=b.repeats, **b.co)
+    b.done(f"(b) rollout (fast physics): {b.rate(r)}{b.jit(r)}")
+
+
+def _train_part(b: _Bench) -> None:
+    """(c) the whole update of each method in the fast physics, with its CG iterations."""
+    b.res["train"] = {}
+    for m in b.methods:
+        b.res["train"][m] = r = train_rate(b.task, m, b.fast, repeats=b.repeats, **b.co)
+        cg = "" if b.compile_only else f", CG iterations {r['cg_iterations']:.1f}"
+        b.done(f"(c) train {m} (fast physics): {b.rate(r)}{b.jit(r)}{b.per_update(r)}{cg}")
+
+
+def _seeds_part(b: _Bench) -> None:
+    """(d) 7 vmapped sppo seeds in the fast physics (compared with one seed's `train` entry)."""
+    b.res["seeds7"] = r = train_rate(b.task, "sppo", b.fast, num_seeds=7, repeats=b.repeats, **b.co)
+    b.done(f"(d) 7 seeds sppo: {b.rate(r)}{b.jit(r)}{b.per_update(r)}")
+
+
+def _paper_part(b: _Bench) -> None:
+    """(c) the sppo update in the reference's RK4 physics: the faithful run's time per update."""
+    b.res["train_paper_physics"] = r = train_rate(b.task, "sppo", b.paper, repeats=b.repeats, **b.co)
+    b.done(f"(c) train sppo (paper RK4 physics): {b.rate(r)}{b.jit(r)}")
+
+
+def _reference_part(b: _Bench) -> None:
+    """The reference sampler (whole episodes): its while and scan rollout loops, and 1 vs 7 vmapped seeds."""
+    ref = reference_config(b.small)
+    b.res["reference"] = out = {"rollout": {}}
+    for loop in ("while", "scan"):
+        out["rollout"][loop] = r = rollout_rate(b.task, {**ref, "rollout_loop": loop}, repeats=b.repeats, **b.co)
+        b.done(f"(ref) rollout, {loop} loop: {b.rate(r)}{b.jit(r)}")
+    for n in (1, 7):
+        out[f"seeds{n}"] = r = train_rate(b.task, "sppo", ref, num_seeds=n, repeats=b.repeats, **b.co)
+        b.done(f"(ref) {n} seed(s) sppo: {b.rate(r)}{b.jit(r)}{b.per_update(r)}")
+
+
+def _big_part(b: _Bench) -> None:
+    """(c) each method at a batch that fills the GPU: 4x the paper's envs and minibatch."""
+    b.res["train_big"] = {}
+    for m in b.methods:
+        b.res["train_big"][m] = r = train_rate(b.task, m, b.big, repeats=b.repeats, **b.co)
+        b.done(f"(c) train {m} at {b.big['num_envs']} envs (fast physics): {b.rate(r)}{b.jit(r)}{b.per_update(r)}")
+
+
+PART_RUNS = {
+    "physics": _physics_part,
+    "rollout": _rollout_part,
+    "train": _train_part,
+    "seeds": _seeds_part,
+    "paper": _paper_part,
+    "reference": _reference_part,
+    "big": _big_part,
+}  # part -> the function that measures it into the results
+
+
+def _check_parts(parts: tuple, methods) -> None:
+    """KeyError naming the valid choices for an unknown part or method, before anything is compiled."""
+    unknown = set(parts) - set(PARTS)
+    if unknown:
+        raise KeyError(f"unknown bench part(s) {sorted(unknown)}; valid: {', '.join(PARTS)}")
+    if not methods or set(methods) - {"sppo", "bodygen"}:
+        raise KeyError(f"unknown bench method(s) in {list(methods)}; valid: sppo, bodygen")
+
+
+def _bench_header(task: str, dev, batch: dict, parts: tuple, compile_only: bool) -> dict:
+    """The keys of bench.json that describe the run rather than measure it: device, software, batch, flags."""
+    import jax
+
+    return {
+        "device": dev.device_kind,
+        "platform": dev.platform,
+        "task": task,
+        "versions": _versions(),
+        "host": platform.node(),
+        "num_envs": batch["num_envs"],
+        "parts": list(parts),
+        "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)},
+        "compile_only": compile_only,
+        "compilation_cache": getattr(jax.config, "jax_compilation_cache_dir", None),
+        "xla_flags": os.environ.get("XLA_FLAGS", ""),
+        "matmul_precision": str(jax.config.jax_default_matmul_precision),
+    }
+
+
 def run_bench(
     task: str = "crawler",
     num_envs=None,
@@ -354,100 +498,33 @@ def run_bench(
     import jax
 
     parts = tuple(parts or PARTS)
-    unknown = set(parts) - set(PARTS)
-    if unknown:
-        raise KeyError(f"unknown bench part(s) {sorted(unknown)}; valid: {', '.join(PARTS)}")
-    if not methods or set(methods) - {"sppo", "bodygen"}:
-        raise KeyError(f"unknown bench method(s) in {list(methods)}; valid: sppo, bodygen")
-    save = save or (lambda r: None)
+    _check_parts(parts, methods)
     dev = jax.devices()[0]
-    sizes, batch, fast, paper, big = bench_configs(quick or dev.platform == "cpu", num_envs)
-    fast_phys, paper_phys = fast["physics"], paper["physics"]
-    repeats = 2
-    co = {"compile_only": True} if compile_only else {}
-    res = {
-        "device": dev.device_kind,
-        "platform": dev.platform,
-        "task": task,
-        "versions": _versions(),
-        "host": platform.node(),
-        "num_envs": batch["num_envs"],
-        "parts": list(parts),
-        "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)},
-        "compile_only": compile_only,
-        "compilation_cache": getattr(jax.config, "jax_compilation_cache_dir", None),
-        "xla_flags": os.environ.get("XLA_FLAGS", ""),
-        "matmul_precision": str(jax.config.jax_default_matmul_precision),
-    }
+    small = quick or dev.platform == "cpu"
+    sizes, batch, fast, paper, big = bench_configs(small, num_envs)
+    b = _Bench(
+        task=task,
+        device=dev,
+        small=small,
+        sizes=sizes,
+        batch=batch,
+        fast=fast,
+        paper=paper,
+        big=big,
+        methods=methods,
+        res=_bench_header(task, dev, batch, parts, compile_only),
+        log=log,
+        save=save or (lambda r: None),
+        compile_only=compile_only,
+    )
     log(
         f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}"
         + (" (compile only)" if compile_only else "")
     )
-
-    def done(msg):
-        log(msg)
-        res["peak_memory_bytes"] = _peak_memory()
-        if not compile_only:
-            res.update(summarize(res))
-        save(res)
-
-    def jit(r):
-        return f"compile {r['compile_s']:.0f} s" if compile_only else f"jit {r['jit_s']:.0f} s"
-
-    def rate(r, key="transitions_per_s", unit="transitions/s"):
-        return "" if compile_only else f"{r[key]:.0f} {unit}, "
-
-    if "physics" in parts:
-        res["physics"] = {"fast": [], "paper": []}
-        for name, ph, bs in (("fast", fast_phys, sizes), ("paper", paper_phys, sizes[:1])):
-            for b in bs:
-                res["physics"][name].append(r := physics_rate(task, b, ph, steps=25, repeats=repeats, **co))
-                done(f"(a) physics {name}: {b} envs {rate(r, 'steps_per_s', 'env steps/s')}{jit(r)}")
-    if "rollout" in parts:
-        res["rollout"] = r = rollout_rate(task, fast, repeats=repeats, **co)
-        done(f"(b) rollout (fast physics): {rate(r)}{jit(r)}")
-    if "train" in parts:
-        res["train"] = {}
-        for m in methods:
-            res["train"][m] = r = train_rate(task, m, fast, repeats=repeats, **co)
-            done(
-                f"(c) train {m} (fast physics): {rate(r)}{jit(r)}"
-                + (
-                    ""
-                    if compile_only
-                    else f", {r['seconds_per_update']:.3f} s/update, CG iterations {r['cg_iterations']:.1f}"
-                )
-            )
-    if "seeds" in parts:
-        res["seeds7"] = r = train_rate(task, "sppo", fast, num_seeds=7, repeats=repeats, **co)
-        done(
-            f"(d) 7 seeds sppo: {rate(r)}{jit(r)}"
-            + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update")
-        )
-    if "paper" in parts:
-        res["train_paper_physics"] = r = train_rate(task, "sppo", paper, repeats=repeats, **co)
-        done(f"(c) train sppo (paper RK4 physics): {rate(r)}{jit(r)}")
-    if "reference" in parts:  # the reference sampler: its rollout loops, and 1 vs 7 vmapped seeds
-        ref = reference_config(quick or dev.platform == "cpu")
-        res["reference"] = out = {"rollout": {}}
-        for loop in ("while", "scan"):
-            out["rollout"][loop] = r = rollout_rate(task, {**ref, "rollout_loop": loop}, repeats=repeats, **co)
-            done(f"(ref) rollout, {loop} loop: {rate(r)}{jit(r)}")
-        for n in (1, 7):
-            out[f"seeds{n}"] = r = train_rate(task, "sppo", ref, num_seeds=n, repeats=repeats, **co)
-            done(
-                f"(ref) {n} seed(s) sppo: {rate(r)}{jit(r)}"
-                + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update")
-            )
-    if "big" in parts:  # (c) at a batch that fills the GPU: 4x the paper's envs and minibatch
-        res["train_big"] = {}
-        for m in methods:
-            res["train_big"][m] = r = train_rate(task, m, big, repeats=repeats, **co)
-            done(
-                f"(c) train {m} at {big['num_envs']} envs (fast physics): {rate(r)}{jit(r)}"
-                + ("" if compile_only else f", {r['seconds_per_update']:.3f} s/update")
-            )
-    return res
+    for p in PARTS:  # in order of cost, whatever the order asked for
+        if p in parts:
+            PART_RUNS[p](b)
+    return b.res
 
 
 def summarize(res: dict) -> dict:
