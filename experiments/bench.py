@@ -588,26 +588,14 @@ def _versions():
     return versions()
 
 
-def markdown(res: dict) -> str:
-    def f(x, fmt="{:,.0f}"):
-        return "not measured" if x is None else fmt.format(x)
+def _fmt(x, fmt: str = "{:,.0f}") -> str:
+    """``x`` in ``fmt``, or "not measured" for a part that did not run (never a made-up number)."""
+    return "not measured" if x is None else fmt.format(x)
 
-    mem = res.get("peak_memory_bytes")
-    tr = res.get("train_steps_per_s") or {}
-    rows = [
-        ("(a) physics, fast (Euler, 4 iters), env steps/s", f(res.get("physics_steps_per_s"))),
-        ("(a) physics, paper (RK4, 10 iters), env steps/s", f(res.get("physics_steps_per_s_paper"))),
-        ("(b) rollout (policy + env, fast physics), transitions/s", f(res.get("rollout_steps_per_s"))),
-        ("(c) train bodygen, transitions/s", f(tr.get("bodygen"))),
-        ("(c) train sppo, transitions/s", f(tr.get("sppo"))),
-        ("sppo / bodygen time per update", f(res.get("sppo_over_bodygen"), "{:.2f}")),
-        ("sppo / raw physics throughput", f(res.get("sppo_fraction_of_physics"), "{:.2f}")),
-        ("50M transitions, paper physics (s)", f(res.get("paper_run_seconds"))),
-        ("50M transitions, fast physics (s)", f(res.get("fast_run_seconds"))),
-        ("(d) 7 seeds / 1 seed time per update", f(res.get("seed7_time_ratio"), "{:.2f}")),
-        (f"JIT of the sppo update (s), {res.get('jit_seconds_source') or 'not measured'}", f(res.get("jit_seconds"))),
-        ("(e) peak memory (GiB)", f(mem and mem / 2**30, "{:.2f}")),
-    ]
+
+def _markdown_head(res: dict) -> list:
+    """Title (the XLA flags and matmul precision that change the numbers), batch and parts, merged-from line,
+    and the header of the measures table."""
     flags = " ".join(f for f in (res.get("xla_flags") or "").split() if "concurrency_optimized_scheduler" not in f)
     prec = res.get("matmul_precision")
     out = [
@@ -617,18 +605,43 @@ def markdown(res: dict) -> str:
         "",
         f"batch: {res['batch'].get('num_envs')} envs x {res['batch'].get('unroll_length')} steps per update; "
         f"parts: {', '.join(res.get('parts', []))}",
-        "",
-        "| measure | value |",
-        "|---|---|",
     ]
-    out += [f"| {a} | {b} |" for a, b in rows]
     if res.get("merged_from"):
-        out.insert(
-            3,
+        out.append(
             "merged from (one machine, in the order run): "
             + "; ".join(f"{m['file']} ({', '.join(m['parts'])})" for m in res["merged_from"])
-            + "\n",
+            + "\n"
         )
+    return out + ["", "| measure | value |", "|---|---|"]
+
+
+def _summary_rows(res: dict) -> list:
+    """The table's fixed rows: the summary keys, "not measured" where their part is missing."""
+    mem = res.get("peak_memory_bytes")
+    tr = res.get("train_steps_per_s") or {}
+    rows = [
+        ("(a) physics, fast (Euler, 4 iters), env steps/s", _fmt(res.get("physics_steps_per_s"))),
+        ("(a) physics, paper (RK4, 10 iters), env steps/s", _fmt(res.get("physics_steps_per_s_paper"))),
+        ("(b) rollout (policy + env, fast physics), transitions/s", _fmt(res.get("rollout_steps_per_s"))),
+        ("(c) train bodygen, transitions/s", _fmt(tr.get("bodygen"))),
+        ("(c) train sppo, transitions/s", _fmt(tr.get("sppo"))),
+        ("sppo / bodygen time per update", _fmt(res.get("sppo_over_bodygen"), "{:.2f}")),
+        ("sppo / raw physics throughput", _fmt(res.get("sppo_fraction_of_physics"), "{:.2f}")),
+        ("50M transitions, paper physics (s)", _fmt(res.get("paper_run_seconds"))),
+        ("50M transitions, fast physics (s)", _fmt(res.get("fast_run_seconds"))),
+        ("(d) 7 seeds / 1 seed time per update", _fmt(res.get("seed7_time_ratio"), "{:.2f}")),
+        (
+            f"JIT of the sppo update (s), {res.get('jit_seconds_source') or 'not measured'}",
+            _fmt(res.get("jit_seconds")),
+        ),
+        ("(e) peak memory (GiB)", _fmt(mem and mem / 2**30, "{:.2f}")),
+    ]
+    return [f"| {a} | {b} |" for a, b in rows]
+
+
+def _optional_rows(res: dict) -> list:
+    """The table's rows of the parts that ran: the big batch per method and its ratios, the reference sampler."""
+    out = []
     for m, tb in (res.get("train_big") or {}).items():
         out.append(f"| (c) train {m} at {tb['num_envs']} envs, transitions/s | {tb['transitions_per_s']:,.0f} |")
     if res.get("sppo_over_bodygen_big") is not None:
@@ -645,14 +658,24 @@ def markdown(res: dict) -> str:
             )
     for loop, r in (ref.get("rollout") or {}).items():
         out.append(f"| reference sampler rollout, {loop} loop (s) | {r['seconds_per_rollout']:.3f} |")
-    out.append("")
+    return out
+
+
+def _physics_lines(res: dict) -> list:
+    """Below the table: each physics at every batch size measured, with its JIT time."""
+    out = []
     for name, rs in (res.get("physics") or {}).items():
         out.append(
             f"physics {name}: "
             + ", ".join(f"{r['num_envs']} envs {r['steps_per_s']:,.0f}/s (jit {r['jit_s']:.0f} s)" for r in rs)
         )
         out.append("")
-    return "\n".join(out)
+    return out
+
+
+def markdown(res: dict) -> str:
+    """bench.md: a timed bench result (or a merged one) as one table of its measures, then the physics rows."""
+    return "\n".join(_markdown_head(res) + _summary_rows(res) + _optional_rows(res) + [""] + _physics_lines(res))
 
 
 def output_paths(out: str) -> tuple[str, str]:
