@@ -1,5 +1,6 @@
-"""Padded morphologies in MJX: a padded template with absent nodes simulates like the concrete body, and like CPU
-MuJoCo over a short horizon (docs/physics.md, absent nodes)."""
+"""Padded morphologies against MuJoCo's own compile, for every task: the derived model fields (masses, inertias,
+invweights, geom bounds) of random designs, and MJX simulation of a padded template with absent nodes like the
+concrete body and like CPU MuJoCo over a short horizon (docs/physics.md, absent nodes)."""
 
 import jax
 import jax.numpy as jnp
@@ -9,6 +10,7 @@ import pytest
 from mujoco import mjx
 
 import morphologies as M
+from morphologies.morphology import check_invariants
 
 
 def _np(x):
@@ -18,6 +20,70 @@ def _np(x):
 def _random_batch(t, n, seed):
     keys = jax.random.split(jax.random.PRNGKey(seed), n)
     return jax.jit(jax.vmap(lambda k: M.random_morphology(t, k)))(keys)
+
+
+def _tensor(q, inertia):
+    r = np.zeros(9)
+    mujoco.mju_quat2Mat(r, np.asarray(q, np.float64))
+    r = r.reshape(3, 3)
+    return r @ np.diag(inertia) @ r.T
+
+
+def _rel(a, b):
+    a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
+    return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-12))
+
+
+@pytest.mark.parametrize("task", M.TASKS)
+def test_derived_fields_match_mujoco_compile(task, capsys):
+    with jax.enable_x64(True):
+        t = M.get_template(task)
+        morphs = _random_batch(t, 20, seed=1)
+        fields = jax.jit(jax.vmap(lambda m: M.to_model_fields(t, m)))(morphs)
+        pm = M.padded_model(t)
+        worst = {}
+        for e in range(20):
+            morph = jax.tree.map(lambda x: x[e], morphs)
+            check_invariants(t, morph)
+            f = {k: _np(v[e]) for k, v in fields.items()}
+            c = M.ConcreteBody(t, morph)
+            m = c.model
+            for i in np.flatnonzero(_np(morph.exists)):
+                pb, cb, pg, cg = pm.body[i], c.body[i], pm.geom[i], c.geom[i]
+                errs = {
+                    k: _rel(f[k][pb], getattr(m, k)[cb])
+                    for k in ("body_pos", "body_mass", "body_ipos", "body_subtreemass", "body_invweight0")
+                }
+                errs["inertia"] = _rel(
+                    _tensor(f["body_iquat"][pb], f["body_inertia"][pb]), _tensor(m.body_iquat[cb], m.body_inertia[cb])
+                )
+                errs.update(
+                    {
+                        k: _rel(f[k][pg], getattr(m, k)[cg])
+                        for k in ("geom_size", "geom_pos", "geom_quat", "geom_rbound", "geom_aabb")
+                    }
+                )
+                if i > 0:
+                    pa, ca = pm.actuator[i], c.actuator[i]
+                    errs["actuator_gear"] = _rel(f["actuator_gear"][pa], m.actuator_gear[ca])
+                    errs["actuator_acc0"] = _rel(f["actuator_acc0"][pa], m.actuator_acc0[ca])
+                    errs["dof_invweight0"] = _rel(f["dof_invweight0"][pm.dof[i]], m.dof_invweight0[c.dof[i]])
+                for k, v in errs.items():
+                    worst[k] = max(worst.get(k, 0.0), v)
+            nr = len(pm.root_dof)  # the root's joints come first in both models
+            worst["dof_invweight0"] = max(
+                worst.get("dof_invweight0", 0.0), _rel(f["dof_invweight0"][pm.root_dof], m.dof_invweight0[:nr])
+            )
+            # absent nodes are inert
+            ab = ~_np(morph.exists)
+            assert (f["body_mass"][pm.body[ab]] == 0).all() and (f["geom_margin"][pm.geom[ab]] < -1e3).all()
+            assert (f["actuator_gear"][pm.actuator[np.flatnonzero(ab)], 0] == 0).all()
+        with capsys.disabled():
+            print(
+                f"\n[{task}] max relative error per field over 20 random bodies: "
+                + ", ".join(f"{k} {v:.1e}" for k, v in sorted(worst.items()))
+            )
+        assert max(worst.values()) < 1e-9, worst
 
 
 def _rollout(m, qpos0, ctrl):
