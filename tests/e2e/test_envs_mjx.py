@@ -1,32 +1,15 @@
 """The co-design env in MJX: jit reset/step for every task, stage sequence, shapes, MJX vs CPU MuJoCo and vs the
-MuJoCo 2.3.3 fixture, zero-control behaviour of the initial bodies, and a large random batch without NaN
-(docs/environments.md, docs/contacts.md)."""
-
-import json
-import os
+MuJoCo 2.3.3 fixture, and a large random batch without NaN (docs/environments.md, docs/contacts.md)."""
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+from mujoco2_fixture import MUJOCO2, fixture_control
 
 import envs_mjx
 import morphologies as M
 from envs_mjx.cpu import CPUEnv
-
-# MuJoCo 2.3.3 (the paper's engine family) on the initial bodies under a fixed open-loop control, written once by
-# tools/contact_reference.py: per task the per-step rewards and the termination step (docs/contacts.md).
-with open(os.path.join(os.path.dirname(os.path.dirname(__file__)), "data", "mujoco2_reference.json")) as _f:
-    MUJOCO2 = json.load(_f)
-
-
-def _fixture_control(steps, num_nodes):
-    """The fixture's control (tools/contact_reference.py: fixed_control): amplitude sin(2 pi (k + 1) / period +
-    phase i) for node i at control step k."""
-    c = MUJOCO2["control"]
-    k = np.arange(1, steps + 1)[:, None]
-    return c["amplitude"] * np.sin(2 * np.pi * k / c["period"] + c["phase"] * np.arange(num_nodes)[None, :])
-
 
 # per-node feature widths (docs/environments.md, observations), by task family
 WIDTHS = {
@@ -120,7 +103,7 @@ def test_task_jit_stages_shapes_and_mjx_vs_cpu(task, capsys):
         steps = env.config.max_control_steps
         ctrl = rng.uniform(-1, 1, (10, n))
         ref = MUJOCO2["tasks"][task]
-        ctrl0 = _fixture_control(len(ref["rewards"]) + 3, n)
+        ctrl0 = fixture_control(len(ref["rewards"]) + 3, n)
         r_mjx, r_cpu, r0, length0, end0, cpu_done = [], [], [], None, None, False
         for k in range(steps):
             c0 = ctrl0[k] if k < len(ctrl0) else np.zeros(n)
@@ -161,48 +144,6 @@ def test_task_jit_stages_shapes_and_mjx_vs_cpu(task, capsys):
             assert end0 is None or end0 > MUJOCO2["horizon"] - 3, end0
         else:
             assert end0 is not None and abs(end0 - ref_end) <= 3, (end0, ref_end)
-
-
-# Zero-control rollouts of the initial bodies without reset noise, on the CPU reference path (docs/environments.md,
-# terminations; measured with MuJoCo 2.3.3): (terminates at control step, return) or (None: survives).
-# Not listed: TerrainCrosser (the reference tips over at step 185 on its heightfield's triangles; on the flat
-# top of our box platform the noise-free body balances at pitch 0 for all 1000 steps; docs/contacts.md) and
-# Pusher (below).
-REFERENCE = {
-    "cheetah": (42, 0.0),
-    "walker-regular": (42, 0.0),
-    "crawler": (None, 0.0),
-    "stepper": (None, 0.0),
-    "stepper-hard": (None, 0.0),
-    "swimmer": (None, 0.0),
-}
-
-
-def _zero_control_episode(task):
-    env = envs_mjx.make(task, reset_noise=0.0)
-    cpu = CPUEnv(env, seed=0)
-    cpu.start_initial_body()
-    n = env.num_nodes
-    ret = 0.0
-    for k in range(env.config.max_control_steps):
-        _, r, term, trunc, _ = cpu.step(control=np.zeros(n))
-        assert np.isfinite(cpu.data.qpos).all()
-        ret += r
-        if term or trunc:
-            return (k + 1 if term else None), ret, cpu
-    raise AssertionError("no truncation after max_control_steps")
-
-
-@pytest.mark.parametrize("task", sorted(REFERENCE))
-def test_zero_control_reference_behaviour(task):
-    with jax.enable_x64(True):
-        end, ret, _ = _zero_control_episode(task)
-    want_end, want_ret = REFERENCE[task]
-    if want_end is None:
-        assert end is None
-    else:
-        assert end is not None and abs(end - want_end) <= 3, end
-    assert abs(ret - want_ret) < 5.0, (ret, want_ret)
 
 
 @pytest.mark.timeout(1500)

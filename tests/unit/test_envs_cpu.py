@@ -1,14 +1,13 @@
-"""The co-design env on the CPU MuJoCo path: every task against the MuJoCo 2.3.3 fixture over its whole horizon, the
-exported pair margins, the Pusher's start depth, and the numpy / jax terrain and lift helpers (docs/contacts.md)."""
-
-import json
-import os
+"""The co-design env on the CPU MuJoCo path: every task against the MuJoCo 2.3.3 fixture over its whole horizon,
+zero-control episodes of the initial bodies, the exported pair margins, the Pusher's start depth, and the numpy /
+jax terrain and lift helpers (docs/contacts.md)."""
 
 import jax
 import jax.numpy as jnp
 import mujoco
 import numpy as np
 import pytest
+from mujoco2_fixture import MUJOCO2, fixture_control
 
 import envs_mjx
 import morphologies as M
@@ -16,18 +15,19 @@ from envs_mjx import tasks
 from envs_mjx.cpu import CPUEnv
 from morphologies import worlds
 
-# MuJoCo 2.3.3 (the paper's engine family) on the initial bodies under a fixed open-loop control, written once by
-# tools/contact_reference.py: per task the per-step rewards and the termination step (docs/contacts.md).
-with open(os.path.join(os.path.dirname(os.path.dirname(__file__)), "data", "mujoco2_reference.json")) as _f:
-    MUJOCO2 = json.load(_f)
-
-
-def _fixture_control(steps, num_nodes):
-    """The fixture's control (tools/contact_reference.py: fixed_control): amplitude sin(2 pi (k + 1) / period +
-    phase i) for node i at control step k."""
-    c = MUJOCO2["control"]
-    k = np.arange(1, steps + 1)[:, None]
-    return c["amplitude"] * np.sin(2 * np.pi * k / c["period"] + c["phase"] * np.arange(num_nodes)[None, :])
+# Zero-control rollouts of the initial bodies without reset noise, on the CPU reference path (docs/environments.md,
+# terminations; measured with MuJoCo 2.3.3): (terminates at control step, return) or (None: survives).
+# Not listed: TerrainCrosser (the reference tips over at step 185 on its heightfield's triangles; on the flat
+# top of our box platform the noise-free body balances at pitch 0 for all 1000 steps; docs/contacts.md) and
+# Pusher (below).
+REFERENCE = {
+    "cheetah": (42, 0.0),
+    "walker-regular": (42, 0.0),
+    "crawler": (None, 0.0),
+    "stepper": (None, 0.0),
+    "stepper-hard": (None, 0.0),
+    "swimmer": (None, 0.0),
+}
 
 
 def _zero_control_episode(task):
@@ -43,6 +43,18 @@ def _zero_control_episode(task):
         if term or trunc:
             return (k + 1 if term else None), ret, cpu
     raise AssertionError("no truncation after max_control_steps")
+
+
+@pytest.mark.parametrize("task", sorted(REFERENCE))
+def test_zero_control_reference_behaviour(task):
+    with jax.enable_x64(True):
+        end, ret, _ = _zero_control_episode(task)
+    want_end, want_ret = REFERENCE[task]
+    if want_end is None:
+        assert end is None
+    else:
+        assert end is not None and abs(end - want_end) <= 3, end
+    assert abs(ret - want_ret) < 5.0, (ret, want_ret)
 
 
 def test_pusher_starts_at_mujoco_2_depth_and_is_pushed_back():
@@ -77,7 +89,7 @@ def test_cpu_path_matches_mujoco_2_over_the_whole_fixture(task):
         cpu.start_initial_body()
         n = env.num_nodes
         ref = MUJOCO2["tasks"][task]
-        control = _fixture_control(len(ref["rewards"]), n)
+        control = fixture_control(len(ref["rewards"]), n)
         rewards, end = [], None
         for k, c in enumerate(control):
             _, r, term, _, _ = cpu.step(control=c)
