@@ -167,7 +167,7 @@ class Trainer:
         """One iteration (docs/algorithm.md, the training loop): sample, normalise, advantages, update.
         Returns (state, metrics)."""
         keys = update_keys(state.rng, state.update)
-        with jax.named_scope("rollout"):  # scope names label the device profile (sppo bench --parts profile)
+        with jax.named_scope("rollout"):  # scope names label the device profile (tools/profile_trace.py)
             carry, tr = self._collect(state, keys["reset"], keys["action"])
         return self.learn(state, carry, tr, keys["planner"], keys["shuffle"])
 
