@@ -186,7 +186,7 @@ def reward_terms(
     theta=None,
     control_step=None,
 ):
-    """Per-term execution reward (docs/environments.md, rewards and terminations); returns (total, dict of terms).
+    """Per-term execution reward (docs/environments.md, rewards; terminations); returns (total, dict of terms).
     ``theta`` [N, 5] (the body's design vector) and ``control_step`` (control steps taken, this one included) are
     read by the known-optimum task only."""
     p0 = root_position(xp, cfg, qpos_before)
@@ -215,7 +215,7 @@ def reward_terms(
 
 
 def is_terminated(xp, cfg: TaskConfig, qpos, qvel, theta=None, control_step=None):
-    """Physical failure after the step (docs/environments.md, rewards and terminations), or a non-finite state; for
+    """Physical failure after the step (docs/environments.md, rewards; terminations), or a non-finite state; for
     the known-optimum task, the end of the body's lifetime (``control_step``: control steps taken, this one
     included)."""
     bad = ~(xp.all(xp.isfinite(qpos)) & xp.all(xp.isfinite(qvel)))

@@ -11,7 +11,7 @@ from typing import Any
 import jax
 from flax import struct
 
-SKELETON, ATTRIBUTE, CONTROL = 0, 1, 2  # stage ids (docs/algorithm.md, episode structure)
+SKELETON, ATTRIBUTE, CONTROL = 0, 1, 2  # stage ids (docs/algorithm.md, the episode: leader and follower)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -14,7 +14,7 @@ import numpy as np
 from experiments.run import load_design
 from experiments.rundir import RunDir, RunError, call_devices
 
-# the paper's Table 1 (mean, std over 7 seeds; docs/algorithm.md, results of the reference)
+# the paper's Table 1 (mean, std over 7 seeds; the paper, Table 1)
 PAPER = {
     "crawler": {"sppo": (11047.90, 126.20), "bodygen": (9098.72, 558.26)},
     "cheetah": {"sppo": (13514.94, None), "bodygen": (11575.87, None)},

@@ -67,7 +67,7 @@ def split_run(path: str, out_dir: str, force: bool = False) -> list:
     together (vmapped seeds are independent: seed N of the split computes what seed N of the vmapped run would,
     up to float reordering). It holds the run's config with ``seeds: [N]``, the seed's metrics, designs and
     slice of ``learner.npz`` (so it resumes with fresh Adam states and reset envs, as a run moved to another
-    machine: docs/algorithm.md, resuming), and the summary with the seed's entries; ``split_from`` in config.json
+    machine: docs/cli.md, sppo train), and the summary with the seed's entries; ``split_from`` in config.json
     names the source run, its seeds and the update. `sppo report` pools the splits of one method like seeds of
     one run. The source is only read. Returns the new directories."""
     from sppo_jax import checkpoint as ckpt

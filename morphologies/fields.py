@@ -1,4 +1,4 @@
-"""Morphology -> the per-env array fields of the padded template's `mjx.Model` (docs/physics.md, per-env model fields).
+"""Morphology -> the per-env array fields of the padded template's `mjx.Model` (docs/physics.md, what MJX can batch).
 
 MuJoCo derives masses, inertias, centres of mass, sub-tree masses, inverse weights and bounding radii when it
 compiles a model; MJX never recomputes them, so `to_model_fields` does, in JAX, for the morphology's body.

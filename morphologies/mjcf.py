@@ -1,4 +1,4 @@
-"""MJCF export: a morphology as a standalone MuJoCo model in local coordinates (docs/environments.md, initial bodies).
+"""MJCF export: a morphology as a standalone MuJoCo model in local coordinates (docs/environments.md, tasks).
 
 The same writer produces the padded template model (every node present, named by template slot) that MJX
 batches, and the concrete body (only existing nodes, named as the reference names them: "0", "1", "21", ...)
@@ -133,7 +133,7 @@ def to_mjcf(
 
 
 def _root_joints(template: Template) -> list:
-    """The root's joints (docs/environments.md, initial bodies): planar slides + hinge, or a free joint."""
+    """The root's joints (docs/environments.md, tasks): planar slides + hinge, or a free joint."""
     kind = template.body.kind
     plain = 'armature="0" damping="0" limited="false"'
     if kind == "hopper":

@@ -13,7 +13,7 @@ from flax import struct
 
 from morphologies.template import NUM_ATTRS, Template
 
-NOOP, ADD, REMOVE = 0, 1, 2  # skeleton op per node (docs/environments.md, skeleton edits); the policy's 3 categories
+NOOP, ADD, REMOVE = 0, 1, 2  # skeleton op per node (docs/environments.md, design space); the policy's 3 categories
 
 
 @struct.dataclass
@@ -51,7 +51,7 @@ def num_children(template: Template, exists: jax.Array) -> jax.Array:
 
 
 def apply_skeleton(template: Template, morph: Morphology, ops: jax.Array) -> Morphology:
-    """One skeleton step: per-node ops 0 = no-op, 1 = add child, 2 = remove (docs/environments.md, skeleton edits).
+    """One skeleton step: per-node ops 0 = no-op, 1 = add child, 2 = remove (docs/environments.md, design space).
 
     The reference processes a snapshot of the body list in order, checking permissions as it goes. Its body
     list always holds parents before their children (children are created later), so an op of node i can only

@@ -22,7 +22,7 @@ OFFSET, GEAR, SIZE, EXT = slice(0, 2), 2, 3, 4
 
 @dataclasses.dataclass(frozen=True)
 class BodySpec:
-    """The initial robot of one reference XML, converted to local coordinates (docs/environments.md, initial bodies)."""
+    """The initial robot of one reference XML, converted to local coordinates (docs/environments.md, tasks)."""
 
     kind: str  # "hopper" (planar xz root), "ant" (free root + sphere), "swimmer" (planar xy root)
     root_pos: tuple  # world position of the root body
@@ -40,7 +40,7 @@ class BodySpec:
 
 @dataclasses.dataclass(frozen=True)
 class Physics:
-    """Engine options and defaults of a task's MJCF (docs/environments.md, physics per task)."""
+    """Engine options and defaults of a task's MJCF (docs/environments.md, tasks)."""
 
     timestep: float
     integrator: str = "RK4"
@@ -165,7 +165,7 @@ def build_template(
     parent, depth, slot, limb = [-1], [0], [0], [-1]
 
     def grow(node: int, d: int, limb_id: int) -> None:
-        # A node at depth d may add children iff 1 <= d < max_depth - 1 (docs/environments.md, skeleton edits).
+        # A node at depth d may add children iff 1 <= d < max_depth - 1 (docs/environments.md, design space).
         if not (1 <= d < max_depth - 1):
             return
         for s in range(max_children):

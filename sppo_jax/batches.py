@@ -147,7 +147,7 @@ def follower_batch(
     tr: Transition,
 ):
     """Control values (normalised units x sigma_C), bootstraps at truncations and at the unroll end, GAE, the
-    control return normaliser and the flat follower batch (docs/algorithm.md, advantages and normalisers).
+    control return normaliser and the flat follower batch (docs/algorithm.md, advantages and returns).
     Returns (batch, updated control_ret_norm, standardised advantages [T, B])."""
     b = tr.valid.shape[1]
     nobs = normalize_obs(obs_norm, tr.obs, cfg.obs_clip)

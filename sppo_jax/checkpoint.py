@@ -4,7 +4,7 @@ run continues exactly (on CPU bit-identically) where it stopped. Typed PRNG keys
 (`jax.random.key_data`) and wrapped back on loading, so files written before the keys were typed still load.
 
 A *learner file* (`save_learner`, one ``.npz``) keeps only what the reference's own checkpoints keep and a little
-more (docs/algorithm.md, checkpoints): the network parameters, the three normalisers, rng and the counters, without
+more (docs/architecture.md, state): the network parameters, the three normalisers, rng and the counters, without
 the optimiser moments and the rollout (3 crawler seeds: 17 MB instead of ~3 GB). A run resumed from it starts with
 fresh Adam states and freshly reset envs, as the reference's resume does; it is what travels between GPU sessions.
 """

@@ -217,7 +217,7 @@ class TrainConfig:
     num_updates: int = 1000
     updates_per_chunk: int = 1  # updates per jitted call between host-side logging/checkpoints
 
-    # PPO (docs/algorithm.md, the follower's PPO step)
+    # PPO (docs/algorithm.md, the clipped surrogates)
     gamma: float = 0.995
     gae_lambda: float = 0.95
     clip: float | None = 0.2  # None: no PPO clipping in any surrogate (the paper's SID-only ablation)
@@ -229,7 +229,7 @@ class TrainConfig:
     reward_shift: float = 0.0
     obs_clip: float = 10.0
 
-    # Stackelberg leader step (docs/algorithm.md, the leader's implicit gradient)
+    # Stackelberg leader step (docs/algorithm.md, the leader's Stackelberg gradient)
     follower_samples: int = 6  # m per episode per optimisation epoch
     leader_episodes_per_minibatch: int = 342  # ceil(2048 / 6)
     leader_episodes_cap: int | None = None  # lagged modes: episode slots of a leader batch; None: min(num_envs,

@@ -1,5 +1,5 @@
 """The loss terms every update shares: the masked mean, the probability ratio, the clipped PPO surrogate and the
-squared value loss (docs/algorithm.md, the follower's PPO step and the leader's surrogate), and `tree_where`, the
+squared value loss (docs/algorithm.md, the clipped surrogates and the leader's surrogate), and `tree_where`, the
 one pytree select of the package.
 """
 
@@ -43,7 +43,7 @@ def ratio(logp, old_logp, mask):
 
 def clipped_surrogate(logp, old_logp, adv, mask, clip: float | None = 0.2):
     """The PPO objective to minimise, -mean_valid min(r A, clip(r, 1 - eps, 1 + eps) A); ``clip=None`` gives
-    -mean_valid r A (docs/algorithm.md, the follower's PPO step; BodyGen's joint loss)."""
+    -mean_valid r A (docs/algorithm.md, the clipped surrogates; BodyGen's joint loss)."""
     r = ratio(logp, old_logp, mask)
     surr = r * adv
     if clip is not None:

@@ -164,7 +164,7 @@ class Trainer:
         return batches.normalize_obs(norm, obs, self.config.obs_clip)
 
     def update(self, state: TrainState):
-        """One iteration (docs/algorithm.md, the training loop): sample, normalise, advantages, update.
+        """One iteration (docs/algorithm.md, the update: order of minibatches): sample, normalise, advantages, update.
         Returns (state, metrics)."""
         keys = update_keys(state.rng, state.update)
         with jax.named_scope("rollout"):  # scope names label the device profile (tools/profile_trace.py)

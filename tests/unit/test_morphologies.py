@@ -75,7 +75,7 @@ def _compiled(task, morph=None):
     ],
 )
 def test_initial_body_masses(task, root, limb):
-    """The initial bodies reproduce the reference's compiled masses (docs/environments.md, initial bodies)."""
+    """The initial bodies reproduce the reference's compiled masses (docs/environments.md, tasks)."""
     t, c = _compiled(task)
     assert c.model.body_mass[c.body[0]] == pytest.approx(root, abs=5e-4)  # spec rounds
     for i in np.flatnonzero(t.initial)[1:]:
@@ -86,7 +86,7 @@ def test_initial_body_masses(task, root, limb):
 
 
 def test_initial_geometry_equals_reference_xml():
-    """Local-coordinate conversion of the reference's global XML (docs/environments.md, initial bodies)."""
+    """Local-coordinate conversion of the reference's global XML (docs/environments.md, tasks)."""
     t, c = _compiled("cheetah")
     m, d = c.model, mujoco.MjData(c.model)
     mujoco.mj_forward(m, d)
@@ -222,7 +222,7 @@ def test_body_index_and_renaming():
     m = M.apply_skeleton(t, m, _ops(t, **{f"n{a}": M.ADD}))
     g = _child(t, a, 0)
     assert M.body_names(t, m)[g] == "111" and int(M.body_index(t, m)[g]) == 31
-    # removing "111" then "11" renames "21" -> "11" (docs/environments.md, skeleton edits)
+    # removing "111" then "11" renames "21" -> "11" (docs/environments.md, design space)
     m = M.apply_skeleton(t, m, _ops(t, **{f"n{g}": M.REMOVE}))
     m = M.apply_skeleton(t, m, _ops(t, **{f"n{a}": M.REMOVE}))
     assert M.body_names(t, m)[b] == "11" and int(M.body_index(t, m)[b]) == 6
