@@ -195,6 +195,13 @@ def test_report_compares_runs_of_unequal_length_at_a_common_budget(smoke_run, tm
     assert "At a common budget, 1,536 transitions" in (tmp_path / "rep" / "crawler.md").read_text()
 
 
+def _key_data(x):
+    """A state leaf as numbers: a typed PRNG key as its raw key data, any other array as itself."""
+    import jax
+
+    return jax.random.key_data(x) if jax.dtypes.issubdtype(x.dtype, jax.dtypes.prng_key) else x
+
+
 def test_resume_from_the_learner_file_alone(capsys, stopped_run, tmp_path):
     """A run folder whose checkpoints stayed on another machine (a GPU session): `eval` and `--resume` start from
     learner.npz, with the checkpoint's parameters, normalisers and rng, and fresh optimiser states."""
@@ -214,7 +221,7 @@ def test_resume_from_the_learner_file_alone(capsys, stopped_run, tmp_path):
     assert RunDir(str(moved)).resume_source() == ("learner", 1) and RunDir(out).resume_source() == ("checkpoint", 1)
     for f in ckpt.LEARNER_FIELDS:
         for a, b in zip(jax.tree.leaves(getattr(from_learner, f)), jax.tree.leaves(getattr(from_ckpt, f))):
-            np.testing.assert_array_equal(a, b)
+            np.testing.assert_array_equal(_key_data(a), _key_data(b))
     fresh = jax.vmap(trainer.learner.init_opt_states)(from_ckpt.leader, from_ckpt.follower, from_ckpt.critic)
     for a, b in zip(jax.tree.leaves(from_learner.opt), jax.tree.leaves(fresh)):
         np.testing.assert_array_equal(a, b)
