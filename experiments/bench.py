@@ -303,7 +303,8 @@ def merge_results(results: dict) -> dict:
     return out
 
 
-PARTS = ("physics", "rollout", "train", "seeds", "paper", "reference", "big")  # the order they run in
+CG_ITERATIONS = 9.0  # CG steps per leader minibatch in the cost model: the H100 crawler bench's mean (bench.json)
+PARTS = ("cost", "physics", "rollout", "train", "seeds", "paper", "reference", "big")  # the order they run in
 
 
 def reference_config(small: bool) -> dict:
@@ -359,6 +360,8 @@ class _Bench:
     log: Callable[[str], Any]
     save: Callable[[dict], Any]
     compile_only: bool
+    cost_batch: dict = None  # the cost part's batch: the GPU bench's even on a CPU (nothing runs)
+    cg_iterations: float = CG_ITERATIONS
     repeats: int = 2
 
     @property
@@ -382,6 +385,27 @@ class _Bench:
 
     def per_update(self, r: dict) -> str:
         return "" if self.compile_only else f", {r['seconds_per_update']:.3f} s/update"
+
+
+def _cost_part(b: _Bench) -> None:
+    """The cost model of each method's learning phase (`experiments.cost`): compiled, never run, so it needs no GPU
+    and uses the GPU bench's batch (the `fast-lagged` preset's) on any device unless ``--quick``."""
+    from experiments import cost
+    from sppo_jax.config import TrainConfig
+    from sppo_jax.train import make_train
+
+    b.res["cost"] = out = {}
+    for m in b.methods:
+        cfg = TrainConfig(task=b.task, method=m, **{**b.cost_batch, "updates_per_chunk": 1, "num_updates": 10})
+        out[m] = r = cost.learning_phase_cost(make_train(cfg), cg_iterations=b.cg_iterations)
+        b.done(
+            f"(cost) {m}: {r['bytes_per_update'] / 1e12:.2f} TB, {r['flops_per_update'] / 1e12:.1f} TFLOP, "
+            f"{r['kernels_per_update']:,.0f} kernels per update; {r['predicted_s']:.2f} s at "
+            f"{r['bandwidth'] / 1e12:.1f} TB/s (compile {r['compile_s']:.0f} s)"
+        )
+    first = out[b.methods[0]]  # the top-level keys: the first method's (sppo unless --methods says otherwise)
+    out.update({k: first[k] for k in ("bytes_per_update", "flops_per_update", "kernels_per_update")})
+    out.update(batch={k: v for k, v in b.cost_batch.items() if not isinstance(v, dict)}, methods=list(b.methods))
 
 
 def _physics_part(b: _Bench) -> None:
@@ -441,6 +465,7 @@ def _big_part(b: _Bench) -> None:
 
 
 PART_RUNS = {
+    "cost": _cost_part,
     "physics": _physics_part,
     "rollout": _rollout_part,
     "train": _train_part,
@@ -489,15 +514,17 @@ def run_bench(
     save=None,
     compile_only: bool = False,
     methods=("sppo", "bodygen"),
+    cg_iterations: float = CG_ITERATIONS,
 ) -> dict:
     """Measure ``parts`` (default: all) in order of cost; after each one ``save(res)`` is called with the results
     so far, so a run cut short by a time limit still leaves its numbers behind. ``compile_only``: only compile
     each part's programs and record ``compile_s`` (no timing): run beside other jobs to fill the
     persistent compilation cache, then merge its compile times into the timed bench (`merge_compile_times`).
-    ``methods``: those of the train and big parts."""
+    ``methods``: those of the train, big and cost parts; ``cg_iterations``: the cost model's CG steps per solve.
+    The default parts are all but ``cost``."""
     import jax
 
-    parts = tuple(parts or PARTS)
+    parts = tuple(parts or (p for p in PARTS if p != "cost"))
     _check_parts(parts, methods)
     dev = jax.devices()[0]
     small = quick or dev.platform == "cpu"
@@ -516,6 +543,8 @@ def run_bench(
         log=log,
         save=save or (lambda r: None),
         compile_only=compile_only,
+        cost_batch=bench_configs(quick)[2],
+        cg_iterations=cg_iterations,
     )
     log(
         f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}"
@@ -673,9 +702,50 @@ def _physics_lines(res: dict) -> list:
     return out
 
 
+_LOOP_LABELS = (
+    ("follower_minibatch", "per_run", "follower minibatch"),
+    ("leader_minibatch", "outside_cg", "leader minibatch outside CG"),
+    ("cg", "per_run", "one CG iteration"),
+    ("bodygen_minibatch", "per_run", "BodyGen minibatch"),
+)
+
+
+def cost_lines(res: dict) -> list:
+    """The cost part as a table per method: each loop body's runs, kernels, bytes and FLOPs, and the update's."""
+    cost = res.get("cost") or {}
+    out = []
+    for m in cost.get("methods", []):
+        c = cost[m]
+        out += [
+            f"cost model, {m} learning phase ({c['assumptions']['cg_iterations']:g} CG steps per solve, every "
+            f"minibatch full; {c['num_nodes']} padded nodes, minibatch {c['minibatch_size']}, "
+            f"leader capacity {c['leader_capacity']}):",
+            "",
+            "| loop body | runs per update | kernels | GB | GFLOP |",
+            "|---|---|---|---|---|",
+        ]
+        for scope, key, label in _LOOP_LABELS:
+            if scope in c["loops"]:
+                lp, r = c["loops"][scope], c["loops"][scope][key]
+                out.append(
+                    f"| {label} | {lp['runs']:,.0f} | {r['kernels']:,.0f} | {r['bytes'] / 1e9:,.2f} | "
+                    f"{r['flops'] / 1e9:,.1f} |"
+                )
+        out += [
+            f"| **learning phase** | | **{c['kernels_per_update']:,.0f}** | **{c['bytes_per_update'] / 1e9:,.0f}** | "
+            f"**{c['flops_per_update'] / 1e9:,.0f}** |",
+            "",
+            f"predicted at {c['bandwidth'] / 1e12:.1f} TB/s: {c['predicted_s']:.2f} s per update",
+            "",
+        ]
+    return out
+
+
 def markdown(res: dict) -> str:
-    """bench.md: a timed bench result (or a merged one) as one table of its measures, then the physics rows."""
-    return "\n".join(_markdown_head(res) + _summary_rows(res) + _optional_rows(res) + [""] + _physics_lines(res))
+    """bench.md: a timed bench result (or a merged one) as one table of its measures, then the physics rows and
+    the cost model's tables."""
+    lines = _markdown_head(res) + _summary_rows(res) + _optional_rows(res) + [""] + _physics_lines(res)
+    return "\n".join(lines + cost_lines(res))
 
 
 def output_paths(out: str) -> tuple[str, str]:
@@ -721,6 +791,7 @@ def main(args, compiled: dict | None = None) -> int:
         save=save,
         compile_only=compile_only,
         methods=methods,
+        cg_iterations=getattr(args, "cg_iterations", None) or CG_ITERATIONS,
     )
     save(res)
     if compile_only:

@@ -354,6 +354,17 @@ def cmd_split(args) -> int:
     return 0
 
 
+def _positive_float(text: str) -> float:
+    """argparse type: a float > 0, else a one-line usage error."""
+    try:
+        x = float(text)
+    except ValueError:
+        x = float("nan")
+    if not x > 0:
+        raise argparse.ArgumentTypeError(f"expected a number > 0, got {text!r}")
+    return x
+
+
 def _bench_inputs(paths, flag: str) -> dict:
     """{file name: parsed JSON} of bench result files named on the command line (``flag`` for the error)."""
     out = {}
@@ -523,10 +534,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--parts",
         default=None,
-        help="comma-separated subset of physics,rollout,train,seeds,paper,"
-        "reference,big (default: all, in this order); results are saved after each part",
+        help="comma-separated subset of cost,physics,rollout,train,seeds,paper,reference,big (default: all but "
+        "cost, in this order); results are saved after each part. cost: the learning phase's bytes, FLOPs and "
+        "kernels per update from its compiled HLO, on any device (no GPU needed)",
     )
-    p.add_argument("--methods", default=None, help="methods of the train and big parts (default sppo,bodygen)")
+    p.add_argument("--methods", default=None, help="methods of the train, big and cost parts (default sppo,bodygen)")
+    p.add_argument(
+        "--cg-iterations",
+        type=_positive_float,
+        default=None,
+        help="CG steps per leader minibatch in the cost part's model (default 9, the H100 crawler bench's mean)",
+    )
     p.add_argument(
         "--compile-only",
         action="store_true",

@@ -102,6 +102,15 @@ class Trainer:
         return self.config.lagged_leader_capacity
 
     @property
+    def num_skel(self) -> int:
+        return self.env.config.num_skeleton_steps
+
+    @property
+    def update_fn(self):
+        """The learning phase's update of this method: `sppo_update` or `bodygen_update`."""
+        return bodygen_update if self.config.method == "bodygen" else sppo_update
+
+    @property
     def num_samples(self) -> int:
         return self.config.follower_samples * self.config.num_epochs
 
@@ -171,11 +180,11 @@ class Trainer:
             carry, tr = self._collect(state, keys["reset"], keys["action"])
         return self.learn(state, carry, tr, keys["planner"], keys["shuffle"])
 
-    def learn(self, state: TrainState, carry: RolloutCarry, tr, k_plan, k_shuffle):
-        """Everything of an iteration after the rollout ``tr`` [T, B]: normalisers, values and advantages
-        (`sppo_jax.batches`), the leader update, the follower update, metrics. Steps with ``valid`` False take part
-        in nothing."""
-        cfg, net, num_skel = self.config, self.learner.networks, self.env.config.num_skeleton_steps
+    def learner_batches(self, state: TrainState, carry: RolloutCarry, tr, k_plan):
+        """The rollout ``tr`` [T, B] as the learner's batches (`sppo_jax.batches`): normalisers, values and
+        advantages, the follower batch and the leader batch. Returns (follower batch, leader batch, carry with its
+        reservoirs filled, (obs_norm, design_ret_norm, control_ret_norm), leader metrics)."""
+        cfg, net = self.config, self.learner.networks
         obs_norm = batches.update_obs_norm(state.obs_norm, tr)
         fb, control_ret_norm, adv_std = batches.follower_batch(
             cfg, net, state.follower, state.critic, obs_norm, state.control_ret_norm, carry, tr
@@ -209,13 +218,19 @@ class Trainer:
             state.critic,
             state.design_ret_norm,
             ep,
-            num_skel=num_skel,
+            num_skel=self.num_skel,
             num_samples=self.num_samples,
         )
-        upd = bodygen_update if cfg.method == "bodygen" else sppo_update
+        return fb, lb, carry, (obs_norm, design_ret_norm, control_ret_norm), leader_data
+
+    def learn(self, state: TrainState, carry: RolloutCarry, tr, k_plan, k_shuffle):
+        """Everything of an iteration after the rollout ``tr`` [T, B]: the batches (`learner_batches`), the leader
+        update, the follower update, metrics. Steps with ``valid`` False take part in nothing."""
+        fb, lb, carry, norms, leader_data = self.learner_batches(state, carry, tr, k_plan)
+        obs_norm, design_ret_norm, control_ret_norm = norms
         with jax.named_scope("learn"):
-            (leader, follower, critic), opt, umet = upd(
-                self.learner, (state.leader, state.follower, state.critic), state.opt, fb, lb, k_shuffle, num_skel
+            (leader, follower, critic), opt, umet = self.update_fn(
+                self.learner, (state.leader, state.follower, state.critic), state.opt, fb, lb, k_shuffle, self.num_skel
             )
         n_valid = jnp.sum(tr.valid)
         new = state.replace(

@@ -253,3 +253,28 @@ def test_bench_writes_into_the_folder_it_is_given_and_by_default_outside_the_sou
     assert cli.main(["bench", "--merge", str(a), "--out", str(out)]) == 0
     assert sorted(os.listdir(out)) == ["bench.json", "bench.md"]
     assert json.loads((out / "bench.json").read_text())["rollout_steps_per_s"] == 1e5
+
+
+def test_bench_cost_part_models_the_learning_phase_without_running_it(tmp_path):
+    """`sppo bench --parts cost --quick`: the smoke batch's sppo learning phase compiled (never run) into bytes,
+    FLOPs and kernels per update, with the loop bodies' run counts that the config implies."""
+    from experiments import cli
+
+    out = tmp_path / "cost"
+    args = ["bench", "--parts", "cost", "--quick", "--methods", "sppo", "--cg-iterations", "3", "--out", str(out)]
+    assert cli.main(args) == 0
+    res = json.loads((out / "bench.json").read_text())
+    c = res["cost"]["sppo"]
+    smoke = bench_configs(True)[2]
+    epochs, mb = smoke["num_epochs"], smoke["minibatch_size"]
+    loops = c["loops"]
+    assert loops["follower_minibatch"]["runs"] == epochs * (smoke["num_envs"] * smoke["unroll_length"] // mb)
+    assert loops["cg"]["runs"] == 3 * loops["leader_minibatch"]["runs"]
+    assert 0 < loops["leader_minibatch"]["outside_cg"]["bytes"] < loops["leader_minibatch"]["per_run"]["bytes"]
+    parts = sum(v["total"]["bytes"] for k, v in loops.items() if k != "cg")
+    assert parts <= c["bytes_per_update"] <= 1.2 * parts  # the loop bodies are nearly all of it
+    assert res["cost"]["bytes_per_update"] == c["bytes_per_update"] and c["assumptions"]["cg_iterations"] == 3
+    md = (out / "bench.md").read_text()
+    assert "| one CG iteration | " in md and "**learning phase**" in md
+    with pytest.raises(SystemExit, match="2"):  # argparse's one-line usage error
+        cli.main(["bench", "--parts", "cost", "--cg-iterations", "0", "--out", str(out)])
