@@ -20,6 +20,7 @@ ROLLOUT_LOOPS = ("while", "scan")
 CURVATURES = ("fisher", "fisher_correct", "analytic")
 INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")  # MuJoCo's
 FLOORS = ("plane", "none", "terrain")
+COMPUTE_DTYPES = ("float32", "bfloat16")  # sppo_jax.networks.COMPUTE_DTYPES
 
 
 class ConfigError(ValueError):
@@ -244,6 +245,10 @@ class TrainConfig:
     s_gradient_limit: float | None = None  # element-wise clamp of the Stackelberg term; None: no clamp
     curvature: str = "fisher"
 
+    # networks (docs/algorithm.md, networks): "bfloat16" runs the transformers' matmuls and activations in bf16 with
+    # float32 accumulation, parameters float32; float32 runs only (an error under jax_enable_x64)
+    compute_dtype: str = "float32"
+
     # evaluation (docs/algorithm.md, evaluation): deterministic episodes from the initial body
     eval_envs: int = 8
     eval_interval: int | None = 1  # evaluate every this many updates; None: never
@@ -292,6 +297,8 @@ class TrainConfig:
     def validate(self) -> "TrainConfig":
         """Raise `ConfigError` with a one-line message naming the first invalid field and its valid values; return
         self. Construction calls it, so every `TrainConfig` in existence is valid."""
+        import jax
+
         import envs_mjx
 
         for k, valid in (
@@ -299,6 +306,7 @@ class TrainConfig:
             ("episode_mode", EPISODE_MODES),
             ("rollout_loop", ROLLOUT_LOOPS),
             ("curvature", CURVATURES),
+            ("compute_dtype", COMPUTE_DTYPES),
             ("task", envs_mjx.names()),
         ):
             if getattr(self, k) not in valid:
@@ -344,6 +352,8 @@ class TrainConfig:
             _bad(f"reward_shift must be finite (got {self.reward_shift})")
         if not self.cg_atol >= 0:
             _bad(f"cg_atol must be >= 0 (got {self.cg_atol})")
+        if self.compute_dtype != "float32" and jax.config.jax_enable_x64:
+            _bad(f"compute_dtype {self.compute_dtype!r} is for float32 runs: use float32 under jax_enable_x64")
         if self.leader_episodes_cap is not None and not self.lagged:
             _bad(
                 "leader_episodes_cap applies to the lagged modes only: the reference sampler's leader batch holds "

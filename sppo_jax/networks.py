@@ -5,6 +5,10 @@ stage. No parameters are shared between any two of them (docs/algorithm.md, netw
 only and follower log-probs on θ_F only. Everything works on batches with any leading shape: nodes [..., N, D],
 node_mask [..., N], body_index [..., N]; padded nodes (node_mask False) may hold anything, they never change a real
 node's output.
+
+``compute_dtype`` bfloat16 (docs/algorithm.md, networks) runs each transformer's matmul inputs and activations in
+bf16 with float32 accumulation; the residual stream, LayerNorm statistics, softmax, the heads, the critic's MLP and
+the log-probs stay float32, as do the parameters (master weights). None (float32) is the plain float path.
 """
 
 from __future__ import annotations
@@ -38,11 +42,13 @@ class Linear(nn.Module):
     """torch.nn.Linear with PyTorch's default init: weight and bias ~ U(±1/√fan_in) (docs/algorithm.md, networks).
 
     ``head=True`` is the rescaled output head (docs/algorithm.md, networks): the default weight ×0.1 and a zero bias.
+    ``dtype`` (None: the parameters' dtype) is the dtype of the matmul's inputs, accumulated and returned in float32.
     """
 
     features: int
     head: bool = False
     param_dtype: Any = jnp.float32
+    dtype: Any = None
 
     @nn.compact
     def __call__(self, x):
@@ -54,7 +60,19 @@ class Linear(nn.Module):
         b = self.param(
             "bias", nn.initializers.zeros if self.head else _uniform(bound), (self.features,), self.param_dtype
         )
-        return x @ w + b
+        if self.dtype is None:
+            return x @ w + b
+        return jnp.matmul(x.astype(self.dtype), w.astype(self.dtype), preferred_element_type=jnp.float32) + b
+
+
+def _cast(dtype):
+    """x ↦ x in the compute dtype (identity for None): where an activation is stored for the next matmul."""
+    return (lambda x: x) if dtype is None else (lambda x: x.astype(dtype))
+
+
+def _accumulating(dtype):
+    """The dots' accumulation dtype for a compute dtype: float32 for bf16 inputs, None (the inputs') otherwise."""
+    return None if dtype is None else jnp.float32
 
 
 class Block(nn.Module):
@@ -62,37 +80,44 @@ class Block(nn.Module):
 
     Attn: one head of width 64, q/k/v Linear(64→64), softmax(q·kᵀ/√64) over real keys only, output = weights·v,
     no output projection. FFN: Linear(64→256) → SiLU → Linear(256→64). LayerNorm eps 1e-5, affine.
+
+    With a compute ``dtype`` (bf16) the LayerNorm outputs, q/k/v, the attention weights and the FFN's hidden layer
+    are stored in it; h, the LayerNorm statistics, the scores and the softmax stay float32.
     """
 
     param_dtype: Any = jnp.float32
+    dtype: Any = None
 
     @nn.compact
     def __call__(self, h, node_mask):
-        dense = functools.partial(Linear, param_dtype=self.param_dtype)
+        dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
         norm = functools.partial(nn.LayerNorm, epsilon=1e-5, use_fast_variance=False, param_dtype=self.param_dtype)
-        y = norm(name="ln1")(h)
-        q, k, v = (dense(HIDDEN, name=n)(y) for n in ("query", "key", "value"))
-        scores = jnp.einsum("...qd,...kd->...qk", q, k) / math.sqrt(HIDDEN)
+        cast, acc = _cast(self.dtype), _accumulating(self.dtype)
+        y = cast(norm(name="ln1")(h))
+        q, k, v = (cast(dense(HIDDEN, name=n)(y)) for n in ("query", "key", "value"))
+        scores = jnp.einsum("...qd,...kd->...qk", q, k, preferred_element_type=acc) / math.sqrt(HIDDEN)
         # Key-padding mask with a finite floor: padded keys get weight exactly 0, and a row with no real key
         # (never the case for a real graph, whose root is real) stays finite instead of becoming NaN.
         scores = jnp.where(node_mask[..., None, :], scores, jnp.finfo(scores.dtype).min)
-        h = h + jnp.einsum("...qk,...kd->...qd", jax.nn.softmax(scores, axis=-1), v)
-        y = norm(name="ln2")(h)
-        return h + dense(HIDDEN, name="ffn_out")(nn.silu(dense(FFN_DIM, name="ffn_in")(y)))
+        weights = cast(jax.nn.softmax(scores, axis=-1))
+        h = h + jnp.einsum("...qk,...kd->...qd", weights, v, preferred_element_type=acc)
+        y = cast(norm(name="ln2")(h))
+        return h + dense(HIDDEN, name="ffn_out")(cast(nn.silu(dense(FFN_DIM, name="ffn_in")(y))))
 
 
 class TransformerSimple(nn.Module):
     """BodyGen's TransformerSimple (docs/algorithm.md, networks): per-node Linear(in→64) + Embedding(256,
     64)[body_index], 3 pre-LN blocks, no final LayerNorm. Returns [..., N, 64]; rows of padded nodes are computed and
-    meaningless."""
+    meaningless. ``dtype``: the compute dtype of the projection and the blocks (None: the parameters')."""
 
     param_dtype: Any = jnp.float32
+    dtype: Any = None
 
     @nn.compact
     def __call__(self, x, node_mask, body_index):
         x = jnp.where(node_mask[..., None], x, 0)  # padded rows are content-free: garbage (even NaN) cannot leak
         body_index = jnp.where(node_mask, body_index, 0)
-        h = Linear(HIDDEN, param_dtype=self.param_dtype, name="input_proj")(x)
+        h = Linear(HIDDEN, param_dtype=self.param_dtype, dtype=self.dtype, name="input_proj")(x)
         h = h + nn.Embed(
             MAX_INDEX,
             HIDDEN,
@@ -101,13 +126,14 @@ class TransformerSimple(nn.Module):
             name="index_embed",
         )(body_index)
         for i in range(NUM_BLOCKS):
-            h = Block(self.param_dtype, name=f"block_{i}")(h, node_mask)
+            h = Block(self.param_dtype, self.dtype, name=f"block_{i}")(h, node_mask)
         return h
 
 
 class Policy(nn.Module):
     """One stage's policy (docs/algorithm.md, networks): TransformerSimple on the node-row ``columns`` (None = full row)
-    + a per-node Linear head; with ``log_std_shape`` it also returns a learnable state-independent log-std."""
+    + a per-node Linear head; with ``log_std_shape`` it also returns a learnable state-independent log-std. The
+    transformer runs in the compute ``dtype``, the head in the parameters'."""
 
     columns: tuple | None
     features: int
@@ -116,11 +142,12 @@ class Policy(nn.Module):
     log_std_shape: tuple | None = None
     log_std_init: float = 0.0
     param_dtype: Any = jnp.float32
+    dtype: Any = None
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
         x = nodes if self.columns is None else nodes[..., np.asarray(self.columns)]
-        h = TransformerSimple(self.param_dtype, name="transformer")(x, node_mask, body_index)
+        h = TransformerSimple(self.param_dtype, self.dtype, name="transformer")(x, node_mask, body_index)
         out = Linear(self.features, head=self.mean_head, param_dtype=self.param_dtype, name=self.head_name)(h)
         if self.log_std_shape is None:
             return out
@@ -132,13 +159,14 @@ class Policy(nn.Module):
 class Critic(nn.Module):
     """One stage's critic (docs/algorithm.md, networks): TransformerSimple(full row) → Linear(64→512) → tanh →
     Linear(512→256) → tanh → Linear(256→1) (×0.1 head). The state value is the output at node 0, the root; returns
-    [...]."""
+    [...]. The transformer runs in the compute ``dtype``, the MLP in the parameters'."""
 
     param_dtype: Any = jnp.float32
+    dtype: Any = None
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
-        h = TransformerSimple(self.param_dtype, name="transformer")(nodes, node_mask, body_index)[..., 0, :]
+        h = TransformerSimple(self.param_dtype, self.dtype, name="transformer")(nodes, node_mask, body_index)[..., 0, :]
         for i, width in enumerate(CRITIC_HIDDEN):  # the MLP is per node, so only the root's row is needed
             h = jnp.tanh(Linear(width, param_dtype=self.param_dtype, name=f"mlp_{i}")(h))
         return Linear(1, head=True, param_dtype=self.param_dtype, name="value_head")(h)[..., 0]
@@ -153,18 +181,39 @@ class Networks:
     attribute: Policy
     control: Policy
     critic: Critic  # one architecture, three parameter sets (critic_params[stage name])
-    dtype: Any
+    dtype: Any  # the parameters' (and log-probs') dtype
+    compute_dtype: Any = None  # the transformers' matmul-input dtype; None: dtype
 
 
-def make_networks(obs_spec: ObsSpec, control_log_std_init: float, param_dtype: Any = None) -> Networks:
+COMPUTE_DTYPES = ("float32", "bfloat16")
+
+
+def _compute_dtype(compute_dtype: str, param_dtype) -> Any:
+    """The modules' compute dtype for the config's name: None (the parameters' dtype) for "float32", bfloat16 for
+    "bfloat16", which needs float32 parameters (its accumulation dtype; a float64 run is the exact reference)."""
+    if compute_dtype not in COMPUTE_DTYPES:
+        raise ValueError(f"unknown compute_dtype {compute_dtype!r}; valid: {', '.join(COMPUTE_DTYPES)}")
+    if compute_dtype == "float32":
+        return None
+    if param_dtype != jnp.float32:
+        raise ValueError(f"compute_dtype 'bfloat16' needs float32 parameters, not {param_dtype} (jax_enable_x64 off)")
+    return jnp.dtype(jnp.bfloat16)
+
+
+def make_networks(
+    obs_spec: ObsSpec, control_log_std_init: float, param_dtype: Any = None, compute_dtype: str = "float32"
+) -> Networks:
     """Build the six sub-networks (docs/algorithm.md, networks). ``control_log_std_init`` is task dependent (0.0 or
     -0.5, docs/algorithm.md, networks); ``param_dtype`` defaults to float32, or float64 when jax_enable_x64 is on (the
-    reference runs in float64)."""
+    reference runs in float64). ``compute_dtype`` "bfloat16" runs the transformers in bf16 with float32 accumulation
+    (module docstring; float32 parameters only, so an error under jax_enable_x64), "float32" in the parameters'
+    dtype."""
     dtype = jnp.dtype(jax.dtypes.canonicalize_dtype(jnp.float64) if param_dtype is None else param_dtype)
+    compute = _compute_dtype(compute_dtype, dtype)
     design = tuple(obs_spec.design_columns)
     return Networks(
         obs_spec=obs_spec,
-        skeleton=Policy(design, NUM_SKELETON_OPS, "action_logits", param_dtype=dtype),
+        skeleton=Policy(design, NUM_SKELETON_OPS, "action_logits", param_dtype=dtype, dtype=compute),
         attribute=Policy(
             design,
             obs_spec.design_dim,
@@ -173,6 +222,7 @@ def make_networks(obs_spec: ObsSpec, control_log_std_init: float, param_dtype: A
             log_std_shape=(obs_spec.design_dim,),
             log_std_init=ATTRIBUTE_LOG_STD_INIT,
             param_dtype=dtype,
+            dtype=compute,
         ),
         control=Policy(
             None,
@@ -182,9 +232,11 @@ def make_networks(obs_spec: ObsSpec, control_log_std_init: float, param_dtype: A
             log_std_shape=(),
             log_std_init=float(control_log_std_init),
             param_dtype=dtype,
+            dtype=compute,
         ),
-        critic=Critic(dtype),
+        critic=Critic(dtype, compute),
         dtype=dtype,
+        compute_dtype=compute,
     )
 
 

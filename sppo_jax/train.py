@@ -438,5 +438,5 @@ def make_train(config: TrainConfig) -> Trainer:
 
 def _build_trainer(config: TrainConfig) -> Trainer:
     env = envs_mjx.make(config.task, physics=config.physics.as_dict() or None, **config.env.as_dict())
-    networks = nets.make_networks(env.obs_spec, env.config.control_log_std)
+    networks = nets.make_networks(env.obs_spec, env.config.control_log_std, compute_dtype=config.compute_dtype)
     return Trainer(config=config, env=env, learner=Learner.create(config, networks))
