@@ -8,7 +8,9 @@ node's output.
 
 ``compute_dtype`` bfloat16 (docs/algorithm.md, networks) runs each transformer's matmul inputs and activations in
 bf16 with float32 accumulation; the residual stream, LayerNorm statistics, softmax, the heads, the critic's MLP and
-the log-probs stay float32, as do the parameters (master weights). None (float32) is the plain float path.
+the log-probs stay float32, as do the parameters (master weights). None (float32) is the plain float path. At the
+crawler's shapes bf16 moves a state's attribute log-prob (sigma = exp(-2.3)) by 0.008 on average (max 0.041) at
+initialisation, ten times that with 10x larger mean heads; the control log-prob by 0.0005 (max 0.003).
 """
 
 from __future__ import annotations
