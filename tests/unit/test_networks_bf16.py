@@ -130,18 +130,19 @@ def cosine(a, b):
 
 
 def test_bfloat16_outputs_and_log_probs_within_bf16_rounding(nets, params, batch):
-    """Tolerances: bf16 keeps 8 significant bits (relative rounding 2^-9 ~ 0.2%) on every matmul input; the outputs
-    are O(0.1 - 1) and the attribute log-prob's sensitivity to its mean is (x - mean) / sigma^2 ~ 10 per unit."""
+    """Tolerances ~5x the errors seen (logits 0.004, means 0.0005, values 0.0001; log-probs 0.004 / 0.013 / 0.001):
+    bf16 rounds every matmul input to 8 significant bits (2^-9 relative), and the attribute log-prob moves by
+    (x - mean) / sigma^2 ~ 10 per unit of its mean (sigma ~ 0.1)."""
     obs, act = batch
     f32, bf16 = forward(nets["float32"], params, obs, act), forward(nets["bfloat16"], params, obs, act)
     assert jax.tree.map(lambda x: x.dtype, f32) == jax.tree.map(lambda x: x.dtype, bf16)  # outputs stay float32
     assert not np.array_equal(f32["logits"], bf16["logits"])  # the switch changes the computation
     mask = np.asarray(obs.node_mask)
-    for key, atol in (("logits", 0.05), ("attr", 0.005), ("ctrl", 0.005)):
+    for key, atol in (("logits", 0.02), ("attr", 0.002), ("ctrl", 0.002)):
         a, b = (x[0] if isinstance(x, tuple) else x for x in (f32[key], bf16[key]))
         np.testing.assert_allclose(np.asarray(b)[mask], np.asarray(a)[mask], atol=atol)
-    np.testing.assert_allclose(bf16["values"], f32["values"], atol=0.005)
-    for s, atol in ((SKELETON, 0.1), (ATTRIBUTE, 0.3), (CONTROL, 0.05)):
+    np.testing.assert_allclose(bf16["values"], f32["values"], atol=0.001)
+    for s, atol in ((SKELETON, 0.02), (ATTRIBUTE, 0.05), (CONTROL, 0.005)):
         np.testing.assert_allclose(bf16["log_probs"][s], f32["log_probs"][s], atol=atol)
 
 
@@ -158,13 +159,14 @@ def grads(nets, params, obs, act):
 
 
 def test_bfloat16_gradients_flow(nets, params, batch):
-    """Gradients reach the float32 master weights, finite and pointing the same way as float32's (cosine > 0.99)."""
+    """Gradients reach the float32 master weights, finite and pointing the same way as float32's (cosine > 0.999;
+    0.99999 seen)."""
     f32, bf16 = grads(nets["float32"], params, *batch), grads(nets["bfloat16"], params, *batch)
     for name in f32:
         assert {x.dtype for x in jax.tree.leaves(bf16[name])} == {jnp.dtype(jnp.float32)}
         assert all(np.all(np.isfinite(x)) for x in jax.tree.leaves(bf16[name]))
-        assert cosine(bf16[name], f32[name]) > 0.99, name
-        assert cosine(bf16[name]["transformer"], f32[name]["transformer"]) > 0.99, name
+        assert cosine(bf16[name], f32[name]) > 0.999, name
+        assert cosine(bf16[name]["transformer"], f32[name]["transformer"]) > 0.999, name
 
 
 def test_bfloat16_fisher_vector_product(nets, params, batch):
@@ -180,7 +182,8 @@ def test_bfloat16_fisher_vector_product(nets, params, batch):
 
     f32, bf16 = fvp(nets["float32"], follower, u), fvp(nets["bfloat16"], follower, u)
     assert all(np.all(np.isfinite(x)) for x in jax.tree.leaves(bf16))
-    assert cosine(bf16, f32) > 0.99
+    c = cosine(bf16, f32)
+    assert c > 0.99, c
 
 
 def test_compute_dtype_validation():
