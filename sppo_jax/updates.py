@@ -382,44 +382,51 @@ def _mixed_minibatch(design: DesignTransitions, fb: FollowerBatch, dperm, cperm,
     )
 
 
-def _design_terms(net, leader, critic, mm: MixedMinibatch):
-    """Per-slot design log-probs and values [mb], each state through its own stage's sub-networks."""
+def _design_logp(net, leader, mm: MixedMinibatch):
+    """Per-slot design log-probs [mb], each state through its own stage's policy sub-network."""
     obs = mm.design_obs
     lp = jnp.zeros(obs.stage.shape, net.dtype)
-    v = jnp.zeros(obs.stage.shape, net.dtype)
     for s in (SKELETON, ATTRIBUTE):
         lp = jnp.where(obs.stage == s, nets.stage_log_prob(net, leader, s, obs, mm.design_action), lp)
+    return lp
+
+
+def _design_values(net, critic, mm: MixedMinibatch):
+    """Per-slot design values [mb], each state through its own stage's critic sub-network."""
+    obs = mm.design_obs
+    v = jnp.zeros(obs.stage.shape, net.dtype)
+    for s in (SKELETON, ATTRIBUTE):
         v = jnp.where(obs.stage == s, nets.stage_value(net, critic, s, *graph(obs)), v)
-    return lp, v
+    return v
 
 
-def _maybe_design_terms(learner: Learner, leader, critic, mm: MixedMinibatch):
-    """`_design_terms`, skipped (zeros) in minibatches without design states; a seed without design states here
-    ignores the terms (masked by ``dm``)."""
-    net = learner.networks
-
-    def none(*_):
-        return jnp.zeros(mm.dm.shape, net.dtype), jnp.zeros(mm.dm.shape, net.dtype)
-
-    return jax.lax.cond(
-        _any_seed(learner, jnp.any(mm.dm)), lambda lp_, cr_: _design_terms(net, lp_, cr_, mm), none, leader, critic
-    )
-
-
-def _bodygen_policy_loss(policy, learner: Learner, critic, mm: MixedMinibatch):
-    """BodyGen's joint clipped PPO loss over the design and control slots. Returns (loss, (logp, mask))."""
+def _bodygen_policy_loss(policy, learner: Learner, mm: MixedMinibatch, design: bool):
+    """BodyGen's joint clipped PPO loss over the design and control slots; ``design`` (static) False: the
+    control slots only, for minibatches without design states. Returns (loss, (logp, mask))."""
     leader, follower = policy
-    lp_d, _ = _maybe_design_terms(learner, leader, critic, mm)
-    lp = jnp.where(mm.dm, lp_d, control_logp(learner.networks, follower, mm.control_obs, mm.control))
+    lp = control_logp(learner.networks, follower, mm.control_obs, mm.control)
+    if design:
+        lp = jnp.where(mm.dm, _design_logp(learner.networks, leader, mm), lp)
     mask = mm.dm | mm.cm
     return clipped_surrogate(lp, mm.old_logp, mm.adv, mask, learner.config.clip), (lp, mask)
 
 
-def _bodygen_critic_loss(critic, learner: Learner, leader, mm: MixedMinibatch):
-    """The joint value loss of all critics over the design and control slots."""
-    _, v_d = _maybe_design_terms(learner, leader, critic, mm)
-    v = jnp.where(mm.dm, v_d, nets.stage_value(learner.networks, critic, CONTROL, *graph(mm.control_obs)))
+def _bodygen_critic_loss(critic, learner: Learner, mm: MixedMinibatch, design: bool):
+    """The joint value loss of all critics over the design and control slots (``design`` as in
+    `_bodygen_policy_loss`)."""
+    v = nets.stage_value(learner.networks, critic, CONTROL, *graph(mm.control_obs))
+    if design:
+        v = jnp.where(mm.dm, _design_values(learner.networks, critic, mm), v)
     return value_loss(v, mm.target, mm.dm | mm.cm)
+
+
+def _bodygen_grads(learner: Learner, params, mm: MixedMinibatch, design: bool):
+    """(value loss, critic grads, policy loss, (logp, mask), policy grads) of one minibatch; with ``design``
+    False the design sub-networks get exact zero gradients."""
+    leader, follower, critic = params
+    vloss, gc = jax.value_and_grad(_bodygen_critic_loss)(critic, learner, mm, design)
+    (ploss, aux), gp = jax.value_and_grad(_bodygen_policy_loss, has_aux=True)((leader, follower), learner, mm, design)
+    return vloss, gc, ploss, aux, gp
 
 
 @jax.named_scope("bodygen_minibatch")
@@ -427,12 +434,19 @@ def _bodygen_minibatch(learner: Learner, params, opt, mm: MixedMinibatch):
     """One BodyGen step: a joint critic step and a joint policy step. Stage sub-networks without states in this
     minibatch take no step at all (the reference runs only the sub-networks of the stages present, so the others
     get no gradient and Adam skips them); their gradients are exactly 0 here, so the joint clip over all equals
-    the clip over those present."""
+    the clip over those present.
+
+    The design sub-networks run only in minibatches holding design states (any seed's, under the seed axis; a
+    seed without them masks the terms by ``dm``): one `lax.cond` around both gradient computations, outside
+    autodiff, because differentiating through a cond stores the residuals of both branches, and the skipped
+    branch would still write the design networks' residuals as zeros (docs/performance.md, what moves it)."""
     cfg = learner.config
     leader, follower, critic = params
-    vloss, gc = jax.value_and_grad(_bodygen_critic_loss)(critic, learner, leader, mm)
-    (ploss, (lp, mask)), gp = jax.value_and_grad(_bodygen_policy_loss, has_aux=True)(
-        (leader, follower), learner, critic, mm
+    vloss, gc, ploss, (lp, mask), gp = jax.lax.cond(
+        _any_seed(learner, jnp.any(mm.dm)),
+        lambda p: _bodygen_grads(learner, p, mm, design=True),
+        lambda p: _bodygen_grads(learner, p, mm, design=False),
+        params,
     )
     stage = mm.design_obs.stage
     present = {

@@ -201,3 +201,112 @@ def test_bodygen_steps_only_the_stage_networks_present_in_a_minibatch(tiny_confi
     ):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
     assert count(opt2["policy"]["control"]) == 8 and count(opt2["policy"]["skeleton"]) == 2
+
+
+def _cond_inside_losses_grads(learner, params, mm, design):
+    """Reference for `sppo_jax.updates._bodygen_grads`: the design terms under a `lax.cond` (zeros in minibatches
+    without design states) inside each differentiated loss, ``design`` ignored."""
+    from sppo_jax import networks as nets
+    from sppo_jax.batches import control_logp, graph
+    from sppo_jax.losses import clipped_surrogate, value_loss
+
+    net, (leader, follower, critic) = learner.networks, params
+
+    def design_terms(lead, crit):
+        obs, lp, v = mm.design_obs, jnp.zeros(mm.dm.shape), jnp.zeros(mm.dm.shape)
+        for s in (SKELETON, ATTRIBUTE):
+            lp = jnp.where(obs.stage == s, nets.stage_log_prob(net, lead, s, obs, mm.design_action), lp)
+            v = jnp.where(obs.stage == s, nets.stage_value(net, crit, s, *graph(obs)), v)
+        return lp, v
+
+    def maybe(lead, crit):
+        return jax.lax.cond(jnp.any(mm.dm), design_terms, lambda *_: (jnp.zeros(mm.dm.shape),) * 2, lead, crit)
+
+    def critic_loss(crit):
+        v = jnp.where(mm.dm, maybe(leader, crit)[1], nets.stage_value(net, crit, CONTROL, *graph(mm.control_obs)))
+        return value_loss(v, mm.target, mm.dm | mm.cm)
+
+    def policy_loss(pol):
+        lp = jnp.where(mm.dm, maybe(pol[0], critic)[0], control_logp(net, pol[1], mm.control_obs, mm.control))
+        mask = mm.dm | mm.cm
+        return clipped_surrogate(lp, mm.old_logp, mm.adv, mask, learner.config.clip), (lp, mask)
+
+    vloss, gc = jax.value_and_grad(critic_loss)(critic)
+    (ploss, aux), gp = jax.value_and_grad(policy_loss, has_aux=True)((leader, follower))
+    return vloss, gc, ploss, aux, gp
+
+
+def _bodygen_batches(tr, st, rng, obs):
+    """A follower batch of 32 control states and a leader batch of 4 episode slots, 2 of them valid: with
+    minibatches of 16, the first holds the 12 design states and 4 control states, the second control states only."""
+    from sppo_jax.batches import FollowerBatch, LeaderBatch
+
+    cfg, num_skel, t_d = tr.config, tr.env.config.num_skeleton_steps, tr.num_design
+    n = st.carry.env_state.obs.nodes.shape[1]
+    m_slots, e, s = 32, 4, cfg.follower_samples * cfg.num_epochs
+
+    def normal(*shape):
+        return jnp.asarray(rng.normal(size=shape))
+
+    d_obs = obs((e, t_d), SKELETON)
+    d_obs = d_obs.replace(stage=d_obs.stage.at[:, num_skel:].set(ATTRIBUTE))
+    act = Action(
+        skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),
+        attributes=0.1 * normal(e, t_d, n, 5),
+        control=jnp.zeros((e, t_d, n)),
+    )
+    fb = FollowerBatch(
+        obs=obs((m_slots,), CONTROL),
+        control=0.3 * normal(m_slots, n),
+        old_logp=normal(m_slots),
+        adv=normal(m_slots),
+        target=normal(m_slots),
+        mask=jnp.ones(m_slots, bool),
+    )
+    lb = LeaderBatch(
+        design_obs=d_obs,
+        design_action=act,
+        design_old_logp=normal(e, t_d),
+        design_adv=normal(e, t_d),
+        design_target=normal(e, t_d),
+        **_sample_store(obs((e, s), CONTROL), normal(e, s, n), normal(e, s), normal(e, s)),
+        mask=jnp.asarray([True, True, False, False]),
+    )
+    return fb, lb
+
+
+def test_bodygen_design_cond_outside_autodiff_matches_cond_inside_losses(tiny_config, monkeypatch):
+    """BodyGen's design-stage cond around the whole gradient computation (`_bodygen_minibatch`) against the
+    design terms under a cond inside the differentiated losses: the same parameters, optimiser states and
+    metrics after one minibatch with design states, one without, and one whole update (whose two minibatches are
+    those two kinds)."""
+    import functools
+
+    from sppo_jax import updates
+    from sppo_jax.updates import DesignTransitions, _mixed_minibatch, _valid_first_perm
+
+    tr, st, rng, obs = _tiny_learner(tiny_config, "bodygen", seed=2)
+    fb, lb = _bodygen_batches(tr, st, rng, obs)
+    learner, params, num_skel = tr.learner, (st.leader, st.follower, st.critic), tr.env.config.num_skeleton_steps
+    design = DesignTransitions.of(lb)
+    kd, kc = jax.random.split(jax.random.PRNGKey(4))
+    dperm, cperm = _valid_first_perm(kd, design.mask), _valid_first_perm(kc, fb.mask)
+    mms = [_mixed_minibatch(design, fb, dperm, cperm, j, 16) for j in (0, 1)]
+    assert int(jnp.sum(mms[0].dm)) == 12 and not bool(jnp.any(mms[1].dm)), "one minibatch of each kind"
+    key = jax.random.PRNGKey(5)
+
+    def run():
+        step = jax.jit(lambda p, o, mm: updates._bodygen_minibatch(learner, p, o, mm))
+        update = jax.jit(lambda p, o, k: updates.bodygen_update(learner, p, o, fb, lb, k, num_skel))
+        return [step(params, st.opt, mm) for mm in mms], update(params, st.opt, key)
+
+    new_steps, new_update = run()
+    monkeypatch.setattr(updates, "_bodygen_grads", _cond_inside_losses_grads)
+    ref_steps, ref_update = run()
+    close = functools.partial(chex.assert_trees_all_close, rtol=1e-12, atol=1e-14)
+    for new, ref in zip(new_steps, ref_steps):
+        close(new, ref)
+    close(new_update, ref_update)
+    moved = lambda a, b: any(not np.array_equal(x, y) for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b)))  # noqa: E731
+    assert moved(new_steps[0][0][0], st.leader) and not moved(new_steps[1][0][0], st.leader)
+    assert moved(new_steps[1][0][1], st.follower)
