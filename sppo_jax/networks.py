@@ -57,6 +57,23 @@ class Linear(nn.Module):
         return x @ w + b
 
 
+@jax.custom_jvp
+def index_embed(table, index):
+    """``table[index]``: rows of an embedding table [R, F] for integer indices [...] in [0, R), as [..., F].
+
+    The primal is the gather. Its tangent is written as ``one_hot(index) @ t_table``, so reverse mode (the
+    transpose) is a matmul with the one-hot instead of a scatter-add into the table, and forward mode (the
+    Fisher-vector products' JVPs, docs/algorithm.md, the leader's CG solve) stays a plain linear map."""
+    return jnp.take(table, index, axis=0)
+
+
+@index_embed.defjvp
+def _index_embed_jvp(primals, tangents):
+    table, index = primals
+    t_table = tangents[0]
+    return index_embed(table, index), jax.nn.one_hot(index, table.shape[0], dtype=t_table.dtype) @ t_table
+
+
 class Block(nn.Module):
     """Pre-LN block (docs/algorithm.md, networks): h += Attn(LN1(h)); h += FFN(LN2(h)).
 
@@ -93,13 +110,14 @@ class TransformerSimple(nn.Module):
         x = jnp.where(node_mask[..., None], x, 0)  # padded rows are content-free: garbage (even NaN) cannot leak
         body_index = jnp.where(node_mask, body_index, 0)
         h = Linear(HIDDEN, param_dtype=self.param_dtype, name="input_proj")(x)
-        h = h + nn.Embed(
+        table = nn.Embed(  # the parameter only (index_embed/embedding [256, 64]); the lookup is `index_embed`
             MAX_INDEX,
             HIDDEN,
             embedding_init=nn.initializers.normal(1.0),
             param_dtype=self.param_dtype,
             name="index_embed",
-        )(body_index)
+        ).embedding
+        h = h + index_embed(table, body_index)
         for i in range(NUM_BLOCKS):
             h = Block(self.param_dtype, name=f"block_{i}")(h, node_mask)
         return h

@@ -266,3 +266,48 @@ def test_vmap_and_float64(nets, params):
         out = forward(nets64, to64(params), to64(obs), to64(act))
         assert {x.dtype for x in jax.tree.leaves(out)} == {jnp.dtype(jnp.float64)}
         np.testing.assert_allclose(out["log_prob"], forward(nets, params, obs, act)["log_prob"], rtol=1e-4)
+
+
+def test_index_embed_is_the_gather_in_value_jvp_and_vjp():
+    """`index_embed` (a gather whose tangent is a one-hot matmul) against the plain gather: value, JVP, VJP
+    (repeated indices sum their cotangents), and the Fisher-vector product's `jax.linearize` +
+    `jax.linear_transpose`."""
+    rng = np.random.default_rng(0)
+    normal = lambda *shape: jnp.asarray(rng.normal(size=shape), jnp.float32)  # noqa: E731
+    table, t_dot, ct = normal(256, 64), normal(256, 64), normal(3, 7, 64)
+    index = jnp.asarray(rng.integers(0, 256, (3, 7)), jnp.int32).at[0, :3].set(5)
+    ours, gather = (lambda t: nw.index_embed(t, index)), (lambda t: jnp.take(t, index, axis=0))
+    np.testing.assert_array_equal(ours(table), gather(table))
+    np.testing.assert_allclose(jax.jvp(ours, (table,), (t_dot,))[1], gather(t_dot), rtol=1e-6)
+    want = jax.vjp(gather, table)[1](ct)[0]
+    np.testing.assert_allclose(jax.vjp(ours, table)[1](ct)[0], want, rtol=1e-5, atol=1e-6)
+    assert np.abs(np.asarray(want[5])).sum() > 0 and np.all(np.asarray(want[~np.isin(np.arange(256), index)]) == 0)
+    lin = jax.jit(lambda t: jax.linearize(ours, t))(table)[1]
+    np.testing.assert_allclose(lin(t_dot), gather(t_dot), rtol=1e-6)
+    np.testing.assert_allclose(jax.linear_transpose(lin, table)(ct)[0], want, rtol=1e-5, atol=1e-6)
+
+
+def test_control_network_derivatives_match_the_gather_embedding(nets, params, monkeypatch):
+    """The control network with `index_embed` against the same network with the plain gather (`nn.Embed`'s
+    lookup): the same parameter (index_embed/embedding [256, 64]), gradient, and the Fisher's linearised outputs
+    with their transpose and a Hessian-vector product (docs/algorithm.md, the leader's CG solve)."""
+    follower = params[1]
+    assert follower["control"]["transformer"]["index_embed"]["embedding"].shape == (256, 64)
+    obs, act = make_obs(8), make_action(make_obs(8))
+    tangent = jax.tree.map(lambda x: jnp.full_like(x, 0.01), follower)
+
+    def derivatives():  # a fresh jitted function per call: traced again after the patch below
+        def logp(f):
+            return nw.stage_log_prob(nets, f, CONTROL, obs, act).sum()
+
+        def run(f):
+            outputs, lin = jax.linearize(lambda f: nw.control_dist(nets, f, *graph(obs)), f)
+            back = jax.linear_transpose(lin, f)(jax.tree.map(jnp.ones_like, outputs))[0]
+            return jax.grad(logp)(f), lin(tangent), back, jax.linearize(jax.grad(logp), f)[1](tangent)
+
+        return jax.jit(run)(follower)
+
+    ours = derivatives()
+    monkeypatch.setattr(nw, "index_embed", lambda t, i: jnp.take(t, i, axis=0))
+    for a, b in zip(jax.tree.leaves(ours), jax.tree.leaves(derivatives())):
+        np.testing.assert_allclose(a, b, rtol=2e-4, atol=1e-5)
