@@ -716,10 +716,14 @@ def cost_lines(res: dict) -> list:
     out = []
     for m in cost.get("methods", []):
         c = cost[m]
+        a = c["assumptions"]
+        cg = f"{a['cg_iterations']:g} CG steps per solve, " if "cg" in c["loops"] else ""
+        share = a.get("bodygen_design_minibatch_share")
+        design = f" ({share:.0%} with design states)" if share is not None else ""
+        nodes = f"{a['real_nodes']} real" if a.get("real_nodes") else f"{c['num_nodes']} padded"
         out += [
-            f"cost model, {m} learning phase ({c['assumptions']['cg_iterations']:g} CG steps per solve, every "
-            f"minibatch full; {c['num_nodes']} padded nodes, minibatch {c['minibatch_size']}, "
-            f"leader capacity {c['leader_capacity']}):",
+            f"cost model, {m} learning phase ({cg}every minibatch full{design}; {nodes} nodes, minibatch "
+            f"{c['minibatch_size']}, leader capacity {c['leader_capacity']}):",
             "",
             "| loop body | runs per update | kernels | GB | GFLOP |",
             "|---|---|---|---|---|",
