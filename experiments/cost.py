@@ -243,27 +243,28 @@ class _Module:
                 return int(m.group(1))
         return None
 
-    def walk(self, comp: str, times: float, visit) -> None:
-        """Call ``visit(comp, instr, executions)`` for every kernel reachable from ``comp``, run ``times`` times."""
+    def walk(self, comp: str, times: float, visit, trips: float = 1.0) -> None:
+        """Call ``visit(comp, instr, executions, trips)`` for every kernel reachable from ``comp``, run ``times``
+        times; ``trips`` counts the loop iterations alone (a branch's share of the runs left out)."""
         for ins in self.comps[comp]:
             if ins.opcode in _FREE:
                 continue
             if ins.opcode == "while":
                 n = self._trip_count(ins)
-                self.walk(ins.called("body")[0], times * n, visit)
-                self.walk(ins.called("condition")[0], times * (n + 1), visit)
+                self.walk(ins.called("body")[0], times * n, visit, trips * n)
+                self.walk(ins.called("condition")[0], times * (n + 1), visit, trips * (n + 1))
             elif ins.opcode == "conditional":
                 for branch, share in self._branches(ins):
-                    self.walk(branch, times * share, visit)
+                    self.walk(branch, times * share, visit, trips)
             elif ins.opcode == "call":
-                self.walk(ins.called("to_apply")[0], times, visit)
+                self.walk(ins.called("to_apply")[0], times, visit, trips)
             else:
-                visit(comp, ins, times)
+                visit(comp, ins, times, trips)
 
     def cost(self, comp: str) -> Totals:
         if comp not in self._own:
             t = Totals()
-            self.walk(comp, 1.0, lambda c, ins, n: t.add(self._kernel(c, ins), n))
+            self.walk(comp, 1.0, lambda c, ins, n, _: t.add(self._kernel(c, ins), n))
             self._own[comp] = t
         return self._own[comp]
 
@@ -272,10 +273,11 @@ def hlo_cost(text: str, scopes=(), trip_counts=None, real_nodes: int | None = No
     """Kernels, bytes and matmul FLOPs of one run of a compiled module (rules: module docstring).
 
     ``scopes``: named scopes (`jax.named_scope`) to report on their own: for each, the totals of the kernels whose
-    op_name holds it, and ``runs``, the most frequent number of executions among them (a loop body's trip count;
-    ``per_run`` = totals / runs). ``trip_counts``: {scope: iterations} of data-dependent loops. ``branch_weights``:
-    {scope: share of runs}: a conditional in that scope costs its dearest branch in that share of its runs and its
-    cheapest in the others (e.g. the minibatches that hold design states). Returns
+    op_name holds it, and ``runs``, the most frequent loop trip count among them (a loop body's runs per update;
+    ``per_run`` = totals / runs, a mean over the branches it takes). ``trip_counts``: {scope: iterations} of
+    data-dependent loops. ``branch_weights``: {scope: share of runs}: a conditional in that scope costs its dearest
+    branch in that share of its runs and its cheapest in the others (e.g. the minibatches that hold design
+    states). Returns
     {"total": {kernels, bytes, flops}, "scopes": {scope: {runs, total, per_run}}, "unknown_trip_counts": [op_name]}.
     """
     mod = _Module(text, dict(trip_counts or {}), real_nodes, dict(branch_weights or {}))
@@ -283,14 +285,14 @@ def hlo_cost(text: str, scopes=(), trip_counts=None, real_nodes: int | None = No
     by_scope = {s: Totals() for s in scopes}
     runs = {s: defaultdict(float) for s in scopes}
 
-    def visit(comp, ins, n):
+    def visit(comp, ins, n, trips):
         k = mod._kernel(comp, ins)
         total.add(k, n)
         path = ins.op_name.split("/")
         for s in scopes:
             if s in path:
                 by_scope[s].add(k, n)
-                runs[s][n] += 1
+                runs[s][trips] += 1
 
     mod.walk(mod.entry, 1.0, visit)
     out = {"total": total.as_dict(), "scopes": {}, "unknown_trip_counts": sorted(mod.unknown)}

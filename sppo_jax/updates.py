@@ -442,12 +442,13 @@ def _bodygen_minibatch(learner: Learner, params, opt, mm: MixedMinibatch):
     branch would still write the design networks' residuals as zeros (docs/performance.md, what moves it)."""
     cfg = learner.config
     leader, follower, critic = params
-    vloss, gc, ploss, (lp, mask), gp = jax.lax.cond(
-        _any_seed(learner, jnp.any(mm.dm)),
-        lambda p: _bodygen_grads(learner, p, mm, design=True),
-        lambda p: _bodygen_grads(learner, p, mm, design=False),
-        params,
-    )
+    with jax.named_scope("design_states"):  # the cost model's name for this cond (experiments/cost.py)
+        vloss, gc, ploss, (lp, mask), gp = jax.lax.cond(
+            _any_seed(learner, jnp.any(mm.dm)),
+            lambda p: _bodygen_grads(learner, p, mm, design=True),
+            lambda p: _bodygen_grads(learner, p, mm, design=False),
+            params,
+        )
     stage = mm.design_obs.stage
     present = {
         "skeleton": jnp.any(mm.dm & (stage == SKELETON)),

@@ -72,8 +72,12 @@ def test_a_conditional_costs_its_dearest_branch_or_the_node_bucket_that_fits():
         with jax.named_scope("design_states"):
             return skip_or_run(x, w)
 
-    mixed = cost.hlo_cost(_hlo(scoped, *_x_w()), branch_weights={"design_states": 0.25})
-    assert mixed["total"]["flops"] == 0.25 * 2 * DOT_FLOPS  # the dear branch in a quarter of the runs
+    def scanned(x, w):
+        return jax.lax.scan(lambda c, _: (scoped(c, w), None), x, None, length=8)[0]
+
+    mixed = cost.hlo_cost(_hlo(scanned, *_x_w()), scopes=("design_states",), branch_weights={"design_states": 0.25})
+    assert mixed["total"]["flops"] == 8 * 0.25 * 2 * DOT_FLOPS  # the dear branch in a quarter of the runs
+    assert mixed["scopes"]["design_states"]["runs"] == 8  # runs count loop trips, whichever branch is taken
 
     def buckets(x, w, i):
         def bucket(k):
