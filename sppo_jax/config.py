@@ -223,6 +223,9 @@ class TrainConfig:
     clip: float | None = 0.2  # None: no PPO clipping in any surrogate (the paper's SID-only ablation)
     num_epochs: int = 10
     minibatch_size: int = 2048
+    # node counts a minibatch step is also compiled for; each minibatch runs at the smallest one holding its largest
+    # body, its nodes compacted to it (sppo_jax/compact.py); the task's slot count is always one; None: off
+    node_buckets: tuple | None = (8, 12, 16, 20, 24)
     policy_lr: float = 5e-5
     critic_lr: float = 3e-4
     max_grad_norm: float = 40.0
@@ -256,6 +259,8 @@ class TrainConfig:
             if base in (EnvOverrides, PhysicsOverrides):
                 continue
             object.__setattr__(self, name, _check_type(name, getattr(self, name), base, optional))
+        if self.node_buckets is not None and all(float(b).is_integer() for b in self.node_buckets):
+            object.__setattr__(self, "node_buckets", tuple(int(b) for b in self.node_buckets))
         self.validate()
 
     def replace(self, **kw) -> "TrainConfig":
@@ -335,6 +340,8 @@ class TrainConfig:
         ):
             if getattr(self, k) is not None and not 0 < getattr(self, k) < math.inf:
                 _bad(f"{k} must be > 0 and finite, or none: {what} (got {getattr(self, k)})")
+        if self.node_buckets is not None and not all(isinstance(b, int) and b >= 1 for b in self.node_buckets):
+            _bad(f"node_buckets must be a list of integers >= 1, or none: no node compaction (got {self.node_buckets})")
         if not self.damping >= 0:
             _bad(f"damping (lambda) must be >= 0, inf for no Stackelberg term (got {self.damping})")
         for k in ("policy_lr", "critic_lr", "max_grad_norm", "cg_rtol", "leader_is_clip", "obs_clip"):

@@ -26,6 +26,7 @@ from flax import struct
 from jax.flatten_util import ravel_pytree
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Observation
+from sppo_jax import compact as cp
 from sppo_jax import networks as nets
 from sppo_jax import stackelberg as sb
 from sppo_jax.batches import FollowerBatch, LeaderBatch, control_logp, design_logp, design_values, graph
@@ -211,7 +212,9 @@ def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx):
 
 
 def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatch, key, num_skel: int):
-    """Stackelberg PPO (or decoupled PPO when damping = inf): ``num_epochs`` x (leader phase, follower phase)."""
+    """Stackelberg PPO (or decoupled PPO when damping = inf): ``num_epochs`` x (leader phase, follower phase). With
+    ``node_buckets`` each minibatch runs on its samples' real nodes only, at the smallest bucket holding its
+    largest body (`_leader_buckets`, `_follower_buckets`)."""
     cfg = learner.config
     e_cap = lb.mask.shape[0]
     per = cfg.leader_episodes_per_minibatch
@@ -221,6 +224,7 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
     n_f = max(1, m_slots // mb)
     # whole minibatches only, the remainder is dropped (docs/algorithm.md, the clipped surrogates)
     n_valid_f = jnp.sum(fb.mask) // mb
+    sizes = cp.bucket_sizes(cfg.node_buckets, fb.obs.node_mask.shape[-1])
 
     def epoch(carry, xs):
         params, opt = carry
@@ -229,28 +233,21 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         ep_perm = _valid_first_perm(k_ep, lb.mask)
         ep_perm = jnp.concatenate([ep_perm, jnp.full((n_l * per - e_cap,), e_cap, ep_perm.dtype)])
         lbp = lb.pad_one()  # pad index e_cap -> an invalid episode slot (mask False)
+        leader_steps, leader_branch = _leader_buckets(learner, lbp, k, num_skel, sizes)
 
         def leader_step(c, j):
             idx = jax.lax.dynamic_slice_in_dim(ep_perm, j * per, per)
-
-            @jax.named_scope("leader_minibatch")
-            def step(p, o):
-                return _leader_minibatch(learner, p, o, lbp, idx, k, num_skel)
-
-            p, o, met = _run_if(learner, jnp.any(lbp.mask[idx]), step, *c)
+            p, o, met = _run_if(learner, jnp.any(lbp.mask[idx]), leader_steps(idx), *c, leader_branch(idx))
             return (p, o), met
 
         (params, opt), lmet = jax.lax.scan(leader_step, (params, opt), jnp.arange(n_l))
         perm = _valid_first_perm(k_f, fb.mask)
+        follower_steps, follower_branch = _follower_buckets(learner, fb, sizes)
 
         def follower_step(c, j):
             idx = jax.lax.dynamic_slice_in_dim(perm, j * mb, mb)
-
-            @jax.named_scope("follower_minibatch")
-            def step(p, o):
-                return _follower_minibatch(learner, p, o, fb, idx)
-
-            p, o, met = _run_if(learner, j < n_valid_f, step, *c)  # beyond the whole minibatches: skipped
+            # beyond the whole minibatches: skipped
+            p, o, met = _run_if(learner, j < n_valid_f, follower_steps(idx), *c, follower_branch(idx))
             return (p, o), met
 
         (params, opt), fmet = jax.lax.scan(follower_step, (params, opt), jnp.arange(n_f))
@@ -270,22 +267,118 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
     return params, opt, met
 
 
-def _run_if(learner: Learner, run, step, params, opt):
+def _compacted_leader_batch(lb: LeaderBatch, idx, epoch, m: int, k: int) -> LeaderBatch:
+    """The episodes ``idx`` of ``lb`` with their epoch's ``m`` paired follower samples, as a leader batch of
+    their own (episode i is ``idx[i]``; every epoch's sample block points at the epoch's samples) with every
+    state's nodes compacted to ``k`` (`compact.compact`)."""
+    e_b = idx.shape[0]
+    sidx = jax.lax.dynamic_slice_in_dim(lb.sample_idx[idx], epoch * m, m, axis=1).reshape(-1)  # [E_b * m]
+    d_obs, d_act = cp.compact(_take(lb.design_obs, idx), _take(lb.design_action, idx), k)
+    samples = _take(lb.samples, sidx)
+    s_obs, s_ctrl = cp.compact(samples.obs, samples.control, k)
+    local = jnp.arange(e_b * m, dtype=lb.sample_idx.dtype).reshape(e_b, m)
+    return LeaderBatch(
+        design_obs=d_obs,
+        design_action=d_act,
+        design_old_logp=lb.design_old_logp[idx],
+        design_adv=lb.design_adv[idx],
+        design_target=lb.design_target[idx],
+        samples=samples.replace(obs=s_obs, control=s_ctrl),
+        sample_idx=jnp.tile(local, (1, lb.sample_idx.shape[1] // m)),
+        mask=lb.mask[idx],
+    )
+
+
+def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, sizes: tuple):
+    """(steps(idx), branch(idx)) of the leader minibatch of episodes ``idx`` for `_run_if`: one step per node
+    bucket in ``sizes``, each on the minibatch compacted to its size, and the bucket of the minibatch's largest
+    body over its valid episodes' design states and this epoch's paired follower samples (the CG's Fisher reads
+    the same samples). One bucket (off): today's step on the padded batch."""
+    m = learner.config.follower_samples
+
+    def steps(idx):
+        def one(k):
+            @jax.named_scope("leader_minibatch")
+            def step(p, o):
+                if len(sizes) == 1:
+                    return _leader_minibatch(learner, p, o, lbp, idx, epoch, num_skel)
+                with jax.named_scope(f"nodes{k}"):
+                    local = _compacted_leader_batch(lbp, idx, epoch, m, k)
+                    return _leader_minibatch(learner, p, o, local, jnp.arange(idx.shape[0]), epoch, num_skel)
+
+            return step
+
+        return [one(k) for k in sizes]
+
+    if len(sizes) == 1:
+        return steps, lambda idx: None
+    design_count = jnp.max(cp.real_counts(lbp.design_obs.node_mask), axis=1)  # [E + 1]
+    sample_count = cp.real_counts(lbp.samples.obs.node_mask)  # [M]
+
+    def branch(idx):
+        sidx = jax.lax.dynamic_slice_in_dim(lbp.sample_idx[idx], epoch * m, m, axis=1)
+        count = jnp.maximum(design_count[idx], jnp.max(sample_count[sidx], axis=1))
+        return cp.bucket_index(sizes, jnp.max(jnp.where(lbp.mask[idx], count, 0)))
+
+    return steps, branch
+
+
+def _follower_buckets(learner: Learner, fb: FollowerBatch, sizes: tuple):
+    """(steps(idx), branch(idx)) of the follower minibatch of transitions ``idx`` for `_run_if`, as
+    `_leader_buckets`: one step per node bucket on the compacted minibatch, and the bucket of its largest valid
+    body. One bucket (off): today's step."""
+
+    def steps(idx):
+        def one(k):
+            @jax.named_scope("follower_minibatch")
+            def step(p, o):
+                if len(sizes) == 1:
+                    return _follower_minibatch(learner, p, o, fb, idx)
+                with jax.named_scope(f"nodes{k}"):
+                    local = _take(fb, idx)
+                    obs, control = cp.compact(local.obs, local.control, k)
+                    local = local.replace(obs=obs, control=control)
+                    return _follower_minibatch(learner, p, o, local, jnp.arange(idx.shape[0]))
+
+            return step
+
+        return [one(k) for k in sizes]
+
+    if len(sizes) == 1:
+        return steps, lambda idx: None
+    count = cp.real_counts(fb.obs.node_mask)  # [M]
+    return steps, lambda idx: cp.bucket_index(sizes, jnp.max(jnp.where(fb.mask[idx], count[idx], 0)))
+
+
+def _run_if(learner: Learner, run, step, params, opt, branch=None):
     """``step(params, opt) -> (params, opt, metrics)`` where ``run`` holds, else params and opt unchanged and zero
     metrics, as a `lax.cond`: a skipped minibatch (an empty leader minibatch, a follower or BodyGen minibatch past
     the batch's whole minibatches) costs nothing. Under the named seed axis the branch runs when any seed needs it,
-    and a seed that does not keeps its parameters and optimiser state (an Adam step on zero gradients would not)."""
+    and a seed that does not keeps its parameters and optimiser state (an Adam step on zero gradients would not).
 
-    def go(args):
-        p2, o2, m2 = step(*args)
-        if learner.seed_axis is None:
-            return p2, o2, m2
-        return tree_where(run, (p2, o2, m2), (*args, jax.tree.map(jnp.zeros_like, m2)))
+    ``step`` may be a list of steps (one per node bucket), of which ``branch`` [] picks one, all in one
+    `lax.switch` with the skip; under the seed axis the branch is the largest over the seeds, so the switch stays
+    a switch and every running seed's bodies fit."""
+    steps = list(step) if isinstance(step, (list, tuple)) else [step]
+
+    def go(one):
+        def run_one(args):
+            p2, o2, m2 = one(*args)
+            if learner.seed_axis is None:
+                return p2, o2, m2
+            return tree_where(run, (p2, o2, m2), (*args, jax.tree.map(jnp.zeros_like, m2)))
+
+        return run_one
 
     def skip(args):
-        return args[0], args[1], _zero_like_metrics(lambda a: step(*a)[2], args)
+        return args[0], args[1], _zero_like_metrics(lambda a: steps[-1](*a)[2], args)
 
-    return jax.lax.cond(_any_seed(learner, run), go, skip, (params, opt))
+    if len(steps) == 1:
+        return jax.lax.cond(_any_seed(learner, run), go(steps[0]), skip, (params, opt))
+    index = jnp.where(run, branch + 1, 0)
+    if learner.seed_axis is not None:
+        index = jax.lax.pmax(index, learner.seed_axis)
+    return jax.lax.switch(index, [skip, *map(go, steps)], (params, opt))
 
 
 def _zero_like_metrics(fn, args):
@@ -463,21 +556,49 @@ def _bodygen_epoch(
     learner: Learner, design: DesignTransitions, fb: FollowerBatch, mb: int, n_mb: int, n_valid, carry, key
 ):
     """One optimisation epoch: fresh design and control orders, then ``n_mb`` minibatches, those past the
-    batch's ``n_valid`` whole minibatches skipped. Returns ((params, opt), metrics averaged over the active)."""
+    batch's ``n_valid`` whole minibatches skipped. With ``node_buckets`` a minibatch runs on its states' real
+    nodes only, at the smallest bucket holding its largest body (as `sppo_update`). Returns ((params, opt),
+    metrics averaged over the active)."""
     kd, kc = jax.random.split(key)
     dperm = _valid_first_perm(kd, design.mask)
     cperm = _valid_first_perm(kc, fb.mask)
+    sizes = cp.bucket_sizes(learner.config.node_buckets, fb.obs.node_mask.shape[-1])
+    d_count, c_count = cp.real_counts(design.obs.node_mask), cp.real_counts(fb.obs.node_mask)
+
+    def steps(j):
+        def one(k):
+            def go(p, o):
+                mm = _mixed_minibatch(design, fb, dperm, cperm, j, mb)
+                if len(sizes) == 1:
+                    return _bodygen_minibatch(learner, p, o, mm)
+                with jax.named_scope(f"nodes{k}"):
+                    return _bodygen_minibatch(learner, p, o, _compacted_mixed_minibatch(mm, k))
+
+            return go
+
+        return [one(k) for k in sizes]
+
+    def branch(j):
+        if len(sizes) == 1:
+            return None
+        _, di, ci, dm, cm = design_first_minibatch(dperm, cperm, design.mask, fb.mask, j, mb)
+        count = jnp.maximum(jnp.where(dm, d_count[di], 0), jnp.where(cm, c_count[ci], 0))
+        return cp.bucket_index(sizes, jnp.max(count))
 
     def step(c, j):
-        def go(p, o):
-            return _bodygen_minibatch(learner, p, o, _mixed_minibatch(design, fb, dperm, cperm, j, mb))
-
-        p, o, met = _run_if(learner, j < n_valid, go, *c)
+        p, o, met = _run_if(learner, j < n_valid, steps(j), *c, branch(j))
         return (p, o), met
 
     carry, met = jax.lax.scan(step, carry, jnp.arange(n_mb))
     act = (jnp.arange(n_mb) < n_valid).astype(jnp.float32)
     return carry, {k: jnp.sum(v * act) / jnp.maximum(jnp.sum(act), 1.0) for k, v in met.items()}
+
+
+def _compacted_mixed_minibatch(mm: MixedMinibatch, k: int) -> MixedMinibatch:
+    """``mm`` with the nodes of its design and control states compacted to ``k`` (`compact.compact`)."""
+    d_obs, d_act = cp.compact(mm.design_obs, mm.design_action, k)
+    c_obs, control = cp.compact(mm.control_obs, mm.control, k)
+    return mm.replace(design_obs=d_obs, design_action=d_act, control_obs=c_obs, control=control)
 
 
 def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatch, key, num_skel: int):
