@@ -1,0 +1,96 @@
+"""Whole learner updates with node buckets on (each minibatch on its real nodes only, sppo_jax/compact.py) equal
+the padded updates with them off, on tiny crawler batches whose bodies have their real nodes scattered over the
+29 template slots."""
+
+import dataclasses
+import functools
+
+import chex
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+from test_learner_updates import _sample_store, _tiny_learner
+
+from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action
+
+
+@pytest.fixture(autouse=True)
+def _float64():
+    with jax.enable_x64(True):
+        yield
+
+
+def _scatter(rng, o, counts):
+    """``o`` with ``counts`` [...] real nodes each: the root and random other slots, random body indices."""
+    n = o.node_mask.shape[-1]
+    mask = np.zeros(counts.shape + (n,), bool)
+    for i in np.ndindex(counts.shape):
+        mask[i + (0,)] = True
+        mask[i + tuple([1 + rng.choice(n - 1, counts[i] - 1, replace=False)])] = True
+    index = rng.integers(1, 256, mask.shape)
+    return o.replace(node_mask=jnp.asarray(mask), body_index=jnp.asarray(np.where(mask, index, 0), jnp.int32))
+
+
+def _batches(tr, st, rng, obs):
+    """A follower and a leader batch: most control states with <= 8 real nodes, two with 9-16; design states
+    with up to 20 (so the leader minibatch and BodyGen's design minibatch take the full-size bucket)."""
+    from sppo_jax.batches import FollowerBatch, LeaderBatch, control_logp, design_logp
+
+    cfg, net, num_skel, t_d = tr.config, tr.learner.networks, tr.env.config.num_skeleton_steps, tr.num_design
+    n = st.carry.env_state.obs.nodes.shape[1]
+    m_slots, e, s = 32, 4, cfg.follower_samples * cfg.num_epochs
+    f_counts = rng.integers(2, 9, m_slots)
+    f_counts[rng.choice(m_slots, 2, replace=False)] = rng.integers(9, 17, 2)
+    f_obs, ctrl = _scatter(rng, obs((m_slots,), CONTROL), f_counts), jnp.asarray(0.3 * rng.normal(size=(m_slots, n)))
+    fb = FollowerBatch(
+        obs=f_obs,
+        control=ctrl,
+        old_logp=control_logp(net, st.follower, f_obs, ctrl) - 0.01,
+        adv=jnp.asarray(rng.normal(size=m_slots)),
+        target=jnp.asarray(rng.normal(size=m_slots)),
+        mask=jnp.ones(m_slots, bool),
+    )
+    d_obs = _scatter(rng, obs((e, t_d), SKELETON), rng.integers(2, 21, (e, t_d)))
+    d_obs = d_obs.replace(stage=d_obs.stage.at[:, num_skel:].set(ATTRIBUTE))
+    act = Action(
+        skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),
+        attributes=jnp.asarray(0.1 * rng.normal(size=(e, t_d, n, 5))),
+        control=jnp.zeros((e, t_d, n)),
+    )
+    s_obs, s_ctrl = _scatter(rng, obs((e, s), CONTROL), rng.integers(2, 13, (e, s))), 0.3 * rng.normal(size=(e, s, n))
+    flat = lambda x: x.reshape((-1,) + x.shape[2:])  # noqa: E731
+    s_lp = control_logp(net, st.follower, jax.tree.map(flat, s_obs), jnp.asarray(flat(s_ctrl))).reshape(e, s)
+    lb = LeaderBatch(
+        design_obs=d_obs,
+        design_action=act,
+        design_old_logp=design_logp(net, st.leader, d_obs, act, num_skel) + 0.01,
+        design_adv=jnp.asarray(rng.normal(size=(e, t_d))),
+        design_target=jnp.asarray(rng.normal(size=(e, t_d))),
+        **_sample_store(s_obs, jnp.asarray(s_ctrl), s_lp, jnp.asarray(rng.normal(size=(e, s)))),
+        mask=jnp.asarray([True, True, True, False]),
+    )
+    return fb, lb
+
+
+@pytest.mark.parametrize("method", ["sppo", "bodygen"])
+def test_an_update_with_node_buckets_equals_the_padded_update(tiny_config, method):
+    """Parameters and optimiser states after one update with buckets (8, 16) (+ the full 29) equal those of the
+    padded update (buckets off), to float rounding; and the update moved them."""
+    from sppo_jax.updates import bodygen_update, sppo_update
+
+    tr, st, rng, obs = _tiny_learner(tiny_config, method, seed=3)
+    fb, lb = _batches(tr, st, rng, obs)
+    upd = bodygen_update if method == "bodygen" else sppo_update
+    params, key = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4)
+
+    def run(node_buckets):
+        learner = dataclasses.replace(tr.learner, config=tr.config.replace(node_buckets=node_buckets))
+        update = jax.jit(functools.partial(upd, learner, num_skel=tr.env.config.num_skeleton_steps))
+        return update(params, st.opt, fb, lb, key)
+
+    on, off = run((8, 16)), run(None)
+    chex.assert_trees_all_close(on[:2], off[:2], rtol=1e-9, atol=1e-12)
+    chex.assert_trees_all_close(on[2], off[2], rtol=1e-7, atol=1e-10)
+    moved = [not np.array_equal(a, b) for a, b in zip(jax.tree.leaves(off[0]), jax.tree.leaves(params))]
+    assert all(moved), "every network learns"
