@@ -225,7 +225,7 @@ class TrainConfig:
     minibatch_size: int = 2048
     # node counts a minibatch step is also compiled for; each minibatch runs at the smallest one holding its largest
     # body, its nodes compacted to it (sppo_jax/compact.py); the task's slot count is always one; None: off
-    node_buckets: tuple | None = (8, 12, 16, 20, 24)
+    node_buckets: tuple | None = (16, 20)  # each bucket is another compiled copy of the minibatch step
     policy_lr: float = 5e-5
     critic_lr: float = 3e-4
     max_grad_norm: float = 40.0

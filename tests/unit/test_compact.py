@@ -133,3 +133,12 @@ def test_fisher_vector_product_on_compacted_samples_equals_the_padded_one(form):
     fvp_of = jax.jit(lambda o, v: sb.fisher_vector_product(dist_fn(o), follower, form)(v))
     fvp, c_fvp = fvp_of(obs, u), fvp_of(c_obs, u)
     chex.assert_trees_all_close(c_fvp, fvp, rtol=1e-10, atol=1e-13)
+
+
+def test_node_buckets_config_takes_integers_or_none():
+    from sppo_jax.config import ConfigError, TrainConfig
+
+    assert TrainConfig(node_buckets=[8.0, 16]).node_buckets == (8, 16) and TrainConfig(node_buckets=None)
+    for bad in ((0,), (2.5,)):
+        with pytest.raises(ConfigError, match="node_buckets must be a list of integers >= 1"):
+            TrainConfig(node_buckets=bad)
