@@ -362,6 +362,7 @@ class _Bench:
     compile_only: bool
     cost_batch: dict = None  # the cost part's batch: the GPU bench's even on a CPU (nothing runs)
     cg_iterations: float = CG_ITERATIONS
+    real_nodes: int | None = None  # the cost part's largest body per minibatch (None: every slot)
     repeats: int = 2
 
     @property
@@ -397,7 +398,7 @@ def _cost_part(b: _Bench) -> None:
     b.res["cost"] = out = {}
     for m in b.methods:
         cfg = TrainConfig(task=b.task, method=m, **{**b.cost_batch, "updates_per_chunk": 1, "num_updates": 10})
-        out[m] = r = cost.learning_phase_cost(make_train(cfg), cg_iterations=b.cg_iterations)
+        out[m] = r = cost.learning_phase_cost(make_train(cfg), b.cg_iterations, real_nodes=b.real_nodes)
         b.done(
             f"(cost) {m}: {r['bytes_per_update'] / 1e12:.2f} TB, {r['flops_per_update'] / 1e12:.1f} TFLOP, "
             f"{r['kernels_per_update']:,.0f} kernels per update; {r['predicted_s']:.2f} s at "
@@ -515,12 +516,14 @@ def run_bench(
     compile_only: bool = False,
     methods=("sppo", "bodygen"),
     cg_iterations: float = CG_ITERATIONS,
+    real_nodes: int | None = None,
 ) -> dict:
     """Measure ``parts`` (default: all) in order of cost; after each one ``save(res)`` is called with the results
     so far, so a run cut short by a time limit still leaves its numbers behind. ``compile_only``: only compile
     each part's programs and record ``compile_s`` (no timing): run beside other jobs to fill the
     persistent compilation cache, then merge its compile times into the timed bench (`merge_compile_times`).
-    ``methods``: those of the train, big and cost parts; ``cg_iterations``: the cost model's CG steps per solve.
+    ``methods``: those of the train, big and cost parts; ``cg_iterations`` and ``real_nodes``: the cost model's CG
+    steps per solve and largest body per minibatch (`experiments.cost.learning_phase_cost`).
     The default parts are all but ``cost``."""
     import jax
 
@@ -545,6 +548,7 @@ def run_bench(
         compile_only=compile_only,
         cost_batch=bench_configs(quick)[2],
         cg_iterations=cg_iterations,
+        real_nodes=real_nodes,
     )
     log(
         f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}"
@@ -735,12 +739,14 @@ def cost_lines(res: dict) -> list:
                     f"| {label} | {lp['runs']:,.0f} | {r['kernels']:,.0f} | {r['bytes'] / 1e9:,.2f} | "
                     f"{r['flops'] / 1e9:,.1f} |"
                 )
+        buckets = ", ".join(f"{k}: {v['bytes'] / 1e12:.2f} TB" for k, v in c.get("by_real_nodes", {}).items())
         out += [
             f"| **learning phase** | | **{c['kernels_per_update']:,.0f}** | **{c['bytes_per_update'] / 1e9:,.0f}** | "
             f"**{c['flops_per_update'] / 1e9:,.0f}** |",
             "",
             f"predicted at {c['bandwidth'] / 1e12:.1f} TB/s: {c['predicted_s']:.2f} s per update",
             "",
+            *([f"bytes per update by the largest body's node count (node buckets): {buckets}", ""] if buckets else []),
         ]
     return out
 
@@ -796,6 +802,7 @@ def main(args, compiled: dict | None = None) -> int:
         compile_only=compile_only,
         methods=methods,
         cg_iterations=getattr(args, "cg_iterations", None) or CG_ITERATIONS,
+        real_nodes=getattr(args, "real_nodes", None),
     )
     save(res)
     if compile_only:

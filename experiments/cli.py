@@ -365,6 +365,13 @@ def _positive_float(text: str) -> float:
     return x
 
 
+def _positive_int(text: str) -> int:
+    """argparse type: an integer >= 1, else a one-line usage error."""
+    if not text.strip().isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return int(text)
+
+
 def _bench_inputs(paths, flag: str) -> dict:
     """{file name: parsed JSON} of bench result files named on the command line (``flag`` for the error)."""
     out = {}
@@ -544,6 +551,12 @@ def build_parser() -> argparse.ArgumentParser:
         type=_positive_float,
         default=None,
         help="CG steps per leader minibatch in the cost part's model (default 9, the H100 crawler bench's mean)",
+    )
+    p.add_argument(
+        "--real-nodes",
+        type=_positive_int,
+        default=None,
+        help="the cost part's largest body per minibatch, which picks the node bucket (default: every slot real)",
     )
     p.add_argument(
         "--compile-only",

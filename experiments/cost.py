@@ -344,27 +344,39 @@ def learning_phase_hlo(trainer) -> str:
         return jax.jit(update).lower(params, state.opt, fb, lb, key).compile().as_text()
 
 
-def learning_phase_cost(trainer, cg_iterations: float, real_nodes: int | None = None, bandwidth: float = 3.0e12):
-    """The cost model's numbers for ``trainer``'s learning phase (`hlo_cost` of `learning_phase_hlo`): per update
-    and per loop body (follower / leader / BodyGen minibatch, one CG iteration; the leader minibatch without its
-    CG solve). Assumed: ``cg_iterations`` per solve; every minibatch full (BodyGen: design states in
-    `design_minibatch_share` of them); node buckets (if any) picked for ``real_nodes`` real nodes, else the largest.
-    ``predicted_s`` = bytes / ``bandwidth`` (bytes/s; 3.0e12 is what an H100's HBM3 sustains on these kernels,
-    docs/performance.md)."""
-    import time
-
-    t0 = time.perf_counter()
-    text = learning_phase_hlo(trainer)
-    compile_s = time.perf_counter() - t0
-    share = design_minibatch_share(trainer)
-    c = hlo_cost(text, LOOP_SCOPES, {"cg": cg_iterations}, real_nodes, branch_weights={DESIGN_SCOPE: share})
+def _loops(c: dict) -> dict:
+    """The loop bodies of an `hlo_cost` result, the leader minibatch also without its CG solve (``outside_cg``)."""
     loops = {s: v for s, v in c["scopes"].items() if v["runs"]}
     if "leader_minibatch" in loops and "cg" in loops:
         lead, cg = loops["leader_minibatch"], loops["cg"]
         outside = {k: lead["total"][k] - cg["total"][k] for k in lead["total"]}
         loops["leader_minibatch"] = {**lead, "outside_cg": {k: v / lead["runs"] for k, v in outside.items()}}
+    return loops
+
+
+def learning_phase_cost(trainer, cg_iterations: float, real_nodes: int | None = None, bandwidth: float = 3.0e12):
+    """The cost model's numbers for ``trainer``'s learning phase (`hlo_cost` of `learning_phase_hlo`): per update
+    and per loop body (follower / leader / BodyGen minibatch, one CG iteration; the leader minibatch without its
+    CG solve). Assumed: ``cg_iterations`` per solve; every minibatch full (BodyGen: design states in
+    `design_minibatch_share` of them); with node buckets, every minibatch's largest body has ``real_nodes`` nodes
+    (None: as many as the task has slots, the worst case), and ``by_real_nodes`` gives the update's totals at each
+    bucket. ``predicted_s`` = bytes / ``bandwidth`` (bytes/s; 3.0e12 is what an H100's HBM3 sustains on these
+    kernels, docs/performance.md)."""
+    import time
+
+    from sppo_jax.compact import bucket_sizes
+
+    t0 = time.perf_counter()
+    text = learning_phase_hlo(trainer)
+    compile_s = time.perf_counter() - t0
+    cfg, n = trainer.config, trainer.env.obs_spec.num_nodes
+    share = design_minibatch_share(trainer)
+
+    def at(nodes):
+        return hlo_cost(text, LOOP_SCOPES, {"cg": cg_iterations}, nodes, branch_weights={DESIGN_SCOPE: share})
+
+    c = at(real_nodes if real_nodes is not None else n)
     total = c["total"]
-    cfg = trainer.config
     return {
         "method": cfg.method,
         "bytes_per_update": total["bytes"],
@@ -372,7 +384,8 @@ def learning_phase_cost(trainer, cg_iterations: float, real_nodes: int | None = 
         "kernels_per_update": total["kernels"],
         "predicted_s": total["bytes"] / bandwidth,
         "bandwidth": bandwidth,
-        "loops": loops,
+        "loops": _loops(c),
+        "by_real_nodes": {k: at(k)["total"] for k in bucket_sizes(cfg.node_buckets, n)},
         "assumptions": {
             "cg_iterations": cg_iterations,
             "real_nodes": real_nodes,
@@ -380,7 +393,8 @@ def learning_phase_cost(trainer, cg_iterations: float, real_nodes: int | None = 
             "bodygen_design_minibatch_share": share if cfg.method == "bodygen" else None,
             "unknown_trip_counts": c["unknown_trip_counts"],
         },
-        "num_nodes": trainer.env.obs_spec.num_nodes,
+        "num_nodes": n,
+        "node_buckets": cfg.node_buckets,
         "minibatch_size": cfg.minibatch_size,
         "leader_capacity": trainer.leader_capacity,
         "compile_s": compile_s,

@@ -22,6 +22,9 @@ PAPER_TASKS = (
 )
 
 _FAST_PHYSICS = {"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}
+# The GPU presets' node buckets (`TrainConfig.node_buckets`): minibatches of bodies of <= 16 or <= 20 real nodes run
+# on those alone; compiling the two extra copies pays off at the GPU's batch, not at a CPU's (docs/performance.md).
+_GPU_BUCKETS = (16, 20)
 
 PRESETS = {
     "smoke": (
@@ -62,12 +65,20 @@ PRESETS = {
     "paper": (
         "the paper's batch: the reference sampler, 64 envs collecting >= 50,000 transitions of whole on-policy "
         "episodes per update, 1000 updates, RK4 physics",
-        dict(episode_mode="reference", num_envs=64, min_batch_size=50_000, num_updates=1000, eval_interval=10),
+        dict(
+            node_buckets=_GPU_BUCKETS,
+            episode_mode="reference",
+            num_envs=64,
+            min_batch_size=50_000,
+            num_updates=1000,
+            eval_interval=10,
+        ),
     ),
     "gpu": (
         "one GPU: the paper's batch (reference sampler, 64 envs per seed), updates in chunks of 10; fill the GPU "
         "with vmapped seeds (--seeds 0-6)",
         dict(
+            node_buckets=_GPU_BUCKETS,
             episode_mode="reference",
             num_envs=64,
             min_batch_size=50_000,
@@ -80,6 +91,7 @@ PRESETS = {
     "fast": (
         "the gpu preset with fast physics (Euler, 4 solver iterations)",
         dict(
+            node_buckets=_GPU_BUCKETS,
             episode_mode="reference",
             num_envs=64,
             min_batch_size=50_000,
@@ -94,6 +106,7 @@ PRESETS = {
         "lagged records, 2048 envs x 25 steps (~51k transitions per update), fast physics: a stale, length-mixed "
         "leader batch (docs/batch-layouts.md), kept for comparison",
         dict(
+            node_buckets=_GPU_BUCKETS,
             episode_mode="lagged",
             num_envs=2048,
             unroll_length=25,
@@ -107,6 +120,7 @@ PRESETS = {
     "fast-lagged-is": (
         "fast-lagged with the leader's data reweighted to the current leader (truncated importance weights)",
         dict(
+            node_buckets=_GPU_BUCKETS,
             episode_mode="lagged-is",
             num_envs=2048,
             unroll_length=25,

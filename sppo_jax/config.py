@@ -225,8 +225,10 @@ class TrainConfig:
     num_epochs: int = 10
     minibatch_size: int = 2048
     # node counts a minibatch step is also compiled for; each minibatch runs at the smallest one holding its largest
-    # body, its nodes compacted to it (sppo_jax/compact.py); the task's slot count is always one; None: off
-    node_buckets: tuple | None = (16, 20)  # each bucket is another compiled copy of the minibatch step
+    # body, its nodes compacted to it (sppo_jax/compact.py); the task's slot count is always one. Each bucket is
+    # another compiled copy of the minibatch step (~3x the compile time for two), so None (off) is the default and
+    # the GPU presets turn it on (docs/performance.md, no compute on padding)
+    node_buckets: tuple | None = None
     policy_lr: float = 5e-5
     critic_lr: float = 3e-4
     max_grad_norm: float = 40.0
