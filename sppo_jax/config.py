@@ -18,6 +18,7 @@ METHODS = ("sppo", "bodygen", "ppo-decoupled")
 EPISODE_MODES = ("reference", "lagged", "lagged-is")
 ROLLOUT_LOOPS = ("while", "scan")
 CURVATURES = ("fisher", "fisher_correct", "analytic")
+CG_PRECONDITIONERS = ("jacobi",)
 INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")  # MuJoCo's
 FLOORS = ("plane", "none", "terrain")
 
@@ -240,6 +241,9 @@ class TrainConfig:
     cg_max_iters: int = 20
     cg_rtol: float = 1e-3
     cg_atol: float = 1e-8
+    cg_warm_start: bool = False  # x0 = the previous leader minibatch's s (the reference: x0 = 0)
+    cg_preconditioner: str | None = None  # "jacobi": diag(F + lambda I) by Hutchinson; None: plain CG
+    cg_probes: int = 4  # Rademacher probes of the Jacobi diagonal
     gradient_ratio_limit: float | None = 1.0  # cap on |Stackelberg term| / |surrogate gradient|; None: no cap
     s_gradient_limit: float | None = None  # element-wise clamp of the Stackelberg term; None: no clamp
     curvature: str = "fisher"
@@ -314,6 +318,7 @@ class TrainConfig:
             "follower_samples",
             "leader_episodes_per_minibatch",
             "cg_max_iters",
+            "cg_probes",
             "eval_envs",
         ):
             if getattr(self, k) < 1:
@@ -342,6 +347,8 @@ class TrainConfig:
                 _bad(f"{k} must be > 0 (got {getattr(self, k)})")
         if not math.isfinite(self.reward_shift):
             _bad(f"reward_shift must be finite (got {self.reward_shift})")
+        if self.cg_preconditioner not in (None, *CG_PRECONDITIONERS):
+            _bad(f"unknown cg_preconditioner {self.cg_preconditioner!r}; valid: none, {', '.join(CG_PRECONDITIONERS)}")
         if not self.cg_atol >= 0:
             _bad(f"cg_atol must be >= 0 (got {self.cg_atol})")
         if self.leader_episodes_cap is not None and not self.lagged:

@@ -62,7 +62,20 @@ class CGInfo(NamedTuple):
     stopped_on_curvature: jax.Array  # bool: stopped because pᵀAp ≤ 0 (or non-finite) with r ≠ 0
 
 
-def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: float = 1e-3, atol: float = 1e-8):
+def _converged(r_norm, b_norm, rtol, atol):
+    """The reference's stopping rule on the residual r = b − A x: ‖r‖/(‖b‖ + 1e-12) < rtol or ‖r‖ < atol."""
+    return (r_norm / (b_norm + 1e-12) < rtol) | (r_norm < atol)
+
+
+def conjugate_gradient(
+    matvec: Matvec,
+    b: Params,
+    max_iters: int = 20,
+    rtol: float = 1e-3,
+    atol: float = 1e-8,
+    x0: Params | None = None,
+    inv_diag: Params | None = None,
+):
     """Solve A x = b for a pytree b, exactly the reference CG (docs/algorithm.md, the leader's CG solve). Returns (x,
     CGInfo).
 
@@ -74,6 +87,11 @@ def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: flo
     b = 0 gives x = 0 after 0 steps (pᵀAp = 0, not counted as a curvature stop). A NaN pᵀAp also stops CG.
     Like the reference, the +1e-12 guards stall progress once pᵀAp ≲ 1e-12 (‖r‖ ≲ 1e-6 for unit-scale A): harmless at
     rtol = 1e-3 unless ‖b‖ itself is that small.
+
+    Options that reach the same solution quality (the stopping rule stays on r = b − A x, relative to ‖b‖):
+    `x0` starts from x₀ (r₀ = b − A x₀, one more product, and the rule is tested at x₀ too, so an exact x₀ takes 0
+    steps); `inv_diag`, a pytree like b, is M⁻¹ of a Jacobi preconditioner (preconditioned CG: z = M⁻¹r, p₀ = z₀,
+    α = rᵀz/(pᵀAp + 1e-12), β = r'ᵀz'/(rᵀz + 1e-12), p = z + βp). Neither given: the reference CG, op for op.
     """
     # The iterates live in one flat vector (one fused kernel per dot product / axpy instead of one per parameter
     # array); only A's products see the pytree.
@@ -82,37 +100,58 @@ def conjugate_gradient(matvec: Matvec, b: Params, max_iters: int = 20, rtol: flo
     def flat_matvec(v):
         return ravel_pytree(matvec(unravel(v)))[0]
 
+    def precond(r):
+        return r if inv_diag is None else ravel_pytree(inv_diag)[0] * r
+
     b_norm = tree_norm(b_flat)
-    rr0 = tree_vdot(b_flat, b_flat)
-    zero = jnp.zeros((), jnp.int32)
-    init = (zero, jnp.zeros_like(b_flat), b_flat, b_flat, rr0, jnp.array(True), jnp.array(False))
+    x, r, active = jnp.zeros_like(b_flat), b_flat, jnp.array(True)
+    if x0 is not None:
+        x = ravel_pytree(x0)[0].astype(b_flat.dtype)
+        r = b_flat - flat_matvec(x)
+        active = ~_converged(tree_norm(r), b_norm, rtol, atol)
+    z = precond(r)
+    init = (jnp.zeros((), jnp.int32), x, r, z, tree_vdot(r, z), active, jnp.array(False))
 
     def cond(state):
         k, *_, active, _ = state
         return active & (k < max_iters)
 
     def body(state):
-        k, x, r, p, rr, active, curv = state
+        k, x, r, p, rz, active, curv = state
         ap = flat_matvec(p)
         pap = tree_vdot(p, ap)
         ok = pap > 0  # False for NaN as well
-        alpha = rr / (pap + 1e-12)
+        alpha = rz / (pap + 1e-12)
         x_new, r_new = _axpy(alpha, p, x), _axpy(-alpha, ap, r)
         rr_new = tree_vdot(r_new, r_new)
-        r_norm = jnp.sqrt(rr_new)
-        converged = (r_norm / (b_norm + 1e-12) < rtol) | (r_norm < atol)
-        beta = rr_new / (rr + 1e-12)
+        converged = _converged(jnp.sqrt(rr_new), b_norm, rtol, atol)
+        z_new = precond(r_new)
+        rz_new = rr_new if inv_diag is None else tree_vdot(r_new, z_new)
+        beta = rz_new / (rz + 1e-12)
         step = active & ok
         state_new = (
             k + step.astype(jnp.int32),
-            *tree_where(step, (x_new, r_new, _axpy(beta, p, r_new), rr_new), (x, r, p, rr)),
+            *tree_where(step, (x_new, r_new, _axpy(beta, p, z_new), rz_new), (x, r, p, rz)),
         )
-        curv = curv | (active & ~ok & (rr > 0))
+        curv = curv | (active & ~ok & (rz > 0))
         active = step & ~converged & jnp.isfinite(beta)
         return (*state_new, active, curv)
 
     k, x, r, _, _, _, curv = jax.lax.while_loop(cond, body, init)
     return unravel(x), CGInfo(k, tree_norm(r) / (b_norm + 1e-12), curv)
+
+
+def jacobi_inverse_diagonal(matvec: Matvec, like: Params, damping, probes: int = 4, key=None) -> Params:
+    """M⁻¹ = 1 / diag(H + λI) for `conjugate_gradient`'s `inv_diag`: diag(H) by Hutchinson's estimator
+    mean_p z_p ⊙ H z_p over `probes` Rademacher vectors (one vmapped product), clamped at 0 (H is PSD in the Fisher
+    modes) so every entry is ≥ λ. Any positive diagonal keeps CG's solution; only the iteration count depends on
+    the estimate."""
+    flat, unravel = ravel_pytree(like)
+    key = jax.random.PRNGKey(0) if key is None else key
+    z = jax.random.rademacher(key, (probes, flat.size), flat.dtype)
+    hz = jax.vmap(lambda zi: ravel_pytree(matvec(unravel(zi)))[0])(z)
+    diag = damping + jnp.maximum(jnp.mean(z * hz, axis=0), 0.0)
+    return unravel(1.0 / jnp.maximum(diag, 1e-12))
 
 
 # -------------------------------------------------------------------------------------------------- curvature operators
@@ -157,13 +196,25 @@ def fisher_vector_product(dist_fn: Callable, theta_F: Params, form: str = "gauss
     if form != "gauss_newton":
         raise ValueError(f"unknown Fisher form {form!r}")
 
+    (mean0, log_std0), jvp, vjp, mask = linearise_dist(dist_fn, theta_F)
+    return gauss_newton_fisher(jvp, vjp, log_std0, _node_weights(mask, mean0))
+
+
+def linearise_dist(dist_fn: Callable, theta_F: Params):
+    """One linearisation of the follower's distribution outputs at theta_F: ((mean, log_std broadcast to mean),
+    jvp, vjp (its transpose), node_mask), for `gauss_newton_fisher` and `shared_follower_linearisation`."""
+
     def outputs(theta):
         mean, log_std, mask = dist_fn(theta)
         return (mean, jnp.broadcast_to(log_std, mean.shape)), jax.lax.stop_gradient(mask)
 
-    (mean0, log_std0), jvp, mask = jax.linearize(outputs, theta_F, has_aux=True)
-    vjp = jax.linear_transpose(jvp, theta_F)
-    w = _node_weights(mask, mean0)
+    dist0, jvp, mask = jax.linearize(outputs, theta_F, has_aux=True)
+    return dist0, jvp, jax.linear_transpose(jvp, theta_F), mask
+
+
+def gauss_newton_fisher(jvp: Callable, vjp: Callable, log_std0, w) -> Matvec:
+    """u ↦ J_μᵀ diag(w/σ²) J_μ u + 2 J_ℓᵀ diag(w) J_ℓ u from the distribution outputs' jvp/vjp at the reference point
+    (`fisher_vector_product`, form "gauss_newton"); w: the per-element weights of the mean over real nodes."""
     w_mean, w_log_std = w * jnp.exp(-2.0 * log_std0), 2.0 * w
 
     def fvp(u):
@@ -171,6 +222,37 @@ def fisher_vector_product(dist_fn: Callable, theta_F: Params, form: str = "gauss
         return vjp((w_mean * d_mean, w_log_std * d_log_std))[0]
 
     return fvp
+
+
+class FollowerLinearisation(NamedTuple):
+    """The follower's per-state log-probs at theta_F and their linear maps (docs/algorithm.md, the leader's
+    Stackelberg gradient): `jvp(u) -> [E, m]`, `vjp(ct) -> θ_F-like` (v = vjp(∇J_c)), and the Gauss–Newton Fisher
+    `fvp` when it was built from the same linearisation (else None)."""
+
+    logp: jax.Array
+    jvp: Callable
+    vjp: Callable
+    fvp: Matvec | None
+
+
+def follower_linearisation(follower_logp: Callable, theta_F: Params) -> FollowerLinearisation:
+    """One linearisation of `follower_logp(θ_F) -> [E, m]` (v by its transpose, d_e by its jvp); no Fisher."""
+    logp, jvp = jax.linearize(follower_logp, theta_F)
+    transpose = jax.linear_transpose(jvp, theta_F)
+    return FollowerLinearisation(logp, jvp, lambda ct: transpose(ct)[0], None)
+
+
+def shared_follower_linearisation(dist_fn: Callable, logp_of_dist: Callable, theta_F: Params) -> FollowerLinearisation:
+    """One linearisation of the control network's (mean, log_std) serving both v and the Fisher (docs/algorithm.md,
+    the leader's CG solve): log-probs logp_F = `logp_of_dist(mean, log_std) -> [E, m]` (log_std broadcast to mean)
+    are a cheap function of the outputs, so their jvp/vjp are the chain rule through that function composed with
+    the outputs' jvp/vjp, and `fvp` is `gauss_newton_fisher` of the same jvp/vjp. Equals `follower_linearisation`
+    of logp_of_dist ∘ dist_fn plus `fisher_vector_product(dist_fn, θ_F)` with one network forward instead of two."""
+    (mean0, log_std0), dist_jvp, dist_vjp, mask = linearise_dist(dist_fn, theta_F)
+    logp, logp_jvp = jax.linearize(logp_of_dist, mean0, log_std0)
+    logp_vjp = jax.linear_transpose(logp_jvp, mean0, log_std0)
+    fvp = gauss_newton_fisher(dist_jvp, dist_vjp, log_std0, _node_weights(mask, mean0))
+    return FollowerLinearisation(logp, lambda u: logp_jvp(*dist_jvp(u)), lambda ct: dist_vjp(logp_vjp(ct))[0], fvp)
 
 
 def curvature_operator(
@@ -208,14 +290,18 @@ def implicit_correction(
     max_iters: int = 20,
     rtol: float = 1e-3,
     atol: float = 1e-8,
+    x0: Params | None = None,
+    preconditioner: str | None = None,
+    probes: int = 4,
 ):
     """g_δ = K s with s = (H + λI)⁻¹ v, K the leader-follower cross-derivative (paper Eq. final surrogate).
 
     Generic over closures: `cross_vjp(s)` returns ∇²_{θL θF}(cross loss)·s as a pytree like θ_L and
     `curvature_matvec(u)` = H u. λ = inf (a Python number) skips CG and returns g_δ = 0 without calling
     `curvature_matvec` (docs/algorithm.md, decoupled PPO; info: 0 iterations, residual ‖v‖/(‖v‖+1e-12));
-    a traced inf gives the same result by masking (CG still runs, with λ = 1). λ = 0 is the undamped operator. Returns
-    (g_delta, s, CGInfo).
+    a traced inf gives the same result by masking (CG still runs, with λ = 1). λ = 0 is the undamped operator.
+    `x0` warm-starts CG (None: x₀ = 0, the reference); `preconditioner` "jacobi" preconditions it with
+    `jacobi_inverse_diagonal` of `probes` probes (None: plain CG). Returns (g_delta, s, CGInfo).
     """
     if _is_static_inf(damping):
         s = jax.tree.map(jnp.zeros_like, v)
@@ -224,8 +310,14 @@ def implicit_correction(
         return g_delta, s, CGInfo(jnp.zeros((), jnp.int32), b_norm / (b_norm + 1e-12), jnp.array(False))
     skip = jnp.isinf(damping)
     lam = jnp.where(skip, 1.0, damping)
+    if preconditioner not in (None, "jacobi"):
+        raise ValueError(f"unknown CG preconditioner {preconditioner!r}")
     with jax.named_scope("cg"):
-        s, info = conjugate_gradient(lambda u: _axpy(lam, u, curvature_matvec(u)), v, max_iters, rtol, atol)
+        inv_diag = None
+        if preconditioner == "jacobi":
+            inv_diag = jacobi_inverse_diagonal(curvature_matvec, v, lam, probes)
+        damped = lambda u: _axpy(lam, u, curvature_matvec(u))  # noqa: E731
+        s, info = conjugate_gradient(damped, v, max_iters, rtol, atol, x0, inv_diag)
     s = jax.tree.map(lambda x: jnp.where(skip, jnp.zeros_like(x), x), jax.lax.stop_gradient(s))
     info = info._replace(
         iterations=jnp.where(skip, 0, info.iterations), stopped_on_curvature=info.stopped_on_curvature & ~skip
@@ -292,6 +384,11 @@ def implicit_leader_gradient(
     cg_max_iters: int = 20,
     cg_rtol: float = 1e-3,
     cg_atol: float = 1e-8,
+    follower_logp_of_dist: Callable | None = None,
+    cg_x0: Params | None = None,
+    cg_preconditioner: str | None = None,
+    cg_probes: int = 4,
+    return_solution: bool = False,
 ):
     """The leader's Stackelberg LOSS gradient g = g_surr − α g_δ on one leader minibatch (docs/algorithm.md, the clipped
     surrogates).
@@ -306,8 +403,12 @@ def implicit_leader_gradient(
     `gradient_ratio_limit`, `s_gradient_limit`, `cg_*` and a float `clip` may be traced (vmap over a hyper-parameter
     grid); None-ness of clip, `curvature`, `fvp_form` and `cross_form` are static. Cost (docs/algorithm.md, the leader's
     Stackelberg gradient): one leader forward + 2 VJPs, one follower linearisation (v by its transpose, d by its jvp),
-    per CG step one jvp + one vjp of `follower_dist` (Gauss–Newton form). Returns (g like θ_L, metrics dict of scalars;
-    `delta_scale` = α, `*_raw` = before the cap).
+    per CG step one jvp + one vjp of `follower_dist` (Gauss–Newton form), which linearises the control network a
+    second time. With `follower_logp_of_dist(mean, log_std) -> [E, m]` (log-probs of the follower samples from
+    `follower_dist`'s outputs, log_std broadcast to mean) and the Gauss–Newton Fisher, one linearisation of
+    `follower_dist` serves v, d and the Fisher (`shared_follower_linearisation`); other modes ignore it. `cg_x0`,
+    `cg_preconditioner` and `cg_probes` go to `implicit_correction`. Returns (g like θ_L, metrics dict of scalars;
+    `delta_scale` = α, `*_raw` = before the cap), and s as a third element with `return_solution`.
     """
     b = batch
     # Leader: one forward, two VJPs (g_surr and g_δ) through the same linearisation (docs/algorithm.md, the leader's
@@ -317,12 +418,18 @@ def implicit_leader_gradient(
         logp_L, b.leader_old_logp, b.leader_adv, b.leader_mask, clip
     )
     g_surr = leader_vjp(dloss_L)[0]
-    # Follower: one linearisation gives v (transpose) and d_e (jvp).
-    logp_F, follower_jvp = jax.linearize(follower_logp, theta_F)
+    # Follower: one linearisation gives v (transpose) and d_e (jvp), and with a shared one the Fisher too.
+    shared = follower_logp_of_dist is not None and follower_dist is not None
+    shared &= curvature == "fisher" and fvp_form == "gauss_newton"
+    if shared:
+        lin = shared_follower_linearisation(follower_dist, follower_logp_of_dist, theta_F)
+    else:
+        lin = follower_linearisation(follower_logp, theta_F)
+    logp_F, follower_jvp = lin.logp, lin.jvp
     loss_F, dloss_F = jax.value_and_grad(clipped_surrogate)(
         logp_F, b.follower_old_logp, b.follower_adv, b.follower_mask, clip
     )
-    v = jax.linear_transpose(follower_jvp, theta_F)(dloss_F)[0]
+    v = lin.vjp(dloss_F)
 
     def cross_vjp(s):
         if cross_form == "double_backward":
@@ -342,8 +449,10 @@ def implicit_leader_gradient(
         def follower_loss(t_F):
             return clipped_surrogate(follower_logp(t_F), b.follower_old_logp, b.follower_adv, b.follower_mask, clip)
 
-        matvec = curvature_operator(curvature, theta_F, follower_dist, follower_loss, fvp_form)
-    g_delta_raw, s, info = implicit_correction(cross_vjp, matvec, v, damping, cg_max_iters, cg_rtol, cg_atol)
+        matvec = lin.fvp or curvature_operator(curvature, theta_F, follower_dist, follower_loss, fvp_form)
+    g_delta_raw, s, info = implicit_correction(
+        cross_vjp, matvec, v, damping, cg_max_iters, cg_rtol, cg_atol, cg_x0, cg_preconditioner, cg_probes
+    )
 
     # Norm-ratio cap, then the element-wise clamp (docs/algorithm.md, the leader's Stackelberg gradient; where the paper
     # and the reference code disagree).
@@ -379,4 +488,4 @@ def implicit_leader_gradient(
         ("follower", logp_F, b.follower_old_logp, b.follower_mask),
     ):
         metrics.update({f"{who}_{k}": x for k, x in ratio_metrics(logp, old, mask, clip).items()})
-    return g, metrics
+    return (g, metrics, s) if return_solution else (g, metrics)

@@ -107,9 +107,14 @@ def _flat2(tree):
 # ---------------------------------------------------------------------------------------------- Stackelberg
 
 
-def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch, num_skel):
+def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch, num_skel, shared_linearisation=True):
     """One leader minibatch: a design-critic step, then the (implicit-gradient) leader step (docs/algorithm.md, the
-    update: order of minibatches)."""
+    update: order of minibatches).
+
+    The control network is linearised once for v, the cross term and the Fisher (`sb.shared_follower_linearisation`;
+    ``shared_linearisation=False``: once for the log-probs and once more for the Fisher, the same math). With
+    ``cg_warm_start`` and ``opt["cg_x0"]`` present (the leader scan carries it), CG starts from it and the
+    minibatch's solution s replaces it (docs/algorithm.md, the leader's CG solve)."""
     cfg = learner.config
     leader, follower, critic = params
     m = cfg.follower_samples
@@ -155,7 +160,11 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
         node_mask = flat_obs_f.node_mask & f_mask.reshape(-1)[:, None]
         return mean, log_std, node_mask
 
-    g_lead, sm = sb.implicit_leader_gradient(
+    def follower_logp_of_dist(mean, log_std):
+        return nets.gaussian_log_prob(mean, log_std, _flat2(ctrl_f), flat_obs_f.node_mask).reshape(f_mask.shape)
+
+    x0 = opt.get("cg_x0") if cfg.cg_warm_start else None
+    g_lead, sm, s = sb.implicit_leader_gradient(
         leader,
         follower,
         batch,
@@ -170,10 +179,15 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
         s_gradient_limit=-1.0 if cfg.s_gradient_limit is None else cfg.s_gradient_limit,
         cg_rtol=cfg.cg_rtol,
         cg_atol=cfg.cg_atol,
+        follower_logp_of_dist=follower_logp_of_dist if shared_linearisation else None,
+        cg_x0=x0,
+        cg_preconditioner=cfg.cg_preconditioner,
+        cg_probes=cfg.cg_probes,
+        return_solution=True,
     )
     leader, opt_l = _apply(learner.policy_opt, g_lead, opt["leader"], leader)
     critic = {**critic, **dcrit}
-    opt = {**opt, "leader": opt_l, "design_critic": opt_dc}
+    opt = {**opt, "leader": opt_l, "design_critic": opt_dc, **({} if x0 is None else {"cg_x0": s})}
     sm = {**sm, "design_value_loss": vloss, "leader_grad_norm": optax.global_norm(g_lead)}
     return (leader, follower, critic), opt, sm
 
@@ -240,7 +254,9 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
             p, o, met = _run_if(learner, jnp.any(lbp.mask[idx]), step, *c)
             return (p, o), met
 
-        (params, opt), lmet = jax.lax.scan(leader_step, (params, opt), jnp.arange(n_l))
+        x0 = {"cg_x0": jax.tree.map(jnp.zeros_like, params[1])} if cfg.cg_warm_start else {}  # CG's warm start
+        (params, opt), lmet = jax.lax.scan(leader_step, (params, {**opt, **x0}), jnp.arange(n_l))
+        opt = {k2: v for k2, v in opt.items() if k2 != "cg_x0"}
         perm = _valid_first_perm(k_f, fb.mask)
 
         def follower_step(c, j):

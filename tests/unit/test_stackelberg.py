@@ -530,3 +530,116 @@ def test_ratio_is_exp_below_the_limit_and_never_overflows_float32():
     assert np.isfinite(float(loss)) and np.all(np.isfinite(np.asarray(g)))
     assert float(g[-1]) > 0  # the negative-advantage sample still pushes its log-prob down (loss ascends in it)
     assert float(jnp.sum(jnp.abs(losses.ratio(x, x + 1.0, jnp.zeros_like(x)) - 1.0))) == 0.0  # padding: ratio 1
+
+
+# ------------------------------------------------------ one shared follower linearisation; cheaper CG, same solution
+def logp_of_dist(data):
+    """The test follower's per-state log-probs from its distribution outputs (mean [E·m, n], log_std broadcast)."""
+
+    def fn(mean, log_std):
+        e, m, n = data["node_mask"].shape
+        z = (data["f_act"] - mean.reshape(e, m, n)) / jnp.exp(log_std.reshape(e, m, n))
+        per_node = -0.5 * z**2 - log_std.reshape(e, m, n) - 0.5 * jnp.log(2 * jnp.pi)
+        return jnp.sum(jnp.where(data["node_mask"], per_node, 0.0), -1)
+
+    return fn
+
+
+@functools.partial(jit, static_argnames=("shared", "preconditioner"))
+def _leader_step(theta_L, theta_F, batch, data, x0=None, *, shared, preconditioner=None, rtol=1e-3):
+    leader_logp, follower_logp, follower_dist = closures(data)
+    return st.implicit_leader_gradient(
+        theta_L,
+        theta_F,
+        batch,
+        leader_logp,
+        follower_logp,
+        follower_dist,
+        damping=0.5,
+        gradient_ratio_limit=-1.0,
+        cg_max_iters=40,
+        cg_rtol=rtol,
+        cg_atol=0.0,
+        follower_logp_of_dist=logp_of_dist(data) if shared else None,
+        cg_x0=x0,
+        cg_preconditioner=preconditioner,
+        return_solution=True,
+    )
+
+
+@pytest.mark.parametrize("seed", [4, 7])
+def test_shared_follower_linearisation_equals_two_linearisations(seed):
+    """v, the cross term and the Fisher from one linearisation of (mean, log_std): the leader gradient, s and every
+    metric equal the path that linearises the log-probs and the distribution separately, to float rounding."""
+    problem = make_problem(seed)
+    g, met, s = _leader_step(*problem, shared=False)
+    g_sh, met_sh, s_sh = _leader_step(*problem, shared=True)
+    np.testing.assert_allclose(flat(g_sh), flat(g), rtol=1e-10, atol=1e-14)
+    np.testing.assert_allclose(flat(s_sh), flat(s), rtol=1e-10, atol=1e-14)
+    assert set(met_sh) == set(met) and int(met["cg_iterations"]) >= 2
+    for k in met:
+        np.testing.assert_allclose(met_sh[k], met[k], rtol=1e-10, atol=1e-14, err_msg=k)
+    lin = st.shared_follower_linearisation(closures(problem[3])[2], logp_of_dist(problem[3]), problem[1])
+    fisher = dense(st.fisher_vector_product(closures(problem[3])[2], problem[1]), problem[1])
+    np.testing.assert_allclose(dense(lin.fvp, problem[1]), fisher, atol=1e-12)
+
+
+def test_cg_warm_start_from_zero_is_the_reference_and_from_the_solution_stops():
+    a, b = spd(2, 12, cond=1e3), np.random.default_rng(3).normal(size=12)
+    x, info = cg(a, b, 50, 1e-6)
+    x_0, info_0 = jit(lambda a, b: st.conjugate_gradient(lambda p: a @ p, b, 50, 1e-6, 1e-8, jnp.zeros(12)))(a, b)
+    np.testing.assert_array_equal(x_0, x)
+    assert int(info_0.iterations) == int(info.iterations) and float(info_0.residual) == float(info.residual)
+    exact = np.linalg.solve(a, b)
+    x_w, info_w = jit(lambda a, b, x0: st.conjugate_gradient(lambda p: a @ p, b, 50, 1e-6, 1e-8, x0))(a, b, exact)
+    assert int(info_w.iterations) <= 1 and float(info_w.residual) < 1e-6
+    np.testing.assert_allclose(x_w, exact, rtol=1e-9)
+    # a nearby start: the same stopping rule, on b − A x of the returned x
+    near = exact + 1e-3 * np.random.default_rng(4).normal(size=12)
+    x_n, info_n = jit(lambda a, b, x0: st.conjugate_gradient(lambda p: a @ p, b, 50, 1e-6, 1e-8, x0))(a, b, near)
+    assert 1 <= int(info_n.iterations) < 50 and float(info_n.residual) < 1e-6
+    np.testing.assert_allclose(float(info_n.residual), np.linalg.norm(b - a @ x_n) / np.linalg.norm(b), rtol=1e-4)
+
+
+def test_jacobi_preconditioned_cg_reaches_the_same_solution():
+    """On an SPD matrix with a badly scaled diagonal, Jacobi PCG stops on the same rule ‖b − A x‖/‖b‖ < rtol in
+    fewer steps; Hutchinson's diagonal is exact for a diagonal matrix and unbiased otherwise."""
+    rng = np.random.default_rng(5)
+    scale = np.geomspace(1e-2, 1e2, 16)
+    a = jnp.asarray(scale[:, None] * spd(6, 16, cond=10.0) * scale[None, :])
+    b = jnp.asarray(1e3 * rng.normal(size=16))  # ‖b‖ ≫ 1: the +1e-12 guards stay negligible (see above)
+
+    @jit
+    def solves(a, b):
+        inv_d = st.jacobi_inverse_diagonal(lambda p: a @ p, b, 0.0, probes=4)
+        pcg = st.conjugate_gradient(lambda p: a @ p, b, 200, 1e-7, 0.0, inv_diag=1.0 / jnp.diag(a))
+        hutch = st.conjugate_gradient(lambda p: a @ p, b, 200, 1e-7, 0.0, inv_diag=inv_d)
+        return st.conjugate_gradient(lambda p: a @ p, b, 200, 1e-7, 0.0), pcg, hutch, inv_d
+
+    (x, info), (x_p, info_p), (x_h, info_h), inv_d = solves(a, b)
+    exact = np.linalg.solve(a, b)
+    for xi, ii in ((x_p, info_p), (x_h, info_h)):
+        assert float(ii.residual) < 1e-7 and not ii.stopped_on_curvature
+        assert np.linalg.norm(b - a @ xi) / np.linalg.norm(b) < 1e-7  # the rule holds for the true residual
+        np.testing.assert_allclose(xi, exact, rtol=1e-5, atol=1e-7 * np.abs(exact).max())
+    assert int(info_p.iterations) < int(info.iterations) // 2, (int(info_p.iterations), int(info.iterations))
+    d = jnp.asarray(rng.uniform(0.5, 3.0, 9))
+    np.testing.assert_allclose(st.jacobi_inverse_diagonal(lambda p: d * p, d, 2.0, probes=3), 1.0 / (d + 2.0))
+    a1 = jnp.asarray(spd(6, 16, cond=10.0))  # unbiased: its error is the off-diagonal mass / √probes
+    many = st.jacobi_inverse_diagonal(lambda p: a1 @ p, b, 0.0, probes=20000, key=jax.random.PRNGKey(1))
+    np.testing.assert_allclose(1.0 / many, jnp.diag(a1), atol=0.05 * float(jnp.max(jnp.diag(a1))))
+    assert bool(jnp.all(inv_d > 0))
+
+
+def test_leader_gradient_with_warm_start_and_jacobi_matches_dense():
+    """The options change how CG gets to s, not s: the leader gradient matches the dense solve at a tight rtol."""
+    problem = make_problem(4)
+    want, _ = dense_step(reference(*problem, clip=0.2), 0.5)
+    _, _, s_ref = _leader_step(*problem, shared=True, rtol=1e-10)
+    near = jax.tree.map(lambda x: 0.9 * x, s_ref)
+    for x0, pre in ((near, None), (None, "jacobi"), (near, "jacobi")):
+        g, met, _ = _leader_step(*problem, x0, shared=True, preconditioner=pre, rtol=1e-10)
+        np.testing.assert_allclose(flat(g), want, rtol=1e-7, atol=1e-10)
+        assert float(met["cg_residual"]) < 1e-6  # the +1e-12 guards stall near 1e-8 here (see above)
+    _, met_w, _ = _leader_step(*problem, s_ref, shared=True, rtol=1e-3)
+    assert int(met_w["cg_iterations"]) == 0
