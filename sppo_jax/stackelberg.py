@@ -89,9 +89,11 @@ def conjugate_gradient(
     rtol = 1e-3 unless ‖b‖ itself is that small.
 
     Options that reach the same solution quality (the stopping rule stays on r = b − A x, relative to ‖b‖):
-    `x0` starts from x₀ (r₀ = b − A x₀, one more product, and the rule is tested at x₀ too, so an exact x₀ takes 0
-    steps); `inv_diag`, a pytree like b, is M⁻¹ of a Jacobi preconditioner (preconditioned CG: z = M⁻¹r, p₀ = z₀,
-    α = rᵀz/(pᵀAp + 1e-12), β = r'ᵀz'/(rᵀz + 1e-12), p = z + βp). Neither given: the reference CG, op for op.
+    `x0` starts from c x₀ with c = x₀ᵀb / (x₀ᵀA x₀ + 1e-12), the best multiple of x₀ in the A-norm (so no worse
+    a start than 0 even when x₀ is a poor guess; r₀ = b − c A x₀, one more product; the rule is tested at the start
+    too, so an exact x₀ takes 0 steps, and x₀ = 0 is the reference CG); `inv_diag`, a pytree like b, is M⁻¹ of a
+    Jacobi preconditioner (preconditioned CG: z = M⁻¹r, p₀ = z₀, α = rᵀz/(pᵀAp + 1e-12), β = r'ᵀz'/(rᵀz + 1e-12),
+    p = z + βp). Neither given: the reference CG, op for op.
     """
     # The iterates live in one flat vector (one fused kernel per dot product / axpy instead of one per parameter
     # array); only A's products see the pytree.
@@ -105,9 +107,11 @@ def conjugate_gradient(
 
     b_norm = tree_norm(b_flat)
     x, r, active = jnp.zeros_like(b_flat), b_flat, jnp.array(True)
-    if x0 is not None:
+    if x0 is not None:  # x₀ scaled by the α that minimises the A-norm error along it: never worse than x₀ = 0
         x = ravel_pytree(x0)[0].astype(b_flat.dtype)
-        r = b_flat - flat_matvec(x)
+        ax = flat_matvec(x)
+        scale = tree_vdot(x, b_flat) / (tree_vdot(x, ax) + 1e-12)
+        x, r = scale * x, _axpy(-scale, ax, b_flat)
         active = ~_converged(tree_norm(r), b_norm, rtol, atol)
     z = precond(r)
     init = (jnp.zeros((), jnp.int32), x, r, z, tree_vdot(r, z), active, jnp.array(False))

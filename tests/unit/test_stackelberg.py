@@ -598,6 +598,12 @@ def test_cg_warm_start_from_zero_is_the_reference_and_from_the_solution_stops():
     near = exact + 1e-3 * np.random.default_rng(4).normal(size=12)
     x_n, info_n = jit(lambda a, b, x0: st.conjugate_gradient(lambda p: a @ p, b, 50, 1e-6, 1e-8, x0))(a, b, near)
     assert 1 <= int(info_n.iterations) < 50 and float(info_n.residual) < 1e-6
+    # a poor guess is scaled to its best multiple: never a worse start (A-norm error) than x₀ = 0
+    bad = 100.0 * np.random.default_rng(5).normal(size=12)
+    x_b, info_b = jit(lambda a, b, x0: st.conjugate_gradient(lambda p: a @ p, b, 0, 1e-6, 1e-8, x0))(a, b, bad)
+    a_norm = lambda e: float(np.sqrt(e @ a @ e))  # noqa: E731
+    assert int(info_b.iterations) == 0 and a_norm(x_b - exact) <= a_norm(exact)
+    np.testing.assert_allclose(x_b, (bad @ b) / (bad @ a @ bad) * bad, rtol=1e-12)
     np.testing.assert_allclose(float(info_n.residual), np.linalg.norm(b - a @ x_n) / np.linalg.norm(b), rtol=1e-4)
 
 
