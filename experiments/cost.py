@@ -60,6 +60,12 @@ _OP_NAME = re.compile(r'op_name="([^"]*)"')
 _TRIP = re.compile(r'"known_trip_count":\{"n":"(\d+)"\}')
 
 
+def in_scope(op_name: str, scope: str) -> bool:
+    """Whether an op_name lies in the named scope ``scope``, also as transformed by autodiff or vmap
+    (``.../transpose(jvp(scope))/...``)."""
+    return re.search(rf"(?:^|[/(]){re.escape(scope)}(?:[/)]|$)", op_name) is not None
+
+
 def array_bytes(shape: str) -> float:
     """Bytes of every array in an HLO shape string (a tuple's elements summed): ``f32[64,32]{1,0}`` -> 8192."""
     return sum(_DTYPE_BYTES[t] * math.prod(int(d) for d in dims.split(",") if d) for t, dims in _ARRAY.findall(shape))
@@ -214,9 +220,8 @@ class _Module:
         m = _TRIP.search(ins.attrs)
         if m:
             return float(m.group(1))
-        scopes = ins.op_name.split("/")
         for scope, n in self.trip_counts.items():
-            if scope in scopes:
+            if in_scope(ins.op_name, scope):
                 return float(n)
         self.unknown[ins.op_name or ins.name] = 1.0
         return 1.0
@@ -229,8 +234,7 @@ class _Module:
             fits = [b for b, k in buckets.items() if k >= self.real_nodes] or [max(buckets, key=buckets.get)]
             return [(min(fits, key=buckets.get), 1.0)]
         by_cost = sorted(branches, key=lambda b: self.cost(b).bytes)
-        scopes = ins.op_name.split("/")
-        w = next((w for s, w in self.branch_weights.items() if s in scopes), None)
+        w = next((w for s, w in self.branch_weights.items() if in_scope(ins.op_name, s)), None)
         if w is None or len(by_cost) == 1:
             return [(by_cost[-1], 1.0)]
         return [(by_cost[-1], w), (by_cost[0], 1.0 - w)]
@@ -238,7 +242,7 @@ class _Module:
     def _bucket(self, comp: str) -> int | None:
         """k of a branch whose instructions carry the scope ``nodes{k}`` (a node-count bucket), else None."""
         for ins in self.comps.get(comp, []):
-            m = re.search(r"(?:^|/)nodes(\d+)(?:/|$)", ins.op_name)
+            m = re.search(r"(?:^|[/(])nodes(\d+)(?:[/)]|$)", ins.op_name)
             if m:
                 return int(m.group(1))
         return None
@@ -288,9 +292,8 @@ def hlo_cost(text: str, scopes=(), trip_counts=None, real_nodes: int | None = No
     def visit(comp, ins, n, trips):
         k = mod._kernel(comp, ins)
         total.add(k, n)
-        path = ins.op_name.split("/")
         for s in scopes:
-            if s in path:
+            if in_scope(ins.op_name, s):
                 by_scope[s].add(k, n)
                 runs[s][trips] += 1
 

@@ -1,4 +1,4 @@
-"""Node compaction: run the networks on a body's real nodes only (docs/performance.md, what moves it).
+"""Node compaction: run the networks on a body's real nodes only (docs/performance.md, what moved it).
 
 A design's nodes live in fixed template slots, and its real nodes (``Observation.node_mask``) may sit in any of
 them. The MoSAT networks are permutation-equivariant over nodes, padded nodes never change a real node's output,

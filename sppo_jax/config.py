@@ -228,7 +228,7 @@ class TrainConfig:
     # node counts a minibatch step is also compiled for; each minibatch runs at the smallest one holding its largest
     # body, its nodes compacted to it (sppo_jax/compact.py); the task's slot count is always one. Each bucket is
     # another compiled copy of the minibatch step (~3x the compile time for two), so None (off) is the default and
-    # the GPU presets turn it on (docs/performance.md, no compute on padding)
+    # the GPU presets turn it on (docs/performance.md, what moved it)
     node_buckets: tuple | None = None
     policy_lr: float = 5e-5
     critic_lr: float = 3e-4

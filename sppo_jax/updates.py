@@ -548,7 +548,7 @@ def _bodygen_minibatch(learner: Learner, params, opt, mm: MixedMinibatch):
     The design sub-networks run only in minibatches holding design states (any seed's, under the seed axis; a
     seed without them masks the terms by ``dm``): one `lax.cond` around both gradient computations, outside
     autodiff, because differentiating through a cond stores the residuals of both branches, and the skipped
-    branch would still write the design networks' residuals as zeros (docs/performance.md, what moves it)."""
+    branch would still write the design networks' residuals as zeros (docs/performance.md, what moved it)."""
     cfg = learner.config
     leader, follower, critic = params
     with jax.named_scope("design_states"):  # the cost model's name for this cond (experiments/cost.py)

@@ -104,3 +104,9 @@ def test_an_operand_read_through_a_dynamic_slice_counts_the_slice_not_the_buffer
 
     c = cost.hlo_cost(_hlo(f, jnp.ones((B * n, D)), 1))
     assert c["total"]["bytes"] <= 3 * X_BYTES  # the slice read, the result written (+ an index), never B*n rows
+
+
+def test_scopes_are_found_through_autodiff_names():
+    assert cost.in_scope("jit(f)/learn/transpose(jvp(design_states))/cond", "design_states")
+    assert cost.in_scope("jit(f)/cg/while/body", "cg") and cost.in_scope("cg", "cg")
+    assert not cost.in_scope("jit(f)/cgx/while", "cg") and not cost.in_scope("jit(f)/my_cg/while", "cg")
