@@ -3,8 +3,8 @@
 # the same card, each with its own compilation cache, so that both numbers come from one machine.
 # Usage (repository root, mujoco/mujoco-mjx importable, $OUT a folder for results):
 #   BASE=DIR OUT=DIR bash tools/gpu/ab.sh [METHODS]    # METHODS: comma-separated (default sppo)
-# BASE is a checkout of the baseline commit (e.g. `git archive COMMIT | tar -x -C DIR`); AB_TIMEOUT (280) caps each
-# side in seconds. Writes $OUT/base.json|md and $OUT/new.json|md; prints each side's table.
+# BASE is a checkout of the baseline commit (e.g. `git archive COMMIT | tar -x -C DIR`); AB_TIMEOUT_BASE and
+# AB_TIMEOUT_NEW (280 each) cap the sides in seconds. Writes $OUT/base.json|md and $OUT/new.json|md; prints each side's table.
 set -u
 : "${OUT:?set OUT}" "${BASE:?set BASE to a checkout of the baseline commit}"
 METHODS=${1:-sppo}
@@ -12,9 +12,10 @@ export PYTHONUNBUFFERED=1 XLA_PYTHON_CLIENT_PREALLOCATE=false
 here=$PWD
 for side in base new; do
   dir=$here
-  [ "$side" = base ] && dir=$(cd "$BASE" && pwd)
+  limit=${AB_TIMEOUT_NEW:-280}
+  [ "$side" = base ] && dir=$(cd "$BASE" && pwd) && limit=${AB_TIMEOUT_BASE:-280}
   echo "== $side ($dir)"
   (cd "$dir" && JAX_COMPILATION_CACHE_DIR=/tmp/jc-ab-$side PYTHONPATH="$dir:${PYTHONPATH:-}" \
-    timeout "${AB_TIMEOUT:-280}" python3 -m experiments.cli bench --parts train --methods "$METHODS" \
+    timeout "$limit" python3 -m experiments.cli bench --parts train --methods "$METHODS" \
     --out "$OUT/$side.json") 2>&1 | grep -v Warning | tail -n 25
 done
