@@ -241,6 +241,7 @@ def merge_compile_times(res: dict, compiled: list) -> int:
 
 
 PART_KEYS = {
+    "cost": "cost",
     "physics": "physics",
     "rollout": "rollout",
     "train": "train",

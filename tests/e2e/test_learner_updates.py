@@ -144,41 +144,11 @@ def test_bodygen_steps_only_the_stage_networks_present_in_a_minibatch(tiny_confi
     shapes as the vmapped-seeds test above, so the compiled update is shared through the compile cache.)"""
     import functools
 
-    from sppo_jax.batches import FollowerBatch, LeaderBatch
     from sppo_jax.updates import bodygen_update
 
     tr, st, rng, obs = _tiny_learner(tiny_config, "bodygen", seed=1)
-    cfg, num_skel, t_d = tr.config, tr.env.config.num_skeleton_steps, tr.num_design
-    n = st.carry.env_state.obs.nodes.shape[1]
-    m_slots, e, s = 32, 4, cfg.follower_samples * cfg.num_epochs
-
-    def normal(*shape):
-        return jnp.asarray(rng.normal(size=shape))
-
-    d_obs = obs((e, t_d), SKELETON)
-    d_obs = d_obs.replace(stage=d_obs.stage.at[:, num_skel:].set(ATTRIBUTE))
-    act = Action(
-        skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),
-        attributes=0.1 * normal(e, t_d, n, 5),
-        control=jnp.zeros((e, t_d, n)),
-    )
-    fb = FollowerBatch(
-        obs=obs((m_slots,), CONTROL),
-        control=0.3 * normal(m_slots, n),
-        old_logp=normal(m_slots),
-        adv=normal(m_slots),
-        target=normal(m_slots),
-        mask=jnp.ones(m_slots, bool),
-    )
-    lb = LeaderBatch(
-        design_obs=d_obs,
-        design_action=act,
-        design_old_logp=normal(e, t_d),
-        design_adv=normal(e, t_d),
-        design_target=normal(e, t_d),
-        **_sample_store(obs((e, s), CONTROL), normal(e, s, n), normal(e, s), normal(e, s)),
-        mask=jnp.asarray([True, True, False, False]),
-    )
+    num_skel = tr.env.config.num_skeleton_steps
+    fb, lb = _bodygen_batches(tr, st, rng, obs)
     update = jax.jit(functools.partial(bodygen_update, tr.learner, num_skel=num_skel))
     (leader, follower, critic), opt, met = update(
         (st.leader, st.follower, st.critic), st.opt, fb, lb, jax.random.PRNGKey(2)
@@ -192,7 +162,7 @@ def test_bodygen_steps_only_the_stage_networks_present_in_a_minibatch(tiny_confi
         (leader, follower, critic),
         opt,
         fb.replace(adv=-fb.adv),
-        lb.replace(mask=jnp.zeros(e, bool)),
+        lb.replace(mask=jnp.zeros_like(lb.mask)),
         jax.random.PRNGKey(3),
     )
     for a, b in zip(
