@@ -24,6 +24,11 @@ FLOORS = ("plane", "none", "terrain")
 COMPUTE_DTYPES = ("float32", "bfloat16")  # sppo_jax.networks.COMPUTE_DTYPES
 
 
+def _is_whole(x) -> bool:
+    """Whether x is a whole number (8 or 8.0, not True, "8" or 8.5): what an integer field accepts from JSON."""
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and float(x).is_integer()
+
+
 class ConfigError(ValueError):
     """An invalid configuration value (reported to CLI users as a one-line error)."""
 
@@ -270,7 +275,7 @@ class TrainConfig:
             if base in (EnvOverrides, PhysicsOverrides):
                 continue
             object.__setattr__(self, name, _check_type(name, getattr(self, name), base, optional))
-        if self.node_buckets is not None and all(float(b).is_integer() for b in self.node_buckets):
+        if self.node_buckets is not None and all(_is_whole(b) for b in self.node_buckets):
             object.__setattr__(self, "node_buckets", tuple(int(b) for b in self.node_buckets))
         self.validate()
 
