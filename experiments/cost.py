@@ -172,9 +172,8 @@ class _Module:
         for ins in self.comps.get(comp, []):
             if ins.opcode == "dot":
                 total += self._dot_flops(comp, ins)
-            for key in ("calls", "to_apply"):
-                for c in ins.called(key):
-                    total += self._flops_in(c) if ins.opcode == "fusion" else 0.0
+            elif ins.opcode == "fusion":  # a fusion nested in this one
+                total += sum(self._flops_in(c) for c in ins.called("calls"))
         return total
 
     def _fusion_bytes(self, ins: Instr, comp: str) -> float:

@@ -305,6 +305,23 @@ def _compacted_leader_batch(lb: LeaderBatch, idx, epoch, m: int, k: int) -> Lead
     )
 
 
+def _bucket_steps(sizes: tuple, padded, compacted, scope: str | None = None) -> list:
+    """One minibatch step per node bucket in ``sizes``, for `_run_if`: ``compacted(k, params, opt)`` under the
+    named scope ``nodes{k}`` (the cost model's name for a bucket, experiments/cost.py), or ``padded(params, opt)``
+    alone when there is one size (buckets off: today's program); each under ``scope`` when given."""
+
+    def one(k):
+        def step(p, o):
+            if len(sizes) == 1:
+                return padded(p, o)
+            with jax.named_scope(f"nodes{k}"):
+                return compacted(k, p, o)
+
+        return jax.named_scope(scope)(step) if scope else step
+
+    return [one(k) for k in sizes]
+
+
 def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, sizes: tuple):
     """(steps(idx), branch(idx)) of the leader minibatch of episodes ``idx`` for `_run_if`: one step per node
     bucket in ``sizes``, each on the minibatch compacted to its size, and the bucket of the minibatch's largest
@@ -313,18 +330,12 @@ def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, si
     m = learner.config.follower_samples
 
     def steps(idx):
-        def one(k):
-            @jax.named_scope("leader_minibatch")
-            def step(p, o):
-                if len(sizes) == 1:
-                    return _leader_minibatch(learner, p, o, lbp, idx, epoch, num_skel)
-                with jax.named_scope(f"nodes{k}"):
-                    local = _compacted_leader_batch(lbp, idx, epoch, m, k)
-                    return _leader_minibatch(learner, p, o, local, jnp.arange(idx.shape[0]), epoch, num_skel)
+        def compacted(k, p, o):
+            local = _compacted_leader_batch(lbp, idx, epoch, m, k)
+            return _leader_minibatch(learner, p, o, local, jnp.arange(idx.shape[0]), epoch, num_skel)
 
-            return step
-
-        return [one(k) for k in sizes]
+        padded = lambda p, o: _leader_minibatch(learner, p, o, lbp, idx, epoch, num_skel)
+        return _bucket_steps(sizes, padded, compacted, "leader_minibatch")
 
     if len(sizes) == 1:
         return steps, lambda idx: None
@@ -345,20 +356,13 @@ def _follower_buckets(learner: Learner, fb: FollowerBatch, sizes: tuple):
     body. One bucket (off): today's step."""
 
     def steps(idx):
-        def one(k):
-            @jax.named_scope("follower_minibatch")
-            def step(p, o):
-                if len(sizes) == 1:
-                    return _follower_minibatch(learner, p, o, fb, idx)
-                with jax.named_scope(f"nodes{k}"):
-                    local = _take(fb, idx)
-                    obs, control = cp.compact(local.obs, local.control, k)
-                    local = local.replace(obs=obs, control=control)
-                    return _follower_minibatch(learner, p, o, local, jnp.arange(idx.shape[0]))
+        def compacted(k, p, o):
+            local = _take(fb, idx)
+            obs, control = cp.compact(local.obs, local.control, k)
+            return _follower_minibatch(learner, p, o, local.replace(obs=obs, control=control), jnp.arange(idx.shape[0]))
 
-            return step
-
-        return [one(k) for k in sizes]
+        padded = lambda p, o: _follower_minibatch(learner, p, o, fb, idx)
+        return _bucket_steps(sizes, padded, compacted, "follower_minibatch")
 
     if len(sizes) == 1:
         return steps, lambda idx: None
@@ -597,17 +601,13 @@ def _bodygen_epoch(
     d_count, c_count = cp.real_counts(design.obs.node_mask), cp.real_counts(fb.obs.node_mask)
 
     def steps(j):
-        def one(k):
-            def go(p, o):
-                mm = _mixed_minibatch(design, fb, dperm, cperm, j, mb)
-                if len(sizes) == 1:
-                    return _bodygen_minibatch(learner, p, o, mm)
-                with jax.named_scope(f"nodes{k}"):
-                    return _bodygen_minibatch(learner, p, o, _compacted_mixed_minibatch(mm, k))
+        def minibatch():
+            return _mixed_minibatch(design, fb, dperm, cperm, j, mb)
 
-            return go
+        def compacted(k, p, o):
+            return _bodygen_minibatch(learner, p, o, _compacted_mixed_minibatch(minibatch(), k))
 
-        return [one(k) for k in sizes]
+        return _bucket_steps(sizes, lambda p, o: _bodygen_minibatch(learner, p, o, minibatch()), compacted)
 
     def branch(j):
         if len(sizes) == 1:

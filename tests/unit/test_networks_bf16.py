@@ -13,6 +13,7 @@ import pytest
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec
 from sppo_jax import networks as nw
 from sppo_jax import stackelberg as st
+from sppo_jax.batches import graph
 from sppo_jax.config import ConfigError, TrainConfig
 
 SPEC = ObsSpec(num_nodes=8, depth_dim=4, sim_dim=5)  # D = 14, design input 9
@@ -47,10 +48,6 @@ def batch():
         jnp.asarray(0.6 * rng.normal(size=(b, n)), jnp.float32),  # sigma = exp(-0.5) ~ 0.6
     )
     return obs, act
-
-
-def graph(obs):
-    return obs.nodes, obs.node_mask, obs.body_index
 
 
 @functools.partial(jax.jit, static_argnums=0)
