@@ -363,7 +363,7 @@ class _Bench:
     compile_only: bool
     cost_batch: dict = None  # the cost part's batch: the GPU bench's even on a CPU (nothing runs)
     cg_iterations: float = CG_ITERATIONS
-    real_nodes: int | None = None  # the cost part's largest body per minibatch (None: every slot)
+    real_nodes: int | None = None  # the cost part's mean real nodes per state (None: every slot)
     repeats: int = 2
 
     @property
@@ -524,7 +524,7 @@ def run_bench(
     each part's programs and record ``compile_s`` (no timing): run beside other jobs to fill the
     persistent compilation cache, then merge its compile times into the timed bench (`merge_compile_times`).
     ``methods``: those of the train, big and cost parts; ``cg_iterations`` and ``real_nodes``: the cost model's CG
-    steps per solve and largest body per minibatch (`experiments.cost.learning_phase_cost`).
+    steps per solve and mean real nodes per state (`experiments.cost.learning_phase_cost`).
     The default parts are all but ``cost``."""
     import jax
 
@@ -725,7 +725,7 @@ def cost_lines(res: dict) -> list:
         cg = f"{a['cg_iterations']:g} CG steps per solve, " if "cg" in c["loops"] else ""
         share = a.get("bodygen_design_minibatch_share")
         design = f" ({share:.0%} with design states)" if share is not None else ""
-        nodes = f"{a['real_nodes']} real" if a.get("real_nodes") else f"{c['num_nodes']} padded"
+        nodes = f"{a['real_nodes']} real" if a.get("real_nodes") else f"{c['num_nodes']} padded"  # per state
         out += [
             f"cost model, {m} learning phase ({cg}every minibatch full{design}; {nodes} nodes, minibatch "
             f"{c['minibatch_size']}, leader capacity {c['leader_capacity']}):",
@@ -747,7 +747,7 @@ def cost_lines(res: dict) -> list:
             "",
             f"predicted at {c['bandwidth'] / 1e12:.1f} TB/s: {c['predicted_s']:.2f} s per update",
             "",
-            *([f"bytes per update by the largest body's node count (node buckets): {buckets}", ""] if buckets else []),
+            *([f"bytes per update by the real nodes per state (node buckets): {buckets}", ""] if buckets else []),
         ]
     return out
 

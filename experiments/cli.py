@@ -556,7 +556,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--real-nodes",
         type=_positive_int,
         default=None,
-        help="the cost part's largest body per minibatch, which picks the node bucket (default: every slot real)",
+        help="the cost part's mean real nodes per state in every minibatch, which picks the node bucket "
+        "(default: every slot real)",
     )
     p.add_argument(
         "--compile-only",

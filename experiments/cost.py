@@ -14,9 +14,10 @@ What is counted (`hlo_cost`):
 - a `while` runs its body ``known_trip_count`` times (XLA annotates scans with it); a loop whose trip count is data
   dependent (the CG solve) runs the count its scope is given in ``trip_counts`` (e.g. ``{"cg": 9.0}``), else once,
   and is listed under ``unknown_trip_counts``;
-- a `conditional` costs one branch: the branch scoped ``nodes{k}`` with the smallest k >= ``real_nodes`` when the
-  branches are node-count buckets, else the most expensive branch (every minibatch runs; none is skipped), except
-  in a scope given a share in ``branch_weights``, which mixes its dearest and cheapest branches;
+- a `conditional` costs one branch: the branch scoped ``nodes{k}`` with the smallest k >= ``real_nodes`` (the
+  minibatches' mean real nodes per state) when the branches are token buckets (`sppo_jax.compact`), else the most
+  expensive branch (every minibatch runs; none is skipped), except in a scope given a share in ``branch_weights``,
+  which mixes its dearest and cheapest branches;
 - FLOPs are those of matmuls (2 x output elements x contracted size), which dominate these networks.
 
 The CPU's fusion decisions differ from a GPU's, so kernel counts are indicative; bytes track the GPU's within ~10%
@@ -360,10 +361,10 @@ def learning_phase_cost(trainer, cg_iterations: float, real_nodes: int | None = 
     """The cost model's numbers for ``trainer``'s learning phase (`hlo_cost` of `learning_phase_hlo`): per update
     and per loop body (follower / leader / BodyGen minibatch, one CG iteration; the leader minibatch without its
     CG solve). Assumed: ``cg_iterations`` per solve; every minibatch full (BodyGen: design states in
-    `design_minibatch_share` of them); with node buckets, every minibatch's largest body has ``real_nodes`` nodes
-    (None: as many as the task has slots, the worst case), and ``by_real_nodes`` gives the update's totals at each
-    bucket. ``predicted_s`` = bytes / ``bandwidth`` (bytes/s; 3.0e12 is what an H100's HBM3 sustains on these
-    kernels, docs/performance.md)."""
+    `design_minibatch_share` of them); with node buckets, every minibatch's states have ``real_nodes`` real nodes
+    on average (None: as many as the task has slots, the worst case), and ``by_real_nodes`` gives the update's
+    totals at each bucket. ``predicted_s`` = bytes / ``bandwidth`` (bytes/s; 3.0e12 is what an H100's HBM3
+    sustains on these kernels, docs/performance.md)."""
     import time
 
     from sppo_jax.compact import bucket_sizes

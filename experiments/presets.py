@@ -22,9 +22,10 @@ PAPER_TASKS = (
 )
 
 _FAST_PHYSICS = {"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}
-# The GPU presets' node buckets (`TrainConfig.node_buckets`): minibatches of bodies of <= 16 or <= 20 real nodes run
-# on those alone; compiling the two extra copies pays off at the GPU's batch, not at a CPU's (docs/performance.md).
-_GPU_BUCKETS = (16, 20)
+# The GPU presets' node buckets (`TrainConfig.node_buckets`): minibatches averaging <= 14 or <= 20 real nodes per
+# state run their per-node layers on those alone; compiling the two extra copies pays off at the GPU's batch, not
+# at a CPU's (docs/performance.md).
+_GPU_BUCKETS = (14, 20)
 
 PRESETS = {
     "smoke": (

@@ -230,10 +230,10 @@ class TrainConfig:
     clip: float | None = 0.2  # None: no PPO clipping in any surrogate (the paper's SID-only ablation)
     num_epochs: int = 10
     minibatch_size: int = 2048
-    # node counts a minibatch step is also compiled for; each minibatch runs at the smallest one holding its largest
-    # body, its nodes compacted to it (sppo_jax/compact.py); the task's slot count is always one. Each bucket is
-    # another compiled copy of the minibatch step (~3x the compile time for two), so None (off) is the default and
-    # the GPU presets turn it on (docs/performance.md, what moved it)
+    # real nodes per state that a minibatch step is also compiled for; each minibatch's per-node layers run on its
+    # real nodes packed at the smallest one holding their mean (sppo_jax/compact.py); the task's slot count (the
+    # padded layout) is always one. Each bucket is another compiled copy of the minibatch step (~1.7x the compile
+    # time for two), so None (off) is the default and the GPU presets turn it on (docs/performance.md, what moved it)
     node_buckets: tuple | None = None
     policy_lr: float = 5e-5
     critic_lr: float = 3e-4
@@ -361,7 +361,7 @@ class TrainConfig:
             if getattr(self, k) is not None and not 0 < getattr(self, k) < math.inf:
                 _bad(f"{k} must be > 0 and finite, or none: {what} (got {getattr(self, k)})")
         if self.node_buckets is not None and not all(isinstance(b, int) and b >= 1 for b in self.node_buckets):
-            _bad(f"node_buckets must be a list of integers >= 1, or none: no node compaction (got {self.node_buckets})")
+            _bad(f"node_buckets must be a list of integers >= 1, or none: no token packing (got {self.node_buckets})")
         if not self.damping >= 0:
             _bad(f"damping (lambda) must be >= 0, inf for no Stackelberg term (got {self.damping})")
         for k in ("policy_lr", "critic_lr", "max_grad_norm", "cg_rtol", "leader_is_clip", "obs_clip"):

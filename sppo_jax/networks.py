@@ -26,6 +26,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec
+from sppo_jax.compact import token_layout
 
 STAGES = (SKELETON, ATTRIBUTE, CONTROL)
 STAGE_NAMES = ("skeleton", "attribute", "control")  # keys of the parameter pytrees, by stage id
@@ -102,40 +103,48 @@ class Block(nn.Module):
 
     With a compute ``dtype`` (bf16) the LayerNorm outputs, q/k/v, the attention weights and the FFN's hidden layer
     are stored in it; h, the LayerNorm statistics, the scores and the softmax stay float32.
+
+    ``pack``/``unpack`` (`compact.token_layout`): h is the packed list of real nodes [C, 64] and attention runs on
+    the padded [..., N] layout in between; with the identities h is [..., N, 64].
     """
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
 
     @nn.compact
-    def __call__(self, h, node_mask):
+    def __call__(self, h, node_mask, pack, unpack):
         dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
         norm = functools.partial(nn.LayerNorm, epsilon=1e-5, use_fast_variance=False, param_dtype=self.param_dtype)
         cast, acc = _cast(self.dtype), _accumulating(self.dtype)
         y = cast(norm(name="ln1")(h))
-        q, k, v = (cast(dense(HIDDEN, name=n)(y)) for n in ("query", "key", "value"))
+        q, k, v = (unpack(cast(dense(HIDDEN, name=n)(y))) for n in ("query", "key", "value"))
         scores = jnp.einsum("...qd,...kd->...qk", q, k, preferred_element_type=acc) / math.sqrt(HIDDEN)
         # Key-padding mask with a finite floor: padded keys get weight exactly 0, and a row with no real key
         # (never the case for a real graph, whose root is real) stays finite instead of becoming NaN.
         scores = jnp.where(node_mask[..., None, :], scores, jnp.finfo(scores.dtype).min)
         weights = cast(jax.nn.softmax(scores, axis=-1))
-        h = h + jnp.einsum("...qk,...kd->...qd", weights, v, preferred_element_type=acc)
+        h = h + pack(jnp.einsum("...qk,...kd->...qd", weights, v, preferred_element_type=acc))
         y = cast(norm(name="ln2")(h))
         return h + dense(HIDDEN, name="ffn_out")(cast(nn.silu(dense(FFN_DIM, name="ffn_in")(y))))
 
 
 class TransformerSimple(nn.Module):
     """BodyGen's TransformerSimple (docs/algorithm.md, networks): per-node Linear(in→64) + Embedding(256,
-    64)[body_index], 3 pre-LN blocks, no final LayerNorm. Returns [..., N, 64]; rows of padded nodes are computed and
-    meaningless. ``dtype``: the compute dtype of the projection and the blocks (None: the parameters')."""
+    64)[body_index], 3 pre-LN blocks, no final LayerNorm. Returns [..., N, 64]; rows of padded nodes are meaningless
+    (computed, or zero when packed). ``dtype``: the compute dtype of the projection and the blocks (None: the
+    parameters'). ``tokens``: the per-node layers run on the batch's real nodes packed at that many rows per state
+    (`compact.token_layout`; NaN outputs if they do not fit); None: on every slot."""
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
+    tokens: int | None = None
 
     @nn.compact
     def __call__(self, x, node_mask, body_index):
         x = jnp.where(node_mask[..., None], x, 0)  # padded rows are content-free: garbage (even NaN) cannot leak
         body_index = jnp.where(node_mask, body_index, 0)
+        pack, unpack, overflow = token_layout(node_mask, self.tokens)
+        x, body_index = pack(x), pack(body_index[..., None])[..., 0]
         h = Linear(HIDDEN, param_dtype=self.param_dtype, dtype=self.dtype, name="input_proj")(x)
         table = nn.Embed(  # the parameter only (index_embed/embedding [256, 64]); the lookup is `index_embed`
             MAX_INDEX,
@@ -146,8 +155,9 @@ class TransformerSimple(nn.Module):
         ).embedding
         h = h + index_embed(table, body_index)
         for i in range(NUM_BLOCKS):
-            h = Block(self.param_dtype, self.dtype, name=f"block_{i}")(h, node_mask)
-        return h
+            h = Block(self.param_dtype, self.dtype, name=f"block_{i}")(h, node_mask, pack, unpack)
+        h = unpack(h)
+        return h if overflow is None else jnp.where(overflow, jnp.nan, h)
 
 
 class Policy(nn.Module):
@@ -163,11 +173,12 @@ class Policy(nn.Module):
     log_std_init: float = 0.0
     param_dtype: Any = jnp.float32
     dtype: Any = None
+    tokens: int | None = None  # TransformerSimple.tokens
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
         x = nodes if self.columns is None else nodes[..., np.asarray(self.columns)]
-        h = TransformerSimple(self.param_dtype, self.dtype, name="transformer")(x, node_mask, body_index)
+        h = TransformerSimple(self.param_dtype, self.dtype, self.tokens, name="transformer")(x, node_mask, body_index)
         out = Linear(self.features, head=self.mean_head, param_dtype=self.param_dtype, name=self.head_name)(h)
         if self.log_std_shape is None:
             return out
@@ -183,10 +194,12 @@ class Critic(nn.Module):
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
+    tokens: int | None = None  # TransformerSimple.tokens
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
-        h = TransformerSimple(self.param_dtype, self.dtype, name="transformer")(nodes, node_mask, body_index)[..., 0, :]
+        trunk = TransformerSimple(self.param_dtype, self.dtype, self.tokens, name="transformer")
+        h = trunk(nodes, node_mask, body_index)[..., 0, :]
         for i, width in enumerate(CRITIC_HIDDEN):  # the MLP is per node, so only the root's row is needed
             h = jnp.tanh(Linear(width, param_dtype=self.param_dtype, name=f"mlp_{i}")(h))
         return Linear(1, head=True, param_dtype=self.param_dtype, name="value_head")(h)[..., 0]
@@ -203,6 +216,12 @@ class Networks:
     critic: Critic  # one architecture, three parameter sets (critic_params[stage name])
     dtype: Any  # the parameters' (and log-probs') dtype
     compute_dtype: Any = None  # the transformers' matmul-input dtype; None: dtype
+
+    def with_tokens(self, tokens: int | None) -> "Networks":
+        """The same networks (same parameters) with the per-node layers packed at ``tokens`` real nodes per state
+        (`compact.token_layout`); None: every slot."""
+        modules = {f: getattr(self, f).clone(tokens=tokens) for f in ("skeleton", "attribute", "control", "critic")}
+        return dataclasses.replace(self, **modules)
 
 
 COMPUTE_DTYPES = ("float32", "bfloat16")

@@ -227,8 +227,8 @@ def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx):
 
 def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatch, key, num_skel: int):
     """Stackelberg PPO (or decoupled PPO when damping = inf): ``num_epochs`` x (leader phase, follower phase). With
-    ``node_buckets`` each minibatch runs on its samples' real nodes only, at the smallest bucket holding its
-    largest body (`_leader_buckets`, `_follower_buckets`)."""
+    ``node_buckets`` each minibatch's per-node layers run on its real nodes only, packed at the smallest bucket of
+    tokens per state that holds them (`_leader_buckets`, `_follower_buckets`, `compact`)."""
     cfg = learner.config
     e_cap = lb.mask.shape[0]
     per = cfg.leader_episodes_per_minibatch
@@ -283,91 +283,59 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
     return params, opt, met
 
 
-def _compacted_leader_batch(lb: LeaderBatch, idx, epoch, m: int, k: int) -> LeaderBatch:
-    """The episodes ``idx`` of ``lb`` with their epoch's ``m`` paired follower samples, as a leader batch of
-    their own (episode i is ``idx[i]``; every epoch's sample block points at the epoch's samples) with every
-    state's nodes compacted to ``k`` (`compact.compact`)."""
-    e_b = idx.shape[0]
-    sidx = jax.lax.dynamic_slice_in_dim(lb.sample_idx[idx], epoch * m, m, axis=1).reshape(-1)  # [E_b * m]
-    d_obs, d_act = cp.compact(_take(lb.design_obs, idx), _take(lb.design_action, idx), k)
-    samples = _take(lb.samples, sidx)
-    s_obs, s_ctrl = cp.compact(samples.obs, samples.control, k)
-    local = jnp.arange(e_b * m, dtype=lb.sample_idx.dtype).reshape(e_b, m)
-    return LeaderBatch(
-        design_obs=d_obs,
-        design_action=d_act,
-        design_old_logp=lb.design_old_logp[idx],
-        design_adv=lb.design_adv[idx],
-        design_target=lb.design_target[idx],
-        samples=samples.replace(obs=s_obs, control=s_ctrl),
-        sample_idx=jnp.tile(local, (1, lb.sample_idx.shape[1] // m)),
-        mask=lb.mask[idx],
-    )
-
-
-def _bucket_steps(sizes: tuple, padded, compacted, scope: str | None = None) -> list:
-    """One minibatch step per node bucket in ``sizes``, for `_run_if`: ``compacted(k, params, opt)`` under the
-    named scope ``nodes{k}`` (the cost model's name for a bucket, experiments/cost.py), or ``padded(params, opt)``
-    alone when there is one size (buckets off: today's program); each under ``scope`` when given."""
+def _bucket_steps(learner: Learner, sizes: tuple, step, scope: str | None = None) -> list:
+    """One minibatch step per token bucket in ``sizes``, for `_run_if`: ``step(learner_k, params, opt)`` with the
+    networks packed at ``k`` real nodes per state (`Networks.with_tokens`), under the named scope ``nodes{k}`` (the
+    cost model's name for a bucket, experiments/cost.py); with one size (buckets off) today's step alone. Each
+    under ``scope`` when given."""
 
     def one(k):
-        def step(p, o):
+        def run(p, o):
             if len(sizes) == 1:
-                return padded(p, o)
+                return step(learner, p, o)
             with jax.named_scope(f"nodes{k}"):
-                return compacted(k, p, o)
+                return step(dataclasses.replace(learner, networks=learner.networks.with_tokens(k)), p, o)
 
-        return jax.named_scope(scope)(step) if scope else step
+        return jax.named_scope(scope)(run) if scope else run
 
     return [one(k) for k in sizes]
 
 
 def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, sizes: tuple):
-    """(steps(idx), branch(idx)) of the leader minibatch of episodes ``idx`` for `_run_if`: one step per node
-    bucket in ``sizes``, each on the minibatch compacted to its size, and the bucket of the minibatch's largest
-    body over its valid episodes' design states and this epoch's paired follower samples (the CG's Fisher reads
-    the same samples). One bucket (off): today's step on the padded batch."""
+    """(steps(idx), branch(idx)) of the leader minibatch of episodes ``idx`` for `_run_if`: one step per token
+    bucket in ``sizes``, and the smallest bucket holding the real nodes of each state array its networks see --
+    the skeleton states, the attribute states and this epoch's paired follower samples (which the CG's Fisher
+    reads too). One bucket (off): today's step."""
     m = learner.config.follower_samples
 
     def steps(idx):
-        def compacted(k, p, o):
-            local = _compacted_leader_batch(lbp, idx, epoch, m, k)
-            return _leader_minibatch(learner, p, o, local, jnp.arange(idx.shape[0]), epoch, num_skel)
-
-        padded = lambda p, o: _leader_minibatch(learner, p, o, lbp, idx, epoch, num_skel)
-        return _bucket_steps(sizes, padded, compacted, "leader_minibatch")
+        step = lambda lr, p, o: _leader_minibatch(lr, p, o, lbp, idx, epoch, num_skel)  # noqa: E731
+        return _bucket_steps(learner, sizes, step, "leader_minibatch")
 
     if len(sizes) == 1:
         return steps, lambda idx: None
-    design_count = jnp.max(cp.real_counts(lbp.design_obs.node_mask), axis=1)  # [E + 1]
-    sample_count = cp.real_counts(lbp.samples.obs.node_mask)  # [M]
 
     def branch(idx):
+        design = lbp.design_obs.node_mask[idx]
         sidx = jax.lax.dynamic_slice_in_dim(lbp.sample_idx[idx], epoch * m, m, axis=1)
-        count = jnp.maximum(design_count[idx], jnp.max(sample_count[sidx], axis=1))
-        return cp.bucket_index(sizes, jnp.max(jnp.where(lbp.mask[idx], count, 0)))
+        samples = lbp.samples.obs.node_mask[sidx]
+        return cp.bucket_index(sizes, cp.tokens_per_state(design[:, :num_skel], design[:, num_skel:], samples))
 
     return steps, branch
 
 
 def _follower_buckets(learner: Learner, fb: FollowerBatch, sizes: tuple):
     """(steps(idx), branch(idx)) of the follower minibatch of transitions ``idx`` for `_run_if`, as
-    `_leader_buckets`: one step per node bucket on the compacted minibatch, and the bucket of its largest valid
-    body. One bucket (off): today's step."""
+    `_leader_buckets`: one step per token bucket, and the smallest bucket holding the minibatch's real nodes.
+    One bucket (off): today's step."""
 
     def steps(idx):
-        def compacted(k, p, o):
-            local = _take(fb, idx)
-            obs, control = cp.compact(local.obs, local.control, k)
-            return _follower_minibatch(learner, p, o, local.replace(obs=obs, control=control), jnp.arange(idx.shape[0]))
-
-        padded = lambda p, o: _follower_minibatch(learner, p, o, fb, idx)
-        return _bucket_steps(sizes, padded, compacted, "follower_minibatch")
+        step = lambda lr, p, o: _follower_minibatch(lr, p, o, fb, idx)  # noqa: E731
+        return _bucket_steps(learner, sizes, step, "follower_minibatch")
 
     if len(sizes) == 1:
         return steps, lambda idx: None
-    count = cp.real_counts(fb.obs.node_mask)  # [M]
-    return steps, lambda idx: cp.bucket_index(sizes, jnp.max(jnp.where(fb.mask[idx], count[idx], 0)))
+    return steps, lambda idx: cp.bucket_index(sizes, cp.tokens_per_state(fb.obs.node_mask[idx]))
 
 
 def _run_if(learner: Learner, run, step, params, opt, branch=None):
@@ -591,30 +559,23 @@ def _bodygen_epoch(
     learner: Learner, design: DesignTransitions, fb: FollowerBatch, mb: int, n_mb: int, n_valid, carry, key
 ):
     """One optimisation epoch: fresh design and control orders, then ``n_mb`` minibatches, those past the
-    batch's ``n_valid`` whole minibatches skipped. With ``node_buckets`` a minibatch runs on its states' real
-    nodes only, at the smallest bucket holding its largest body (as `sppo_update`). Returns ((params, opt),
+    batch's ``n_valid`` whole minibatches skipped. With ``node_buckets`` a minibatch's per-node layers run on its
+    real nodes only (as `sppo_update`). Returns ((params, opt),
     metrics averaged over the active)."""
     kd, kc = jax.random.split(key)
     dperm = _valid_first_perm(kd, design.mask)
     cperm = _valid_first_perm(kc, fb.mask)
     sizes = cp.bucket_sizes(learner.config.node_buckets, fb.obs.node_mask.shape[-1])
-    d_count, c_count = cp.real_counts(design.obs.node_mask), cp.real_counts(fb.obs.node_mask)
 
     def steps(j):
-        def minibatch():
-            return _mixed_minibatch(design, fb, dperm, cperm, j, mb)
-
-        def compacted(k, p, o):
-            return _bodygen_minibatch(learner, p, o, _compacted_mixed_minibatch(minibatch(), k))
-
-        return _bucket_steps(sizes, lambda p, o: _bodygen_minibatch(learner, p, o, minibatch()), compacted)
+        step = lambda lr, p, o: _bodygen_minibatch(lr, p, o, _mixed_minibatch(design, fb, dperm, cperm, j, mb))  # noqa: E731
+        return _bucket_steps(learner, sizes, step)
 
     def branch(j):
         if len(sizes) == 1:
             return None
-        _, di, ci, dm, cm = design_first_minibatch(dperm, cperm, design.mask, fb.mask, j, mb)
-        count = jnp.maximum(jnp.where(dm, d_count[di], 0), jnp.where(cm, c_count[ci], 0))
-        return cp.bucket_index(sizes, jnp.max(count))
+        _, di, ci, _, _ = design_first_minibatch(dperm, cperm, design.mask, fb.mask, j, mb)
+        return cp.bucket_index(sizes, cp.tokens_per_state(design.obs.node_mask[di], fb.obs.node_mask[ci]))
 
     def step(c, j):
         p, o, met = _run_if(learner, j < n_valid, steps(j), *c, branch(j))
@@ -623,13 +584,6 @@ def _bodygen_epoch(
     carry, met = jax.lax.scan(step, carry, jnp.arange(n_mb))
     act = (jnp.arange(n_mb) < n_valid).astype(jnp.float32)
     return carry, {k: jnp.sum(v * act) / jnp.maximum(jnp.sum(act), 1.0) for k, v in met.items()}
-
-
-def _compacted_mixed_minibatch(mm: MixedMinibatch, k: int) -> MixedMinibatch:
-    """``mm`` with the nodes of its design and control states compacted to ``k`` (`compact.compact`)."""
-    d_obs, d_act = cp.compact(mm.design_obs, mm.design_action, k)
-    c_obs, control = cp.compact(mm.control_obs, mm.control, k)
-    return mm.replace(design_obs=d_obs, design_action=d_act, control_obs=c_obs, control=control)
 
 
 def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatch, key, num_skel: int):

@@ -1,6 +1,6 @@
-"""Whole learner updates with node buckets on (each minibatch on its real nodes only, sppo_jax/compact.py) equal
-the padded updates with them off, on tiny crawler batches whose bodies have their real nodes scattered over the
-29 template slots."""
+"""Whole learner updates with node buckets on (each minibatch's per-node layers on its packed real nodes only,
+sppo_jax/compact.py) equal the padded updates with them off, on tiny crawler batches whose bodies have their real
+nodes scattered over the 29 template slots."""
 
 import dataclasses
 import functools
@@ -33,14 +33,16 @@ def _scatter(rng, o, counts):
 
 
 def _batches(tr, st, rng, obs):
-    """A follower and a leader batch: most control states with <= 8 real nodes, two with 9-16; design states
-    with up to 20 (so the leader minibatch and BodyGen's design minibatch take the full-size bucket)."""
+    """A follower and a leader batch whose minibatches all pack below the template's 29 slots: control states with
+    2-6 real nodes but two with 9-16 (a follower minibatch of 16 averages <= 7.25: bucket 8, where a cut at the
+    largest body could not go below 16); design states with 2-14 and paired samples with 2-12 (bucket 16 for the
+    leader and BodyGen minibatches)."""
     from sppo_jax.batches import FollowerBatch, LeaderBatch, control_logp, design_logp
 
     cfg, net, num_skel, t_d = tr.config, tr.learner.networks, tr.env.config.num_skeleton_steps, tr.num_design
     n = st.carry.env_state.obs.nodes.shape[1]
     m_slots, e, s = 32, 4, cfg.follower_samples * cfg.num_epochs
-    f_counts = rng.integers(2, 9, m_slots)
+    f_counts = rng.integers(2, 7, m_slots)
     f_counts[rng.choice(m_slots, 2, replace=False)] = rng.integers(9, 17, 2)
     f_obs, ctrl = _scatter(rng, obs((m_slots,), CONTROL), f_counts), jnp.asarray(0.3 * rng.normal(size=(m_slots, n)))
     fb = FollowerBatch(
@@ -51,7 +53,7 @@ def _batches(tr, st, rng, obs):
         target=jnp.asarray(rng.normal(size=m_slots)),
         mask=jnp.ones(m_slots, bool),
     )
-    d_obs = _scatter(rng, obs((e, t_d), SKELETON), rng.integers(2, 21, (e, t_d)))
+    d_obs = _scatter(rng, obs((e, t_d), SKELETON), rng.integers(2, 15, (e, t_d)))
     d_obs = d_obs.replace(stage=d_obs.stage.at[:, num_skel:].set(ATTRIBUTE))
     act = Action(
         skeleton=jnp.asarray(rng.integers(0, 3, (e, t_d, n)), jnp.int32),

@@ -1,6 +1,6 @@
-"""Node compaction (sppo_jax/compact.py): on random designs whose real nodes are scattered over the template
-slots, the networks' outputs, log-probs, gradients and the Fisher-vector product on the compacted samples equal
-the padded computation (docs/algorithm.md, networks: permutation-equivariant, padding-invariant)."""
+"""Token packing (sppo_jax/compact.py): on random designs whose real nodes are scattered over the template slots,
+the networks' outputs, log-probs, gradients and the Fisher-vector product with the per-node layers on the packed
+real nodes equal the padded computation (docs/algorithm.md, networks: padded rows never change a real node)."""
 
 import functools
 
@@ -16,8 +16,8 @@ from sppo_jax import networks as nw
 from sppo_jax import stackelberg as sb
 
 SPEC = ObsSpec(num_nodes=12, depth_dim=4, sim_dim=5)
-COUNTS = np.array([1, 3, 8, 5, 2, 8])  # real nodes per sample; at most K
-K = 8
+COUNTS = np.array([1, 3, 8, 5, 2, 8])  # real nodes per sample: 27 in all, 4.5 per sample
+K = 5  # tokens per sample that hold them (4 do not)
 
 
 @pytest.fixture(autouse=True)
@@ -68,71 +68,75 @@ def _terms(nets, params, obs, act):
     return jnp.stack(out + [nw.stage_value(nets, critic, s, *graph) for s in nw.STAGES])
 
 
-def test_compact_moves_real_nodes_to_the_front_stably():
-    obs, act = _batch()
-    c_obs, c_act = cp.compact(obs, act, K)
-    assert c_obs.nodes.shape == (len(COUNTS), K, SPEC.feature_dim) and c_act.attributes.shape[1] == K
-    for i, c in enumerate(COUNTS):
-        real = np.flatnonzero(np.asarray(obs.node_mask[i]))
-        np.testing.assert_array_equal(np.asarray(c_obs.node_mask[i]), np.arange(K) < c)
-        np.testing.assert_array_equal(np.asarray(c_obs.nodes[i, :c]), np.asarray(obs.nodes[i, real]))
-        np.testing.assert_array_equal(np.asarray(c_obs.body_index[i, :c]), np.asarray(obs.body_index[i, real]))
-        np.testing.assert_array_equal(np.asarray(c_act.skeleton[i, :c]), np.asarray(act.skeleton[i, real]))
-        np.testing.assert_array_equal(np.asarray(c_act.control[i, :c]), np.asarray(act.control[i, real]))
-    np.testing.assert_array_equal(np.asarray(c_obs.nodes[:, 0]), np.asarray(obs.nodes[:, 0]))  # the root stays
+def test_pack_lists_the_real_nodes_in_slot_order_and_unpack_restores_them():
+    obs, _ = _batch()
+    pack, unpack, overflow = cp.token_layout(obs.node_mask, K)
+    rows = pack(obs.nodes)
+    real = np.asarray(obs.nodes)[np.asarray(obs.node_mask)]  # row-major: sample by sample, slots in order
+    assert rows.shape == (len(COUNTS) * K, SPEC.feature_dim) and not bool(overflow)
+    np.testing.assert_array_equal(np.asarray(rows[: len(real)]), real)
+    np.testing.assert_array_equal(np.asarray(rows[len(real) :]), 0.0)  # empty rows read zero
+    back = np.asarray(unpack(rows))
+    mask = np.asarray(obs.node_mask)
+    np.testing.assert_array_equal(back[mask], real)
+    np.testing.assert_array_equal(back[~mask], 0.0)
+    assert bool(cp.token_layout(obs.node_mask, K - 1)[2])  # 27 real nodes > 6 x 4 rows
+    same = cp.token_layout(obs.node_mask, SPEC.num_nodes)  # no fewer rows than slots: the padded layout
+    assert same[2] is None and same[0](obs.nodes) is obs.nodes
 
 
-def test_buckets_are_the_smallest_size_holding_the_largest_body():
+def test_buckets_are_the_smallest_size_holding_the_mean_real_nodes():
     assert cp.bucket_sizes((8, 24, 12, 29, 40), 29) == (8, 12, 24, 29)
     assert cp.bucket_sizes(None, 29) == (29,)
     sizes = cp.bucket_sizes((8, 12), 29)
     assert [int(cp.bucket_index(sizes, jnp.asarray(c))) for c in (1, 8, 9, 12, 13, 29)] == [0, 0, 1, 1, 2, 2]
+    obs, _ = _batch()
+    assert int(cp.tokens_per_state(obs.node_mask)) == K  # ceil(27 / 6)
+    assert int(cp.tokens_per_state(obs.node_mask[:2], obs.node_mask[2:])) == 6  # the larger: ceil(23 / 4)
 
 
-def test_outputs_and_per_node_heads_on_compacted_samples_equal_the_padded_ones():
+def test_outputs_and_per_node_heads_on_packed_real_nodes_equal_the_padded_ones():
     nets, params, obs, act = _setup()
-    c_obs, c_act = cp.compact(obs, act, K)
-    chex.assert_trees_all_close(_terms(nets, params, c_obs, c_act), _terms(nets, params, obs, act), rtol=1e-12)
-    dist = jax.jit(lambda o: nw.control_dist(nets, params[1], o.nodes, o.node_mask, o.body_index)[0])
-    mean, c_mean = dist(obs), dist(c_obs)
-    for i, c in enumerate(COUNTS):  # each real node's own output, not only the sums
-        real = np.flatnonzero(np.asarray(obs.node_mask[i]))
-        np.testing.assert_allclose(np.asarray(c_mean[i, :c]), np.asarray(mean[i, real]), rtol=1e-12)
-    # a cut below the largest body drops real nodes: the comparison above can fail
-    short_obs, short_act = cp.compact(obs, act, K - 1)
-    assert not np.allclose(_terms(nets, params, short_obs, short_act), _terms(nets, params, obs, act))
+    packed = nets.with_tokens(K)
+    chex.assert_trees_all_close(_terms(packed, params, obs, act), _terms(nets, params, obs, act), rtol=1e-12)
+    dist = functools.partial(jax.jit, static_argnums=0)(
+        lambda n, o: nw.control_dist(n, params[1], o.nodes, o.node_mask, o.body_index)[0]
+    )
+    mask = np.asarray(obs.node_mask)
+    np.testing.assert_allclose(np.asarray(dist(packed, obs))[mask], np.asarray(dist(nets, obs))[mask], rtol=1e-12)
+    # too few rows for the batch's real nodes: NaN, never a silently different number
+    assert np.all(np.isnan(np.asarray(_terms(nets.with_tokens(K - 1), params, obs, act))))
 
 
-def test_gradients_on_compacted_samples_equal_the_padded_ones():
+def test_gradients_on_packed_real_nodes_equal_the_padded_ones():
     nets, params, obs, act = _setup()
-    c_obs, c_act = cp.compact(obs, act, K)
     weights = jnp.asarray(np.random.default_rng(1).normal(size=(6, len(COUNTS))))
 
-    @jax.jit
-    def grad(p, o, a):
-        return jax.grad(lambda p_: jnp.sum(weights * _terms(nets, p_, o, a)))(p)
+    @functools.partial(jax.jit, static_argnums=0)
+    def grad(n, p):
+        return jax.grad(lambda p_: jnp.sum(weights * _terms(n, p_, obs, act)))(p)
 
-    chex.assert_trees_all_close(grad(params, c_obs, c_act), grad(params, obs, act), rtol=1e-10, atol=1e-13)
+    chex.assert_trees_all_close(grad(nets.with_tokens(K), params), grad(nets, params), rtol=1e-10, atol=1e-13)
 
 
 @pytest.mark.parametrize("form", ["gauss_newton", "hessian"])
-def test_fisher_vector_product_on_compacted_samples_equals_the_padded_one(form):
-    nets, (_, follower, _), obs, act = _setup()
-    c_obs, _ = cp.compact(obs, act, K)
+def test_fisher_vector_product_on_packed_real_nodes_equals_the_padded_one(form):
+    nets, (_, follower, _), obs, _ = _setup()
     sample_mask = jnp.asarray(np.arange(len(COUNTS)) != 3)  # one padded sample, as in a leader minibatch
 
-    def dist_fn(o):
+    def dist_fn(n):
         def dist(theta):
-            mean, log_std = nw.control_dist(nets, theta, o.nodes, o.node_mask, o.body_index)
-            return mean, log_std, o.node_mask & sample_mask[:, None]
+            mean, log_std = nw.control_dist(n, theta, obs.nodes, obs.node_mask, obs.body_index)
+            return mean, log_std, obs.node_mask & sample_mask[:, None]
 
         return dist
 
     rng = np.random.default_rng(2)
     u = jax.tree.map(lambda x: jnp.asarray(rng.normal(size=x.shape)), follower)
-    fvp_of = jax.jit(lambda o, v: sb.fisher_vector_product(dist_fn(o), follower, form)(v))
-    fvp, c_fvp = fvp_of(obs, u), fvp_of(c_obs, u)
-    chex.assert_trees_all_close(c_fvp, fvp, rtol=1e-10, atol=1e-13)
+    fvp_of = functools.partial(jax.jit, static_argnums=0)(
+        lambda n, v: sb.fisher_vector_product(dist_fn(n), follower, form)(v)
+    )
+    chex.assert_trees_all_close(fvp_of(nets.with_tokens(K), u), fvp_of(nets, u), rtol=1e-10, atol=1e-13)
 
 
 def test_node_buckets_config_takes_integers_or_none():
