@@ -257,6 +257,7 @@ SAME = (
     "host",
     "num_envs",
     "batch",
+    "overrides",
     "versions",
     "xla_flags",
     "matmul_precision",
@@ -478,6 +479,26 @@ PART_RUNS = {
 }  # part -> the function that measures it into the results
 
 
+def _with_sets(cfg, sets, task: str):
+    """A part's `TrainConfig` overrides ``cfg`` with ``sets`` (``key=value``, as `sppo train --set`) applied,
+    validated as a config of ``task`` (ConfigError naming the bad value); ``cfg`` itself when not a dict (the
+    physics sizes) or without sets."""
+    if not sets or not isinstance(cfg, dict):
+        return cfg
+    from experiments.cli import apply_overrides
+    from sppo_jax.config import TrainConfig
+
+    out = apply_overrides(cfg, sets)
+    TrainConfig(task=task, **out)
+    return out
+
+
+def check_sets(task: str, sets) -> None:
+    """ConfigError (or TypeError) when ``sets`` do not make a valid config of ``task`` at the bench's batch."""
+    for cfg in bench_configs(False)[1:]:
+        _with_sets(cfg, sets, task)
+
+
 def _check_parts(parts: tuple, methods) -> None:
     """KeyError naming the valid choices for an unknown part or method, before anything is compiled."""
     unknown = set(parts) - set(PARTS)
@@ -487,7 +508,7 @@ def _check_parts(parts: tuple, methods) -> None:
         raise KeyError(f"unknown bench method(s) in {list(methods)}; valid: sppo, bodygen")
 
 
-def _bench_header(task: str, dev, batch: dict, parts: tuple, compile_only: bool) -> dict:
+def _bench_header(task: str, dev, batch: dict, parts: tuple, compile_only: bool, sets=()) -> dict:
     """The keys of bench.json that describe the run rather than measure it: device, software, batch, flags."""
     import jax
 
@@ -500,6 +521,7 @@ def _bench_header(task: str, dev, batch: dict, parts: tuple, compile_only: bool)
         "num_envs": batch["num_envs"],
         "parts": list(parts),
         "batch": {k: v for k, v in batch.items() if not isinstance(v, dict)},
+        "overrides": list(sets),
         "compile_only": compile_only,
         "compilation_cache": getattr(jax.config, "jax_compilation_cache_dir", None),
         "xla_flags": os.environ.get("XLA_FLAGS", ""),
@@ -518,21 +540,24 @@ def run_bench(
     methods=("sppo", "bodygen"),
     cg_iterations: float = CG_ITERATIONS,
     real_nodes: int | None = None,
+    sets=(),
 ) -> dict:
     """Measure ``parts`` (default: all) in order of cost; after each one ``save(res)`` is called with the results
     so far, so a run cut short by a time limit still leaves its numbers behind. ``compile_only``: only compile
     each part's programs and record ``compile_s`` (no timing): run beside other jobs to fill the
     persistent compilation cache, then merge its compile times into the timed bench (`merge_compile_times`).
     ``methods``: those of the train, big and cost parts; ``cg_iterations`` and ``real_nodes``: the cost model's CG
-    steps per solve and mean real nodes per state (`experiments.cost.learning_phase_cost`).
-    The default parts are all but ``cost``."""
+    steps per solve and mean real nodes per state (`experiments.cost.learning_phase_cost`). ``sets``: `sppo train
+    --set`'s ``key=value`` overrides, applied to every part's configuration (e.g. ``node_buckets=none`` for an A/B)
+    and checked before anything is compiled. The default parts are all but ``cost``."""
     import jax
 
     parts = tuple(parts or (p for p in PARTS if p != "cost"))
     _check_parts(parts, methods)
     dev = jax.devices()[0]
     small = quick or dev.platform == "cpu"
-    sizes, batch, fast, paper, big = bench_configs(small, num_envs)
+    sizes, batch, fast, paper, big = (_with_sets(c, sets, task) for c in bench_configs(small, num_envs))
+    sizes = list(sizes)
     b = _Bench(
         task=task,
         device=dev,
@@ -543,11 +568,11 @@ def run_bench(
         paper=paper,
         big=big,
         methods=methods,
-        res=_bench_header(task, dev, batch, parts, compile_only),
+        res=_bench_header(task, dev, batch, parts, compile_only, sets),
         log=log,
         save=save or (lambda r: None),
         compile_only=compile_only,
-        cost_batch=bench_configs(quick)[2],
+        cost_batch=_with_sets(bench_configs(quick)[2], sets, task),
         cg_iterations=cg_iterations,
         real_nodes=real_nodes,
     )
@@ -638,7 +663,8 @@ def _markdown_head(res: dict) -> list:
         + (f" (matmul precision {prec})" if prec not in (None, "None") else ""),
         "",
         f"batch: {res['batch'].get('num_envs')} envs x {res['batch'].get('unroll_length')} steps per update; "
-        f"parts: {', '.join(res.get('parts', []))}",
+        f"parts: {', '.join(res.get('parts', []))}"
+        + (f"; overrides: {', '.join(res['overrides'])}" if res.get("overrides") else ""),
     ]
     if res.get("merged_from"):
         out.append(
@@ -804,6 +830,7 @@ def main(args, compiled: dict | None = None) -> int:
         methods=methods,
         cg_iterations=getattr(args, "cg_iterations", None) or CG_ITERATIONS,
         real_nodes=getattr(args, "real_nodes", None),
+        sets=getattr(args, "set", None) or (),
     )
     save(res)
     if compile_only:

@@ -395,8 +395,8 @@ def cmd_bench(args) -> int:
     if compiled and args.compile_only:
         raise UsageError("--compile-times and --compile-only exclude each other")
     if args.merge:
-        if compiled or args.compile_only:
-            raise UsageError("--merge measures nothing: it excludes --compile-only and --compile-times")
+        if compiled or args.compile_only or args.set:
+            raise UsageError("--merge measures nothing: it excludes --compile-only, --compile-times and --set")
         merged = _bench_inputs(args.merge, "--merge")
         if len(merged) < len(args.merge):
             raise UsageError("--merge: two files share a name; their provenance would be ambiguous")
@@ -405,6 +405,14 @@ def cmd_bench(args) -> int:
             return bench.main(args)
         except ValueError as e:
             raise UsageError(f"--merge: {e}") from None
+    if args.set:
+        from sppo_jax.config import ConfigError
+
+        apply_overrides({}, args.set)  # before anything is compiled: a bad key or value is a one-line error
+        try:
+            bench.check_sets(args.task, args.set)
+        except (TypeError, ConfigError) as e:
+            raise UsageError(f"--set: {e}") from None
     return bench.main(args, compiled)
 
 
@@ -546,6 +554,12 @@ def build_parser() -> argparse.ArgumentParser:
         "kernels per update from its compiled HLO, on any device (no GPU needed)",
     )
     p.add_argument("--methods", default=None, help="methods of the train, big and cost parts (default sppo,bodygen)")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a config value of every part, as `sppo train --set` (e.g. --set node_buckets=none)",
+    )
     p.add_argument(
         "--cg-iterations",
         type=_positive_float,

@@ -98,6 +98,32 @@ def test_compile_times_of_a_compile_only_bench_replace_the_cached_jit_times():
     assert out["fast_run_seconds"] == 150.0 + 1000 * 2.0
 
 
+def test_bench_set_overrides_every_part_and_a_bad_one_is_a_one_line_error(tmp_path, capsys):
+    """`sppo bench --set`: the overrides reach every part's configuration (nested physics keys merge), are recorded
+    in the header and bench.md, and a bad key or value stops the bench before anything compiles."""
+    import jax
+
+    from experiments import cli
+
+    sets = ["node_buckets=none", "physics.solver_iterations=2"]
+    for cfg in bench_configs(False)[1:]:
+        out = bench._with_sets(cfg, sets, "crawler")
+        assert out["node_buckets"] is None and out["physics"]["solver_iterations"] == 2
+        assert {k: v for k, v in out["physics"].items() if k != "solver_iterations"} == {
+            k: v for k, v in cfg.get("physics", {}).items() if k != "solver_iterations"
+        }
+    head = bench._bench_header("crawler", jax.devices()[0], bench_configs(True)[1], ("train",), False, sets)
+    assert head["overrides"] == sets
+    res = {**head, **bench.summarize(head)}
+    assert "overrides: node_buckets=none, physics.solver_iterations=2" in bench.markdown(res)
+    base = ["bench", "--quick", "--parts", "cost", "--out", str(tmp_path / "b.json")]
+    assert cli.main([*base, "--set", "nonsense=1"]) == 2
+    assert "unknown override key 'nonsense'" in capsys.readouterr().err
+    assert cli.main([*base, "--set", "node_buckets=[0]"]) == 2
+    assert "--set: node_buckets must be" in capsys.readouterr().err
+    assert not (tmp_path / "b.json").exists()
+
+
 def test_bench_cli_rejects_compile_times_that_are_not_compile_only_results(tmp_path, capsys):
     from experiments import cli
 
