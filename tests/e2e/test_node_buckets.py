@@ -32,17 +32,17 @@ def _scatter(rng, o, counts):
     return o.replace(node_mask=jnp.asarray(mask), body_index=jnp.asarray(np.where(mask, index, 0), jnp.int32))
 
 
-def _batches(tr, st, rng, obs):
+def _batches(tr, st, rng, obs, control_nodes=(2, 7)):
     """A follower and a leader batch whose minibatches all pack below the template's 29 slots: control states with
     2-6 real nodes but two with 9-16 (a follower minibatch of 16 averages <= 7.25: bucket 8, where a cut at the
     largest body could not go below 16); design states with 2-14 and paired samples with 2-12 (bucket 16 for the
-    leader and BodyGen minibatches)."""
+    leader and BodyGen minibatches). ``control_nodes``: the range of the control states' real nodes (2-6)."""
     from sppo_jax.batches import FollowerBatch, LeaderBatch, control_logp, design_logp
 
     cfg, net, num_skel, t_d = tr.config, tr.learner.networks, tr.env.config.num_skeleton_steps, tr.num_design
     n = st.carry.env_state.obs.nodes.shape[1]
     m_slots, e, s = 32, 4, cfg.follower_samples * cfg.num_epochs
-    f_counts = rng.integers(2, 7, m_slots)
+    f_counts = rng.integers(*control_nodes, m_slots)
     f_counts[rng.choice(m_slots, 2, replace=False)] = rng.integers(9, 17, 2)
     f_obs, ctrl = _scatter(rng, obs((m_slots,), CONTROL), f_counts), jnp.asarray(0.3 * rng.normal(size=(m_slots, n)))
     fb = FollowerBatch(
@@ -96,3 +96,26 @@ def test_an_update_with_node_buckets_equals_the_padded_update(tiny_config, metho
     chex.assert_trees_all_close(on[2], off[2], rtol=1e-7, atol=1e-10)
     moved = [not np.array_equal(a, b) for a, b in zip(jax.tree.leaves(off[0]), jax.tree.leaves(params))]
     assert all(moved), "every network learns"
+
+
+def test_vmapped_seeds_in_different_buckets_match_each_seed_alone_padded(tiny_config):
+    """Two seeds vmapped under the named seed axis with buckets (8, 16): seed 0's follower minibatches fit bucket 8,
+    seed 1's (control states of 9-14 real nodes) need 16, so the switch runs both at the larger bucket (`_run_if`).
+    Each seed's parameters equal its own padded update (buckets off) to float rounding."""
+    from sppo_jax.updates import sppo_update
+
+    tr, st, rng, obs = _tiny_learner(tiny_config, "sppo", seed=5)
+    data = [_batches(tr, st, rng, obs), _batches(tr, st, rng, obs, control_nodes=(9, 15))]
+    params, keys = (st.leader, st.follower, st.critic), jax.random.split(jax.random.PRNGKey(6), 2)
+    num_skel = tr.env.config.num_skeleton_steps
+    off = dataclasses.replace(tr.learner, config=tr.config.replace(node_buckets=None))
+    alone = jax.jit(functools.partial(sppo_update, off, num_skel=num_skel))
+    singles = [alone(params, st.opt, fb, lb, k)[:2] for (fb, lb), k in zip(data, keys)]
+    on = dataclasses.replace(tr.learner, config=tr.config.replace(node_buckets=(8, 16)), seed_axis="seed")
+    both = jax.jit(
+        jax.vmap(lambda fb, lb, k: sppo_update(on, params, st.opt, fb, lb, k, num_skel)[:2], axis_name="seed")
+    )
+    stack = lambda *xs: jax.tree.map(lambda *a: jnp.stack(a), *xs)  # noqa: E731
+    out = both(stack(*[d[0] for d in data]), stack(*[d[1] for d in data]), keys)
+    for i, ref in enumerate(singles):
+        chex.assert_trees_all_close(jax.tree.map(lambda x: x[i], out), ref, rtol=1e-9, atol=1e-12)
