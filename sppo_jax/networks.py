@@ -95,6 +95,45 @@ def _index_embed_jvp(primals, tangents):
     return index_embed(table, index), jax.nn.one_hot(index, table.shape[0], dtype=t_table.dtype) @ t_table
 
 
+@functools.partial(jax.custom_jvp, nondiff_argnums=(3,))
+def layer_norm(x, scale, bias, epsilon: float):
+    """LayerNorm over the last axis, as `flax.linen.LayerNorm(use_fast_variance=False)` computes it:
+    (x - mean) * (rsqrt(var + epsilon) * scale) + bias with var = mean((x - mean)^2).
+
+    Its tangent is written in closed form, x_hat' = r (x' - mean(x') - x_hat mean(x_hat x')) with x_hat the
+    normalised input and r = rsqrt(var + epsilon), so reverse mode (its transpose) and forward mode (the
+    Fisher-vector products) keep only x_hat and r per row, not the chain of centred, squared and averaged
+    intermediates that differentiating the primal formula stores."""
+    mean = jnp.mean(x, axis=-1, keepdims=True)
+    var = jnp.mean(jnp.square(x - mean), axis=-1, keepdims=True)
+    return (x - mean) * (jax.lax.rsqrt(var + epsilon) * scale) + bias
+
+
+@layer_norm.defjvp
+def _layer_norm_jvp(epsilon, primals, tangents):
+    x, scale, bias = primals
+    t_x, t_scale, t_bias = tangents
+    mean = jnp.mean(x, axis=-1, keepdims=True)
+    r = jax.lax.rsqrt(jnp.mean(jnp.square(x - mean), axis=-1, keepdims=True) + epsilon)
+    x_hat = (x - mean) * r
+    t_hat = r * (t_x - jnp.mean(t_x, axis=-1, keepdims=True) - x_hat * jnp.mean(x_hat * t_x, axis=-1, keepdims=True))
+    return layer_norm(x, scale, bias, epsilon), t_hat * scale + x_hat * t_scale + t_bias
+
+
+class LayerNorm(nn.Module):
+    """`layer_norm` with affine parameters ``scale`` (ones) and ``bias`` (zeros) over the last axis: the parameters
+    and outputs of `flax.linen.LayerNorm(epsilon, use_fast_variance=False)`, with the cheaper derivatives."""
+
+    epsilon: float = 1e-5
+    param_dtype: Any = jnp.float32
+
+    @nn.compact
+    def __call__(self, x):
+        scale = self.param("scale", nn.initializers.ones, (x.shape[-1],), self.param_dtype)
+        bias = self.param("bias", nn.initializers.zeros, (x.shape[-1],), self.param_dtype)
+        return layer_norm(x, scale, bias, self.epsilon)
+
+
 class Block(nn.Module):
     """Pre-LN block (docs/algorithm.md, networks): h += Attn(LN1(h)); h += FFN(LN2(h)).
 
@@ -114,7 +153,7 @@ class Block(nn.Module):
     @nn.compact
     def __call__(self, h, node_mask, pack, unpack):
         dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
-        norm = functools.partial(nn.LayerNorm, epsilon=1e-5, use_fast_variance=False, param_dtype=self.param_dtype)
+        norm = functools.partial(LayerNorm, epsilon=1e-5, param_dtype=self.param_dtype)
         cast, acc = _cast(self.dtype), _accumulating(self.dtype)
         y = cast(norm(name="ln1")(h))
         q, k, v = (unpack(cast(dense(HIDDEN, name=n)(y))) for n in ("query", "key", "value"))
