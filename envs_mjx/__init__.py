@@ -4,6 +4,7 @@ Importing changes no process state; on CPU call ``sppo_jax.configure()`` before 
 """
 
 import dataclasses
+import math
 
 import morphologies as _M
 from envs_mjx.env import CoDesignEnv
@@ -29,6 +30,8 @@ def make(name: str, physics: dict | None = None, **overrides) -> CoDesignEnv:
     config = dataclasses.replace(TASK_CONFIGS[name], **overrides)
     if config.num_skeleton_steps < 0 or config.max_control_steps < 1:
         raise ValueError("num_skeleton_steps must be >= 0 and max_control_steps >= 1")
+    if not 0 <= config.ctrl_cost_weight < math.inf:
+        raise ValueError(f"ctrl_cost_weight must be >= 0 and finite (got {config.ctrl_cost_weight})")
     template = _M.get_template(config.template, **({"physics": physics} if physics else {}))
     return CoDesignEnv(config, template)
 

@@ -83,6 +83,13 @@ class CoDesignEnv:
         """float64 [nq]: the padded model's reference pose (every joint at 0, the root at the template's pose)."""
         return self._qpos0.copy()
 
+    @functools.cached_property
+    def reward_term_names(self) -> tuple:
+        """The names of the task's reward terms (`tasks.reward_terms`), whose sum is the reward: the keys of
+        ``State.metrics`` that are parts of the reward (e.g. crawler: ``forward``, the velocity part of the paper's
+        Equation velocity_reward_3d, and ``ctrl_cost``, its control-cost part)."""
+        return tuple(k for k in self._zero_metrics(0.0) if k != "x_position")
+
     def initial_qpos(self) -> np.ndarray:
         """float64 [nq]: `qpos0` with the ant family's root at ``init_height``: the pose at reset, and the
         execution start without its noise."""

@@ -162,28 +162,33 @@ def _train_experiment(args, seeds) -> int:
     from experiments import presets
     from experiments.run import train_run
 
-    desc, runs = presets.EXPERIMENTS[args.preset]
+    desc = presets.EXPERIMENTS[args.preset][0]
+    runs = presets.expand(args.preset, args.task)
     base_preset = args.base
     out_root = args.out or os.path.join("runs", f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}")
-    if args.preset == "main-table" and args.seeds is None:
+    if args.preset in presets.SEVEN_SEEDS and args.seeds is None:
         seeds = list(range(7))
     print(f"sppo: experiment {args.preset}: {desc} ({len(runs)} runs, base preset {base_preset}) -> {out_root}")
     sub = argparse.Namespace(**{**vars(args), "preset": base_preset})
-    for task, method, extra in runs:
-        task = args.task if task == "{task}" else task
-        if args.preset == "main-table" and args.task not in ("all", None) and task != args.task:
-            continue
-        cfg = _config_from_args(sub, task, method, extra)
-        tag = "-".join([task, method] + [f"{k}={v}" for k, v in sorted(_flatten(extra).items())])
+    configs = [
+        (_config_from_args(sub, task, method, extra), run_tag(task, method, extra)) for task, method, extra in runs
+    ]
+    for cfg, tag in configs:  # every run's config is valid before the first one trains
         train_run(
             cfg,
-            os.path.join(out_root, tag.replace("/", "_")),
+            os.path.join(out_root, tag),
             seeds=seeds,
             force=args.force,
             checkpoint_every=args.checkpoint_every,
             devices=args.devices,
         )
     return 0
+
+
+def run_tag(task: str, method: str, extra: dict) -> str:
+    """An experiment run's directory name: ``<task>-<method>-<override>=<value>...``."""
+    tag = "-".join([task, method] + [f"{k}={v}" for k, v in sorted(_flatten(extra).items())])
+    return tag.replace("/", "_")
 
 
 def _flatten(d, prefix=""):

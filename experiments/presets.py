@@ -134,6 +134,10 @@ PRESETS = {
     ),
 }
 
+# The power experiment's control-cost weights w of the reward (docs/environments.md, rewards; the paper's Equation
+# velocity_reward_3d): the main runs' 1e-4 and the appendix's sweep (Table control-effort).
+POWER_WEIGHTS = (1e-4, 1e-3, 1e-2, 1e-1)
+
 # Paper experiments: (description, [(task, method, overrides), ...]); "{task}" runs use the task given on the
 # command line (default: the paper's task for that figure).
 EXPERIMENTS = {
@@ -161,7 +165,23 @@ EXPERIMENTS = {
         [("{task}", "sppo", {"env": {"num_skeleton_steps": t}}) for t in (3, 5, 7, 9, 11)],
     ),
     "sid-only": ("SID only: the Stackelberg gradient without PPO clipping", [("{task}", "sppo", {"clip": None})]),
+    "power": (
+        "power constraint (appendix, Table control-effort): control-cost weight w of the reward in "
+        "{1e-4, 1e-3, 1e-2, 1e-1} x {sppo, bodygen}, 7 seeds",
+        [("{task}", m, {"env": {"ctrl_cost_weight": w}}) for w in POWER_WEIGHTS for m in ("sppo", "bodygen")],
+    ),
 }
+# the experiments whose runs default to the paper's 7 seeds (--seeds overrides)
+SEVEN_SEEDS = ("main-table", "power")
+
+
+def expand(name: str, task: str | None) -> list:
+    """The runs (task, method, overrides) of experiment ``name``: "{task}" runs on ``task`` (the command line's);
+    main-table keeps the runs of ``task`` alone unless it is None or "all"."""
+    runs = [(task if t == "{task}" else t, m, extra) for t, m, extra in EXPERIMENTS[name][1]]
+    if name == "main-table" and task not in ("all", None):
+        runs = [r for r in runs if r[0] == task]
+    return runs
 
 
 def describe() -> dict:

@@ -27,6 +27,19 @@ PAPER = {
     "stepper-hard": {"sppo": (6003.59, None), "bodygen": (4685.41, None)},
 }
 THRESHOLDS = {"crawler": 9000.0, "stepper": 4500.0}
+# the paper's Table control-effort (appendix, power constraint): per control-cost weight w of the reward and method,
+# (mean, std) over seeds of the performance (the velocity part of the return) and of the power penalty (the
+# magnitude of its control-cost part), on the crawler
+PAPER_POWER = {
+    "crawler": {
+        1e-4: {"sppo": ((11047.90, 126.20), (5631.42, 674.03)), "bodygen": ((9098.72, 558.26), (2745.84, 284.55))},
+        1e-3: {"sppo": ((10191.15, 371.81), (5342.16, 584.25)), "bodygen": ((7501.61, 671.33), (5948.16, 254.84))},
+        1e-2: {"sppo": ((9853.19, 229.37), (1582.48, 697.61)), "bodygen": ((8304.00, 497.56), (468.12, 516.33))},
+        1e-1: {"sppo": ((10585.25, 146.80), (25.50, 22.27)), "bodygen": ((8974.48, 574.29), (26.34, 23.64))},
+    }
+}
+# the reward terms (`CoDesignEnv.reward_term_names`) of the power table: velocity and control cost
+PERFORMANCE_TERM, POWER_TERM = "forward", "ctrl_cost"
 
 
 def load_run(path: str) -> dict:
@@ -132,7 +145,8 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
         f.write(results_markdown(results, sorted({m for _, m in groups}), plots, note))
     with open(js_path, "w") as f:
         json.dump({"note": note, "results": results, "paper": PAPER}, f, indent=2)
-    return {"markdown": md_path, "json": js_path, "plots": plots, "results": results}
+    power = [write_power_table(task, res, out_dir, note) for task, res in sorted(power_results(runs).items())]
+    return {"markdown": md_path, "json": js_path, "plots": plots, "results": results, "power": power}
 
 
 # ------------------------------------------------------------------------------------------------- aggregate
@@ -382,3 +396,90 @@ def _common_table(common: dict) -> list:
             f"| {m} | {_fmt(c['eval_mean'], c['eval_std'])} | {per or '-'} | {_fmt(c['train_mean'], c['train_std'])} |"
         )
     return rows
+
+
+# ------------------------------------------------------------------------------------------------- power
+
+
+def _final_evals(rows, key) -> list:
+    """Each seed's last logged ``key`` (its final evaluation), in seed order."""
+    return [curve[-1][1] for _, curve in sorted(_per_seed(rows, key).items())]
+
+
+def _stats(xs: list) -> dict:
+    x = np.asarray(xs, float)
+    return {
+        "per_seed": x.tolist(),
+        "mean": float(x.mean()) if x.size else None,
+        "std": float(x.std()) if x.size else None,
+    }
+
+
+def power_results(runs: list) -> dict:
+    """{task: {w: {method: {performance, penalty}}}} of the runs that set the control-cost weight w of the reward
+    (``env.ctrl_cost_weight``; the power experiment's runs), their seeds pooled per task, w and method: the
+    performance is each seed's final evaluation of the velocity part of the return (``eval/return_forward``), the
+    penalty the magnitude of its control-cost part (``eval/return_ctrl_cost``)."""
+    pooled = defaultdict(lambda: {"performance": [], "penalty": []})
+    for r in runs:
+        w = (r["meta"].get("config", {}).get("env") or {}).get("ctrl_cost_weight")
+        if w is None:
+            continue
+        cell = pooled[(r["meta"]["task"], float(w), r["meta"]["method"])]
+        cell["performance"] += _final_evals(r["rows"], f"eval/return_{PERFORMANCE_TERM}")
+        cell["penalty"] += [abs(v) for v in _final_evals(r["rows"], f"eval/return_{POWER_TERM}")]
+    out = {}
+    for (task, w, method), cell in sorted(pooled.items()):
+        out.setdefault(task, {}).setdefault(w, {})[method] = {k: _stats(v) for k, v in cell.items()}
+    return out
+
+
+def _power_cell(ours: dict | None, what: str) -> str:
+    """Ours as mean ± std (seeds); "not run" without a run, "-" for runs that logged no reward terms."""
+    if ours is None:
+        return "not run"
+    if ours[what]["mean"] is None:
+        return "-"
+    return f"{_fmt(ours[what]['mean'], ours[what]['std'])} ({len(ours[what]['per_seed'])})"
+
+
+def power_markdown(task: str, res: dict, note: str | None) -> str:
+    """The power table in the paper's layout (Table control-effort): a row per control-cost weight w (the paper's
+    and any other run), performance and power penalty per method, ours (mean ± std (seeds)) beside the paper's."""
+    from experiments.presets import POWER_WEIGHTS
+
+    methods = ("sppo", "bodygen")
+    paper = PAPER_POWER.get(task, {})
+    head = " | ".join(f"{what} {m} (ours) | {m} (paper)" for what in ("performance", "power penalty") for m in methods)
+    lines = [f"| w | {head} |", "|---" * 9 + "|"]
+    for w in sorted(set(POWER_WEIGHTS) | set(res)):
+        cells = []
+        for i, what in enumerate(("performance", "penalty")):
+            for m in methods:
+                pm = paper.get(w, {}).get(m)
+                cells += [_power_cell(res.get(w, {}).get(m), what), _fmt(*pm[i]) if pm else "-"]
+        lines.append(f"| {w:g} | " + " | ".join(cells) + " |")
+    return (
+        f"# {task}: power constraint\n\n"
+        + (f"**{note}**\n\n" if note else "")
+        + "Final evaluation (deterministic policy) per control-cost weight w of the reward: performance, the velocity "
+        "part of the return; power penalty, the magnitude of its control-cost part; mean ± std (seeds).\n\n"
+        + "\n".join(lines)
+        + "\n"
+    )
+
+
+def write_power_table(task: str, res: dict, out_dir: str, note: str | None) -> str:
+    """<task>_power.md and <task>_power.json (ours and the paper's numbers per w and method); returns the .md."""
+    path = os.path.join(out_dir, f"{task}_power.md")
+    with open(path, "w") as f:
+        f.write(power_markdown(task, res, note))
+    paper = {
+        f"{w:g}": {m: {"performance": p[0], "penalty": p[1]} for m, p in by_m.items()}
+        for w, by_m in PAPER_POWER.get(task, {}).items()
+    }
+    with open(os.path.join(out_dir, f"{task}_power.json"), "w") as f:
+        json.dump(
+            {"task": task, "note": note, "ours": {f"{w:g}": v for w, v in res.items()}, "paper": paper}, f, indent=2
+        )
+    return path

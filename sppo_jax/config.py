@@ -141,8 +141,8 @@ class EnvOverrides(_Overrides):
         if self.max_control_steps is not None and self.max_control_steps < 1:
             _bad(f"env.max_control_steps must be a positive integer (got {self.max_control_steps})")
         for k in ("ctrl_cost_weight", "reset_noise"):
-            if getattr(self, k) is not None and not getattr(self, k) >= 0:
-                _bad(f"env.{k} must be >= 0 (got {getattr(self, k)})")
+            if getattr(self, k) is not None and not 0 <= getattr(self, k) < math.inf:
+                _bad(f"env.{k} must be >= 0 and finite (got {getattr(self, k)})")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -41,6 +41,7 @@ class Transition:
     terminated: jax.Array
     truncated: jax.Array
     valid: jax.Array  # counts for this batch (False for an env that idles, reference sampler)
+    terms: dict | None = None  # the env's reward terms of the step, by name (where `unroll` is asked for them)
 
 
 @struct.dataclass
@@ -186,11 +187,13 @@ def unroll(
     update=0,
     deterministic=False,
     loop: str = "scan",
+    terms: tuple = (),
 ):
     """Run up to ``num_steps`` steps of the policy in every env (observations normalised with the frozen
     ``obs_norm``). ``share``: the reference sampler's per-env transition budget (None: envs never idle).
     ``update`` labels the designs sampled now (lagged records). ``loop="while"`` stops as soon as every env
-    idles; the steps it skips stay ``valid`` False. Returns (carry, Transition [num_steps, B])."""
+    idles; the steps it skips stay ``valid`` False. ``terms``: the reward terms (`CoDesignEnv.reward_term_names`)
+    each Transition carries, none by default. Returns (carry, Transition [num_steps, B])."""
     num_design = None if carry.record is None else carry.record.design_logp.shape[-1]
     b = carry.alive.shape[0]
     k_trunc = carry.trunc_obs.stage.shape[1]  # truncated episodes an env can finish in one unroll
@@ -233,6 +236,7 @@ def unroll(
             terminated=state.terminated,
             truncated=state.truncated,
             valid=valid,
+            terms={k: state.metrics[k] for k in terms} if terms else None,
         )
         return new, tr
 

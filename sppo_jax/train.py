@@ -321,13 +321,14 @@ class Trainer:
 
     # ----------------------------------------------------------------------------------------- evaluation
 
-    def evaluate(self, state: TrainState, key=None, deterministic: bool | tuple = True):
+    def evaluate(self, state: TrainState, key=None, deterministic: bool | tuple = True, terms: bool = True):
         """Deterministic evaluation (docs/algorithm.md, evaluation): ``eval_envs`` whole episodes from the initial body
         with argmax skeleton ops, mean attribute deltas and mean controls; returns the mean execution return and the
         designed body of the first env. ``deterministic`` as in ``networks.sample_actions`` (a tuple of stage ids: only
         those stages deterministic), for diagnosing the gap to the stochastic training episodes. ``key`` defaults to the
         state's evaluation key of its update (`update_keys`); it is split into the envs' resets and the action
-        sampling."""
+        sampling. With ``terms``, also each reward term's part of the return (``eval/return_<term>``, e.g. the
+        crawler's ``forward`` and ``ctrl_cost``: the velocity and control-cost parts of its reward)."""
         cfg = self.config
         k_reset, k_act = jax.random.split(self._key(state, "eval", key))
         carry = self._fresh_carry(k_reset, num_envs=cfg.eval_envs, records=False)
@@ -345,9 +346,12 @@ class Trainer:
             share=1,
             deterministic=deterministic,
             loop="while",
+            terms=self.env.reward_term_names if terms else (),
         )
         ctrl = tr.valid & (tr.obs.stage == CONTROL)
         ret = jnp.sum(jnp.where(ctrl, tr.raw_reward, 0.0), axis=0)  # one whole episode per env
+        # each reward term's part of the return, summed over the episode's steps like the return itself
+        parts = {k: jnp.mean(jnp.sum(jnp.where(ctrl, v, 0.0), axis=0)) for k, v in (tr.terms or {}).items()}
         # the designed body: the morphology at the first control step of env 0
         first_ctrl = jnp.argmax(tr.obs.stage[:, 0] == CONTROL)
         morph_obs = jax.tree.map(lambda x: x[first_ctrl, 0], tr.obs)
@@ -356,6 +360,7 @@ class Trainer:
             "eval/episode_return_std": jnp.std(ret),
             "eval/episode_length": jnp.mean(jnp.sum(ctrl, axis=0).astype(jnp.float32)),
             "eval/num_bodies": jnp.sum(morph_obs.node_mask).astype(jnp.float32),
+            **{f"eval/return_{k}": v for k, v in parts.items()},
         }, tr
 
     def _key(self, state: TrainState, purpose: str, key=None):
