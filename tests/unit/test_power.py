@@ -72,9 +72,9 @@ def test_the_power_preset_expands_to_the_papers_runs(monkeypatch, tmp_path, caps
     assert main(["list"]) == 0 and "experiment:power" in capsys.readouterr().out
 
 
-def _fake_run(root, method, w, finals):
+def _fake_run(root, method, w, finals, terms=True):
     """A run directory as `sppo train` writes it, with a config of weight w and per seed two evaluations, the last
-    of (velocity part, control-cost part) ``finals[seed]``."""
+    of (velocity part, control-cost part) ``finals[seed]``; without ``terms``, the return alone (an older run)."""
     path = root / f"crawler-{method}-{w:g}"
     path.mkdir()
     cfg = TrainConfig(task="crawler", method=method, env={"ctrl_cost_weight": w})
@@ -90,8 +90,7 @@ def _fake_run(root, method, w, finals):
                     "transitions": 1000.0 * u,
                     "train/episode_return": scale * (fwd + ctrl),
                     "eval/episode_return": scale * (fwd + ctrl),
-                    "eval/return_forward": scale * fwd,
-                    "eval/return_ctrl_cost": scale * ctrl,
+                    **({"eval/return_forward": scale * fwd, "eval/return_ctrl_cost": scale * ctrl} if terms else {}),
                 }
             )
     (path / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
@@ -103,6 +102,7 @@ def test_the_report_renders_the_power_table_in_the_papers_layout(tmp_path):
         _fake_run(tmp_path, "sppo", 1e-4, [(1000.0, -300.0), (1200.0, -500.0)]),
         _fake_run(tmp_path, "bodygen", 1e-4, [(800.0, -100.0)]),
         _fake_run(tmp_path, "sppo", 1e-2, [(900.0, -40.0), (700.0, -20.0)]),
+        _fake_run(tmp_path, "bodygen", 1e-1, [(900.0, -40.0)], terms=False),
     ]
     out = report.make_report(runs, str(tmp_path / "rep"), note="fake runs")
     assert out["power"] == [str(tmp_path / "rep" / "crawler_power.md")]
@@ -128,6 +128,7 @@ def test_the_report_renders_the_power_table_in_the_papers_layout(tmp_path):
     assert row["| 0.01"][0] == "800.00 ± 100.00 (2)" and row["| 0.01"][4] == "30.00 ± 10.00 (2)"
     assert row["| 0.01"][2] == "not run" and row["| 0.001"][0] == "not run"
     assert row["| 0.1"][1] == "10585.25 ± 146.80" and row["| 0.1"][7] == "26.34 ± 23.64 |"
+    assert row["| 0.1"][2] == "-" and row["| 0.1"][0] == "not run"  # a run without the terms, a missing one
     js = json.loads((tmp_path / "rep" / "crawler_power.json").read_text())
     assert js["ours"]["0.0001"]["sppo"]["penalty"]["per_seed"] == [300.0, 500.0]
     assert js["paper"]["0.1"]["sppo"] == {"performance": [10585.25, 146.8], "penalty": [25.5, 22.27]}
