@@ -311,3 +311,34 @@ def test_control_network_derivatives_match_the_gather_embedding(nets, params, mo
     monkeypatch.setattr(nw, "index_embed", lambda t, i: jnp.take(t, i, axis=0))
     for a, b in zip(jax.tree.leaves(ours), jax.tree.leaves(derivatives())):
         np.testing.assert_allclose(a, b, rtol=2e-4, atol=1e-5)
+
+
+def test_layer_norm_matches_flax_in_value_gradient_and_second_order():
+    """`networks.LayerNorm` (closed-form tangent) against `flax.linen.LayerNorm(use_fast_variance=False)` in
+    float64: the same parameters and outputs, and the same gradients and Hessian-vector products (the leader's
+    Fisher products differentiate through it twice)."""
+    import flax.linen as nn
+
+    with jax.enable_x64(True):
+        rng = np.random.default_rng(0)
+        x = jnp.asarray(3.0 * rng.normal(size=(4, 6, 16)) + 1.0)
+        ref = nn.LayerNorm(epsilon=1e-5, use_fast_variance=False, param_dtype=jnp.float64)
+        ours = nw.LayerNorm(epsilon=1e-5, param_dtype=jnp.float64)
+        params = ref.init(jax.random.key(0), x)
+        assert jax.tree.map(jnp.shape, ours.init(jax.random.key(0), x)) == jax.tree.map(jnp.shape, params)
+        params = jax.tree.map(lambda a: a + jnp.asarray(rng.normal(size=a.shape)), params)
+        np.testing.assert_array_equal(ours.apply(params, x), ref.apply(params, x))
+        w = jnp.asarray(rng.normal(size=x.shape))
+
+        def grad_of(module):
+            return jax.grad(lambda p, y: jnp.sum(w * jnp.sin(module.apply(p, y))), argnums=(0, 1))
+
+        tangent = jax.tree.map(lambda a: jnp.asarray(rng.normal(size=a.shape)), (params, x))
+        for order in ("gradient", "hvp"):
+            if order == "gradient":
+                got, want = grad_of(ours)(params, x), grad_of(ref)(params, x)
+            else:
+                got = jax.jvp(grad_of(ours), (params, x), tangent)[1]
+                want = jax.jvp(grad_of(ref), (params, x), tangent)[1]
+            for a, b in zip(jax.tree.leaves(got), jax.tree.leaves(want)):
+                np.testing.assert_allclose(a, b, rtol=1e-11, atol=1e-12)
