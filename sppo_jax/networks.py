@@ -120,6 +120,20 @@ def _layer_norm_jvp(epsilon, primals, tangents):
     return layer_norm(x, scale, bias, epsilon), t_hat * scale + x_hat * t_scale + t_bias
 
 
+@jax.custom_jvp
+def silu(x):
+    """x * sigmoid(x), as `flax.linen.silu`. Its tangent is one product, t * s (1 + x (1 - s)) with s = sigmoid(x),
+    instead of the product rule's two terms, so its transpose is one elementwise pass over the FFN's hidden layer."""
+    return x * jax.nn.sigmoid(x)
+
+
+@silu.defjvp
+def _silu_jvp(primals, tangents):
+    (x,), (t,) = primals, tangents
+    s = jax.nn.sigmoid(x)
+    return x * s, t * (s * (1 + x * (1 - s)))
+
+
 class LayerNorm(nn.Module):
     """`layer_norm` with affine parameters ``scale`` (ones) and ``bias`` (zeros) over the last axis: the parameters
     and outputs of `flax.linen.LayerNorm(epsilon, use_fast_variance=False)`, with the cheaper derivatives."""
@@ -164,7 +178,7 @@ class Block(nn.Module):
         weights = cast(jax.nn.softmax(scores, axis=-1))
         h = h + pack(jnp.einsum("...qk,...kd->...qd", weights, v, preferred_element_type=acc))
         y = cast(norm(name="ln2")(h))
-        return h + dense(HIDDEN, name="ffn_out")(cast(nn.silu(dense(FFN_DIM, name="ffn_in")(y))))
+        return h + dense(HIDDEN, name="ffn_out")(cast(silu(dense(FFN_DIM, name="ffn_in")(y))))
 
 
 class TransformerSimple(nn.Module):

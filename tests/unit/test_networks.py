@@ -342,3 +342,20 @@ def test_layer_norm_matches_flax_in_value_gradient_and_second_order():
                 want = jax.jvp(grad_of(ref), (params, x), tangent)[1]
             for a, b in zip(jax.tree.leaves(got), jax.tree.leaves(want)):
                 np.testing.assert_allclose(a, b, rtol=1e-11, atol=1e-12)
+
+
+def test_silu_matches_flax_in_value_gradient_and_second_order():
+    """`networks.silu` (one-product tangent) against `flax.linen.silu` in float64, to second order."""
+    import flax.linen as nn
+
+    with jax.enable_x64(True):
+        x = jnp.asarray(4.0 * np.random.default_rng(0).normal(size=(257,)))
+        np.testing.assert_array_equal(nw.silu(x), nn.silu(x))
+
+        def grad_of(f):
+            return jax.grad(lambda y: jnp.sum(jnp.sin(3.0 * f(y))))
+
+        t = jnp.asarray(np.random.default_rng(1).normal(size=x.shape))
+        np.testing.assert_allclose(grad_of(nw.silu)(x), grad_of(nn.silu)(x), rtol=1e-12, atol=1e-14)
+        hvp = [jax.jvp(grad_of(f), (x,), (t,))[1] for f in (nw.silu, nn.silu)]
+        np.testing.assert_allclose(hvp[0], hvp[1], rtol=1e-11, atol=1e-13)
