@@ -657,12 +657,15 @@ def _markdown_head(res: dict) -> list:
     and the header of the measures table."""
     flags = " ".join(f for f in (res.get("xla_flags") or "").split() if "concurrency_optimized_scheduler" not in f)
     prec = res.get("matmul_precision")
+    batch = res["batch"]
+    if res.get("parts") == ["cost"] and (res.get("cost") or {}).get("batch"):
+        batch = res["cost"]["batch"]  # a cost-only bench: the batch it modelled, not the one it would time
     out = [
         f"# sppo bench: {res['task']} on {res['device']}"
         + (f" (XLA_FLAGS {flags})" if flags else "")
         + (f" (matmul precision {prec})" if prec not in (None, "None") else ""),
         "",
-        f"batch: {res['batch'].get('num_envs')} envs x {res['batch'].get('unroll_length')} steps per update; "
+        f"batch: {batch.get('num_envs')} envs x {batch.get('unroll_length')} steps per update; "
         f"parts: {', '.join(res.get('parts', []))}"
         + (f"; overrides: {', '.join(res['overrides'])}" if res.get("overrides") else ""),
     ]
@@ -751,9 +754,9 @@ def cost_lines(res: dict) -> list:
         cg = f"{a['cg_iterations']:g} CG steps per solve, " if "cg" in c["loops"] else ""
         share = a.get("bodygen_design_minibatch_share")
         design = f" ({share:.0%} with design states)" if share is not None else ""
-        nodes = f"{a['real_nodes']} real" if a.get("real_nodes") else f"{c['num_nodes']} padded"  # per state
+        nodes = f"{a['real_nodes']} real nodes per state" if a.get("real_nodes") else f"{c['num_nodes']} padded nodes"
         out += [
-            f"cost model, {m} learning phase ({cg}every minibatch full{design}; {nodes} nodes, minibatch "
+            f"cost model, {m} learning phase ({cg}every minibatch full{design}; {nodes}, minibatch "
             f"{c['minibatch_size']}, leader capacity {c['leader_capacity']}):",
             "",
             "| loop body | runs per update | kernels | GB | GFLOP |",
