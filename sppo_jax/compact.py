@@ -4,10 +4,11 @@ A design's nodes live in fixed template slots, and its real nodes (``node_mask``
 layer of a MoSAT transformer except attention is row-wise: the input projection, the index embedding, the
 LayerNorms, q/k/v and the FFN (most of its bytes and FLOPs) compute each node from that node alone. So those layers
 run on a packed list of the batch's real nodes, ``capacity`` rows; attention, which mixes a state's nodes, runs on
-the padded [..., N] layout (queries, keys and values put back in their slots, padded ones zero and masked), and
-its output is gathered back into the list. The transformer's output returns to [..., N] with padded rows zero. Every value,
-log-probability and gradient is then the padded computation's (up to the order of float sums; padded rows never
-change a real node's output, docs/algorithm.md, networks), whenever the batch holds at most ``capacity`` real nodes.
+the padded [..., N] layout (queries, keys and values put back in their slots, padded ones zero and masked), and its
+output is gathered back into the list. The transformer's output returns to [..., N] with padded rows zero. Every
+value, log-probability and gradient is then the padded computation's (up to the order of float sums; padded rows
+never change a real node's output, docs/algorithm.md, networks), whenever the batch holds at most ``capacity`` real
+nodes.
 
 The capacity is ``rows x k``, with ``k`` the mean real nodes per state that a minibatch step is compiled for:
 `bucket_sizes` lists the static ``k``, and `bucket_index` picks the smallest one holding the minibatch
