@@ -25,11 +25,6 @@ import jax
 import jax.numpy as jnp
 
 
-def real_counts(node_mask: jax.Array) -> jax.Array:
-    """Real nodes per state: [...] int32."""
-    return jnp.sum(node_mask, axis=-1, dtype=jnp.int32)
-
-
 def tokens_per_state(*node_masks: jax.Array) -> jax.Array:
     """The largest, over ``node_masks`` (each [..., N], one array the networks see in one call), of its real nodes
     per state, rounded up: the smallest ``k`` whose capacity holds every one of them. int32 []."""

@@ -560,8 +560,7 @@ def _bodygen_epoch(
 ):
     """One optimisation epoch: fresh design and control orders, then ``n_mb`` minibatches, those past the
     batch's ``n_valid`` whole minibatches skipped. With ``node_buckets`` a minibatch's per-node layers run on its
-    real nodes only (as `sppo_update`). Returns ((params, opt),
-    metrics averaged over the active)."""
+    real nodes only (as `sppo_update`). Returns ((params, opt), metrics averaged over the active)."""
     kd, kc = jax.random.split(key)
     dperm = _valid_first_perm(kd, design.mask)
     cperm = _valid_first_perm(kc, fb.mask)
