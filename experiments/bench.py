@@ -557,7 +557,6 @@ def run_bench(
     dev = jax.devices()[0]
     small = quick or dev.platform == "cpu"
     sizes, batch, fast, paper, big = (_with_sets(c, sets, task) for c in bench_configs(small, num_envs))
-    sizes = list(sizes)
     b = _Bench(
         task=task,
         device=dev,
