@@ -14,7 +14,8 @@ import types
 import typing
 from typing import Any
 
-METHODS = ("sppo", "bodygen", "ppo-decoupled")
+METHODS = ("sppo", "bodygen", "ppo-decoupled", "transform2act")
+JOINT_PPO_METHODS = ("bodygen", "transform2act")  # one PPO over all stages: `updates.bodygen_update`
 EPISODE_MODES = ("reference", "lagged", "lagged-is")
 ROLLOUT_LOOPS = ("while", "scan")
 CURVATURES = ("fisher", "fisher_correct", "analytic")
@@ -375,6 +376,8 @@ class TrainConfig:
             _bad(f"cg_atol must be >= 0 (got {self.cg_atol})")
         if self.compute_dtype != "float32" and jax.config.jax_enable_x64:
             _bad(f"compute_dtype {self.compute_dtype!r} is for float32 runs: use float32 under jax_enable_x64")
+        if self.method == "transform2act" and self.compute_dtype != "float32":
+            _bad(f"compute_dtype must be 'float32' for method 'transform2act' (got {self.compute_dtype!r})")
         if self.leader_episodes_cap is not None and not self.lagged:
             _bad(
                 "leader_episodes_cap applies to the lagged modes only: the reference sampler's leader batch holds "

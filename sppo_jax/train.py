@@ -21,7 +21,7 @@ from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
 from sppo_jax import batches, episodes
 from sppo_jax import networks as nets
 from sppo_jax.advantages import RunningNorm
-from sppo_jax.config import TrainConfig
+from sppo_jax.config import JOINT_PPO_METHODS, TrainConfig
 from sppo_jax.rollout import RolloutCarry, empty_record, unroll
 from sppo_jax.updates import Learner, bodygen_update, sppo_update
 
@@ -107,8 +107,8 @@ class Trainer:
 
     @property
     def update_fn(self):
-        """The learning phase's update of this method: `sppo_update` or `bodygen_update`."""
-        return bodygen_update if self.config.method == "bodygen" else sppo_update
+        """The learning phase's update of this method: `sppo_update`, or `bodygen_update` (BodyGen, Transform2Act)."""
+        return bodygen_update if self.config.method in JOINT_PPO_METHODS else sppo_update
 
     @property
     def num_samples(self) -> int:
@@ -458,5 +458,19 @@ def make_train(config: TrainConfig) -> Trainer:
 
 def _build_trainer(config: TrainConfig) -> Trainer:
     env = envs_mjx.make(config.task, physics=config.physics.as_dict() or None, **config.env.as_dict())
-    networks = nets.make_networks(env.obs_spec, env.config.control_log_std, compute_dtype=config.compute_dtype)
+    networks = _networks(config, env)
     return Trainer(config=config, env=env, learner=Learner.create(config, networks))
+
+
+def _networks(config: TrainConfig, env) -> nets.Networks:
+    """The method's networks: BodyGen's MoSAT for sppo, bodygen and ppo-decoupled; Transform2Act's GNNs over the
+    template tree, with its own initial control log-std unless the run sets ``env.control_log_std``
+    (docs/algorithm.md, the Transform2Act baseline)."""
+    if config.method != "transform2act":
+        return nets.make_networks(env.obs_spec, env.config.control_log_std, compute_dtype=config.compute_dtype)
+    from sppo_jax import gnn
+
+    log_std = config.env.control_log_std
+    return gnn.make_networks(
+        env.obs_spec, env.template.parent, gnn.CONTROL_LOG_STD_INIT if log_std is None else log_std
+    )

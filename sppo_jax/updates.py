@@ -30,7 +30,7 @@ from sppo_jax import compact as cp
 from sppo_jax import networks as nets
 from sppo_jax import stackelberg as sb
 from sppo_jax.batches import FollowerBatch, LeaderBatch, control_logp, design_logp, design_values, graph
-from sppo_jax.config import TrainConfig
+from sppo_jax.config import JOINT_PPO_METHODS, TrainConfig
 from sppo_jax.losses import clipped_surrogate, ratio_metrics, tree_where, value_loss
 
 
@@ -60,7 +60,7 @@ class Learner:
         """Optimiser states as the reference effectively has them (docs/algorithm.md, networks). BodyGen: one Adam state
         per stage sub-network (policy and critic), since PyTorch's Adam skips -- no moments, no step count -- every
         sub-network that a minibatch holds no states for (`bodygen_update`)."""
-        if self.config.method == "bodygen":
+        if self.config.method in JOINT_PPO_METHODS:
             pol = {"skeleton": leader["skeleton"], "attribute": leader["attribute"], "control": follower["control"]}
             return {
                 "policy": {k: _adam(self.config.policy_lr).init(ravel_pytree(v)[0]) for k, v in pol.items()},
