@@ -1,6 +1,6 @@
 """The ``sppo`` command line: one entry point, one subcommand per job.
 
-  sppo train TASK [--method sppo|bodygen|ppo-decoupled] [--preset NAME] [--seeds 0-6] [--set key=value ...]
+  sppo train TASK [--method METHOD] [--preset NAME] [--seeds 0-6] [--set key=value ...]   (methods: sppo list)
   sppo eval RUN        sppo render RUN --out rollout.mp4        sppo export RUN --out DIR
   sppo report RUN... --out DIR        sppo bench        sppo list
 
@@ -80,6 +80,15 @@ def apply_overrides(base: dict, sets: list) -> dict:
     return out
 
 
+# `sppo list`'s line per method (docs/algorithm.md)
+METHOD_DOCS = {
+    "sppo": "Stackelberg PPO (default): the leader's implicit Stackelberg gradient, BodyGen's MoSAT networks",
+    "bodygen": "BodyGen: one joint PPO over all stages, MoSAT transformer networks",
+    "ppo-decoupled": "leader and follower PPO without the Stackelberg term (lambda = inf)",
+    "transform2act": "Transform2Act: BodyGen's joint PPO with GNN networks and joint-specific MLP heads",
+}
+
+
 def _config_from_args(args, task: str, method: str, extra: dict | None = None):
     from experiments import presets
     from sppo_jax.config import ConfigError, TrainConfig
@@ -109,7 +118,9 @@ def cmd_list(args) -> int:
     print("presets:")
     for name, doc in presets.describe().items():
         print(f"  {name:<24s} {doc}")
-    print("methods: sppo (default), bodygen, ppo-decoupled")
+    print("methods:")
+    for name, doc in METHOD_DOCS.items():
+        print(f"  {name:<24s} {doc}")
     return 0
 
 
@@ -429,7 +440,7 @@ def _add_train(sub, presets) -> None:
     devices and time limit."""
     p = sub.add_parser("train", help="train a policy (a run directory with metrics, checkpoints, designs)")
     p.add_argument("task", nargs="?", default="crawler", help="task name (see `sppo list`); default crawler")
-    p.add_argument("--method", default="sppo", help="sppo (default), bodygen or ppo-decoupled")
+    p.add_argument("--method", default="sppo", help="sppo (default), bodygen, ppo-decoupled or transform2act")
     p.add_argument(
         "--preset",
         default="smoke",

@@ -138,12 +138,21 @@ PRESETS = {
 # velocity_reward_3d): the main runs' 1e-4 and the appendix's sweep (Table control-effort).
 POWER_WEIGHTS = (1e-4, 1e-3, 1e-2, 1e-1)
 
+# The main table's methods, and Transform2Act's settings that differ from ours on a task it shares with the
+# paper (its design_opt/cfg/gap.yml, the terrain task: gamma 0.999; docs/algorithm.md, the Transform2Act baseline)
+MAIN_TABLE_METHODS = ("sppo", "bodygen", "transform2act")
+TRANSFORM2ACT_TASK_SETTINGS = {"terraincrosser": {"gamma": 0.999}}
+
 # Paper experiments: (description, [(task, method, overrides), ...]); "{task}" runs use the task given on the
 # command line (default: the paper's task for that figure).
 EXPERIMENTS = {
     "main-table": (
-        "Table 1: 9 tasks x {sppo, bodygen}, 7 seeds",
-        [(t, m, {}) for t in PAPER_TASKS for m in ("sppo", "bodygen")],
+        "Table 1: 9 tasks x {sppo, bodygen, transform2act}, 7 seeds",
+        [
+            (t, m, TRANSFORM2ACT_TASK_SETTINGS.get(t, {}) if m == "transform2act" else {})
+            for t in PAPER_TASKS
+            for m in MAIN_TABLE_METHODS
+        ],
     ),
     "lambda-sweep": (
         "Fisher damping lambda in {0, 0.5, 1, 5, 10, inf} (inf = decoupled PPO)",

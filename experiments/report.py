@@ -27,6 +27,22 @@ PAPER = {
     "stepper-hard": {"sppo": (6003.59, None), "bodygen": (4685.41, None)},
 }
 THRESHOLDS = {"crawler": 9000.0, "stepper": 4500.0}
+# Transform2Act's rows of the paper's Table 1 (mean, std over 7 seeds; the paper, Table 1), beside BodyGen's
+PAPER_TRANSFORM2ACT = {
+    "crawler": (3950.80, 268.43),
+    "cheetah": (8297.90, 825.02),
+    "swimmer": (737.90, 21.04),
+    "walker-hard": (4420.63, 267.48),
+    "glider-hard": (6120.62, 1086.62),
+    "terraincrosser": (2364.63, 473.80),
+    "pusher": (1015.28, 247.09),
+    "stepper": (2325.69, 664.00),
+    "stepper-hard": (1192.39, 544.20),
+}
+for _task, _row in PAPER_TRANSFORM2ACT.items():
+    PAPER[_task]["transform2act"] = _row
+PAPER_METHODS = ("sppo", "bodygen", "transform2act")  # the paper columns of results.md
+
 # the paper's Table control-effort (appendix, power constraint): per control-cost weight w of the reward and method,
 # (mean, std) over seeds of the performance (the velocity part of the return) and of the power penalty (the
 # magnitude of its control-cost part), on the crawler
@@ -304,13 +320,13 @@ def results_markdown(results: dict, methods: list, plots: list, note: str | None
         "| task | "
         + " | ".join(f"{m} (ours)" for m in methods)
         + " | "
-        + " | ".join(f"{m} (paper)" for m in ("sppo", "bodygen"))
+        + " | ".join(f"{m} (paper)" for m in PAPER_METHODS)
         + " | transitions |",
-        "|---" * (2 + len(methods) + 2) + "|",
+        "|---" * (2 + len(methods) + len(PAPER_METHODS)) + "|",
     ]
     for task, res in sorted(results.items()):
         ours = [_fmt(res[m]["mean"], res[m]["std"]) if m in res else "-" for m in methods]
-        paper = [_fmt(*PAPER[task][m]) if task in PAPER and m in PAPER[task] else "-" for m in ("sppo", "bodygen")]
+        paper = [_fmt(*PAPER[task][m]) if task in PAPER and m in PAPER[task] else "-" for m in PAPER_METHODS]
         tr = max(r["transitions"] for r in res.values())
         lines.append(f"| {task} | " + " | ".join(ours) + " | " + " | ".join(paper) + f" | {tr:,} |")
     md = (

@@ -156,7 +156,7 @@ def test_set_overrides_reach_the_typed_config():
     "kw, message",
     [
         (dict(task="nosuchtask"), "unknown task 'nosuchtask'; valid tasks: known-optimum"),
-        (dict(method="ppo2"), "unknown method 'ppo2'; valid: sppo, bodygen, ppo-decoupled"),
+        (dict(method="ppo2"), "unknown method 'ppo2'; valid: sppo, bodygen, ppo-decoupled, transform2act"),
         (dict(episode_mode="complete"), "unknown episode_mode 'complete'; valid: reference, lagged, lagged-is"),
         (dict(rollout_loop="for"), "unknown rollout_loop 'for'; valid: while, scan"),
         (dict(curvature="hessian"), "unknown curvature 'hessian'; valid: fisher, fisher_correct, analytic"),
