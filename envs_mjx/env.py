@@ -146,12 +146,14 @@ class CoDesignEnv:
             is_skel, jnp.where(design_step >= cfg.num_skeleton_steps, ATTRIBUTE, SKELETON), CONTROL
         ).astype(jnp.int32)
 
-        # attribute step: the new body's model fields and the noisy execution start (docs/environments.md, resets)
-        exec_fields = M.to_model_fields(self.template, attr)
+        # attribute step: the new body's model fields (with this episode's payload and friction, where set) and the
+        # noisy execution start (docs/environments.md, resets; payload and disturbances)
+        exec_fields = M.to_model_fields(self.template, attr, payload=self.sample_payload(k_exec))
+        exec_fields = self._noisy_friction(exec_fields, k_exec)
         exec_fields, exec_data = self._execution_start(exec_fields, attr, k_exec)
 
-        # control step: physics, reward, termination
-        ctrl_fields, ctrl_data, reward, terms, failed = self._control_step(state, action.control)
+        # control step: physics (with this step's disturbance force, where set), reward, termination
+        ctrl_fields, ctrl_data, reward, terms, failed = self._control_step(state, action.control, k_exec)
 
         design_data = self.design_data(reset=False)
         data = _select(is_ctrl, ctrl_data, _select(is_attr, exec_data, design_data))
@@ -236,10 +238,51 @@ class CoDesignEnv:
         assert q.shape == (nq,) and v.shape == (nv,)
         return q, v
 
+    # -------------------------------------------------------------------------- payload and disturbances
+    # docs/environments.md, payload and disturbances. Each draws from its own fold of the step's execution key
+    # (`step`), which the execution start uses unfolded; off (the task's defaults), none of them traces anything.
+
+    def sample_payload(self, key):
+        """This episode's payload mass (kg) on the root, uniform in ``payload_mass`` = (lo, hi); None without."""
+        if self.config.payload_mass is None:
+            return None
+        lo, hi = self.config.payload_mass
+        return jax.random.uniform(jax.random.fold_in(key, 1), (), self.model.body_mass.dtype, lo, hi)
+
+    def friction_factor(self, key):
+        """This episode's friction factor, uniform in [1 - X, 1 + X] for ``friction_noise`` X."""
+        x = self.config.friction_noise
+        return jax.random.uniform(jax.random.fold_in(key, 2), (), self.model.body_mass.dtype, 1.0 - x, 1.0 + x)
+
+    def disturbance_force(self, key):
+        """float [3]: this control step's force on the root, ``disturb_force`` newtons in a uniformly random
+        horizontal direction: in the x-y plane for the 3-D bodies and the swimmer, +-x for the bodies that move in
+        the x-z plane (their one horizontal direction)."""
+        f = self.config.disturb_force
+        dtype = self.model.body_mass.dtype
+        k = jax.random.fold_in(key, 3)
+        if self.config.body in ("hopper", "walker", "gap"):
+            sign = jnp.where(jax.random.bernoulli(k), 1.0, -1.0)
+            return jnp.asarray([f, 0.0, 0.0], dtype) * sign
+        angle = jax.random.uniform(k, (), dtype, 0.0, 2.0 * np.pi)
+        return f * jnp.stack([jnp.cos(angle), jnp.sin(angle), jnp.zeros_like(angle)])
+
+    def _noisy_friction(self, fields: dict, key) -> dict:
+        """``fields`` with every geom's friction (sliding, torsional, rolling) times this episode's factor: a
+        contact's friction is the larger of its two geoms' (MuJoCo and MJX), so each contact's friction -- the
+        ground's under the robot -- is scaled by exactly the factor (scaling the floor alone would change nothing
+        where the robot's geoms are as rough, as on the ant family)."""
+        if not self.config.friction_noise:
+            return fields
+        return {**fields, "geom_friction": self.model.geom_friction * self.friction_factor(key)}
+
     # ------------------------------------------------------------------------------------------- internals
 
     def _initial_fields(self) -> dict:
-        return jax.tree.map(jnp.asarray, _initial_fields_host(self.template, bool(jax.config.jax_enable_x64)))
+        fields = jax.tree.map(jnp.asarray, _initial_fields_host(self.template, bool(jax.config.jax_enable_x64)))
+        if self.config.friction_noise:  # a per-env field from the first step on: the state keeps one structure
+            fields["geom_friction"] = jnp.asarray(self.model.geom_friction)
+        return fields
 
     def _zero_metrics(self, zero) -> dict:
         terms = tasks.reward_terms(
@@ -298,7 +341,7 @@ class CoDesignEnv:
             out[name] = fields[name].at[g].set(jnp.asarray(value, fields[name].dtype))
         return out
 
-    def _control_step(self, state: State, control):
+    def _control_step(self, state: State, control, key):
         cfg = self.config
         fields = state.fields
         if self._has_terrain:
@@ -307,6 +350,9 @@ class CoDesignEnv:
         act = self.pm.actuator[1:]
         ctrl = jnp.zeros((m.nu,), control.dtype).at[act].set(control[1:])
         d0 = state.data.replace(ctrl=ctrl)
+        if cfg.disturb_force:  # held for the step's frame_skip physics steps, at the root's centre of mass
+            xfrc = jnp.zeros_like(d0.xfrc_applied).at[self.pm.body[0], :3].set(self.disturbance_force(key))
+            d0 = d0.replace(xfrc_applied=xfrc)
         d1 = jax.lax.fori_loop(0, self.frame_skip, lambda _, d: mjx.step(m, d), d0)
         mask = state.morph.exists[1:]
         theta = state.morph.theta

@@ -39,6 +39,13 @@ class TaskConfig:
     lateral_weight: float = 0.1  # pusher
     proximity_weight: float = 1.0  # pusher
     control_log_std: float = 0.0  # initial control log-std of the follower policy (task yml)
+    # Payload and disturbances (docs/environments.md, payload and disturbances), off by default; the reference code
+    # has none of them. A payload mass (lo, hi) in kg at the root body's origin, uniform per episode; a force of
+    # disturb_force N on the root at every control step, in a random horizontal direction; every geom's friction
+    # scaled by a factor uniform in [1 - friction_noise, 1 + friction_noise] per episode.
+    payload_mass: tuple | None = None
+    disturb_force: float = 0.0
+    friction_noise: float = 0.0
 
     @property
     def termination_enabled(self) -> bool:
@@ -76,6 +83,22 @@ def _registry() -> dict:
 
 
 TASK_CONFIGS = _registry()
+
+
+def robustness_error(payload_mass, disturb_force, friction_noise) -> str | None:
+    """The one-line error of invalid payload / disturbance options (`TaskConfig`), None when valid: a payload is
+    two finite masses 0 <= lo <= hi (kg), a force magnitude is >= 0 and finite (N), a friction noise X is in [0, 1]
+    (the factor 1 +- X stays >= 0)."""
+    if payload_mass is not None:
+        ok = len(payload_mass) == 2 and all(np.isfinite(payload_mass)) and 0.0 <= payload_mass[0] <= payload_mass[1]
+        if not ok:
+            return f"payload_mass must be two finite masses (lo, hi) with 0 <= lo <= hi kg (got {payload_mass})"
+    if disturb_force is not None and not 0.0 <= disturb_force < np.inf:
+        return f"disturb_force must be >= 0 and finite newtons (got {disturb_force})"
+    if friction_noise is not None and not 0.0 <= friction_noise <= 1.0:
+        return f"friction_noise must be in [0, 1] (got {friction_noise})"
+    return None
+
 
 SIM_DIMS = {"hopper": 5, "walker": 5, "gap": 6, "swimmer": 4, "optimum": 4, "ant": 13, "stair": 13, "pusher": 17}
 

@@ -187,7 +187,8 @@ def _train_experiment(args, seeds) -> int:
 
 def run_tag(task: str, method: str, extra: dict) -> str:
     """An experiment run's directory name: ``<task>-<method>-<override>=<value>...``."""
-    tag = "-".join([task, method] + [f"{k}={v}" for k, v in sorted(_flatten(extra).items())])
+    items = sorted(_flatten(extra).items())
+    tag = "-".join([task, method] + [f"{k}={'-'.join(map(str, v)) if isinstance(v, tuple) else v}" for k, v in items])
     return tag.replace("/", "_")
 
 
@@ -241,6 +242,8 @@ def cmd_eval(args) -> int:
         "control": ((SKELETON, ATTRIBUTE), " (deterministic design, sampled controls)"),
         "all": (False, " (sampled designs and controls)"),
     }[args.sample]
+    if args.disturb:
+        return _eval_disturb(args, trainer, state, seeds, keys, det, meta)
     evaluate = trainer.jit_evaluate_seeds if det is True else trainer.jit_evaluate_seeds_with(det)
     ev = jax.device_get(evaluate(state, keys))
     out = {
@@ -269,6 +272,82 @@ def cmd_eval(args) -> int:
         + ".json"
     )
     with open(os.path.join(args.run, name), "w") as f:
+        json.dump(out, f, indent=2)
+    return 0
+
+
+# `sppo eval --disturb KIND=LEVELS`: the task option each kind sets, as a function of one level
+# (docs/environments.md, payload and disturbances; docs/cli.md, sppo eval --disturb)
+DISTURBANCES = {
+    "force": lambda x: {"disturb_force": x},
+    "friction": lambda x: {"friction_noise": x},
+    "payload": lambda x: {"payload_mass": (x, x)},
+}
+DISTURB_FILE = "eval_disturb.json"
+
+
+def parse_disturb(items: list) -> list:
+    """``["force=2,4,6", "payload=0.2"]`` -> [(kind, level), ...] in order; a bad kind, level or value (the task
+    option's own check) is a one-line `UsageError`."""
+    from sppo_jax.config import ConfigError, EnvOverrides
+
+    out = []
+    for item in items:
+        kind, eq, levels = item.partition("=")
+        kind = kind.strip()
+        if not eq or kind not in DISTURBANCES:
+            raise UsageError(f"--disturb expects KIND=LEVEL[,LEVEL...] with KIND one of {', '.join(DISTURBANCES)}")
+        for text in levels.split(","):
+            try:
+                level = float(text)
+                EnvOverrides(**DISTURBANCES[kind](level))
+            except ValueError as e:  # float() or the option's ConfigError
+                msg = str(e) if isinstance(e, ConfigError) else f"not a number: {text!r}"
+                raise UsageError(f"--disturb {kind}: {msg}") from None
+            out.append((kind, level))
+    return out
+
+
+def _eval_disturb(args, trainer, state, seeds, keys, det, meta) -> int:
+    """Evaluate the run under each disturbance level (`parse_disturb`): its own task settings plus the level's
+    option, one evaluation program per level; merges one entry per level and seed into ``RUN/eval_disturb.json``
+    (a new evaluation of a level and seed replaces the old)."""
+    import jax
+    import numpy as np
+
+    from sppo_jax.train import make_train
+
+    levels = parse_disturb(args.disturb)
+    path = os.path.join(args.run, DISTURB_FILE)
+    old = []
+    if os.path.exists(path):
+        with open(path) as f:
+            old = json.load(f).get("entries", [])
+    new = []
+    for kind, level in levels:
+        cfg = trainer.config
+        tr = make_train(cfg.replace(env={**cfg.env.as_dict(), **DISTURBANCES[kind](level)}))
+        evaluate = tr.jit_evaluate_seeds if det is True else tr.jit_evaluate_seeds_with(det)
+        ev = {k: np.asarray(v) for k, v in jax.device_get(evaluate(state, keys)).items()}
+        for i, seed in enumerate(seeds):
+            new.append(
+                {
+                    "kind": kind,
+                    "level": level,
+                    "seed": seed,
+                    "update": int(np.asarray(state.update)[i]),
+                    "episodes": cfg.eval_envs,
+                    "sampled": args.sample,
+                    "physics": _engine(tr),
+                    **{k: float(v[i]) for k, v in ev.items()},
+                }
+            )
+        r = ev.get("eval/return_forward", ev["eval/episode_return"])
+        print(f"{cfg.task}/{cfg.method} {kind}={level:g}: forward return {np.nanmean(r):.2f} +- {np.nanstd(r):.2f}")
+    done = {(e["kind"], e["level"], e["seed"]) for e in new}
+    entries = [e for e in old if (e["kind"], e["level"], e["seed"]) not in done] + new
+    out = {"run": args.run, "task": trainer.config.task, "method": trainer.config.method, "entries": entries}
+    with open(path, "w") as f:
         json.dump(out, f, indent=2)
     return 0
 
@@ -483,6 +562,14 @@ def _add_eval(sub) -> None:
         help="evaluate in another preset's engine (paper: the template's own, RK4 as the reference; "
         "fast or smoke: Euler, 4 solver iterations; the run's other physics overrides stay), e.g. a "
         "policy trained with fast physics in the faithful one; adds _physics_<PRESET> to the file name",
+    )
+    p.add_argument(
+        "--disturb",
+        action="append",
+        metavar="KIND=LEVELS",
+        help="evaluate under disturbances, one level after another: force=2,4,6 (newtons on the root every "
+        "control step), friction=0.3,0.5,0.7 (friction x U(1-X, 1+X) per episode), payload=0.2,0.4,0.6 (kg on "
+        "the root); writes eval_disturb.json (one entry per level and seed), which sppo report tabulates",
     )
     p.set_defaults(func=cmd_eval)
 

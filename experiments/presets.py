@@ -174,6 +174,17 @@ EXPERIMENTS = {
 # the experiments whose runs default to the paper's 7 seeds (--seeds overrides)
 SEVEN_SEEDS = ("main-table", "power")
 
+# The payload experiment (appendix, payload constraint, Table payload): training with a payload on the root uniform
+# in PAYLOAD_TRAIN kg per episode; its evaluation at each of PAYLOAD_LEVELS kg is `sppo eval RUN --disturb payload=..`.
+PAYLOAD_TRAIN = (0.0, 0.6)
+PAYLOAD_LEVELS = (0.2, 0.4, 0.6)
+EXPERIMENTS["payload"] = (
+    "payload constraint (appendix, Table payload): {sppo, bodygen} trained with a root payload uniform in 0-0.6 kg "
+    "per episode, 7 seeds; evaluate each run with `sppo eval RUN --disturb payload=0.2,0.4,0.6`",
+    [("{task}", m, {"env": {"payload_mass": PAYLOAD_TRAIN}}) for m in ("sppo", "bodygen")],
+)
+SEVEN_SEEDS = SEVEN_SEEDS + ("payload",)
+
 
 def expand(name: str, task: str | None) -> list:
     """The runs (task, method, overrides) of experiment ``name``: "{task}" runs on ``task`` (the command line's);

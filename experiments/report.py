@@ -38,6 +38,28 @@ PAPER_POWER = {
         1e-1: {"sppo": ((10585.25, 146.80), (25.50, 22.27)), "bodygen": ((8974.48, 574.29), (26.34, 23.64))},
     }
 }
+# the paper's robustness tables (appendix: Table payload, in kg; Table disturb-force, in N; Table friction, the noise
+# level X as a fraction): per level and method, (mean, std) of the performance (the forward-progress part of the
+# evaluation return); the tables name no task, the crawler's like the other appendix experiments'
+PAPER_DISTURB = {
+    "crawler": {
+        "payload": {
+            0.2: {"sppo": (8675.08, 286.42), "bodygen": (5186.31, 659.87)},
+            0.4: {"sppo": (6966.34, 473.43), "bodygen": (5116.54, 546.55)},
+            0.6: {"sppo": (7347.46, 478.01), "bodygen": (4523.89, 536.99)},
+        },
+        "force": {
+            2.0: {"sppo": (11557.31, 124.68), "bodygen": (6963.05, 450.48)},
+            4.0: {"sppo": (11290.13, 164.54), "bodygen": (4621.82, 597.71)},
+            6.0: {"sppo": (10875.23, 250.97), "bodygen": (2816.16, 857.83)},
+        },
+        "friction": {
+            0.3: {"sppo": (11424.66, 112.08), "bodygen": (7326.04, 421.73)},
+            0.5: {"sppo": (11333.43, 141.42), "bodygen": (6795.55, 493.31)},
+            0.7: {"sppo": (10892.09, 149.72), "bodygen": (5062.85, 579.66)},
+        },
+    }
+}
 # the reward terms (`CoDesignEnv.reward_term_names`) of the power table: velocity and control cost
 PERFORMANCE_TERM, POWER_TERM = "forward", "ctrl_cost"
 
@@ -146,7 +168,15 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
     with open(js_path, "w") as f:
         json.dump({"note": note, "results": results, "paper": PAPER}, f, indent=2)
     power = [write_power_table(task, res, out_dir, note) for task, res in sorted(power_results(runs).items())]
-    return {"markdown": md_path, "json": js_path, "plots": plots, "results": results, "power": power}
+    disturb = write_disturb_tables(disturb_results(runs), out_dir, note)
+    return {
+        "markdown": md_path,
+        "json": js_path,
+        "plots": plots,
+        "results": results,
+        "power": power,
+        "disturb": disturb,
+    }
 
 
 # ------------------------------------------------------------------------------------------------- aggregate
@@ -483,3 +513,72 @@ def write_power_table(task: str, res: dict, out_dir: str, note: str | None) -> s
             {"task": task, "note": note, "ours": {f"{w:g}": v for w, v in res.items()}, "paper": paper}, f, indent=2
         )
     return path
+
+
+# ------------------------------------------------------------------------------------------------- robustness
+
+# the tables of `sppo eval --disturb` (docs/cli.md): kind -> (title, row label of a level)
+DISTURB_TABLES = {
+    "payload": ("payload constraint (Table payload)", lambda x: f"{x:g} kg"),
+    "force": ("external disturbance forces (Table disturb-force)", lambda x: f"{x:g} N"),
+    "friction": ("terrain friction noise (Table friction)", lambda x: f"{100 * x:g}%"),
+}
+
+
+def disturb_results(runs: list) -> dict:
+    """{task: {kind: {level: {method: stats}}}} of the runs' ``eval_disturb.json`` entries (`sppo eval --disturb`),
+    their seeds pooled per task, kind, level and method: the performance is each seed's forward-progress part of
+    the evaluation return (``eval/return_forward``), or its whole return on tasks without that term."""
+    pooled = defaultdict(list)
+    for r in runs:
+        path = os.path.join(r["path"], "eval_disturb.json")
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            entries = json.load(f).get("entries", [])
+        for e in entries:
+            perf = e.get(f"eval/return_{PERFORMANCE_TERM}", e.get("eval/episode_return"))
+            pooled[(r["meta"]["task"], e["kind"], float(e["level"]), r["meta"]["method"])].append(perf)
+    out = {}
+    for (task, kind, level, method), xs in sorted(pooled.items()):
+        out.setdefault(task, {}).setdefault(kind, {}).setdefault(level, {})[method] = _stats(xs)
+    return out
+
+
+def disturb_markdown(task: str, kind: str, res: dict, note: str | None) -> str:
+    """One robustness table in the paper's layout: a row per level (the paper's and any other evaluated), ours
+    (mean ± std (seeds)) beside the paper's per method, "not run" where no run was evaluated at the level."""
+    title, label = DISTURB_TABLES[kind]
+    paper = PAPER_DISTURB.get(task, {}).get(kind, {})
+    methods = ("sppo", "bodygen")
+    lines = ["| level | " + " | ".join(f"{m} (ours) | {m} (paper)" for m in methods) + " |", "|---" * 5 + "|"]
+    for level in sorted(set(paper) | set(res)):
+        cells = []
+        for m in methods:
+            ours, pm = res.get(level, {}).get(m), paper.get(level, {}).get(m)
+            cells += [f"{_fmt(ours['mean'], ours['std'])} ({len(ours['per_seed'])})" if ours else "not run"]
+            cells += [_fmt(*pm) if pm else "-"]
+        lines.append(f"| {label(level)} | " + " | ".join(cells) + " |")
+    return (
+        f"# {task}: {title}\n\n"
+        + (f"**{note}**\n\n" if note else "")
+        + "Evaluation under each level (`sppo eval RUN --disturb`): the forward-progress part of the return, "
+        "mean ± std (seeds).\n\n" + "\n".join(lines) + "\n"
+    )
+
+
+def write_disturb_tables(results: dict, out_dir: str, note: str | None) -> list:
+    """<task>_<kind>.md|json for every task and kind evaluated (ours and the paper's per level and method);
+    returns the .md paths."""
+    paths = []
+    for task, kinds in sorted(results.items()):
+        for kind, res in sorted(kinds.items()):
+            path = os.path.join(out_dir, f"{task}_{kind}.md")
+            with open(path, "w") as f:
+                f.write(disturb_markdown(task, kind, res, note))
+            paper = {f"{x:g}": v for x, v in PAPER_DISTURB.get(task, {}).get(kind, {}).items()}
+            ours = {f"{x:g}": v for x, v in res.items()}
+            with open(os.path.join(out_dir, f"{task}_{kind}.json"), "w") as f:
+                json.dump({"task": task, "kind": kind, "note": note, "ours": ours, "paper": paper}, f, indent=2)
+            paths.append(path)
+    return paths

@@ -131,11 +131,13 @@ def _mjx_model(template: Template, x64: bool) -> mjx.Model:
         return mjx.put_model(padded_model(template).mj_model)
 
 
-def to_model_fields(template: Template, morph: Morphology) -> dict:
+def to_model_fields(template: Template, morph: Morphology, payload=None) -> dict:
     """Every body-dependent array field of the padded `mjx.Model` for this morphology (jittable, vmappable).
 
     Returns full-size arrays keyed by field name (`FIELDS`); apply them with ``model.replace(**fields)``.
     Verified against MuJoCo's own compile of ``to_mjcf(template, morph)`` in tests/test_morphologies.py.
+    ``payload`` (kg, a traced scalar; None: none) is a point mass at the root body's origin (`root_payload`), in
+    the sub-tree masses and inverse weights like the body's own mass.
     """
     pm = padded_model(template)
     base = mjx_model(template)
@@ -164,13 +166,16 @@ def to_model_fields(template: Template, morph: Morphology) -> dict:
         aabb_half = aabb_half.at[0].set(template.body.root_size)
     mass = mass * ex
     inertia = inertia * ex[:, None]
+    ipos = gpos  # one geom per body: its centre is the body COM
+    if payload is not None:
+        mass, inertia, ipos = root_payload(mass, inertia, gpos, jnp.asarray(payload, dtype))
 
     b, g = pm.body, pm.geom
     f = {}
     f["body_pos"] = base.body_pos.at[b].set(geo["body_pos"])
     f["body_mass"] = base.body_mass.at[b].set(mass)
     f["body_inertia"] = base.body_inertia.at[b].set(inertia)
-    f["body_ipos"] = base.body_ipos.at[b].set(gpos)  # one geom per body: its centre is the body COM
+    f["body_ipos"] = base.body_ipos.at[b].set(ipos)
     f["body_iquat"] = base.body_iquat.at[b].set(gquat)  # principal axes = the capsule frame
     f["geom_pos"] = base.geom_pos.at[g].set(gpos)
     f["geom_quat"] = base.geom_quat.at[g].set(gquat)
@@ -190,6 +195,23 @@ def to_model_fields(template: Template, morph: Morphology) -> dict:
     inv = _inverse_weights(template, base.replace(**f), pm)
     f.update(inv)
     return f
+
+
+def root_payload(mass, inertia, com, payload):
+    """(mass [N], principal inertia [N, 3], centre of mass [N, 3]) with a point mass ``payload`` at the root body's
+    origin, the paper's "extra mass attached to the root link" (appendix, payload constraint).
+
+    The root's origin lies on its geom's axis (the capsule runs along the bone through the origin; the ant family's
+    sphere is centred on it), the principal z axis. The combined body's centre moves towards the origin,
+    c' = m c / (m + M), and by the parallel-axis theorem its inertia about c' gains the reduced mass times the squared
+    distance, m M |c|^2 / (m + M), about the two axes across the bone; the axial one and the principal frame stay.
+    So on the crawler's sphere root (c = 0) the payload adds mass only."""
+    m0 = mass[0]
+    total = m0 + payload
+    c = com[0]
+    shift = m0 * payload * jnp.sum(c**2) / total
+    inertia = inertia.at[0].add(shift * jnp.asarray([1.0, 1.0, 0.0], inertia.dtype))
+    return mass.at[0].set(total), inertia, com.at[0].set(c * (m0 / total))
 
 
 def _inverse_weights(template: Template, m: mjx.Model, pm: PaddedModel) -> dict:

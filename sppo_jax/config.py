@@ -134,8 +134,13 @@ class EnvOverrides(_Overrides):
     lateral_weight: float | None = None
     proximity_weight: float | None = None
     control_log_std: float | None = None
+    # payload and disturbances (envs_mjx.TaskConfig; docs/environments.md, payload and disturbances)
+    payload_mass: tuple | None = None
+    disturb_force: float | None = None
+    friction_noise: float | None = None
 
     def _check_values(self):
+        self._check_robustness()
         if self.num_skeleton_steps is not None and self.num_skeleton_steps < 0:
             _bad(f"env.num_skeleton_steps must be a non-negative integer (got {self.num_skeleton_steps})")
         if self.max_control_steps is not None and self.max_control_steps < 1:
@@ -143,6 +148,17 @@ class EnvOverrides(_Overrides):
         for k in ("ctrl_cost_weight", "reset_noise"):
             if getattr(self, k) is not None and not 0 <= getattr(self, k) < math.inf:
                 _bad(f"env.{k} must be >= 0 and finite (got {getattr(self, k)})")
+
+    def _check_robustness(self):
+        """The payload and disturbance options: a payload is two finite masses 0 <= lo <= hi (kg), a force >= 0 and
+        finite (N), a friction noise in [0, 1] (as `envs_mjx.tasks.robustness_error`)."""
+        p = self.payload_mass
+        if p is not None and not (len(p) == 2 and all(math.isfinite(x) for x in p) and 0.0 <= p[0] <= p[1]):
+            _bad(f"env.payload_mass must be two finite masses [lo, hi] with 0 <= lo <= hi kg (got {list(p)})")
+        if self.disturb_force is not None and not 0.0 <= self.disturb_force < math.inf:
+            _bad(f"env.disturb_force must be >= 0 and finite newtons (got {self.disturb_force})")
+        if self.friction_noise is not None and not 0.0 <= self.friction_noise <= 1.0:
+            _bad(f"env.friction_noise must be in [0, 1] (got {self.friction_noise})")
 
 
 @dataclasses.dataclass(frozen=True)
