@@ -19,6 +19,8 @@ from sppo_jax.config import ConfigError, TrainConfig
 
 B = 8  # envs of the batch
 FREE = dict(max_control_steps=4, min_height=-np.inf, max_height=np.inf, max_angle=np.inf, reset_noise=0.0)
+PAYLOAD, FORCE, NOISE = (0.1, 0.6), 4.0, 0.3
+LIFT = 5.0  # the planar root's height at each execution start: the body floats, free of contacts
 
 
 @pytest.fixture(autouse=True)
@@ -27,69 +29,76 @@ def _float64():
         yield
 
 
-def _run(env, steps: int, lift: float | None = None):
-    """The batch's states after each of ``steps`` steps with zero actions, from the same reset keys for every env
-    setting; ``lift``: the planar root's height set to this before the first control step (no contact)."""
-    zero = jax.tree.map(lambda x: jnp.stack([x] * B), env.zero_action())
-    step = jax.jit(jax.vmap(env.step))
-    s = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(3), B))
-    out = []
-    for _ in range(steps):
-        if lift is not None and int(s.stage[0]) == CONTROL and int(s.control_step[0]) == 0:
-            s = s.replace(data=s.data.replace(qpos=s.data.qpos.at[:, 1].set(lift)))
-        s = step(s, zero)
-        out.append(s)
-    return out
+@pytest.fixture(scope="module")
+def episodes():
+    """(env, states): Glider-Regular (Euler physics) with a payload, a force disturbance and friction noise, its
+    batch's states after each step of two whole episodes with zero actions, the root lifted to ``LIFT`` before
+    each episode's first control step (one compiled step for every test of the options)."""
+    with jax.enable_x64(True):
+        physics = {"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}
+        env = envs_mjx.make(
+            "glider-regular", physics, payload_mass=PAYLOAD, disturb_force=FORCE, friction_noise=NOISE, **FREE
+        )
+        zero = jax.tree.map(lambda x: jnp.stack([x] * B), env.zero_action())
+        step = jax.jit(jax.vmap(env.step))
+        s = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.PRNGKey(3), B))
+        out = [s]
+        for _ in range(2 * (env.config.num_skeleton_steps + 1 + FREE["max_control_steps"])):
+            if int(s.stage[0]) == CONTROL and int(s.control_step[0]) == 0:
+                s = s.replace(data=s.data.replace(qpos=s.data.qpos.at[:, 1].set(LIFT)))
+                out[-1] = s
+            s = step(s, zero)
+            out.append(s)
+        return env, out
 
 
-def _tensor(mass, ipos, iquat, inertia, point=None, point_mass=0.0):
+def _body_fields(env, morph):
+    """The batch's model fields of its bodies without a payload: `to_model_fields` of the same morphologies."""
+    import morphologies as M
+
+    return jax.jit(jax.vmap(lambda m: M.to_model_fields(env.template, m)))(morph)
+
+
+def _tensor(mass, ipos, iquat, inertia, point_mass=0.0):
     """(mass, centre, 3x3 inertia about the centre) of a body (principal ``inertia`` in frame ``iquat`` at ``ipos``)
-    plus a point mass at ``point`` (the parallel-axis theorem, written out)."""
+    plus a point mass at its origin (the parallel-axis theorem, written out)."""
     r = np.zeros(9)
     mujoco.mju_quat2Mat(r, np.asarray(iquat, np.float64))
     i_c = r.reshape(3, 3) @ np.diag(inertia) @ r.reshape(3, 3).T
     total = mass + point_mass
-    p = np.zeros(3) if point is None else np.asarray(point)
-    c = (mass * np.asarray(ipos) + point_mass * p) / total
+    c = mass * np.asarray(ipos) / total
 
     def shift(m, x):
         d = np.asarray(x) - c
         return m * (d @ d * np.eye(3) - np.outer(d, d))
 
-    return total, c, i_c + shift(mass, ipos) + shift(point_mass, p)
+    return total, c, i_c + shift(mass, ipos) + shift(point_mass, np.zeros(3))
 
 
-def test_payload_adds_its_mass_to_the_root_every_episode_and_differs_across_envs():
-    lo, hi = 0.1, 0.6
-    env = envs_mjx.make("glider-regular", payload_mass=(lo, hi), **FREE)
-    ref = envs_mjx.make("glider-regular", **FREE)
-    n_design = env.config.num_skeleton_steps + 1
-    steps = 2 * (n_design + FREE["max_control_steps"])  # two whole episodes
-    got, want = _run(env, steps), _run(ref, steps)
+def test_payload_adds_its_mass_to_the_root_every_episode_and_differs_across_envs(episodes):
+    env, states = episodes
+    lo, hi = PAYLOAD
+    n = env.config.num_skeleton_steps + 1
     root = env.pm.body[0]
     payloads = []
-    for t in (n_design - 1, steps - 1):  # the attribute step of episode 1, the last control step of episode 2
-        s, r = got[t], want[t]
+    for t in (n, len(states) - 2):  # after the attribute step of episode 1, the last control step of episode 2
+        s = states[t]
         assert (np.asarray(s.stage) == CONTROL).all()
-        dm = np.asarray(s.fields["body_mass"] - r.fields["body_mass"])
+        r = _body_fields(env, s.morph)
+        dm = np.asarray(s.fields["body_mass"] - r["body_mass"])
         assert np.all((dm[:, root] >= lo) & (dm[:, root] <= hi))
         np.testing.assert_array_equal(np.delete(dm, root, axis=1), 0.0)  # only the root's mass changes
         np.testing.assert_allclose(dm.sum(1), dm[:, root], rtol=1e-12)  # the total mass gains the payload
-        sub = np.asarray(s.fields["body_subtreemass"] - r.fields["body_subtreemass"])
+        sub = np.asarray(s.fields["body_subtreemass"] - r["body_subtreemass"])
         np.testing.assert_allclose(sub[:, [0, root]], dm[:, [root, root]], rtol=1e-12)
         payloads.append(dm[:, root])
         # the root with the payload is the body plus a point mass at its origin (its inertia about its centre)
-        f, g = jax.tree.map(lambda x: np.asarray(x[0]), s.fields), jax.tree.map(lambda x: np.asarray(x[0]), r.fields)
-        m_got = _tensor(f["body_mass"][root], f["body_ipos"][root], f["body_iquat"][root], f["body_inertia"][root])
-        m_want = _tensor(
-            g["body_mass"][root],
-            g["body_ipos"][root],
-            g["body_iquat"][root],
-            g["body_inertia"][root],
-            None,
-            dm[0, root],
+        f, g = jax.tree.map(lambda x: np.asarray(x[0]), s.fields), jax.tree.map(lambda x: np.asarray(x[0]), r)
+        got = _tensor(f["body_mass"][root], f["body_ipos"][root], f["body_iquat"][root], f["body_inertia"][root])
+        want = _tensor(
+            g["body_mass"][root], g["body_ipos"][root], g["body_iquat"][root], g["body_inertia"][root], dm[0, root]
         )
-        for a, b in zip(m_got, m_want):
+        for a, b in zip(got, want):
             np.testing.assert_allclose(a, b, rtol=1e-10, atol=1e-12)
     assert len(set(np.round(payloads[0], 12))) == B  # one draw per env
     assert not np.allclose(payloads[0], payloads[1])  # and per episode
@@ -100,43 +109,56 @@ def test_a_fixed_payload_adds_exactly_its_mass_and_the_crawler_root_keeps_its_in
 
     t = M.get_template("crawler")
     morph = M.initial_morphology(t)
-    fn = jax.jit(lambda p: M.to_model_fields(t, morph, payload=p))
-    got, ref = fn(0.4), jax.jit(lambda: M.to_model_fields(t, morph))()
+    fields = jax.jit(lambda p: M.to_model_fields(t, morph, payload=p))
+    got, ref = fields(0.4), fields(0.0)
     root = M.padded_model(t).body[0]
     assert float(got["body_mass"][root] - ref["body_mass"][root]) == pytest.approx(0.4, abs=1e-12)
     assert float(jnp.sum(got["body_mass"]) - jnp.sum(ref["body_mass"])) == pytest.approx(0.4, abs=1e-12)
     # the sphere root is centred on its origin: a point mass there moves neither its centre nor its inertia
-    np.testing.assert_array_equal(got["body_inertia"], ref["body_inertia"])
-    np.testing.assert_array_equal(got["body_ipos"], ref["body_ipos"])
+    np.testing.assert_allclose(got["body_inertia"], ref["body_inertia"], rtol=1e-14)
+    np.testing.assert_allclose(got["body_ipos"], ref["body_ipos"], atol=1e-15)
+
+
+def test_an_off_centre_root_gains_the_payloads_parallel_axis_inertia():
+    """A capsule root whose centre lies 0.3 m along its (tilted) axis from its origin, as a designed bone's does."""
+    from morphologies.fields import root_payload
+
+    axis = np.array([0.6, 0.0, 0.8])
+    quat = np.zeros(4)
+    mujoco.mju_quatZ2Vec(quat, axis)
+    mass, inertia, com = np.array([2.0, 1.0]), np.array([[0.3, 0.3, 0.1], [1.0, 1.0, 1.0]]), np.stack([0.3 * axis] * 2)
+    m, i, c = jax.device_get(root_payload(jnp.asarray(mass), jnp.asarray(inertia), jnp.asarray(com), 0.5))
+    np.testing.assert_array_equal(m[1:], mass[1:])
+    got = _tensor(m[0], c[0], quat, i[0])  # the principal frame stays the capsule's
+    want = _tensor(mass[0], com[0], quat, inertia[0], 0.5)
+    for a, b in zip(got, want):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-15)
+    assert i[0, 0] - inertia[0, 0] == pytest.approx(2.0 * 0.5 / 2.5 * 0.09)  # the reduced mass x 0.3^2
 
 
 def _momentum_x(env, fields, data):
     """Total x momentum of the planar body: the slide-x row of the mass matrix times qvel."""
     m = env.model.replace(**fields)
-    d = mjx.forward(m, data)
+    d = mjx.crb(m, mjx.com_pos(m, mjx.kinematics(m, data)))
     return (mjx.full_m(m, d) @ d.qvel)[0]
 
 
-def test_a_force_disturbance_is_in_xfrc_applied_and_moves_the_body_as_newton_predicts():
-    f = 4.0
-    env = envs_mjx.make("glider-regular", disturb_force=f, **FREE)
-    ref = envs_mjx.make("glider-regular", **FREE)
+def test_a_force_disturbance_is_in_xfrc_applied_and_moves_the_body_as_newton_predicts(episodes):
+    env, states = episodes
     n = env.config.num_skeleton_steps + 1
-    got, want = _run(env, n + 1, lift=5.0), _run(ref, n + 1, lift=5.0)
-    before, after, still = got[n - 1], got[n], want[n]
+    before, after = states[n], states[n + 1]
     x = np.asarray(after.data.xfrc_applied)
     root = env.pm.body[0]
     np.testing.assert_array_equal(np.delete(x, root, axis=1), 0.0)  # on the root only, no torque
     np.testing.assert_array_equal(x[:, root, 1:], 0.0)  # the planar body's horizontal: +-x
-    np.testing.assert_allclose(np.abs(x[:, root, 0]), f)
+    np.testing.assert_allclose(np.abs(x[:, root, 0]), FORCE)
     assert set(np.sign(x[:, root, 0])) == {-1.0, 1.0}  # a random direction per env
-    # Newton: the body floats (no contact), so the x momentum gains F dt over the control step; without it, none
-    lifted = before.data.replace(qpos=before.data.qpos.at[:, 1].set(5.0))
-    p0 = jax.vmap(lambda fl, d: _momentum_x(env, fl, d))(before.fields, lifted)
-    p1 = jax.vmap(lambda fl, d: _momentum_x(env, fl, d))(after.fields, after.data)
-    p_ref = jax.vmap(lambda fl, d: _momentum_x(ref, fl, d))(still.fields, still.data)
+    # Newton: the body floats (no contact; gravity is vertical), so its x momentum gains F dt over the control step
+    assert float(np.max(np.asarray(before.data.qpos[:, 1]))) == LIFT
+    momentum = jax.jit(jax.vmap(lambda fl, d: _momentum_x(env, fl, d)))
+    p0, p1 = momentum(before.fields, before.data), momentum(after.fields, after.data)
+    np.testing.assert_allclose(np.asarray(p0), 0.0, atol=1e-12)
     np.testing.assert_allclose(np.asarray(p1 - p0), x[:, root, 0] * env.dt, rtol=1e-6)
-    np.testing.assert_allclose(np.asarray(p_ref - p0), 0.0, atol=1e-9)
 
 
 def test_the_3d_force_is_horizontal_with_its_magnitude_and_a_uniform_direction():
@@ -148,21 +170,22 @@ def test_the_3d_force_is_horizontal_with_its_magnitude_and_a_uniform_direction()
     assert np.all(np.abs(quadrants - 1000) < 120)  # ~4 sigma of a uniform angle
 
 
-def test_friction_noise_scales_every_geoms_friction_by_one_factor_per_episode():
-    x = 0.3
-    env = envs_mjx.make("glider-regular", friction_noise=x, **FREE)
+def test_friction_noise_scales_every_geoms_friction_by_one_factor_per_episode(episodes):
+    env, states = episodes
     n = env.config.num_skeleton_steps + 1
-    states = _run(env, n + 1)
     base = np.asarray(env.model.geom_friction)
     np.testing.assert_array_equal(
-        np.asarray(states[0].fields["geom_friction"]), np.broadcast_to(base, (B,) + base.shape)
+        np.asarray(states[1].fields["geom_friction"]), np.broadcast_to(base, (B,) + base.shape)
     )
-    fr = np.asarray(states[n].fields["geom_friction"])
-    factor = fr[:, 0, 0] / base[0, 0]  # geom 0: the floor
-    assert np.all((factor >= 1 - x) & (factor <= 1 + x)) and len(set(np.round(factor, 12))) == B
-    np.testing.assert_allclose(fr, factor[:, None, None] * base, rtol=1e-12)
-    # drawn at the attribute step, kept by the control steps
-    np.testing.assert_array_equal(np.asarray(states[n - 1].fields["geom_friction"]), fr)  # set at the attribute step
+    factors = []
+    for t in (n, len(states) - 2):  # episode 1, episode 2
+        fr = np.asarray(states[t].fields["geom_friction"])
+        factor = fr[:, 0, 0] / base[0, 0]  # geom 0: the floor
+        assert np.all((factor >= 1 - NOISE) & (factor <= 1 + NOISE)) and len(set(np.round(factor, 12))) == B
+        np.testing.assert_allclose(fr, factor[:, None, None] * base, rtol=1e-12)  # every geom, one factor
+        factors.append(factor)
+    assert not np.allclose(*factors)  # drawn per episode
+    np.testing.assert_array_equal(states[n + 1].fields["geom_friction"], states[n].fields["geom_friction"])
 
 
 @pytest.mark.parametrize(
