@@ -7,6 +7,7 @@ import dataclasses
 import math
 
 import morphologies as _M
+from envs_mjx import tasks as _tasks
 from envs_mjx.env import CoDesignEnv
 from envs_mjx.tasks import TASK_CONFIGS, TaskConfig
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec, State
@@ -32,6 +33,7 @@ def make(name: str, physics: dict | None = None, **overrides) -> CoDesignEnv:
         raise ValueError("num_skeleton_steps must be >= 0 and max_control_steps >= 1")
     if not 0 <= config.ctrl_cost_weight < math.inf:
         raise ValueError(f"ctrl_cost_weight must be >= 0 and finite (got {config.ctrl_cost_weight})")
+    _tasks.check_leader_options(config)
     template = _M.get_template(config.template, **({"physics": physics} if physics else {}))
     return CoDesignEnv(config, template)
 

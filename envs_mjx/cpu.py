@@ -122,6 +122,10 @@ class CPUEnv:
             self.stage = CONTROL
             self.body = M.ConcreteBody(t, self.morph)
             self.model, self.data = self.body.model, mujoco.MjData(self.body.model)
+            if np.isfinite(cfg.torque_limit):  # the torque cap as MuJoCo's own actuator force range: the force
+                bound = cfg.torque_limit / self.model.actuator_gear[:, 0]  # is the control, the torque gear x it
+                self.model.actuator_forcelimited[:] = 1
+                self.model.actuator_forcerange[:] = np.stack([-bound, bound], axis=1)
             self.map = PaddedMap(self.env, self.body)
             self._terrain = worlds.terrain_geom_ids(self.model, t.world)
             qp, qv = self._execution_start()

@@ -88,7 +88,26 @@ class CoDesignEnv:
         """The names of the task's reward terms (`tasks.reward_terms`), whose sum is the reward: the keys of
         ``State.metrics`` that are parts of the reward (e.g. crawler: ``forward``, the velocity part of the paper's
         Equation velocity_reward_3d, and ``ctrl_cost``, its control-cost part)."""
-        return tuple(k for k in self._zero_metrics(0.0) if k != "x_position")
+        return tuple(k for k in self._zero_metrics(0.0) if k not in ("x_position",) + self.leader_term_names)
+
+    @functools.cached_property
+    def leader_term_names(self) -> tuple:
+        """The leader-only terms of ``State.metrics`` (`tasks.leader_term_names`: ``complexity``, ``material``,
+        ``torque_violation``, where the task options turn them on): parts of the leader's objective, not of the
+        reward (docs/environments.md, leader-objective terms)."""
+        return tasks.leader_term_names(self.config)
+
+    def total_mass(self, fields: dict):
+        """kg: the robot's mass in a body's model fields (its nodes' bodies; absent ones weigh 0)."""
+        return jnp.sum(fields["body_mass"][self.pm.body])
+
+    def design_mass(self, morph: M.Morphology):
+        """kg: the total mass of a design (`total_mass` of its model fields, only their masses computed)."""
+        return self.total_mass(M.to_model_fields(self.template, morph))
+
+    def joint_gear(self, fields: dict):
+        """float [N - 1]: the gear of every non-root node's motor in a body's model fields (0 for absent nodes)."""
+        return fields["actuator_gear"][self.pm.actuator[1:], 0]
 
     def initial_qpos(self) -> np.ndarray:
         """float64 [nq]: `qpos0` with the ant family's root at ``init_height``: the pose at reset, and the
@@ -162,6 +181,7 @@ class CoDesignEnv:
         sim_ok = jnp.all(jnp.isfinite(ctrl_data.qpos)) & jnp.all(jnp.isfinite(ctrl_data.qvel))
         reward = jnp.where(is_ctrl & sim_ok, reward, 0.0)
         terms = jax.tree.map(lambda x: jnp.where(is_ctrl & sim_ok, x, 0.0), terms)
+        leader = self._leader_terms(state, action.control, attr, exec_fields, is_attr, is_ctrl & sim_ok)
         terminated = is_ctrl & failed
         truncated = is_ctrl & ~terminated & (control_step >= cfg.max_control_steps)
         done = terminated | truncated
@@ -171,7 +191,7 @@ class CoDesignEnv:
         qpos = jnp.where(finite, data.qpos, 0.0)
         qvel = jnp.where(finite, data.qvel, 0.0)
         obs = self.observe(morph, qpos, qvel, next_stage)
-        metrics = {**terms, "x_position": tasks.root_position(jnp, cfg, qpos)[0]}
+        metrics = {**terms, **leader, "x_position": tasks.root_position(jnp, cfg, qpos)[0]}
 
         new = State(
             morph=morph,
@@ -245,7 +265,7 @@ class CoDesignEnv:
         terms = tasks.reward_terms(
             np, self.config, self.pm, self.dt, self._qpos0, self._qpos0, np.zeros(1), np.zeros(1, bool)
         )[1]
-        return {**{k: zero for k in terms}, "x_position": zero}
+        return {**{k: zero for k in (*terms, *self.leader_term_names)}, "x_position": zero}
 
     def _execution_start(self, fields: dict, morph: M.Morphology, key):
         """Switch to execution: qpos0 + U(-c, c) and U(-c, c) velocities on the body's dofs (docs/environments.md,
@@ -298,6 +318,20 @@ class CoDesignEnv:
             out[name] = fields[name].at[g].set(jnp.asarray(value, fields[name].dtype))
         return out
 
+    def _leader_terms(self, state: State, control, morph: M.Morphology, fields: dict, at_attr, at_ctrl) -> dict:
+        """The leader-only terms of this step (`tasks.leader_term_names`): the manufacturability cost of the
+        design ``morph`` (model fields ``fields``) at the attribute step, the torque violation of ``control`` at a
+        control step; 0 elsewhere."""
+        cfg, out = self.config, {}
+        f = state.reward.dtype
+        if cfg.manufacturing_weight:
+            cost = tasks.manufacturing_terms(cfg, jnp.sum(morph.exists).astype(f), self.total_mass(fields))
+            out.update({k: jnp.where(at_attr, v, 0.0).astype(f) for k, v in cost.items()})
+        if cfg.torque_penalty_weight:
+            v = tasks.torque_violation(jnp, cfg, control[1:], self.joint_gear(state.fields))
+            out[tasks.TORQUE_TERM] = jnp.where(at_ctrl, v, 0.0).astype(f)
+        return out
+
     def _control_step(self, state: State, control):
         cfg = self.config
         fields = state.fields
@@ -305,7 +339,10 @@ class CoDesignEnv:
             fields = self._place_terrain(fields, state.data.qpos)
         m = self.model.replace(**fields)
         act = self.pm.actuator[1:]
-        ctrl = jnp.zeros((m.nu,), control.dtype).at[act].set(control[1:])
+        applied = control[1:]
+        if np.isfinite(cfg.torque_limit):  # the torque cap, in the physics (docs/environments.md)
+            applied = tasks.capped_control(jnp, cfg, applied, self.joint_gear(fields))
+        ctrl = jnp.zeros((m.nu,), control.dtype).at[act].set(applied)
         d0 = state.data.replace(ctrl=ctrl)
         d1 = jax.lax.fori_loop(0, self.frame_skip, lambda _, d: mjx.step(m, d), d0)
         mask = state.morph.exists[1:]

@@ -39,6 +39,10 @@ class TaskConfig:
     lateral_weight: float = 0.1  # pusher
     proximity_weight: float = 1.0  # pusher
     control_log_std: float = 0.0  # initial control log-std of the follower policy (task yml)
+    # leader-only objective terms and the torque cap (docs/environments.md, leader-objective terms); off by default
+    manufacturing_weight: float = 0.0  # c: -c (bodies + total mass) of the design, once per episode
+    torque_limit: float = np.inf  # tau_max (N m): every joint's |gear x ctrl| capped in the physics
+    torque_penalty_weight: float = 0.0  # c: -c x the torque asked beyond tau_max, per control step
 
     @property
     def termination_enabled(self) -> bool:
@@ -231,6 +235,54 @@ def is_terminated(xp, cfg: TaskConfig, qpos, qvel, theta=None, control_step=None
         angle = xp.abs(xp.degrees(qpos[2]))
     fail = (z <= cfg.min_height) | (z >= cfg.max_height) | (angle >= cfg.max_angle)
     return bad | fail
+
+
+# ------------------------------------------------------------------------------- leader-objective terms
+# Terms of the leader's objective only (docs/environments.md, leader-objective terms): they enter the design return
+# of the episode (its value targets and design advantages), never the follower's control reward or its GAE.
+MANUFACTURING_TERMS = ("complexity", "material")
+TORQUE_TERM = "torque_violation"
+
+
+def leader_term_names(cfg: TaskConfig) -> tuple:
+    """The leader-only terms a task config turns on, in order: none by default."""
+    names = MANUFACTURING_TERMS if cfg.manufacturing_weight else ()
+    return names + ((TORQUE_TERM,) if cfg.torque_penalty_weight else ())
+
+
+def manufacturing_terms(cfg: TaskConfig, num_bodies, total_mass) -> dict:
+    """The manufacturability cost of a design, given once per episode: structural complexity -c x (number of
+    bodies, the root included) and material cost -c x (total mass in kg) (the paper's appendix, manufacturability
+    constraint)."""
+    c = cfg.manufacturing_weight
+    return {"complexity": -c * num_bodies, "material": -c * total_mass}
+
+
+def capped_control(xp, cfg: TaskConfig, ctrl, gear):
+    """The control with every joint's torque |gear x clip(ctrl, -1, 1)| capped at ``torque_limit``: the control
+    clipped to +-min(1, tau_max / gear), which makes the motor's force exactly clip(gear x clip(ctrl), +-tau_max),
+    what MuJoCo's actuator force range would apply (docs/environments.md, leader-objective terms)."""
+    tau = cfg.torque_limit
+    bound = xp.where(gear > tau, tau / xp.maximum(gear, 1e-12), 1.0)
+    return xp.clip(ctrl, -bound, bound)
+
+
+def torque_violation(xp, cfg: TaskConfig, ctrl, gear):
+    """-c x sum over the joints of max(0, |gear x clip(ctrl, -1, 1)| - tau_max): the torque the policy asked for
+    beyond the cap in one control step (absent nodes have gear 0 and ask for none)."""
+    asked = xp.abs(gear * xp.clip(ctrl, -1.0, 1.0))
+    return -cfg.torque_penalty_weight * xp.sum(xp.maximum(asked - cfg.torque_limit, 0.0))
+
+
+def check_leader_options(cfg: TaskConfig, where: str = "") -> None:
+    """ValueError (one line) for a bad manufacturing weight, torque limit or torque penalty weight."""
+    for k in ("manufacturing_weight", "torque_penalty_weight"):
+        if not 0 <= getattr(cfg, k) < np.inf:
+            raise ValueError(f"{where}{k} must be >= 0 and finite (got {getattr(cfg, k)})")
+    if not cfg.torque_limit > 0:
+        raise ValueError(f"{where}torque_limit must be > 0 N m, or inf for no cap (got {cfg.torque_limit})")
+    if cfg.torque_penalty_weight and not np.isfinite(cfg.torque_limit):
+        raise ValueError(f"{where}torque_penalty_weight needs a finite {where}torque_limit (the cap it penalises)")
 
 
 LIFT_STEP = 0.05  # m per lift of TerrainCrosser's execution start

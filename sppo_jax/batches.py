@@ -74,7 +74,7 @@ class LeaderEpisodes:
     design_obs: object  # Observation [E, T_d]
     design_action: object  # Action [E, T_d]
     behaviour_logp: jax.Array  # [E, T_d] log-probs under the policy that sampled the design
-    ret: jax.Array  # [E] design return (undiscounted, shifted control rewards)
+    ret: jax.Array  # [E] design return (undiscounted, shifted control rewards and the leader-only terms)
     raw_ret: jax.Array
     length: jax.Array  # [E] control steps
     num_bodies: jax.Array
@@ -197,6 +197,7 @@ def reference_episodes(
         capacity=capacity,
         num_samples=num_samples,
         max_control_steps=max_control_steps,
+        leader_reward=tr.leader_reward,
     )
     take = lambda x: flat(x)[ep.design_idx]  # noqa: E731  ([T, B, ...] batch arrays)
     return LeaderEpisodes(

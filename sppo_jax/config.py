@@ -134,6 +134,10 @@ class EnvOverrides(_Overrides):
     lateral_weight: float | None = None
     proximity_weight: float | None = None
     control_log_std: float | None = None
+    # the leader-only objective terms and the torque cap (docs/environments.md, leader-objective terms)
+    manufacturing_weight: float | None = None
+    torque_limit: float | None = None
+    torque_penalty_weight: float | None = None
 
     def _check_values(self):
         if self.num_skeleton_steps is not None and self.num_skeleton_steps < 0:
@@ -143,6 +147,18 @@ class EnvOverrides(_Overrides):
         for k in ("ctrl_cost_weight", "reset_noise"):
             if getattr(self, k) is not None and not 0 <= getattr(self, k) < math.inf:
                 _bad(f"env.{k} must be >= 0 and finite (got {getattr(self, k)})")
+        self._check_leader_options()
+
+    def _check_leader_options(self):
+        """The leader-objective options: weights >= 0 and finite, a cap > 0 (inf: none), a torque penalty only
+        with a finite cap (every task's own cap is inf)."""
+        for k in ("manufacturing_weight", "torque_penalty_weight"):
+            if getattr(self, k) is not None and not 0 <= getattr(self, k) < math.inf:
+                _bad(f"env.{k} must be >= 0 and finite (got {getattr(self, k)})")
+        if self.torque_limit is not None and not self.torque_limit > 0:
+            _bad(f"env.torque_limit must be > 0 N m, or inf for no cap (got {self.torque_limit})")
+        if self.torque_penalty_weight and not math.isfinite(self.torque_limit or math.inf):
+            _bad("env.torque_penalty_weight needs a finite env.torque_limit (the cap it penalises)")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -26,7 +26,7 @@ class Episodes:
 
     design_idx: jax.Array  # int32 [E, T_d] the design steps, in order
     sample_idx: jax.Array  # int32 [E, S] the planner's follower samples (S = m x epochs; block k for epoch k)
-    ret: jax.Array  # [E] undiscounted sum of the (shifted) control rewards: the design return
+    ret: jax.Array  # [E] undiscounted sum of the (shifted) control rewards and leader-only terms: the design return
     raw_ret: jax.Array  # [E] the same without the reward shift
     length: jax.Array  # int32 [E] control steps
     num_bodies: jax.Array  # int32 [E] bodies of the designed robot
@@ -57,8 +57,10 @@ def complete_episodes(
     capacity: int,
     num_samples: int,
     max_control_steps: int,
+    leader_reward=None,
 ) -> Episodes:
-    """The episode table of a [T, B] batch (arrays [T, B]; ``node_mask`` [T, B, N])."""
+    """The episode table of a [T, B] batch (arrays [T, B]; ``node_mask`` [T, B, N]). ``leader_reward`` [T, B]
+    (`Transition.leader_reward`; None: none) joins the design return from every step of the episode."""
     t_len, b = done.shape
     valid = valid.astype(bool)
     done = done.astype(bool) & valid
@@ -79,6 +81,8 @@ def complete_episodes(
     length = seg_sum(is_ctrl.astype(jnp.int32))
     ret = seg_sum(jnp.where(is_ctrl, reward, 0.0))
     raw_ret = seg_sum(jnp.where(is_ctrl, raw_reward, 0.0))
+    if leader_reward is not None:
+        ret = ret + seg_sum(jnp.where(in_episode, leader_reward, 0.0))
     used = jnp.arange(capacity) < jnp.sum(per_env)
     ok = used & (n_design >= num_design) & (length >= 1)
     start = jnp.where(used, start, 0)

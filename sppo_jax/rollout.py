@@ -42,6 +42,9 @@ class Transition:
     truncated: jax.Array
     valid: jax.Array  # counts for this batch (False for an env that idles, reference sampler)
     terms: dict | None = None  # the env's reward terms of the step, by name (where `unroll` is asked for them)
+    # the leader-only terms of the step, summed (`CoDesignEnv.leader_term_names`; None where the task has none):
+    # part of the episode's design return, not of ``reward``
+    leader_reward: jax.Array | None = None
 
 
 @struct.dataclass
@@ -100,10 +103,21 @@ def empty_record(
 
 
 def record_step(
-    rec: EpisodeRecord, obs: Observation, action: Action, logp, reward, raw_reward, src, key, num_design: int, update=0
+    rec: EpisodeRecord,
+    obs: Observation,
+    action: Action,
+    logp,
+    reward,
+    raw_reward,
+    src,
+    key,
+    num_design: int,
+    update=0,
+    leader_reward=None,
 ) -> EpisodeRecord:
     """Add one transition of this env to its current record (design step or control step); ``update`` is the
-    index of the update running the policy (kept as the record's ``born`` at its first design step)."""
+    index of the update running the policy (kept as the record's ``born`` at its first design step);
+    ``leader_reward`` (None: none) joins the design return at any step (`Transition.leader_reward`)."""
     is_design = obs.stage != CONTROL
     # design transition t = design_count
     i = jnp.minimum(rec.design_count, num_design - 1)
@@ -122,13 +136,16 @@ def record_step(
     slot = jnp.where(c < s, c, j)
     take = ~is_design & (slot < s)
     put = lambda buf, x: jnp.where(take, buf.at[slot].set(x), buf)  # noqa: E731
+    ret = rec.ret + jnp.where(is_design, 0.0, reward)
+    if leader_reward is not None:
+        ret = ret + leader_reward
     return rec.replace(
         design_obs=design_obs,
         design_action=design_action,
         design_logp=design_logp,
         design_count=rec.design_count + is_design.astype(jnp.int32),
         born=jnp.where(is_design & (rec.design_count == 0), jnp.asarray(update, jnp.int32), rec.born),
-        ret=rec.ret + jnp.where(is_design, 0.0, reward),
+        ret=ret,
         raw_ret=rec.raw_ret + jnp.where(is_design, 0.0, raw_reward),
         length=rec.length + (~is_design).astype(jnp.int32),
         sample_obs=jax.tree.map(put, rec.sample_obs, obs),
@@ -202,11 +219,14 @@ def unroll(
         nobs = obs.replace(nodes=obs_norm.normalize(obs.nodes, clip=obs_clip))
         return nets.sample_actions(networks, leader_params, follower_params, nobs, k, deterministic=deterministic)
 
+    leader_terms = getattr(env, "leader_term_names", ())
+
     def body(c: RolloutCarry, t):
         k_act, k_rec, k_fin = jax.random.split(jax.random.fold_in(key, t), 3)
         obs = c.env_state.obs
         action, logp = policy(obs, k_act)
         state = jax.vmap(env.step)(c.env_state, action)
+        leader = sum(state.metrics[k] for k in leader_terms) if leader_terms else None
         shifted = state.reward + jnp.where(obs.stage == CONTROL, reward_shift, 0.0)
         valid = c.alive
         done = state.done
@@ -214,7 +234,20 @@ def unroll(
         new = c.replace(env_state=state, count=count)
         if c.record is not None:
             new = _advance_records(
-                new, c, obs, action, logp, shifted, state.reward, done & valid, t * b, k_rec, k_fin, num_design, update
+                new,
+                c,
+                obs,
+                action,
+                logp,
+                shifted,
+                state.reward,
+                done & valid,
+                t * b,
+                k_rec,
+                k_fin,
+                num_design,
+                update,
+                leader,
             )
         # final observations of truncated episodes, for bootstrapping
         slot = jnp.minimum(c.trunc_count, k_trunc - 1)
@@ -237,6 +270,7 @@ def unroll(
             truncated=state.truncated,
             valid=valid,
             terms={k: state.metrics[k] for k in terms} if terms else None,
+            leader_reward=leader,
         )
         return new, tr
 
@@ -277,12 +311,13 @@ def _advance_records(
     k_fin,
     num_design,
     update,
+    leader=None,
 ) -> RolloutCarry:
     """Lagged records: add this step to every env's current record; move finished ones to the finished slot."""
     b = c.alive.shape[0]
     src = (src0 + jnp.arange(b)).astype(jnp.int32)
-    rec = jax.vmap(record_step, in_axes=(0, 0, 0, 0, 0, 0, 0, 0, None, None))(
-        c.record, obs, action, logp, shifted, raw, src, jax.random.split(k_rec, b), num_design, update
+    rec = jax.vmap(record_step, in_axes=(0, 0, 0, 0, 0, 0, 0, 0, None, None, 0 if leader is not None else None))(
+        c.record, obs, action, logp, shifted, raw, src, jax.random.split(k_rec, b), num_design, update, leader
     )
     fin = jax.vmap(finish_record, in_axes=(0, 0, None))(rec, jax.random.split(k_fin, b), num_design)
     dropped = c.dropped + jnp.sum(finished_now & c.finished.valid)

@@ -17,6 +17,7 @@ from flax import struct
 from jax.flatten_util import ravel_pytree
 
 import envs_mjx
+import morphologies as M
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
 from sppo_jax import batches, episodes
 from sppo_jax import networks as nets
@@ -346,12 +347,17 @@ class Trainer:
             share=1,
             deterministic=deterministic,
             loop="while",
-            terms=self.env.reward_term_names if terms else (),
+            terms=self.env.reward_term_names + self.env.leader_term_names if terms else (),
         )
         ctrl = tr.valid & (tr.obs.stage == CONTROL)
         ret = jnp.sum(jnp.where(ctrl, tr.raw_reward, 0.0), axis=0)  # one whole episode per env
         # each reward term's part of the return, summed over the episode's steps like the return itself
-        parts = {k: jnp.mean(jnp.sum(jnp.where(ctrl, v, 0.0), axis=0)) for k, v in (tr.terms or {}).items()}
+        # (a leader-only term over all its steps: the manufacturability cost comes at the attribute step)
+        leader = self.env.leader_term_names
+        parts = {
+            k: jnp.mean(jnp.sum(jnp.where(tr.valid if k in leader else ctrl, v, 0.0), axis=0))
+            for k, v in (tr.terms or {}).items()
+        }
         # the designed body: the morphology at the first control step of env 0
         first_ctrl = jnp.argmax(tr.obs.stage[:, 0] == CONTROL)
         morph_obs = jax.tree.map(lambda x: x[first_ctrl, 0], tr.obs)
@@ -360,8 +366,26 @@ class Trainer:
             "eval/episode_return_std": jnp.std(ret),
             "eval/episode_length": jnp.mean(jnp.sum(ctrl, axis=0).astype(jnp.float32)),
             "eval/num_bodies": jnp.sum(morph_obs.node_mask).astype(jnp.float32),
+            "eval/total_mass": self._design_mass(morph_obs),
             **{f"eval/return_{k}": v for k, v in parts.items()},
+            **self._leader_return(tr, ret),
         }, tr
+
+    def _design_mass(self, obs) -> jax.Array:
+        """kg: the total mass of the design shown in a control observation (its node mask and design columns),
+        the manufacturability constraint's material cost (docs/environments.md, leader-objective terms)."""
+        spec = self.env.obs_spec
+        theta = obs.nodes[:, spec.feature_dim - spec.design_dim :]
+        morph = M.initial_morphology(self.env.template).replace(exists=obs.node_mask, theta=theta)
+        return self.env.design_mass(morph).astype(jnp.float32)
+
+    @staticmethod
+    def _leader_return(tr, ret) -> dict:
+        """``eval/leader_return`` where the task has leader-only terms: the return plus those terms, what the
+        leader maximises (docs/environments.md, leader-objective terms)."""
+        if tr.leader_reward is None:
+            return {}
+        return {"eval/leader_return": jnp.mean(ret + jnp.sum(jnp.where(tr.valid, tr.leader_reward, 0.0), axis=0))}
 
     def _key(self, state: TrainState, purpose: str, key=None):
         """``key`` if given, else the state's key of ``purpose`` for its update count."""
@@ -370,8 +394,6 @@ class Trainer:
     def design(self, state: TrainState, key=None):
         """The deterministic design (argmax skeleton ops, mean attribute deltas) from the initial body, without
         stepping the physics: the design stages only edit the body (docs/algorithm.md, the episode)."""
-        import morphologies as M
-
         env = self.env
         key = self._key(state, "design", key)
         morph = M.initial_morphology(env.template)
