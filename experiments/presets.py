@@ -137,6 +137,11 @@ PRESETS = {
 # The power experiment's control-cost weights w of the reward (docs/environments.md, rewards; the paper's Equation
 # velocity_reward_3d): the main runs' 1e-4 and the appendix's sweep (Table control-effort).
 POWER_WEIGHTS = (1e-4, 1e-3, 1e-2, 1e-1)
+# The manufacturability and torque-limit experiments (the paper's appendix, Tables complexity-material and torque;
+# docs/environments.md, leader-objective terms): the leader's cost coefficients c, and the torque cap tau_max (N m).
+MANUFACTURING_WEIGHTS = (0.0, 1.0, 10.0)
+TORQUE_LIMIT = 50.0
+TORQUE_PENALTY_WEIGHTS = (0.01, 0.1)
 
 # Paper experiments: (description, [(task, method, overrides), ...]); "{task}" runs use the task given on the
 # command line (default: the paper's task for that figure).
@@ -170,9 +175,27 @@ EXPERIMENTS = {
         "{1e-4, 1e-3, 1e-2, 1e-1} x {sppo, bodygen}, 7 seeds",
         [("{task}", m, {"env": {"ctrl_cost_weight": w}}) for w in POWER_WEIGHTS for m in ("sppo", "bodygen")],
     ),
+    "manufacturability": (
+        "manufacturability constraint (appendix, Table complexity-material): leader cost c x (bodies + total mass), "
+        "c in {0, 1, 10} x {sppo, bodygen}, 7 seeds",
+        [
+            ("{task}", m, {"env": {"manufacturing_weight": c}})
+            for c in MANUFACTURING_WEIGHTS
+            for m in ("sppo", "bodygen")
+        ],
+    ),
+    "torque-limit": (
+        "torque limits (appendix, Table torque): a 50 N m cap on every joint, leader cost c x the torque asked "
+        "beyond it, c in {0.01, 0.1} x {sppo, bodygen}, 7 seeds",
+        [
+            ("{task}", m, {"env": {"torque_limit": TORQUE_LIMIT, "torque_penalty_weight": c}})
+            for c in TORQUE_PENALTY_WEIGHTS
+            for m in ("sppo", "bodygen")
+        ],
+    ),
 }
 # the experiments whose runs default to the paper's 7 seeds (--seeds overrides)
-SEVEN_SEEDS = ("main-table", "power")
+SEVEN_SEEDS = ("main-table", "power", "manufacturability", "torque-limit")
 
 
 def expand(name: str, task: str | None) -> list:

@@ -4,6 +4,7 @@ method, draw the plots, write the tables."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -36,6 +37,32 @@ PAPER_POWER = {
         1e-3: {"sppo": ((10191.15, 371.81), (5342.16, 584.25)), "bodygen": ((7501.61, 671.33), (5948.16, 254.84))},
         1e-2: {"sppo": ((9853.19, 229.37), (1582.48, 697.61)), "bodygen": ((8304.00, 497.56), (468.12, 516.33))},
         1e-1: {"sppo": ((10585.25, 146.80), (25.50, 22.27)), "bodygen": ((8974.48, 574.29), (26.34, 23.64))},
+    }
+}
+# the paper's Tables complexity-material and torque (appendix, manufacturability and torque limits), on the crawler:
+# per cost coefficient c of the leader's objective and method, (mean, std) over seeds of each column: performance
+# (the evaluation return), morphology complexity (bodies) and material cost (total mass, kg); performance and the
+# limit-violation penalty
+PAPER_MANUFACTURABILITY = {
+    "crawler": {
+        0.0: {
+            "sppo": ((11047.90, 126.20), (16.40, 2.45), (1.71, 0.23)),
+            "bodygen": ((9098.72, 558.26), (13.67, 2.08), (1.57, 0.32)),
+        },
+        1.0: {
+            "sppo": ((7892.93, 349.84), (13.67, 2.03), (1.59, 0.18)),
+            "bodygen": ((6531.37, 437.26), (9.67, 1.61), (1.32, 0.16)),
+        },
+        10.0: {
+            "sppo": ((6825.47, 303.09), (8.25, 0.91), (0.94, 0.08)),
+            "bodygen": ((5372.10, 364.79), (7.50, 1.24), (0.93, 0.10)),
+        },
+    }
+}
+PAPER_TORQUE = {
+    "crawler": {
+        0.01: {"sppo": ((7893.42, 84.62), (20210.50, 6503.22)), "bodygen": ((6311.75, 98.31), (11350.45, 5338.31))},
+        0.1: {"sppo": ((3133.01, 70.44), (1106.45, 64.69)), "bodygen": ((3121.80, 54.03), (899.35, 49.40))},
     }
 }
 # the reward terms (`CoDesignEnv.reward_term_names`) of the power table: velocity and control cost
@@ -146,7 +173,8 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
     with open(js_path, "w") as f:
         json.dump({"note": note, "results": results, "paper": PAPER}, f, indent=2)
     power = [write_power_table(task, res, out_dir, note) for task, res in sorted(power_results(runs).items())]
-    return {"markdown": md_path, "json": js_path, "plots": plots, "results": results, "power": power}
+    constrained = constraint_tables(runs, out_dir, note)
+    return {"markdown": md_path, "json": js_path, "plots": plots, "results": results, "power": power, **constrained}
 
 
 # ------------------------------------------------------------------------------------------------- aggregate
@@ -483,3 +511,128 @@ def write_power_table(task: str, res: dict, out_dir: str, note: str | None) -> s
             {"task": task, "note": note, "ours": {f"{w:g}": v for w, v in res.items()}, "paper": paper}, f, indent=2
         )
     return path
+
+
+# ------------------------------------------------------------------------------- leader-objective constraints
+
+
+@dataclasses.dataclass(frozen=True)
+class Constraint:
+    """One constraint table of the paper's appendix whose cost enters the leader's objective: the env option that
+    holds its coefficient c (a run belongs to the table when its config sets it), the coefficients of the paper's
+    rows, and the columns as (header, evaluation key, shown as a magnitude)."""
+
+    title: str
+    option: str
+    coefs: tuple
+    columns: tuple
+    paper: dict
+
+
+def _constraints() -> dict:
+    from experiments.presets import MANUFACTURING_WEIGHTS, TORQUE_PENALTY_WEIGHTS
+
+    return {
+        "manufacturability": Constraint(
+            "manufacturability constraint (Table complexity-material)",
+            "manufacturing_weight",
+            MANUFACTURING_WEIGHTS,
+            (
+                ("performance", "eval/episode_return", False),
+                ("complexity", "eval/num_bodies", False),
+                ("material cost", "eval/total_mass", False),
+            ),
+            PAPER_MANUFACTURABILITY,
+        ),
+        "torque": Constraint(
+            "torque limits (Table torque)",
+            "torque_penalty_weight",
+            TORQUE_PENALTY_WEIGHTS,
+            (
+                ("performance", "eval/episode_return", False),
+                ("violation penalty", "eval/return_torque_violation", True),
+            ),
+            PAPER_TORQUE,
+        ),
+    }
+
+
+def constraint_results(runs: list, spec: Constraint) -> dict:
+    """{task: {c: {method: {header: stats}}}} of the runs whose config sets ``spec.option``, their seeds pooled per
+    task, c and method: each seed's final evaluation of every column's key (magnitudes where the column says so)."""
+    pooled = defaultdict(lambda: defaultdict(list))
+    for r in runs:
+        c = (r["meta"].get("config", {}).get("env") or {}).get(spec.option)
+        if c is None:
+            continue
+        cell = pooled[(r["meta"]["task"], float(c), r["meta"]["method"])]
+        for head, key, magnitude in spec.columns:
+            cell[head] += [abs(v) if magnitude else v for v in _final_evals(r["rows"], key)]
+    out = {}
+    for (task, c, method), cell in sorted(pooled.items()):
+        out.setdefault(task, {}).setdefault(c, {})[method] = {h: _stats(cell[h]) for h, _, _ in spec.columns}
+    return out
+
+
+def constraint_markdown(task: str, res: dict, spec: Constraint, note: str | None, designs: dict) -> str:
+    """A constraint table in the paper's layout: a row per coefficient c (the paper's and any other run), per column
+    each method's ours (mean ± std (seeds)) beside the paper's, "not run" without a run; then each run's designs."""
+    methods = ("sppo", "bodygen")
+    paper = spec.paper.get(task, {})
+    head = " | ".join(f"{h} {m} (ours) | {m} (paper)" for h, _, _ in spec.columns for m in methods)
+    lines = [f"| c | {head} |", "|---" * (1 + 2 * len(methods) * len(spec.columns)) + "|"]
+    for c in sorted(set(spec.coefs) | set(res)):
+        cells = []
+        for i, (h, _, _) in enumerate(spec.columns):
+            for m in methods:
+                pm = paper.get(c, {}).get(m)
+                cells += [_power_cell(res.get(c, {}).get(m), h), _fmt(*pm[i]) if pm else "-"]
+        lines.append(f"| {c:g} | " + " | ".join(cells) + " |")
+    keys = ", ".join(f"{h}: `{k}`" + (" (magnitude)" if mag else "") for h, k, mag in spec.columns)
+    pics = [f"c = {c:g}, {m}: " + " ".join(f"![{p}]({p})" for p in ps) for (c, m), ps in sorted(designs.items())]
+    return (
+        f"# {task}: {spec.title}\n\n"
+        + (f"**{note}**\n\n" if note else "")
+        + f"Final evaluation (deterministic policy) per cost coefficient c of the leader's objective; {keys}; "
+        "mean ± std (seeds).\n\n"
+        + "\n".join(lines)
+        + "\n"
+        + ("\nEvolved designs (seeds in order):\n\n" + "\n\n".join(pics) + "\n" if pics else "")
+    )
+
+
+def _constraint_designs(runs: list, task: str, name: str, spec: Constraint, out_dir: str) -> dict:
+    """{(c, method): [png]}: every seed's evolved design of each run of the table (where it saved one)."""
+    out = defaultdict(list)
+    for r in runs:
+        c = (r["meta"].get("config", {}).get("env") or {}).get(spec.option)
+        if c is None or r["meta"]["task"] != task:
+            continue
+        for seed in r["meta"].get("seeds", []):
+            src = os.path.join(r["path"], "designs", f"seed{seed}.npz")
+            if os.path.exists(src):
+                png = f"{task}_{name}_{r['meta']['method']}_c{float(c):g}_seed{seed}.png"
+                _draw_design(task, load_design(src), os.path.join(out_dir, png))
+                out[(float(c), r["meta"]["method"])].append(png)
+    return dict(out)
+
+
+def constraint_tables(runs: list, out_dir: str, note: str | None) -> dict:
+    """<task>_<name>.md|json of every constraint table some run belongs to; returns {name: [md paths]}."""
+    out = {}
+    for name, spec in _constraints().items():
+        out[name] = []
+        for task, res in sorted(constraint_results(runs, spec).items()):
+            designs = _constraint_designs(runs, task, name, spec, out_dir)
+            path = os.path.join(out_dir, f"{task}_{name}.md")
+            with open(path, "w") as f:
+                f.write(constraint_markdown(task, res, spec, note, designs))
+            paper = {
+                f"{c:g}": {m: {h: p[i] for i, (h, _, _) in enumerate(spec.columns)} for m, p in by_m.items()}
+                for c, by_m in spec.paper.get(task, {}).items()
+            }
+            ours = {f"{c:g}": v for c, v in res.items()}
+            with open(os.path.join(out_dir, f"{task}_{name}.json"), "w") as f:
+                json.dump({"task": task, "note": note, "option": f"env.{spec.option}", "ours": ours, "paper": paper}, f)
+            out[name].append(path)
+    return out
