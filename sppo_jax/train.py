@@ -329,7 +329,9 @@ class Trainer:
         those stages deterministic), for diagnosing the gap to the stochastic training episodes. ``key`` defaults to the
         state's evaluation key of its update (`update_keys`); it is split into the envs' resets and the action
         sampling. With ``terms``, also each reward term's part of the return (``eval/return_<term>``, e.g. the
-        crawler's ``forward`` and ``ctrl_cost``: the velocity and control-cost parts of its reward)."""
+        crawler's ``forward`` and ``ctrl_cost``: the velocity and control-cost parts of its reward) and of each
+        leader-only term (`CoDesignEnv.leader_term_names`, over all of the episode's steps), ``eval/leader_return``
+        where those exist, and the design's ``eval/total_mass`` (docs/environments.md, leader-objective terms)."""
         cfg = self.config
         k_reset, k_act = jax.random.split(self._key(state, "eval", key))
         carry = self._fresh_carry(k_reset, num_envs=cfg.eval_envs, records=False)
