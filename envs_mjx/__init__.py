@@ -38,6 +38,7 @@ def make(name: str, physics: dict | None = None, **overrides) -> CoDesignEnv:
     err = _tasks.robustness_error(config.payload_mass, config.disturb_force, config.friction_noise)
     if err:
         raise ValueError(err)
+    _tasks.check_leader_options(config)
     template = _M.get_template(config.template, **({"physics": physics} if physics else {}))
     return CoDesignEnv(config, template)
 
