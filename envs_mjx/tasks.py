@@ -79,6 +79,17 @@ TASK_CONFIGS = _registry()
 
 SIM_DIMS = {"hopper": 5, "walker": 5, "gap": 6, "swimmer": 4, "optimum": 4, "ant": 13, "stair": 13, "pusher": 17}
 
+# What each sim column of the ant family holds (docs/environments.md, observations): the root's height, orientation and
+# free-joint velocity, the pusher's cube offset, and a non-root node's hinge angle and velocity (zero on the root).
+# Columns of equal name mean the same in two bodies, which lets a morphology prior move between them
+# (`sppo_jax.prior`).
+_ANT_ROOT = ("height", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz")
+SIM_COLUMNS = {
+    "ant": _ANT_ROOT + ("joint_angle", "joint_velocity"),
+    "stair": _ANT_ROOT + ("joint_angle", "joint_velocity"),
+    "pusher": _ANT_ROOT + ("cube_dx", "cube_dy", "cube_dz", "zero", "joint_angle", "joint_velocity"),
+}
+
 
 # ------------------------------------------------------------------------------------------ known optimum
 # A co-design task whose best design is known in closed form, for checking that a design learner learns

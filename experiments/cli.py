@@ -123,8 +123,12 @@ def cmd_train(args) -> int:
     except ConfigError as e:
         raise UsageError(str(e)) from None
     if args.preset in presets.EXPERIMENTS:
+        if args.morph_prior is not None or args.morph_prior_seed is not None:
+            raise UsageError("--morph-prior is for one run; the morph-prior experiment trains its own priors")
         return _train_experiment(args, seeds)
-    cfg = _config_from_args(args, args.task, args.method)
+    if args.resume and (args.morph_prior is not None or args.morph_prior_seed is not None):
+        raise UsageError("--morph-prior starts a new run; --resume continues one with its own parameters")
+    cfg = _config_from_args(args, args.task, args.method, _prior_overrides(args))
     out = args.out or os.path.join("runs", f"{cfg.task}-{cfg.method}-{time.strftime('%Y%m%d-%H%M%S')}")
     if args.resume:
         out = args.resume
@@ -158,6 +162,14 @@ def cmd_train(args) -> int:
     return 0
 
 
+def _prior_overrides(args) -> dict:
+    """The config fields of ``--morph-prior RUN`` and ``--morph-prior-seed N`` (docs/cli.md, morphology priors)."""
+    out = {"morph_prior": args.morph_prior} if args.morph_prior is not None else {}
+    if args.morph_prior_seed is not None:
+        out["morph_prior_seed"] = args.morph_prior_seed
+    return out
+
+
 def _train_experiment(args, seeds) -> int:
     from experiments import presets
     from experiments.run import train_run
@@ -171,7 +183,8 @@ def _train_experiment(args, seeds) -> int:
     print(f"sppo: experiment {args.preset}: {desc} ({len(runs)} runs, base preset {base_preset}) -> {out_root}")
     sub = argparse.Namespace(**{**vars(args), "preset": base_preset})
     configs = [
-        (_config_from_args(sub, task, method, extra), run_tag(task, method, extra)) for task, method, extra in runs
+        (_config_from_args(sub, task, method, presets.prior_in(extra, out_root)), run_tag(task, method, extra))
+        for task, method, extra in runs
     ]
     for cfg, tag in configs:  # every run's config is valid before the first one trains
         train_run(
@@ -447,6 +460,16 @@ def _add_train(sub, presets) -> None:
     )
     p.add_argument("--out", default=None, help="run directory (default runs/<task>-<method>-<time>)")
     p.add_argument("--resume", default=None, metavar="RUN", help="continue the run in this directory")
+    p.add_argument(
+        "--morph-prior",
+        default=None,
+        metavar="RUN",
+        help="start the leader networks and design critics from this run's (a morphology prior; control, "
+        "normalisers and optimisers fresh)",
+    )
+    p.add_argument(
+        "--morph-prior-seed", type=int, default=None, metavar="N", help="the prior run's seed (default: its best)"
+    )
     p.add_argument("--force", action="store_true", help="overwrite an existing run directory")
     p.add_argument("--checkpoint-every", type=int, default=10, help="updates between checkpoints (default 10)")
     p.add_argument(

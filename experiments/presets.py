@@ -8,6 +8,7 @@ shows both.
 from __future__ import annotations
 
 import math
+import os
 
 PAPER_TASKS = (
     "crawler",
@@ -138,6 +139,9 @@ PRESETS = {
 # velocity_reward_3d): the main runs' 1e-4 and the appendix's sweep (Table control-effort).
 POWER_WEIGHTS = (1e-4, 1e-3, 1e-2, 1e-1)
 
+# The morph-prior experiment's target task (the paper's Table morph-prior: a Crawler prior, then the Pusher).
+MORPH_PRIOR_TARGET = "pusher"
+
 # Paper experiments: (description, [(task, method, overrides), ...]); "{task}" runs use the task given on the
 # command line (default: the paper's task for that figure).
 EXPERIMENTS = {
@@ -170,18 +174,39 @@ EXPERIMENTS = {
         "{1e-4, 1e-3, 1e-2, 1e-1} x {sppo, bodygen}, 7 seeds",
         [("{task}", m, {"env": {"ctrl_cost_weight": w}}) for w in POWER_WEIGHTS for m in ("sppo", "bodygen")],
     ),
+    "morph-prior": (
+        "morphology priors (appendix, Table morph-prior): {sppo, bodygen} on the pusher with and without a prior, "
+        "each method's prior trained first on TASK (the paper's: crawler), 7 seeds",
+        [("{task}", m, {}) for m in ("sppo", "bodygen")]
+        + [(MORPH_PRIOR_TARGET, m, p) for p in ({}, {"morph_prior": "{task}-{method}"}) for m in ("sppo", "bodygen")],
+    ),
 }
 # the experiments whose runs default to the paper's 7 seeds (--seeds overrides)
-SEVEN_SEEDS = ("main-table", "power")
+SEVEN_SEEDS = ("main-table", "power", "morph-prior")
 
 
 def expand(name: str, task: str | None) -> list:
     """The runs (task, method, overrides) of experiment ``name``: "{task}" runs on ``task`` (the command line's);
     main-table keeps the runs of ``task`` alone unless it is None or "all"."""
-    runs = [(task if t == "{task}" else t, m, extra) for t, m, extra in EXPERIMENTS[name][1]]
+    runs = [(task if t == "{task}" else t, m, _prior_named(extra, task, m)) for t, m, extra in EXPERIMENTS[name][1]]
     if name == "main-table" and task not in ("all", None):
         runs = [r for r in runs if r[0] == task]
     return runs
+
+
+def _prior_named(extra: dict, task: str | None, method: str) -> dict:
+    """``extra`` with a morph_prior of "{task}-{method}" (the prior run's directory name in the experiment,
+    `experiments.cli.run_tag`) filled in."""
+    if "morph_prior" not in extra:
+        return extra
+    return {**extra, "morph_prior": extra["morph_prior"].format(task=task, method=method)}
+
+
+def prior_in(extra: dict, out_root: str) -> dict:
+    """``extra`` with an experiment's morph_prior, a run directory name, under the experiment's ``out_root``."""
+    if "morph_prior" not in extra:
+        return extra
+    return {**extra, "morph_prior": os.path.join(out_root, extra["morph_prior"])}
 
 
 def describe() -> dict:

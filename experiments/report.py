@@ -40,6 +40,16 @@ PAPER_POWER = {
 }
 # the reward terms (`CoDesignEnv.reward_term_names`) of the power table: velocity and control cost
 PERFORMANCE_TERM, POWER_TERM = "forward", "ctrl_cost"
+# the paper's Table morph-prior (appendix, morphology priors): per condition and method, the final performance
+# (mean, std over seeds; without a prior, Table 1's pusher runs) and the environment steps until the evaluation return
+# first reaches the task's threshold (the paper gives them as "~8M"); a Crawler prior, then the Pusher
+PAPER_MORPH_PRIOR = {
+    "pusher": {
+        "with prior": {"sppo": ((4822.59, 114.32), 8e6), "bodygen": ((4575.52, 112.78), 9e6)},
+        "without prior": {"sppo": ((3462.77, 368.09), 32e6), "bodygen": ((2779.95, 509.18), 44e6)},
+    }
+}
+MORPH_PRIOR_THRESHOLDS = {"pusher": 2500.0}  # the reward of the table's steps to threshold
 
 
 def load_run(path: str) -> dict:
@@ -146,7 +156,17 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
     with open(js_path, "w") as f:
         json.dump({"note": note, "results": results, "paper": PAPER}, f, indent=2)
     power = [write_power_table(task, res, out_dir, note) for task, res in sorted(power_results(runs).items())]
-    return {"markdown": md_path, "json": js_path, "plots": plots, "results": results, "power": power}
+    prior = [
+        write_morph_prior_table(task, res, out_dir, note) for task, res in sorted(morph_prior_results(runs).items())
+    ]
+    return {
+        "markdown": md_path,
+        "json": js_path,
+        "plots": plots,
+        "results": results,
+        "power": power,
+        "morph_prior": prior,
+    }
 
 
 # ------------------------------------------------------------------------------------------------- aggregate
@@ -482,4 +502,103 @@ def write_power_table(task: str, res: dict, out_dir: str, note: str | None) -> s
         json.dump(
             {"task": task, "note": note, "ours": {f"{w:g}": v for w, v in res.items()}, "paper": paper}, f, indent=2
         )
+    return path
+
+
+# ------------------------------------------------------------------------------------------------- morphology priors
+
+
+def steps_to_threshold(rows: list, threshold: float) -> dict:
+    """{seed: environment steps (the run's transitions, design steps included) of the first evaluation whose return
+    reaches ``threshold``, None where none does}, over the seeds that logged an evaluation."""
+    return {
+        seed: next((t for t, v in curve if v >= threshold), None)
+        for seed, curve in sorted(_per_seed(rows, "eval/episode_return").items())
+    }
+
+
+def morph_prior_results(runs: list) -> dict:
+    """{task: {condition: {method: {performance, steps, reached, seeds}}}} of the runs of a task with a threshold in
+    `MORPH_PRIOR_THRESHOLDS`, for tasks where at least one run started from a morphology prior (config
+    ``morph_prior``): condition "with prior" or "without prior", seeds pooled; performance is each seed's final
+    evaluation, steps the steps to threshold of the seeds that reached it (`steps_to_threshold`)."""
+    pooled = defaultdict(lambda: {"performance": [], "steps": [], "seeds": 0})
+    with_prior = set()
+    for r in runs:
+        task = r["meta"]["task"]
+        if task not in MORPH_PRIOR_THRESHOLDS:
+            continue
+        has = bool(r["meta"].get("config", {}).get("morph_prior"))
+        with_prior |= {task} if has else set()
+        cell = pooled[(task, "with prior" if has else "without prior", r["meta"]["method"])]
+        cell["performance"] += _final_evals(r["rows"], "eval/episode_return")
+        hits = steps_to_threshold(r["rows"], MORPH_PRIOR_THRESHOLDS[task])
+        cell["steps"] += [h for h in hits.values() if h is not None]
+        cell["seeds"] += len(hits)
+    out = {}
+    for (task, cond, method), cell in sorted(pooled.items()):
+        if task in with_prior:
+            out.setdefault(task, {}).setdefault(cond, {})[method] = {
+                "performance": _stats(cell["performance"]),
+                "steps": _stats(cell["steps"]),
+                "reached": len(cell["steps"]),
+                "seeds": cell["seeds"],
+            }
+    return out
+
+
+def _steps(x: float) -> str:
+    return f"{x / 1e6:.1f}M"
+
+
+def _prior_cells(ours: dict | None, paper) -> tuple[list, list]:
+    """([performance ours, paper], [steps ours, paper]) of one condition and method: ours as mean ± std (seeds) and
+    the steps as mean ± std over the seeds that reached the threshold (reached/seeds); "not run" without a run."""
+    perf_p = _fmt(*paper[0]) if paper else "-"
+    steps_p = f"~{paper[1] / 1e6:.0f}M" if paper else "-"
+    if ours is None:
+        return ["not run", perf_p], ["not run", steps_p]
+    p, st = ours["performance"], ours["steps"]
+    perf = f"{_fmt(p['mean'], p['std'])} ({len(p['per_seed'])})"
+    n = f"({ours['reached']}/{ours['seeds']})"
+    steps = f"{_steps(st['mean'])} ± {_steps(st['std'])} {n}" if ours["reached"] else f"not reached {n}"
+    return [perf, perf_p], [steps, steps_p]
+
+
+def morph_prior_markdown(task: str, res: dict, note: str | None) -> str:
+    """The morph-prior table in the paper's layout (Table morph-prior): rows with / without prior, the performance
+    and the steps to threshold per method, ours beside the paper's."""
+    methods = ("sppo", "bodygen")
+    thr = MORPH_PRIOR_THRESHOLDS[task]
+    head = " | ".join(
+        f"{what} {m} (ours) | {m} (paper)" for what in ("performance", "steps to threshold") for m in methods
+    )
+    lines = [f"| condition | {head} |", "|---" * 9 + "|"]
+    for cond in ("with prior", "without prior"):
+        cells = [
+            _prior_cells(res.get(cond, {}).get(m), PAPER_MORPH_PRIOR.get(task, {}).get(cond, {}).get(m))
+            for m in methods
+        ]
+        lines.append(f"| {cond} | " + " | ".join(c for i in (0, 1) for pair in cells for c in pair[i]) + " |")
+    return (
+        f"# {task}: morphology priors\n\n"
+        + (f"**{note}**\n\n" if note else "")
+        + "Performance: the final evaluation return (deterministic policy), mean ± std (seeds). Steps to threshold: "
+        f"environment steps until the evaluation return first reaches {thr:g}, mean ± std over the seeds that reached "
+        "it (reached/seeds).\n\n" + "\n".join(lines) + "\n"
+    )
+
+
+def write_morph_prior_table(task: str, res: dict, out_dir: str, note: str | None) -> str:
+    """<task>_morph_prior.md and <task>_morph_prior.json (ours and the paper's numbers); returns the .md."""
+    path = os.path.join(out_dir, f"{task}_morph_prior.md")
+    with open(path, "w") as f:
+        f.write(morph_prior_markdown(task, res, note))
+    paper = {
+        cond: {m: {"performance": p[0], "steps_to_threshold": p[1]} for m, p in by_m.items()}
+        for cond, by_m in PAPER_MORPH_PRIOR.get(task, {}).items()
+    }
+    js = {"task": task, "note": note, "threshold": MORPH_PRIOR_THRESHOLDS[task], "ours": res, "paper": paper}
+    with open(os.path.join(out_dir, f"{task}_morph_prior.json"), "w") as f:
+        json.dump(js, f, indent=2)
     return path

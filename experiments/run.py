@@ -291,16 +291,17 @@ def train_run(
     from sppo_jax import sharding
     from sppo_jax.train import make_train
 
-    rd, mesh, seeds = RunDir(run_dir), sharding.make_mesh(devices), list(seeds)
+    rd, mesh, seeds, prior = RunDir(run_dir), sharding.make_mesh(devices), list(seeds), None
     if resume:
         config, seeds = rd.resumed_config(config, seeds)
     else:
+        prior = _resolve_prior(config, run_dir)
         rd.create(force)
     trainer = make_train(_checked(config, mesh))
     cfg = trainer.config
     meta, keys, tag = run_meta(trainer, seeds, mesh), seed_keys(seeds), f"[{cfg.task}/{cfg.method}]"
     t0 = time.time()
-    state, source = _initial_state(trainer, rd, keys, meta, resume, log)
+    state, source = _initial_state(trainer, rd, keys, meta, resume, log, prior)
     state, chunk_fn = _place(trainer, state, mesh)
     init_s = time.time() - t0
     start = int(np.asarray(state.update)[0])
@@ -357,10 +358,26 @@ def run_meta(trainer, seeds: list, mesh) -> dict:
     }
 
 
-def _initial_state(trainer, rd: RunDir, keys, meta: dict, resume: bool, log):
+def _resolve_prior(config: TrainConfig, run_dir: str):
+    """The checked morphology prior of a new run (`experiments.prior.resolve`), None without one."""
+    from experiments import prior
+
+    return prior.resolve(config, run_dir) if config.morph_prior is not None else None
+
+
+def _initial_state(trainer, rd: RunDir, keys, meta: dict, resume: bool, log, prior=None):
     """(state, source): the seeds' initial TrainState, or on ``resume`` the run's saved one (source "checkpoint"
-    or "learner", `RunDir.restore`); a new run writes config.json (source None)."""
+    or "learner", `RunDir.restore`); a new run starts from its morphology ``prior`` where it has one
+    (`experiments.prior.apply`, recorded in config.json as ``morph_prior``) and writes config.json (source None)."""
     state = trainer.init_seeds(keys)
+    if prior is not None:
+        from experiments import prior as morph_prior
+
+        state, meta["morph_prior"] = morph_prior.apply(trainer, state, prior)
+        log(
+            f"[{trainer.config.task}] morphology prior: leader and design critics of {prior.run} "
+            f"({prior.task}/{prior.method}, seed {prior.seed}, update {prior.update}; {prior.chosen_by})"
+        )
     if not resume:
         write_json(rd.config_path, meta)
         return state, None

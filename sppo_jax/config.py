@@ -267,6 +267,13 @@ class TrainConfig:
     eval_envs: int = 8
     eval_interval: int | None = 1  # evaluate every this many updates; None: never
 
+    # morphology prior (docs/algorithm.md, morphology priors): a run directory whose leader networks and design
+    # critics this run starts from, everything else fresh; None: no prior. ``morph_prior_seed``: which of its seeds
+    # (None: the one of the best final evaluation). Checked against the directory when a new run starts
+    # (`experiments.prior`), so a config still loads after its prior has moved.
+    morph_prior: str | None = None
+    morph_prior_seed: int | None = None
+
     def __post_init__(self):
         object.__setattr__(self, "env", EnvOverrides.of(self.env))
         object.__setattr__(self, "physics", PhysicsOverrides.of(self.physics))
@@ -390,7 +397,17 @@ class TrainConfig:
                 f"num_updates ({self.num_updates}) must be a multiple of updates_per_chunk ({self.updates_per_chunk})"
                 f", else the last chunk would train past it"
             )
+        self._validate_prior()
         return self
+
+    def _validate_prior(self) -> None:
+        """The morphology prior's fields: a non-empty path, and a seed >= 0 only together with a path."""
+        if self.morph_prior is not None and not self.morph_prior.strip():
+            _bad("morph_prior must be a run directory, or none: no prior (got an empty path)")
+        if self.morph_prior_seed is not None and self.morph_prior is None:
+            _bad("morph_prior_seed needs morph_prior (the run directory whose seed it picks)")
+        if self.morph_prior_seed is not None and self.morph_prior_seed < 0:
+            _bad(f"morph_prior_seed must be an integer >= 0, or none: the best seed (got {self.morph_prior_seed})")
 
     # ---------------------------------------------------------------------------------------- config.json
 
