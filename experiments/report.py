@@ -156,17 +156,9 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
     with open(js_path, "w") as f:
         json.dump({"note": note, "results": results, "paper": PAPER}, f, indent=2)
     power = [write_power_table(task, res, out_dir, note) for task, res in sorted(power_results(runs).items())]
-    prior = [
-        write_morph_prior_table(task, res, out_dir, note) for task, res in sorted(morph_prior_results(runs).items())
-    ]
-    return {
-        "markdown": md_path,
-        "json": js_path,
-        "plots": plots,
-        "results": results,
-        "power": power,
-        "morph_prior": prior,
-    }
+    out = {"markdown": md_path, "json": js_path, "plots": plots, "results": results, "power": power}
+    out["morph_prior"] = write_morph_prior_tables(runs, out_dir, note)
+    return out
 
 
 # ------------------------------------------------------------------------------------------------- aggregate
@@ -587,6 +579,13 @@ def morph_prior_markdown(task: str, res: dict, note: str | None) -> str:
         f"environment steps until the evaluation return first reaches {thr:g}, mean ± std over the seeds that reached "
         "it (reached/seeds).\n\n" + "\n".join(lines) + "\n"
     )
+
+
+def write_morph_prior_tables(runs: list, out_dir: str, note: str | None) -> list:
+    """The morph-prior table of every task that has one (`morph_prior_results`); returns the .md files."""
+    return [
+        write_morph_prior_table(task, res, out_dir, note) for task, res in sorted(morph_prior_results(runs).items())
+    ]
 
 
 def write_morph_prior_table(task: str, res: dict, out_dir: str, note: str | None) -> str:
