@@ -285,3 +285,11 @@ def test_the_report_renders_the_morph_prior_table_in_the_papers_layout(tmp_path)
     assert js["paper"]["without prior"]["bodygen"] == {"performance": [2779.95, 509.18], "steps_to_threshold": 44e6}
     # without any run from a prior there is no morph-prior table
     assert report.make_report(runs[1:], str(tmp_path / "rep2"))["morph_prior"] == []
+
+
+def test_the_named_sim_columns_are_the_bodies_sim_features():
+    from envs_mjx.tasks import SIM_COLUMNS, SIM_DIMS
+
+    assert {b: len(c) for b, c in SIM_COLUMNS.items()} == {b: SIM_DIMS[b] for b in ("ant", "stair", "pusher")}
+    ant, pusher = SIM_COLUMNS["ant"], SIM_COLUMNS["pusher"]  # the pusher: the ant's root row, cube offset, zero
+    assert pusher[:11] == ant[:11] and pusher[-2:] == ant[-2:] == ("joint_angle", "joint_velocity")
