@@ -220,12 +220,11 @@ def make_report(run_paths, out_dir: str, note: str | None = None) -> dict:
         f.write(results_markdown(results, sorted({m for _, m in groups}), plots, note))
     with open(js_path, "w") as f:
         json.dump({"note": note, "results": results, "paper": PAPER}, f, indent=2)
-    power = [write_power_table(task, res, out_dir, note) for task, res in sorted(power_results(runs).items())]
     disturb = write_disturb_tables(disturb_results(runs), out_dir, note)
     constrained = constraint_tables(runs, out_dir, note)
-    out = {"markdown": md_path, "json": js_path, "plots": plots, "results": results, "power": power}
     morph_prior = write_morph_prior_tables(runs, out_dir, note)
-    return {**out, "disturb": disturb, **constrained, "morph_prior": morph_prior}
+    out = {"markdown": md_path, "json": js_path, "plots": plots, "results": results}
+    return {**out, **constrained, "disturb": disturb, "morph_prior": morph_prior}
 
 
 # ------------------------------------------------------------------------------------------------- aggregate
@@ -477,7 +476,7 @@ def _common_table(common: dict) -> list:
     return rows
 
 
-# ------------------------------------------------------------------------------------------------- power
+# -------------------------------------------------------------------------------- final evaluations per seed
 
 
 def _final_evals(rows, key) -> list:
@@ -494,74 +493,13 @@ def _stats(xs: list) -> dict:
     }
 
 
-def power_results(runs: list) -> dict:
-    """{task: {w: {method: {performance, penalty}}}} of the runs that set the control-cost weight w of the reward
-    (``env.ctrl_cost_weight``; the power experiment's runs), their seeds pooled per task, w and method: the
-    performance is each seed's final evaluation of the velocity part of the return (``eval/return_forward``), the
-    penalty the magnitude of its control-cost part (``eval/return_ctrl_cost``)."""
-    pooled = defaultdict(lambda: {"performance": [], "penalty": []})
-    for r in runs:
-        w = (r["meta"].get("config", {}).get("env") or {}).get("ctrl_cost_weight")
-        if w is None:
-            continue
-        cell = pooled[(r["meta"]["task"], float(w), r["meta"]["method"])]
-        cell["performance"] += _final_evals(r["rows"], f"eval/return_{PERFORMANCE_TERM}")
-        cell["penalty"] += [abs(v) for v in _final_evals(r["rows"], f"eval/return_{POWER_TERM}")]
-    out = {}
-    for (task, w, method), cell in sorted(pooled.items()):
-        out.setdefault(task, {}).setdefault(w, {})[method] = {k: _stats(v) for k, v in cell.items()}
-    return out
-
-
-def _power_cell(ours: dict | None, what: str) -> str:
+def _cell(ours: dict | None, what: str) -> str:
     """Ours as mean ± std (seeds); "not run" without a run, "-" for runs that logged no reward terms."""
     if ours is None:
         return "not run"
     if ours[what]["mean"] is None:
         return "-"
     return f"{_fmt(ours[what]['mean'], ours[what]['std'])} ({len(ours[what]['per_seed'])})"
-
-
-def power_markdown(task: str, res: dict, note: str | None) -> str:
-    """The power table in the paper's layout (Table control-effort): a row per control-cost weight w (the paper's
-    and any other run), performance and power penalty per method, ours (mean ± std (seeds)) beside the paper's."""
-    from experiments.presets import POWER_WEIGHTS
-
-    methods = ("sppo", "bodygen")
-    paper = PAPER_POWER.get(task, {})
-    head = " | ".join(f"{what} {m} (ours) | {m} (paper)" for what in ("performance", "power penalty") for m in methods)
-    lines = [f"| w | {head} |", "|---" * 9 + "|"]
-    for w in sorted(set(POWER_WEIGHTS) | set(res)):
-        cells = []
-        for i, what in enumerate(("performance", "penalty")):
-            for m in methods:
-                pm = paper.get(w, {}).get(m)
-                cells += [_power_cell(res.get(w, {}).get(m), what), _fmt(*pm[i]) if pm else "-"]
-        lines.append(f"| {w:g} | " + " | ".join(cells) + " |")
-    return (
-        f"# {task}: power constraint\n\n"
-        + (f"**{note}**\n\n" if note else "")
-        + "Final evaluation (deterministic policy) per control-cost weight w of the reward: performance, the velocity "
-        "part of the return; power penalty, the magnitude of its control-cost part; mean ± std (seeds).\n\n"
-        + "\n".join(lines)
-        + "\n"
-    )
-
-
-def write_power_table(task: str, res: dict, out_dir: str, note: str | None) -> str:
-    """<task>_power.md and <task>_power.json (ours and the paper's numbers per w and method); returns the .md."""
-    path = os.path.join(out_dir, f"{task}_power.md")
-    with open(path, "w") as f:
-        f.write(power_markdown(task, res, note))
-    paper = {
-        f"{w:g}": {m: {"performance": p[0], "penalty": p[1]} for m, p in by_m.items()}
-        for w, by_m in PAPER_POWER.get(task, {}).items()
-    }
-    with open(os.path.join(out_dir, f"{task}_power.json"), "w") as f:
-        json.dump(
-            {"task": task, "note": note, "ours": {f"{w:g}": v for w, v in res.items()}, "paper": paper}, f, indent=2
-        )
-    return path
 
 
 # ------------------------------------------------------------------------------------------------- robustness
@@ -633,26 +571,42 @@ def write_disturb_tables(results: dict, out_dir: str, note: str | None) -> list:
     return paths
 
 
-# ------------------------------------------------------------------------------- leader-objective constraints
+# --------------------------------------------------------------------- constraint tables (power, leader costs)
 
 
 @dataclasses.dataclass(frozen=True)
 class Constraint:
-    """One constraint table of the paper's appendix whose cost enters the leader's objective: the env option that
-    holds its coefficient c (a run belongs to the table when its config sets it), the coefficients of the paper's
-    rows, and the columns as (header, evaluation key, shown as a magnitude)."""
+    """One constraint table of the paper's appendix: the env option that holds its coefficient (a run belongs to the
+    table when its config sets it), the coefficients of the paper's rows, the columns as (header, evaluation key,
+    shown as a magnitude), the paper's numbers per coefficient and method (one (mean, std) per column), and the
+    coefficient's symbol and what it weighs, for the table's text."""
 
     title: str
     option: str
     coefs: tuple
     columns: tuple
     paper: dict
+    symbol: str = "c"
+    weighs: str = "cost coefficient c of the leader's objective"
 
 
 def _constraints() -> dict:
-    from experiments.presets import MANUFACTURING_WEIGHTS, TORQUE_PENALTY_WEIGHTS
+    from experiments.presets import MANUFACTURING_WEIGHTS, POWER_WEIGHTS, TORQUE_PENALTY_WEIGHTS
 
     return {
+        "power": Constraint(
+            "power constraint (Table control-effort)",
+            "ctrl_cost_weight",
+            POWER_WEIGHTS,
+            (
+                ("performance", f"eval/return_{PERFORMANCE_TERM}", False),
+                ("power penalty", f"eval/return_{POWER_TERM}", True),
+            ),
+            PAPER_POWER,
+            "w",
+            "control-cost weight w of the reward (performance: the velocity part of the return; power penalty: the "
+            "magnitude of its control-cost part)",
+        ),
         "manufacturability": Constraint(
             "manufacturability constraint (Table complexity-material)",
             "manufacturing_weight",
@@ -700,20 +654,22 @@ def constraint_markdown(task: str, res: dict, spec: Constraint, note: str | None
     methods = ("sppo", "bodygen")
     paper = spec.paper.get(task, {})
     head = " | ".join(f"{h} {m} (ours) | {m} (paper)" for h, _, _ in spec.columns for m in methods)
-    lines = [f"| c | {head} |", "|---" * (1 + 2 * len(methods) * len(spec.columns)) + "|"]
+    lines = [f"| {spec.symbol} | {head} |", "|---" * (1 + 2 * len(methods) * len(spec.columns)) + "|"]
     for c in sorted(set(spec.coefs) | set(res)):
         cells = []
         for i, (h, _, _) in enumerate(spec.columns):
             for m in methods:
                 pm = paper.get(c, {}).get(m)
-                cells += [_power_cell(res.get(c, {}).get(m), h), _fmt(*pm[i]) if pm else "-"]
+                cells += [_cell(res.get(c, {}).get(m), h), _fmt(*pm[i]) if pm else "-"]
         lines.append(f"| {c:g} | " + " | ".join(cells) + " |")
     keys = ", ".join(f"{h}: `{k}`" + (" (magnitude)" if mag else "") for h, k, mag in spec.columns)
-    pics = [f"c = {c:g}, {m}: " + " ".join(f"![{p}]({p})" for p in ps) for (c, m), ps in sorted(designs.items())]
+    pics = [
+        f"{spec.symbol} = {c:g}, {m}: " + " ".join(f"![{p}]({p})" for p in ps) for (c, m), ps in sorted(designs.items())
+    ]
     return (
         f"# {task}: {spec.title}\n\n"
         + (f"**{note}**\n\n" if note else "")
-        + f"Final evaluation (deterministic policy) per cost coefficient c of the leader's objective; {keys}; "
+        + f"Final evaluation (deterministic policy) per {spec.weighs}; {keys}; "
         "mean ± std (seeds).\n\n"
         + "\n".join(lines)
         + "\n"
@@ -731,7 +687,7 @@ def _constraint_designs(runs: list, task: str, name: str, spec: Constraint, out_
         for seed in r["meta"].get("seeds", []):
             src = os.path.join(r["path"], "designs", f"seed{seed}.npz")
             if os.path.exists(src):
-                png = f"{task}_{name}_{r['meta']['method']}_c{float(c):g}_seed{seed}.png"
+                png = f"{task}_{name}_{r['meta']['method']}_{spec.symbol}{float(c):g}_seed{seed}.png"
                 _draw_design(task, load_design(src), os.path.join(out_dir, png))
                 out[(float(c), r["meta"]["method"])].append(png)
     return dict(out)

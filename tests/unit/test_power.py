@@ -130,5 +130,5 @@ def test_the_report_renders_the_power_table_in_the_papers_layout(tmp_path):
     assert row["| 0.1"][1] == "10585.25 ± 146.80" and row["| 0.1"][7] == "26.34 ± 23.64 |"
     assert row["| 0.1"][2] == "-" and row["| 0.1"][0] == "not run"  # a run without the terms, a missing one
     js = json.loads((tmp_path / "rep" / "crawler_power.json").read_text())
-    assert js["ours"]["0.0001"]["sppo"]["penalty"]["per_seed"] == [300.0, 500.0]
-    assert js["paper"]["0.1"]["sppo"] == {"performance": [10585.25, 146.8], "penalty": [25.5, 22.27]}
+    assert js["ours"]["0.0001"]["sppo"]["power penalty"]["per_seed"] == [300.0, 500.0]
+    assert js["paper"]["0.1"]["sppo"] == {"performance": [10585.25, 146.8], "power penalty": [25.5, 22.27]}
