@@ -3,9 +3,9 @@
 Measures, for one task (parts, in the order they run):
   (a) physics    env steps/s of the padded batch, random actions, no networks (the ceiling)
   (b) rollout    transitions/s of policy + env over one update's rollout
-  (c) train      transitions/s of the whole jitted update (rollout + advantages + update) for bodygen and sppo at
-                 the paper's ~50k transitions per update (`paper`: the same in the reference's RK4 physics,
-                 `big`: at 4x the envs and minibatch)
+  (c) train      transitions/s of the whole jitted update (rollout + advantages + update) per method (--methods,
+                 default bodygen and sppo) at the paper's ~50k transitions per update (`paper`: the same in the
+                 reference's RK4 physics, `big`: at 4x the envs and minibatch)
   (d) seeds      time per update of 7 vmapped seeds / 1 seed
       reference  the reference sampler (whole episodes): its rollout loops and 1 vs 7 vmapped seeds
   (e) memory     peak device memory
@@ -504,8 +504,10 @@ def _check_parts(parts: tuple, methods) -> None:
     unknown = set(parts) - set(PARTS)
     if unknown:
         raise KeyError(f"unknown bench part(s) {sorted(unknown)}; valid: {', '.join(PARTS)}")
-    if not methods or set(methods) - {"sppo", "bodygen"}:
-        raise KeyError(f"unknown bench method(s) in {list(methods)}; valid: sppo, bodygen")
+    from sppo_jax.config import METHODS
+
+    if not methods or set(methods) - set(METHODS):
+        raise KeyError(f"unknown bench method(s) in {list(methods)}; valid: {', '.join(METHODS)}")
 
 
 def _bench_header(task: str, dev, batch: dict, parts: tuple, compile_only: bool, sets=()) -> dict:
@@ -611,6 +613,7 @@ def summarize(res: dict) -> dict:
         "train_steps_per_s": {
             "bodygen": bodygen and bodygen["transitions_per_s"],
             "sppo": sppo and sppo["transitions_per_s"],
+            **{m: r["transitions_per_s"] for m, r in (res.get("train") or {}).items() if m not in ("sppo", "bodygen")},
         },
         "paper_run_seconds": paper and run_seconds(paper),
         "fast_run_seconds": sppo and run_seconds(sppo),
@@ -704,6 +707,9 @@ def _summary_rows(res: dict) -> list:
 def _optional_rows(res: dict) -> list:
     """The table's rows of the parts that ran: the big batch per method and its ratios, the reference sampler."""
     out = []
+    for m, tr in (res.get("train_steps_per_s") or {}).items():  # methods beyond the fixed rows' two
+        if m not in ("sppo", "bodygen"):
+            out.append(f"| (c) train {m}, transitions/s | {_fmt(tr)} |")
     for m, tb in (res.get("train_big") or {}).items():
         out.append(f"| (c) train {m} at {tb['num_envs']} envs, transitions/s | {tb['transitions_per_s']:,.0f} |")
     if res.get("sppo_over_bodygen_big") is not None:

@@ -27,6 +27,14 @@ def test_summarize_derives_the_issue_keys():
     assert math.isclose(out["sppo_fraction_of_physics"], 0.25)
     res.update(out, task="crawler", device="test", batch={"num_envs": 2048, "unroll_length": 25})
     assert "not measured" in bench.markdown(res)
+    # a method beyond sppo and bodygen gets its own row; an unknown one is refused before anything compiles
+    res["train"]["transform2act"] = {**per, "transitions_per_s": 12_345}
+    res.update(bench.summarize(res))
+    assert res["train_steps_per_s"]["transform2act"] == 12_345
+    assert "| (c) train transform2act, transitions/s | 12,345 |" in bench.markdown(res)
+    bench._check_parts(("train",), ("sppo", "transform2act"))
+    with pytest.raises(KeyError, match="valid: sppo, bodygen"):
+        bench._check_parts(("train",), ("nope",))
 
 
 def test_bench_configs_are_valid_for_cpu_and_gpu():
