@@ -1,7 +1,8 @@
-"""A morphology prior end to end (docs/cli.md, morphology priors): a tiny Crawler run, then a Pusher run whose
+"""A morphology prior end to end (docs/cli.md, morphology priors): a Crawler run directory, then a Pusher run whose
 initial leader networks and design critics are the Crawler's (design critics mapped column by column) and whose
-control networks, observation normaliser and optimiser states are those of a run without a prior of the same seed;
-the Pusher run trains an update from it and records its prior."""
+control networks, observation normaliser and optimiser states are those of a run without a prior of the same seed,
+and whose config.json records its prior. The Crawler run is an initialised one (its learner file at update 1),
+not a trained one: the transplant reads parameters, and training neither task's update keeps the test short."""
 
 import dataclasses
 import json
@@ -10,25 +11,29 @@ import jax
 import numpy as np
 
 from experiments import prior as ep
-from experiments.run import seed_keys, train_run
+from experiments.run import _initial_state, run_meta, seed_keys
+from experiments.rundir import RunDir, write_json
 from sppo_jax import checkpoint as ckpt
+from sppo_jax import sharding
 from sppo_jax.config import TrainConfig
 from sppo_jax.train import make_train
 
-TINY = dict(
-    episode_mode="lagged",
-    num_envs=4,
-    unroll_length=8,
-    num_updates=1,
-    num_epochs=1,
-    minibatch_size=16,
-    leader_episodes_per_minibatch=2,
-    follower_samples=2,
-    eval_envs=1,
-    eval_interval=None,
-    env={"max_control_steps": 4},
-    physics={"integrator": "Euler", "solver_iterations": 2, "ls_iterations": 2},
-)
+
+def _prior_run(config: TrainConfig, path: str, seed: int, update: int) -> None:
+    """An initialised run directory of ``config``: config.json, its learner file at ``update`` (the leader and critic
+    parameters moved by 0.25), one metrics row."""
+    trainer, rd = make_train(config), RunDir(path)
+    rd.create(False)
+    meta = run_meta(trainer, [seed], sharding.make_mesh(None))
+    write_json(rd.config_path, meta)
+    state = trainer.init_seeds(seed_keys([seed]))
+    # moved off the initialisation, so that no transplanted parameter (a LayerNorm's ones and zeros, say) equals a
+    # fresh run's by chance, as a trained prior's would not
+    moved = lambda tree: jax.tree.map(lambda x: x + 0.25, tree)  # noqa: E731
+    rd.save(update, state.replace(leader=moved(state.leader), critic=moved(state.critic)), meta)
+    row = {"update": update, "seed": seed, "transitions": 0.0, "train/episode_return": 0.0}
+    with open(rd.path + "/metrics.jsonl", "w") as f:
+        f.write(json.dumps(row) + "\n")
 
 
 def _flat(tree):
@@ -38,19 +43,23 @@ def _flat(tree):
     return {jax.tree_util.keystr(p): np.asarray(raw(x)) for p, x in jax.tree_util.tree_flatten_with_path(tree)[0]}
 
 
-def test_a_pusher_run_starts_from_a_crawler_prior(tmp_path):
+def test_a_pusher_run_starts_from_a_crawler_prior(tiny_config, tmp_path):
     crawler = str(tmp_path / "crawler")
-    train_run(TrainConfig(task="crawler", **TINY), crawler, seeds=[1], progress=False, log=lambda *_: None)
-    cfg = TrainConfig(task="pusher", morph_prior=crawler, **TINY)
+    _prior_run(tiny_config(task="crawler"), crawler, seed=1, update=1)
+    cfg = tiny_config(task="pusher", morph_prior=crawler)
     trainer, keys = make_train(cfg), seed_keys([3])
     fresh = trainer.init_seeds(keys)
-    state, record = ep.apply(trainer, trainer.init_seeds(keys), ep.resolve(cfg, str(tmp_path / "pusher")))
+    prior = ep.resolve(cfg, str(tmp_path / "pusher"))
+    state, record = ep.apply(trainer, trainer.init_seeds(keys), prior)
 
     saved, _ = ckpt.read_learner(crawler + "/learner.npz")
     got, init = _flat(state), _flat(fresh)
+    assert got.keys() == init.keys()
     kernel = "['transformer']['input_proj']['kernel']"
     for k, v in got.items():
+        assert (v.shape, v.dtype) == (init[k].shape, init[k].dtype), k  # the pusher's own layout throughout
         if k.startswith(("['leader']", "['critic']['skeleton']", "['critic']['attribute']")):
+            assert not np.array_equal(v, init[k]), k  # the prior (seed 1) differs from the fresh run (seed 3)
             if k.endswith(kernel) and k.startswith("['critic']"):  # 22 crawler columns into 26: the cube's start at 0
                 np.testing.assert_array_equal(v[0, :15], saved[k][0][:15])
                 np.testing.assert_array_equal(v[0, 15:19], 0.0)
@@ -61,10 +70,13 @@ def test_a_pusher_run_starts_from_a_crawler_prior(tmp_path):
             np.testing.assert_array_equal(v, init[k], err_msg=k)
     assert (record["seed"], record["task"], record["update"]) == (1, "crawler", 1)
 
-    pusher = str(tmp_path / "pusher")
-    summary = train_run(cfg, pusher, seeds=[3], progress=False, log=lambda *_: None)
-    assert summary["updates"] == 1
-    meta = json.loads(open(pusher + "/config.json").read())
+    # a new run's initial state is this one, and its config.json records the prior (`experiments.run.train_run`)
+    pusher = RunDir(str(tmp_path / "pusher"))
+    pusher.create(False)
+    meta = run_meta(trainer, [3], sharding.make_mesh(None))
+    started, source = _initial_state(trainer, pusher, keys, meta, False, lambda *_: None, prior)
+    assert source is None and all(np.array_equal(v, got[k]) for k, v in _flat(started).items())
+    meta = json.loads(open(pusher.config_path).read())
     assert meta["morph_prior"]["run"] == crawler and meta["morph_prior"]["seed"] == 1
     assert meta["morph_prior"]["mapped"] == [f"['critic']['{n}']{kernel}" for n in ("skeleton", "attribute")]
     assert meta["config"]["morph_prior"] == crawler
