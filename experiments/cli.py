@@ -115,12 +115,14 @@ def cmd_list(args) -> int:
     print("tasks:")
     for name in envs_mjx.names():
         print(f"  {name}")
+    described = presets.describe()
+    width = max(map(len, [*described, *METHOD_DOCS])) + 1
     print("presets:")
-    for name, doc in presets.describe().items():
-        print(f"  {name:<24s} {doc}")
+    for name, doc in described.items():
+        print(f"  {name:<{width}s} {doc}")
     print("methods:")
     for name, doc in METHOD_DOCS.items():
-        print(f"  {name:<24s} {doc}")
+        print(f"  {name:<{width}s} {doc}")
     return 0
 
 
