@@ -148,6 +148,33 @@ class CoDesignEnv:
             rng=key,
         )
 
+    def reset_to(self, key: jax.Array, morph: M.Morphology) -> State:
+        """The first control state of an episode with the fixed body ``morph``: the design stages skipped, the
+        state the attribute step would leave (the body's model fields with this episode's payload and friction,
+        the noisy execution start; docs/environments.md, resets). The evolutionary baselines train a given body
+        from it (docs/algorithm.md, the evolutionary baselines)."""
+        fields = M.to_model_fields(self.template, morph, payload=self.sample_payload(key))
+        fields, data = self._execution_start(self._noisy_friction(fields, key), morph, key)
+        stage = jnp.asarray(CONTROL, jnp.int32)
+        obs = self.observe(morph, data.qpos, data.qvel, stage)
+        zero = jnp.zeros((), data.qpos.dtype)
+        return State(
+            morph=morph,
+            fields=fields,
+            data=data,
+            stage=stage,
+            design_step=jnp.asarray(self.config.num_skeleton_steps + 1, jnp.int32),
+            control_step=jnp.zeros((), jnp.int32),
+            obs=obs,
+            final_obs=obs,
+            reward=zero,
+            done=jnp.zeros((), bool),
+            terminated=jnp.zeros((), bool),
+            truncated=jnp.zeros((), bool),
+            metrics=self._zero_metrics(zero),
+            rng=key,
+        )
+
     def step(self, state: State, action: Action) -> State:
         """One env step; the stage decides which part of ``action`` applies (docs/environments.md, episode
         structure)."""

@@ -15,6 +15,10 @@ import typing
 from typing import Any
 
 METHODS = ("sppo", "bodygen", "ppo-decoupled", "transform2act")
+# the evolutionary baselines: population-based design search (`sppo_jax.evolution`; docs/algorithm.md, the
+# evolutionary baselines, NGE and ESS)
+EVOLUTION_METHODS = ("nge", "ess")
+METHODS = METHODS + EVOLUTION_METHODS
 JOINT_PPO_METHODS = ("bodygen", "transform2act")  # one PPO over all stages: `updates.bodygen_update`
 EPISODE_MODES = ("reference", "lagged", "lagged-is")
 ROLLOUT_LOOPS = ("while", "scan")
@@ -307,6 +311,15 @@ class TrainConfig:
     morph_prior: str | None = None
     morph_prior_seed: int | None = None
 
+    # the evolutionary baselines (methods nge, ess; docs/algorithm.md, the evolutionary baselines): a generation is
+    # one update of the run (num_updates = generations); every candidate body trains ``updates_per_generation`` PPO
+    # updates of num_envs x unroll_length control steps, then the worst round(elimination_rate x population) are
+    # replaced by mutated children of survivors (skeleton edit + N(0, mutation_std^2) on the design vector)
+    population: int = 20
+    elimination_rate: float = 0.15
+    updates_per_generation: int = 1
+    mutation_std: float = 0.1
+
     def __post_init__(self):
         object.__setattr__(self, "env", EnvOverrides.of(self.env))
         object.__setattr__(self, "physics", PhysicsOverrides.of(self.physics))
@@ -433,7 +446,22 @@ class TrainConfig:
                 f", else the last chunk would train past it"
             )
         self._validate_prior()
+        self._validate_evolution()
         return self
+
+    def _validate_evolution(self) -> None:
+        """The evolutionary baselines' fields: a population of >= 2, an elimination rate in [0, 1) that leaves a
+        survivor, >= 1 PPO update per generation, a mutation scale >= 0, float32 GNN controllers."""
+        if self.population < 2:
+            _bad(f"population must be an integer >= 2 (got {self.population})")
+        if not 0.0 <= self.elimination_rate < 1.0:
+            _bad(f"elimination_rate must lie in [0, 1) (got {self.elimination_rate})")
+        if self.updates_per_generation < 1:
+            _bad(f"updates_per_generation must be >= 1 (got {self.updates_per_generation})")
+        if not 0.0 <= self.mutation_std < math.inf:
+            _bad(f"mutation_std must be >= 0 and finite (got {self.mutation_std})")
+        if self.method in EVOLUTION_METHODS and self.compute_dtype != "float32":
+            _bad(f"compute_dtype must be 'float32' for method {self.method!r} (got {self.compute_dtype!r})")
 
     def _validate_prior(self) -> None:
         """The morphology prior's fields: a non-empty path, and a seed >= 0 only together with a path."""

@@ -205,19 +205,25 @@ def unroll(
     deterministic=False,
     loop: str = "scan",
     terms: tuple = (),
+    stages: tuple = nets.STAGES,
 ):
     """Run up to ``num_steps`` steps of the policy in every env (observations normalised with the frozen
     ``obs_norm``). ``share``: the reference sampler's per-env transition budget (None: envs never idle).
     ``update`` labels the designs sampled now (lagged records). ``loop="while"`` stops as soon as every env
     idles; the steps it skips stay ``valid`` False. ``terms``: the reward terms (`CoDesignEnv.reward_term_names`)
-    each Transition carries, none by default. Returns (carry, Transition [num_steps, B])."""
+    each Transition carries, none by default. Returns (carry, Transition [num_steps, B]).
+
+    ``stages``: the policy stages run (`networks.sample_actions`); ``(CONTROL,)`` where every env is in its
+    control stage (leader_params may then be None)."""
     num_design = None if carry.record is None else carry.record.design_logp.shape[-1]
     b = carry.alive.shape[0]
     k_trunc = carry.trunc_obs.stage.shape[1]  # truncated episodes an env can finish in one unroll
 
     def policy(obs, k):
         nobs = obs.replace(nodes=obs_norm.normalize(obs.nodes, clip=obs_clip))
-        return nets.sample_actions(networks, leader_params, follower_params, nobs, k, deterministic=deterministic)
+        return nets.sample_actions(
+            networks, leader_params, follower_params, nobs, k, deterministic=deterministic, stages=stages
+        )
 
     leader_terms = getattr(env, "leader_term_names", ())
 
