@@ -1,0 +1,106 @@
+"""The evolutionary baselines' selection and mutation (sppo_jax/evolution.py; docs/algorithm.md, the evolutionary
+baselines): the eliminated count and elitism on hand-made fitness vectors, valid bodies from many random mutations,
+NGE children inheriting their parent's controller and ESS children getting fresh ones."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+import morphologies as M
+from morphologies.morphology import check_invariants
+from sppo_jax.config import ConfigError, TrainConfig
+from sppo_jax.evolution import Controllers, make_evolution, mutate, survivors_and_parents
+
+TINY = dict(task="known-optimum", population=6, num_envs=2, unroll_length=8, eval_envs=1, elimination_rate=0.5)
+
+
+@pytest.mark.parametrize("rate", [0.0, 0.15, 0.5, 0.9])
+def test_selection_keeps_the_best_and_eliminates_round_rate_p(rate):
+    fitness = jnp.asarray([3.0, -1.0, 7.5, 0.2, 5.0, 2.0, -4.0, 6.0, 1.0, 0.0])
+    p = fitness.shape[0]
+    n_elim = round(rate * p)
+    survives, parent = survivors_and_parents(fitness, jax.random.key(1), n_elim)
+    survives, parent = np.asarray(survives), np.asarray(parent)
+    worst = set(np.argsort(np.asarray(fitness))[:n_elim].tolist())  # independent: the n_elim lowest
+    assert set(np.flatnonzero(~survives).tolist()) == worst
+    assert survives[2]  # the best (7.5) always survives
+    assert np.all(parent[survives] == np.flatnonzero(survives))  # survivors keep their slot
+    assert np.all(survives[parent])  # every child's parent is a survivor
+
+
+def _valid(template: M.Template, morph: M.Morphology) -> None:
+    """The template's rules, checked on host arrays: root present, parents of existing nodes exist, theta folded
+    into [-1, 1] and 0 in padded slots (`check_invariants`); every existing node at depth < max_depth; the root's
+    children are the initial ones (limbs are added below depth 1 and removed from depth 2 only); any other node
+    has at most max_children children."""
+    check_invariants(template, morph)
+    exists = np.asarray(morph.exists)
+    for i in np.flatnonzero(exists):
+        kids = [c for c in template.children[i] if c >= 0 and exists[c]]
+        assert template.depth[i] < template.max_depth
+        if template.depth[i] == 0:
+            assert kids == [c for c in template.children[i] if c >= 0 and template.initial[c]]
+        else:
+            assert len(kids) <= template.max_children
+
+
+@pytest.mark.parametrize("task", ["known-optimum", "crawler"])
+def test_mutations_yield_valid_bodies(task):
+    template = M.get_template(task)
+    fn = jax.jit(jax.vmap(lambda m, k: mutate(template, m, k, 0.5)))
+    morph = jax.vmap(lambda k: M.random_morphology(template, k))(jax.random.split(jax.random.key(0), 256))
+    sizes = [np.asarray(morph.exists).sum(1)]
+    for g in range(8):  # chains of mutations: children of children
+        morph = fn(morph, jax.random.split(jax.random.key(g + 1), 256))
+        sizes.append(np.asarray(morph.exists).sum(1))
+        for i in range(0, 256, 16):
+            _valid(template, jax.tree.map(lambda x: np.asarray(x[i]), morph))
+    diff = np.diff(np.stack(sizes), axis=0)
+    assert (diff > 0).any() and (diff < 0).any()  # both skeleton edits occur
+
+
+def _fake_controllers(p):
+    ar = jnp.arange(p, dtype=jnp.float32)
+    return Controllers(follower={"control": ar}, critic={"control": 10 + ar}, opt={}, obs_norm=ar, ret_norm=ar)
+
+
+def test_nge_children_inherit_their_parents_controller():
+    evo = make_evolution(TrainConfig(method="nge", **TINY))
+    p = evo.config.population
+    morph = jax.vmap(lambda k: M.random_morphology(evo.env.template, k))(jax.random.split(jax.random.key(0), p))
+    fitness = jnp.asarray([0.0, 5.0, 1.0, 4.0, 3.0, 2.0])
+    _, ctrl, parent = evo.select(morph, _fake_controllers(p), fitness, jax.random.key(3))
+    parent = np.asarray(parent)
+    assert np.all(np.asarray(ctrl.follower["control"]) == parent)
+    assert np.all(np.asarray(ctrl.critic["control"]) == 10 + parent)
+    assert set(np.flatnonzero(parent != np.arange(p)).tolist()) == {0, 2, 5}  # round(0.5 x 6) = 3 worst
+
+
+def test_ess_children_get_fresh_controllers():
+    evo = make_evolution(TrainConfig(method="ess", **TINY))
+    p = evo.config.population
+    ctrl = jax.jit(jax.vmap(evo.init_controller))(jax.random.split(jax.random.key(7), p))
+    morph = jax.vmap(lambda k: M.random_morphology(evo.env.template, k))(jax.random.split(jax.random.key(0), p))
+    fitness = jnp.asarray([0.0, 5.0, 1.0, 4.0, 3.0, 2.0])
+    _, new, parent = jax.jit(evo.select)(morph, ctrl, fitness, jax.random.key(3))
+    old_leaves, new_leaves = jax.tree.leaves(ctrl.follower), jax.tree.leaves(new.follower)
+    for i in range(p):
+        same_as_parent = all(np.array_equal(o[int(parent[i])], n[i]) for o, n in zip(old_leaves, new_leaves))
+        assert same_as_parent == (i in (1, 3, 4))  # survivors keep theirs; children are not their parent's copy
+    assert any(float(n[0].std()) > 0 for n in jax.tree.leaves(new.follower))  # a real initialisation
+
+
+@pytest.mark.parametrize(
+    "bad, msg",
+    [
+        (dict(population=1), "population must be an integer >= 2"),
+        (dict(elimination_rate=1.0), "elimination_rate must lie in [0, 1)"),
+        (dict(updates_per_generation=0), "updates_per_generation must be >= 1"),
+        (dict(mutation_std=-0.1), "mutation_std must be >= 0"),
+        (dict(method="nge", compute_dtype="bfloat16"), "compute_dtype must be 'float32' for method 'nge'"),
+    ],
+)
+def test_evolution_options_are_validated(bad, msg):
+    with pytest.raises(ConfigError, match=msg.replace("[", r"\[").replace("(", r"\(").replace(")", r"\)")):
+        TrainConfig(**bad)
