@@ -87,6 +87,14 @@ METHOD_DOCS = {
     "ppo-decoupled": "leader and follower PPO without the Stackelberg term (lambda = inf)",
     "transform2act": "Transform2Act: BodyGen's joint PPO with GNN networks and joint-specific MLP heads",
 }
+METHOD_DOCS.update(
+    {
+        "nge": "NGE: evolution of bodies (add/remove limb, perturb attributes); children inherit the parent's "
+        "GNN controller, P bodies x E envs trained in one vmapped batch",
+        "ess": "ESS: evolution of bodies, each candidate's GNN controller trained from scratch every generation "
+        "(P bodies x E envs in one vmapped batch)",
+    }
+)
 
 
 def _config_from_args(args, task: str, method: str, extra: dict | None = None):
@@ -532,7 +540,7 @@ def _add_train(sub, presets) -> None:
     devices and time limit."""
     p = sub.add_parser("train", help="train a policy (a run directory with metrics, checkpoints, designs)")
     p.add_argument("task", nargs="?", default="crawler", help="task name (see `sppo list`); default crawler")
-    p.add_argument("--method", default="sppo", help="sppo (default), bodygen, ppo-decoupled or transform2act")
+    p.add_argument("--method", default="sppo", help="sppo (default), bodygen, ppo-decoupled, transform2act, nge or ess")
     p.add_argument(
         "--preset",
         default="smoke",

@@ -146,8 +146,51 @@ TORQUE_PENALTY_WEIGHTS = (0.01, 0.1)
 
 # The main table's methods, and Transform2Act's settings that differ from ours on a task it shares with the
 # paper (its design_opt/cfg/gap.yml, the terrain task: gamma 0.999; docs/algorithm.md, the Transform2Act baseline)
-MAIN_TABLE_METHODS = ("sppo", "bodygen", "transform2act")
+MAIN_TABLE_METHODS = ("sppo", "bodygen", "transform2act", "nge", "ess")
 TRANSFORM2ACT_TASK_SETTINGS = {"terraincrosser": {"gamma": 0.999}}
+
+# The evolutionary baselines' budget in the main table (docs/algorithm.md, the evolutionary baselines): NGE's 125
+# generations of a population of 20 with elimination rate 0.15 (the paper's appendix), the paper's 50M transitions
+# shared out: 50M / 125 generations / 20 candidates = 20k control transitions per candidate and generation, here 5
+# PPO updates x 32 envs x 128 steps = 20,480 (51.2M in all; the fitness episodes, eval_envs per candidate and
+# generation, come on top). ESS, for which the paper gives no settings, gets the same population and budget.
+EVOLUTION_SETTINGS = dict(
+    population=20,
+    num_updates=125,
+    elimination_rate=0.15,
+    updates_per_generation=5,
+    num_envs=32,
+    unroll_length=128,
+    episode_mode="lagged",
+    eval_envs=8,
+)
+PRESETS["evo-sanity"] = (
+    "the evolutionary baselines' CPU check (task known-optimum): 6 bodies x 2 envs, 4 generations of one small "
+    "PPO update each, half the population replaced per generation",
+    dict(
+        population=6,
+        num_updates=4,
+        elimination_rate=0.5,
+        mutation_std=0.3,
+        updates_per_generation=1,
+        num_envs=2,
+        unroll_length=32,
+        episode_mode="lagged",
+        num_epochs=1,
+        minibatch_size=16,
+        eval_envs=2,
+        policy_lr=1e-3,
+        critic_lr=1e-3,
+    ),
+)
+
+
+def main_table_overrides(task: str, method: str) -> dict:
+    """A main-table run's overrides: Transform2Act's task settings, the evolutionary baselines' budget."""
+    if method == "transform2act":
+        return TRANSFORM2ACT_TASK_SETTINGS.get(task, {})
+    return dict(EVOLUTION_SETTINGS) if method in ("nge", "ess") else {}
+
 
 # The morph-prior experiment's target task (the paper's Table morph-prior: a Crawler prior, then the Pusher).
 MORPH_PRIOR_TARGET = "pusher"
@@ -161,12 +204,8 @@ PAYLOAD_LEVELS = (0.2, 0.4, 0.6)
 # command line (default: the paper's task for that figure).
 EXPERIMENTS = {
     "main-table": (
-        "Table 1: 9 tasks x {sppo, bodygen, transform2act}, 7 seeds",
-        [
-            (t, m, TRANSFORM2ACT_TASK_SETTINGS.get(t, {}) if m == "transform2act" else {})
-            for t in PAPER_TASKS
-            for m in MAIN_TABLE_METHODS
-        ],
+        "Table 1: 9 tasks x {sppo, bodygen, transform2act, nge, ess}, 7 seeds",
+        [(t, m, main_table_overrides(t, m)) for t in PAPER_TASKS for m in MAIN_TABLE_METHODS],
     ),
     "lambda-sweep": (
         "Fisher damping lambda in {0, 0.5, 1, 5, 10, inf} (inf = decoupled PPO)",

@@ -43,6 +43,35 @@ PAPER_TRANSFORM2ACT = {
 for _task, _row in PAPER_TRANSFORM2ACT.items():
     PAPER[_task]["transform2act"] = _row
 PAPER_METHODS = ("sppo", "bodygen", "transform2act")  # the paper columns of results.md
+# the evolutionary baselines' rows of the paper's Table 1 (mean, std over 7 seeds; the paper, Table 1): NGE and ESS
+PAPER_EVOLUTION = {
+    "nge": {
+        "crawler": (1482.45, 524.97),
+        "cheetah": (2534.76, 428.68),
+        "swimmer": (384.45, 112.03),
+        "walker-hard": (1504.55, 553.15),
+        "glider-hard": (2081.25, 348.17),
+        "terraincrosser": (827.15, 427.21),
+        "pusher": (551.57, 120.65),
+        "stepper": (870.56, 215.45),
+        "stepper-hard": (509.12, 207.01),
+    },
+    "ess": {
+        "crawler": (631.67, 122.41),
+        "cheetah": (671.67, 134.65),
+        "swimmer": (190.62, 37.84),
+        "walker-hard": (636.03, 125.74),
+        "glider-hard": (541.55, 107.56),
+        "terraincrosser": (426.81, 168.30),
+        "pusher": (243.14, 95.93),
+        "stepper": (351.02, 136.28),
+        "stepper-hard": (392.54, 151.83),
+    },
+}
+for _method, _rows in PAPER_EVOLUTION.items():
+    for _task, _row in _rows.items():
+        PAPER[_task][_method] = _row
+PAPER_METHODS = PAPER_METHODS + tuple(PAPER_EVOLUTION)
 
 # the paper's Table control-effort (appendix, power constraint): per control-cost weight w of the reward and method,
 # (mean, std) over seeds of the performance (the velocity part of the return) and of the power penalty (the

@@ -289,8 +289,11 @@ def train_run(
     ``wall_clock_s``, ``calls`` counts them and ``devices`` names each one's device (`RunDir.earlier_calls`).
     A resume from the learner file alone restarts Adam and the envs; ``learner_resumes`` lists those updates."""
     from sppo_jax import sharding
+    from sppo_jax.config import EVOLUTION_METHODS
     from sppo_jax.train import make_train
 
+    if config.method in EVOLUTION_METHODS:
+        return train_evolution_run(config, run_dir, seeds, resume, force, progress, log)
     rd, mesh, seeds, prior = RunDir(run_dir), sharding.make_mesh(devices), list(seeds), None
     if resume:
         config, seeds = rd.resumed_config(config, seeds)
@@ -326,6 +329,81 @@ def train_run(
             f"(metrics up to there are in {rd.metrics_path})"
         )
     return summary
+
+
+def train_evolution_run(
+    config: TrainConfig, run_dir: str, seeds=(0,), resume: bool = False, force: bool = False, progress=True, log=print
+) -> dict:
+    """An NGE / ESS run (`sppo_jax.evolution`; docs/algorithm.md, the evolutionary baselines): ``num_updates``
+    generations of every seed's population (seeds vmapped), one metrics.jsonl row per seed and generation (the
+    best candidate's fitness as ``eval/episode_return``, transitions so far as the step), the best body of each
+    seed in designs/ and summary.json. No checkpoints: a run is one call (``resume`` is refused)."""
+    import jax
+
+    import morphologies as M
+    from sppo_jax.evolution import make_evolution
+
+    if resume:
+        raise RunError(f"method {config.method!r} runs have no checkpoints to resume; start a new run")
+    rd, seeds, tag = RunDir(run_dir), list(seeds), f"[{config.task}/{config.method}]"
+    rd.create(force)
+    evo = make_evolution(config)
+    meta = {
+        "config": config.to_dict(),
+        "seeds": seeds,
+        "task": config.task,
+        "method": config.method,
+        "versions": versions(),
+        "git_revision": git_revision(),
+        "platform": platform.platform(),
+        "device": str(jax.devices()[0].device_kind),
+        "created": datetime.datetime.now().isoformat(),
+        "transitions_per_update": evo.transitions_per_generation,
+    }
+    write_json(rd.config_path, meta)
+    t0 = time.time()
+    state, step, jit_s, fitness = _evolution_programs(evo, seeds) + (None, None)
+    with MetricSinks(rd.metrics_path, rd.tb_dir) as sinks:
+        for g in range(config.num_updates):
+            tc = time.time()
+            state, m = step(state)
+            m = jax.device_get({k: v.reshape(len(seeds), 1) for k, v in m.items()})
+            chunk = Chunk(m, g, time.time() - tc)
+            jit_s = chunk.seconds if jit_s is None else jit_s
+            sinks.write(chunk.records(seeds))
+            fitness = np.asarray(m["eval/episode_return"])[:, 0]
+            if progress:
+                log(f"{tag} generation {g + 1}/{config.num_updates}: best fitness {np.round(fitness, 2).tolist()}")
+    os.makedirs(rd.designs_dir, exist_ok=True)
+    for si, seed in enumerate(seeds):
+        morph = jax.device_get(evo.best_design(seed_state(state, si) if len(seeds) > 1 else state))
+        base = os.path.join(rd.designs_dir, f"seed{seed}")
+        with open(base + ".xml", "w") as f:
+            f.write(M.to_mjcf(evo.env.template, morph))
+        write_json(base + ".json", design_json(evo.env.template, morph))
+        np.savez(base + ".npz", **{k: np.asarray(getattr(morph, k)) for k in MORPH_FIELDS})
+    wall = time.time() - t0
+    summary = {
+        "updates": config.num_updates,
+        "wall_clock_s": wall,
+        "wall_clock_total_s": wall,
+        "calls": 1,
+        "jit_s": jit_s,
+        "transitions_per_s": float(np.sum(state.transitions)) / max(wall, 1e-9),
+        "final_eval_return": [float(x) for x in np.asarray(fitness if fitness is not None else [np.nan] * len(seeds))],
+    }
+    write_json(rd.summary_path, summary)
+    return summary
+
+
+def _evolution_programs(evo, seeds: list) -> tuple:
+    """(initial state, generation step) of an evolution run: one seed unbatched (the programs the tests compile),
+    several vmapped."""
+    import jax
+
+    if len(seeds) == 1:
+        return jax.jit(evo.init)(seed_keys(seeds)[0]), evo.jit_generation
+    return jax.jit(jax.vmap(evo.init))(seed_keys(seeds)), jax.jit(jax.vmap(evo.generation))
 
 
 def _checked(config: TrainConfig, mesh) -> TrainConfig:

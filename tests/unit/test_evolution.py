@@ -104,3 +104,19 @@ def test_ess_children_get_fresh_controllers():
 def test_evolution_options_are_validated(bad, msg):
     with pytest.raises(ConfigError, match=msg.replace("[", r"\[").replace("(", r"\(").replace(")", r"\)")):
         TrainConfig(**bad)
+
+
+def test_main_table_list_and_report_include_nge_and_ess():
+    from experiments import cli, presets, report
+
+    runs = presets.expand("main-table", "crawler")
+    assert [m for _, m, _ in runs] == ["sppo", "bodygen", "transform2act", "nge", "ess"]
+    for _, m, extra in runs[3:]:
+        cfg = TrainConfig(task="crawler", method=m, **{**presets.preset_overrides("paper"), **extra})
+        per_candidate = cfg.updates_per_generation * cfg.num_envs * cfg.unroll_length
+        assert (cfg.population, cfg.num_updates, cfg.elimination_rate) == (20, 125, 0.15)  # the paper's appendix
+        assert abs(cfg.population * cfg.num_updates * per_candidate - 50e6) / 50e6 < 0.03  # 1000 x 50,000
+    assert {"nge", "ess"} <= set(cli.METHOD_DOCS)
+    assert report.PAPER["crawler"]["nge"] == (1482.45, 524.97)  # the paper, Table 1
+    assert report.PAPER["stepper-hard"]["ess"] == (392.54, 151.83)
+    assert report.PAPER_METHODS[-2:] == ("nge", "ess")
