@@ -12,7 +12,8 @@ def test_list_describes_every_method(capsys):
     assert main(["list"]) == 0
     out = capsys.readouterr().out
     methods = out.split("methods:\n")[1].splitlines()
-    assert [line.split()[0] for line in methods] == ["sppo", "bodygen", "ppo-decoupled", "transform2act"]
+    names = ["sppo", "bodygen", "ppo-decoupled", "transform2act", "nge", "ess"]
+    assert [line.split()[0] for line in methods] == names
     assert "GNN" in methods[3]
 
 
@@ -22,7 +23,7 @@ def test_main_table_runs_transform2act_on_every_task_with_its_terrain_gamma():
     assert sorted(t2a) == sorted(presets.PAPER_TASKS)
     assert t2a["terraincrosser"] == {"gamma": 0.999}
     assert all(extra == {} for t, extra in t2a.items() if t != "terraincrosser")
-    assert len(runs) == 3 * len(presets.PAPER_TASKS)
+    assert len(runs) == len(presets.MAIN_TABLE_METHODS) * len(presets.PAPER_TASKS)
 
 
 def test_results_table_shows_the_papers_transform2act_column():
@@ -36,6 +37,8 @@ def test_results_table_shows_the_papers_transform2act_column():
         "sppo (paper)",
         "bodygen (paper)",
         "transform2act (paper)",
+        "nge (paper)",
+        "ess (paper)",
         "transitions",
     ]
     sep = next(x for x in lines if x.startswith("|---"))
