@@ -373,7 +373,8 @@ def train_evolution_run(
             sinks.write(chunk.records(seeds))
             fitness = np.asarray(m["eval/episode_return"])[:, 0]
             if progress:
-                log(f"{tag} generation {g + 1}/{config.num_updates}: best fitness {np.round(fitness, 2).tolist()}")
+                best = ", ".join(f"{x:.2f}" for x in fitness)
+                log(f"{tag} generation {g + 1}/{config.num_updates}: best fitness {best}")
     os.makedirs(rd.designs_dir, exist_ok=True)
     for si, seed in enumerate(seeds):
         morph = jax.device_get(evo.best_design(seed_state(state, si) if len(seeds) > 1 else state))

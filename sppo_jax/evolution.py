@@ -337,11 +337,14 @@ class Evolution:
 
 @functools.lru_cache(maxsize=4)
 def make_evolution(config: TrainConfig) -> Evolution:
-    """The env, the GNN controllers (Transform2Act's GraphConv trunk with NGE's widths, docs/algorithm.md, the
-    evolutionary baselines) and the follower-PPO learner of an nge / ess run."""
+    """The env, the GNN controllers (Transform2Act's GraphConv module at NGE's widths with NGE's tanh trunk,
+    docs/algorithm.md, the evolutionary baselines) and the follower-PPO learner of an nge / ess run."""
     env = envs_mjx.make(config.task, physics=config.physics.as_dict() or None, **config.env.as_dict())
     log_std = config.env.control_log_std
     networks = gnn.make_networks(
-        env.obs_spec, env.template.parent, gnn.CONTROL_LOG_STD_INIT if log_std is None else log_std
+        env.obs_spec,
+        env.template.parent,
+        gnn.CONTROL_LOG_STD_INIT if log_std is None else log_std,
+        activation=jnp.tanh,
     )
     return Evolution(config=config, env=env, learner=Learner.create(config, networks))

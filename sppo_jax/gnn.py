@@ -88,6 +88,7 @@ class GNNSimple(nn.Module):
 
     tree: tuple  # the template's parent array (-1 at the root); flax reserves `parent`
     param_dtype: Any = jnp.float32
+    activation: Any = jax.nn.relu  # after each GraphConv (NGE's trunk: tanh, `sppo_jax.evolution`)
 
     @nn.compact
     def __call__(self, x, node_mask):
@@ -95,7 +96,7 @@ class GNNSimple(nn.Module):
         adj = adjacency(self.tree, node_mask)
         h = Dense(GNN_HIDDEN[0], param_dtype=self.param_dtype, name="in_fc")(jnp.where(real, x, 0))
         for i, width in enumerate(GNN_HIDDEN):
-            h = jax.nn.relu(GraphConv(width, param_dtype=self.param_dtype, name=f"conv_{i}")(h, adj))
+            h = self.activation(GraphConv(width, param_dtype=self.param_dtype, name=f"conv_{i}")(h, adj))
         return jnp.where(real, h, 0)
 
 
@@ -154,11 +155,12 @@ class GNNPolicy(nn.Module):
     log_std_init: float = 0.0
     param_dtype: Any = jnp.float32
     tokens: int | None = None
+    activation: Any = jax.nn.relu  # the trunk's (`GNNSimple`)
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
         x = nodes if self.columns is None else nodes[..., np.asarray(self.columns)]
-        h = GNNSimple(self.tree, self.param_dtype, name="gnn")(x, node_mask)
+        h = GNNSimple(self.tree, self.param_dtype, self.activation, name="gnn")(x, node_mask)
         out = JSMLP(self.features, self.param_dtype, name="jsmlp")(h, jnp.where(node_mask, body_index, 0))
         out = jnp.where(node_mask[..., None], out, 0)
         if self.log_std_shape is None:
@@ -175,25 +177,31 @@ class GNNCritic(nn.Module):
     tree: tuple  # the template's parent array (-1 at the root); flax reserves `parent`
     param_dtype: Any = jnp.float32
     tokens: int | None = None
+    activation: Any = jax.nn.relu  # the trunk's (`GNNSimple`)
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
-        h = GNNSimple(self.tree, self.param_dtype, name="gnn")(nodes, node_mask)[..., 0, :]
+        h = GNNSimple(self.tree, self.param_dtype, self.activation, name="gnn")(nodes, node_mask)[..., 0, :]
         for i, width in enumerate(VALUE_MLP):
             h = jnp.tanh(nets.Linear(width, param_dtype=self.param_dtype, name=f"mlp_{i}")(h))
         return nets.Linear(1, head=True, param_dtype=self.param_dtype, name="value_head")(h)[..., 0]
 
 
 def make_networks(
-    obs_spec: ObsSpec, parent, control_log_std_init: float = CONTROL_LOG_STD_INIT, param_dtype: Any = None
+    obs_spec: ObsSpec,
+    parent,
+    control_log_std_init: float = CONTROL_LOG_STD_INIT,
+    param_dtype: Any = None,
+    activation: Any = jax.nn.relu,
 ) -> nets.Networks:
     """T2A's three stage policies and the stage critic over the template tree ``parent`` [N] (-1 at the root), as
     a `networks.Networks`. Skeleton and attribute policies read the depth and design columns (T2A's attr_fixed +
-    design state), the control policy and the critic the whole row; ``param_dtype`` as `networks.make_networks`."""
+    design state), the control policy and the critic the whole row; ``param_dtype`` as `networks.make_networks`;
+    ``activation`` the trunks' (T2A's ReLU; NGE's tanh, `sppo_jax.evolution`)."""
     dtype = jnp.dtype(jax.dtypes.canonicalize_dtype(jnp.float64) if param_dtype is None else param_dtype)
     parent = tuple(int(p) for p in np.asarray(parent))
     design = tuple(obs_spec.design_columns)
-    policy = lambda *a, **kw: GNNPolicy(parent, *a, param_dtype=dtype, **kw)  # noqa: E731
+    policy = lambda *a, **kw: GNNPolicy(parent, *a, param_dtype=dtype, activation=activation, **kw)  # noqa: E731
     return nets.Networks(
         obs_spec=obs_spec,
         skeleton=policy(design, nets.NUM_SKELETON_OPS),
@@ -201,6 +209,6 @@ def make_networks(
             design, obs_spec.design_dim, log_std_shape=(obs_spec.design_dim,), log_std_init=ATTRIBUTE_LOG_STD_INIT
         ),
         control=policy(None, 1, log_std_shape=(), log_std_init=float(control_log_std_init)),
-        critic=GNNCritic(parent, dtype),
+        critic=GNNCritic(parent, dtype, activation=activation),
         dtype=dtype,
     )

@@ -9,6 +9,7 @@ import pytest
 
 import morphologies as M
 from morphologies.morphology import check_invariants
+from sppo_jax import networks as nets
 from sppo_jax.config import ConfigError, TrainConfig
 from sppo_jax.evolution import Controllers, make_evolution, mutate, survivors_and_parents
 
@@ -120,3 +121,17 @@ def test_main_table_list_and_report_include_nge_and_ess():
     assert report.PAPER["crawler"]["nge"] == (1482.45, 524.97)  # the paper, Table 1
     assert report.PAPER["stepper-hard"]["ess"] == (392.54, 151.83)
     assert report.PAPER_METHODS[-2:] == ("nge", "ess")
+
+
+def test_controllers_are_nges_gnn_with_a_tanh_trunk():
+    """The paper's appendix, NGE: GraphConv (64, 64, 64) with tanh, policy MLP (128, 128), value MLP (512, 256),
+    learning rates 5e-5 / 3e-4 (the config's defaults)."""
+    from sppo_jax import gnn
+
+    evo = make_evolution(TrainConfig(method="nge", **TINY))
+    net = evo.learner.networks
+    assert net.control.activation is jnp.tanh and net.critic.activation is jnp.tanh
+    assert (gnn.GNN_HIDDEN, gnn.JSMLP_HIDDEN, gnn.VALUE_MLP) == ((64, 64, 64), (128, 128), (512, 256))
+    assert (evo.config.policy_lr, evo.config.critic_lr) == (5e-5, 3e-4)
+    _, follower, _ = nets.init_params(net, jax.random.key(0))
+    assert follower["control"]["gnn"]["conv_2"]["lin_root"]["kernel"].shape == (64, 64)
