@@ -270,13 +270,11 @@ class Evolution:
     # ----------------------------------------------------------------------------------------- a generation
 
     def train_population(self, state: PopulationState, key):
-        """``updates_per_generation`` PPO updates of every candidate (vmapped over P; ESS from fresh controllers).
-        Returns (controllers [P], metrics [P])."""
+        """``updates_per_generation`` PPO updates of every candidate's controller (vmapped over P). Returns
+        (controllers [P], metrics [P])."""
         cfg, p = self.config, self.config.population
-        k_fresh, k_env, k_upd = jax.random.split(key, 3)
+        k_env, k_upd = jax.random.split(key)
         ctrl = state.ctrl
-        if not self.inherit:
-            ctrl = jax.vmap(self.init_controller)(jax.random.split(k_fresh, p))
         carry = jax.vmap(lambda k, m: self.fresh_carry(k, m, cfg.num_envs, cfg.unroll_length))(
             jax.random.split(k_env, p), state.morph
         )
@@ -290,8 +288,9 @@ class Evolution:
         return ctrl, jax.tree.map(lambda x: x[-1], met)
 
     def select(self, morph: M.Morphology, ctrl: Controllers, fitness, key):
-        """The next population: survivors as they are, each eliminated slot a `mutate`d child of a survivor with
-        its parent's controller (NGE) or a fresh one (ESS). Returns (morph, controllers, parent [P])."""
+        """The next population: survivors as they are, each eliminated slot a `mutate`d child of a survivor. NGE:
+        children take their parent's controller, survivors keep theirs; ESS: every candidate gets a fresh
+        controller, so that the next generation trains all from scratch. Returns (morph, controllers, parent [P])."""
         p = self.config.population
         k_sel, k_mut, k_fresh = jax.random.split(key, 3)
         survives, parent = survivors_and_parents(fitness, k_sel, self.num_eliminated)
@@ -299,8 +298,11 @@ class Evolution:
         children = jax.vmap(lambda m, k: mutate(self.env.template, m, k, self.config.mutation_std))(
             take(morph), jax.random.split(k_mut, p)
         )
-        new_ctrl = take(ctrl) if self.inherit else jax.vmap(self.init_controller)(jax.random.split(k_fresh, p))
-        return tree_where(survives, morph, children), tree_where(survives, ctrl, new_ctrl), parent
+        if self.inherit:
+            ctrl = tree_where(survives, ctrl, take(ctrl))
+        else:
+            ctrl = jax.vmap(self.init_controller)(jax.random.split(k_fresh, p))
+        return tree_where(survives, morph, children), ctrl, parent
 
     def generation(self, state: PopulationState):
         """One generation (module docstring): train, score, select. Returns (state, metrics of the scored

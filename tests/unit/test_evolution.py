@@ -78,7 +78,9 @@ def test_nge_children_inherit_their_parents_controller():
     assert set(np.flatnonzero(parent != np.arange(p)).tolist()) == {0, 2, 5}  # round(0.5 x 6) = 3 worst
 
 
-def test_ess_children_get_fresh_controllers():
+def test_ess_candidates_get_fresh_controllers():
+    """ESS: after selection every candidate, survivor or child, holds a fresh initialisation (the next generation
+    trains all from scratch): no leaf equals the trained population's, and the new ones are real inits."""
     evo = make_evolution(TrainConfig(method="ess", **TINY))
     p = evo.config.population
     ctrl = jax.jit(jax.vmap(evo.init_controller))(jax.random.split(jax.random.key(7), p))
@@ -86,10 +88,13 @@ def test_ess_children_get_fresh_controllers():
     fitness = jnp.asarray([0.0, 5.0, 1.0, 4.0, 3.0, 2.0])
     _, new, parent = jax.jit(evo.select)(morph, ctrl, fitness, jax.random.key(3))
     old_leaves, new_leaves = jax.tree.leaves(ctrl.follower), jax.tree.leaves(new.follower)
+    assert set(np.flatnonzero(np.asarray(parent) != np.arange(p)).tolist()) == {0, 2, 5}
     for i in range(p):
-        same_as_parent = all(np.array_equal(o[int(parent[i])], n[i]) for o, n in zip(old_leaves, new_leaves))
-        assert same_as_parent == (i in (1, 3, 4))  # survivors keep theirs; children are not their parent's copy
-    assert any(float(n[0].std()) > 0 for n in jax.tree.leaves(new.follower))  # a real initialisation
+        assert not any(
+            np.array_equal(o[j], n[i]) for o, n in zip(old_leaves, new_leaves) for j in range(p) if o[j].std() > 0
+        )
+    assert any(float(n[0].std()) > 0 for n in new_leaves)  # a real initialisation
+    assert np.all(np.asarray(new.obs_norm.count) == 0)  # fresh normalisers
 
 
 @pytest.mark.parametrize(
