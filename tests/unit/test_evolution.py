@@ -140,3 +140,34 @@ def test_controllers_are_nges_gnn_with_a_tanh_trunk():
     assert (evo.config.policy_lr, evo.config.critic_lr) == (5e-5, 3e-4)
     _, follower, _ = nets.init_params(net, jax.random.key(0))
     assert follower["control"]["gnn"]["conv_2"]["lin_root"]["kernel"].shape == (64, 64)
+
+
+def test_a_fixed_body_episode_starts_in_control_and_resets_to_its_body():
+    """`CoDesignEnv.reset_to` starts in the control stage with the given body's model fields; the evolution's env
+    auto-resets to that body (not the task's initial design) when the episode ends (known-optimum: 20 steps at
+    most)."""
+    from envs_mjx.types import CONTROL
+
+    evo = make_evolution(TrainConfig(method="nge", **TINY))
+    env, template = evo.env, evo.env.template
+    bodies = jax.vmap(lambda k: M.random_morphology(template, k))(jax.random.split(jax.random.key(4), 16))
+    other = int(np.argmax(np.any(np.asarray(bodies.exists) != template.initial, axis=1)))  # not the initial body
+    morph = jax.tree.map(lambda x: x[other], bodies)
+    assert not np.array_equal(np.asarray(morph.exists), template.initial)
+    s0 = jax.jit(env.reset_to)(jax.random.key(1), morph)
+    assert int(s0.stage) == CONTROL and int(s0.control_step) == 0
+    assert np.array_equal(np.asarray(s0.obs.node_mask), np.asarray(morph.exists))
+    mass = np.asarray(M.to_model_fields(template, morph)["body_mass"])
+    np.testing.assert_allclose(np.asarray(s0.fields["body_mass"]), mass, rtol=1e-6)
+
+    def run(s, _):
+        s = evo.fixed_env.step(s, env.zero_action())
+        return s, (s.done, s.stage, s.morph.exists, s.control_step)
+
+    steps = env.config.max_control_steps + 1
+    _, (done, stage, exists, count) = jax.jit(lambda s: jax.lax.scan(run, s, None, length=steps))(s0)
+    assert bool(np.asarray(done).any())
+    assert np.all(np.asarray(stage) == CONTROL)
+    assert np.all(np.asarray(exists) == np.asarray(morph.exists)[None])
+    first = int(np.argmax(np.asarray(done)))
+    assert int(np.asarray(count)[first]) == 0  # the state after ``done`` is the body's fresh first control state
