@@ -504,10 +504,11 @@ def _check_parts(parts: tuple, methods) -> None:
     unknown = set(parts) - set(PARTS)
     if unknown:
         raise KeyError(f"unknown bench part(s) {sorted(unknown)}; valid: {', '.join(PARTS)}")
-    from sppo_jax.config import METHODS
+    from sppo_jax.config import EVOLUTION_METHODS, METHODS
 
-    if not methods or set(methods) - set(METHODS):
-        raise KeyError(f"unknown bench method(s) in {list(methods)}; valid: {', '.join(METHODS)}")
+    valid = [m for m in METHODS if m not in EVOLUTION_METHODS]  # a population search has no update to time
+    if not methods or set(methods) - set(valid):
+        raise KeyError(f"unknown bench method(s) in {list(methods)}; valid: {', '.join(valid)}")
 
 
 def _bench_header(task: str, dev, batch: dict, parts: tuple, compile_only: bool, sets=()) -> dict:

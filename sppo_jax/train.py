@@ -22,7 +22,7 @@ from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON
 from sppo_jax import batches, episodes
 from sppo_jax import networks as nets
 from sppo_jax.advantages import RunningNorm
-from sppo_jax.config import JOINT_PPO_METHODS, TrainConfig
+from sppo_jax.config import EVOLUTION_METHODS, JOINT_PPO_METHODS, ConfigError, TrainConfig
 from sppo_jax.rollout import RolloutCarry, empty_record, unroll
 from sppo_jax.updates import Learner, bodygen_update, sppo_update
 
@@ -481,6 +481,11 @@ def make_train(config: TrainConfig) -> Trainer:
 
 
 def _build_trainer(config: TrainConfig) -> Trainer:
+    if config.method in EVOLUTION_METHODS:  # a population search has no leader policy to train or evaluate
+        raise ConfigError(
+            f"method {config.method!r} is a population search without a Trainer: `sppo train` runs it "
+            "(sppo_jax.evolution); sppo eval, export, render and bench do not apply"
+        )
     env = envs_mjx.make(config.task, physics=config.physics.as_dict() or None, **config.env.as_dict())
     networks = _networks(config, env)
     return Trainer(config=config, env=env, learner=Learner.create(config, networks))
