@@ -171,3 +171,14 @@ def test_a_fixed_body_episode_starts_in_control_and_resets_to_its_body():
     assert np.all(np.asarray(exists) == np.asarray(morph.exists)[None])
     first = int(np.argmax(np.asarray(done)))
     assert int(np.asarray(count)[first]) == 0  # the state after ``done`` is the body's fresh first control state
+
+
+def test_a_population_search_has_no_trainer_and_no_bench_row():
+    from experiments import bench
+    from sppo_jax.train import make_train
+
+    for method in ("nge", "ess"):
+        with pytest.raises(ConfigError, match="population search"):
+            make_train(TrainConfig(task="known-optimum", method=method))
+        with pytest.raises(KeyError, match="unknown bench method"):
+            bench._check_parts(("train",), (method,))
