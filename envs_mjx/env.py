@@ -126,27 +126,9 @@ class CoDesignEnv:
 
     def reset(self, key: jax.Array) -> State:
         """The task's initial body at the first skeleton step (no noise; docs/environments.md, resets)."""
-        morph = M.initial_morphology(self.template)
-        fields = self._initial_fields()
         data = self.design_data(reset=True)
-        obs = self.observe(morph, data.qpos, data.qvel, jnp.asarray(SKELETON, jnp.int32))
-        zero = jnp.zeros((), data.qpos.dtype)
-        return State(
-            morph=morph,
-            fields=fields,
-            data=data,
-            stage=jnp.asarray(SKELETON, jnp.int32),
-            design_step=jnp.zeros((), jnp.int32),
-            control_step=jnp.zeros((), jnp.int32),
-            obs=obs,
-            final_obs=obs,
-            reward=zero,
-            done=jnp.zeros((), bool),
-            terminated=jnp.zeros((), bool),
-            truncated=jnp.zeros((), bool),
-            metrics=self._zero_metrics(zero),
-            rng=key,
-        )
+        stage = jnp.asarray(SKELETON, jnp.int32)
+        return self._first_state(M.initial_morphology(self.template), self._initial_fields(), data, stage, 0, key)
 
     def reset_to(self, key: jax.Array, morph: M.Morphology) -> State:
         """The first control state of an episode with the fixed body ``morph``: the design stages skipped, the
@@ -156,6 +138,10 @@ class CoDesignEnv:
         fields = M.to_model_fields(self.template, morph, payload=self.sample_payload(key))
         fields, data = self._execution_start(self._noisy_friction(fields, key), morph, key)
         stage = jnp.asarray(CONTROL, jnp.int32)
+        return self._first_state(morph, fields, data, stage, self.config.num_skeleton_steps + 1, key)
+
+    def _first_state(self, morph, fields, data, stage, design_step: int, key) -> State:
+        """An episode's first state at ``stage``: its observation, no reward, not done, zero metrics."""
         obs = self.observe(morph, data.qpos, data.qvel, stage)
         zero = jnp.zeros((), data.qpos.dtype)
         return State(
@@ -163,7 +149,7 @@ class CoDesignEnv:
             fields=fields,
             data=data,
             stage=stage,
-            design_step=jnp.asarray(self.config.num_skeleton_steps + 1, jnp.int32),
+            design_step=jnp.asarray(design_step, jnp.int32),
             control_step=jnp.zeros((), jnp.int32),
             obs=obs,
             final_obs=obs,

@@ -27,7 +27,6 @@ import functools
 import jax
 import jax.numpy as jnp
 from flax import struct
-from jax.flatten_util import ravel_pytree
 
 import envs_mjx
 import morphologies as M
@@ -39,7 +38,7 @@ from sppo_jax.advantages import RunningNorm
 from sppo_jax.config import TrainConfig
 from sppo_jax.losses import tree_where
 from sppo_jax.rollout import RolloutCarry, unroll
-from sppo_jax.train import as_key
+from sppo_jax.train import as_key, checksum
 from sppo_jax.updates import Learner, _follower_minibatch, _valid_first_perm
 
 SKELETON_MUTATIONS = (1.0 / 3, 1.0 / 3, 1.0 / 3)  # probabilities of: no skeleton edit, add a limb, remove a limb
@@ -117,12 +116,6 @@ def survivors_and_parents(fitness, key, num_eliminated: int):
     survives = rank < p - num_eliminated
     drawn = order[jax.random.randint(key, (p,), 0, p - num_eliminated)]
     return survives, jnp.where(survives, jnp.arange(p), drawn).astype(jnp.int32)
-
-
-def _checksum(ctrl: Controllers) -> jax.Array:
-    """A scalar fingerprint of every candidate's controller parameters (as `sppo_jax.train.params_checksum`)."""
-    flat = ravel_pytree((ctrl.follower, ctrl.critic))[0].astype(jnp.float32)
-    return jnp.sum(jnp.abs(flat) * (1.0 + (jnp.arange(flat.shape[0]) % 7) / 7.0))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -322,7 +315,7 @@ class Evolution:
             "train/step_reward": jnp.mean(met["step_reward"]),
             "train/transitions": transitions,
             "train/valid_transitions": jnp.asarray(self.transitions_per_generation, jnp.float32),
-            "params_checksum": _checksum(ctrl),
+            "params_checksum": checksum((ctrl.follower, ctrl.critic)),
             **{f"update/{k}": jnp.mean(v) for k, v in met.items() if k != "step_reward"},
         }
         new = state.replace(morph=morph, ctrl=ctrl, fitness=fitness, update=state.update + 1, transitions=transitions)

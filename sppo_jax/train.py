@@ -61,11 +61,16 @@ def update_keys(rng, update) -> dict:
     return {p: jax.random.fold_in(streams[i], update) for i, p in enumerate(KEY_PURPOSES)}
 
 
-def params_checksum(state: TrainState) -> jax.Array:
-    """A scalar fingerprint of all network parameters (sum of |p| weighted by position in the flattened
-    parameters), for run comparison. One fused reduction, not one per parameter array."""
-    flat = ravel_pytree((state.leader, state.follower, state.critic))[0].astype(jnp.float32)
+def checksum(tree) -> jax.Array:
+    """A scalar fingerprint of a parameter pytree (sum of |p| weighted by position in the flattened parameters),
+    for run comparison. One fused reduction, not one per parameter array."""
+    flat = ravel_pytree(tree)[0].astype(jnp.float32)
     return jnp.sum(jnp.abs(flat) * (1.0 + (jnp.arange(flat.shape[0]) % 7) / 7.0))
+
+
+def params_checksum(state: TrainState) -> jax.Array:
+    """`checksum` of all network parameters of ``state``."""
+    return checksum((state.leader, state.follower, state.critic))
 
 
 @dataclasses.dataclass(frozen=True)
