@@ -64,8 +64,9 @@ def _design_actions(env, rng, random_design):
 def test_task_jit_stages_shapes_and_mjx_vs_cpu(task, capsys):
     """Two envs in one vmapped jitted step, in the task's own physics (RK4), float64. Env 0: the initial body
     without reset noise under the MuJoCo 2.3.3 fixture's control, then zero control for the rest of its episode
-    (finite throughout, auto-reset at the end); its rewards over the first 0.4 s must match MuJoCo 2.3.3's to 1% of
-    their scale and it must terminate within 3 steps of it. Env 1: a random design with random controls, whose
+    (finite throughout, auto-reset at the end), or up to the fixture's horizon where the reference body survives
+    it; its rewards over the first 0.4 s must match MuJoCo 2.3.3's to 1% of their scale and it must terminate
+    within 3 steps of it. Env 1: a random design with random controls, whose
     per-step rewards must match the CPU MuJoCo path started from the same execution state."""
     with jax.enable_x64(True):
         env = envs_mjx.make(task, reset_noise=0.0)
@@ -105,6 +106,7 @@ def test_task_jit_stages_shapes_and_mjx_vs_cpu(task, capsys):
         ref = MUJOCO2["tasks"][task]
         ctrl0 = fixture_control(len(ref["rewards"]) + 3, n)
         r_mjx, r_cpu, r0, length0, end0, cpu_done = [], [], [], None, None, False
+        survives = MJX_END.get(task, ref["terminated_at"]) is None  # past the horizon only truncation is left
         for k in range(steps):
             c0 = ctrl0[k] if k < len(ctrl0) else np.zeros(n)
             c1 = ctrl[k] if k < len(ctrl) else np.zeros(n)
@@ -124,7 +126,7 @@ def test_task_jit_stages_shapes_and_mjx_vs_cpu(task, capsys):
                 r_mjx.append(float(s.reward[1]))
                 _, r, cpu_done, _, _ = cpu.step(control=c1)
                 r_cpu.append(r)
-            elif length0 is not None:
+            elif length0 is not None or (survives and k + 1 >= MUJOCO2["horizon"]):
                 break
         err = float(np.max(np.abs(np.subtract(r_mjx, r_cpu))))
         window = int(round(MUJOCO2["window_s"] / env.dt))
