@@ -2,6 +2,10 @@
 
     python tools/leader_sanity.py --modes reference lagged lagged-is --lagged-envs 64 512 --updates 30 \
         --seeds 0-1 --out runs/leader_sanity
+    python tools/leader_sanity.py --modes reference --updates 15 --seeds 0-2 --set compute_dtype=bfloat16
+
+``--method`` trains another joint method (bodygen, transform2act) on the same batch; ``--set KEY=VALUE`` overrides
+config values as `sppo train --set` does (an A/B of a switch, e.g. bf16 activations, against the default).
 
 For every layout: the deterministic design's parameter u after every update (the optimum is u = 0, return
 L_max / 2; envs_mjx.tasks), the deterministic return, and the leader diagnostics (age, age/advantage correlation,
@@ -33,26 +37,37 @@ KEYS = (
 )
 
 
-def layout_config(mode: str, lagged_envs: int = 64):
+def layout_config(mode: str, lagged_envs: int = 64, method: str = "sppo", sets: tuple = ()):
     """The sanity preset; for the lagged layouts the same transitions per update as ``lagged_envs`` envs x
     min_batch_size / lagged_envs steps (512 envs x 1 step: designs reach the leader up to 26 updates late, as a
-    1006-step crawler episode does at the GPU layout's 2048 x 25)."""
+    1006-step crawler episode does at the GPU layout's 2048 x 25); ``method`` and the ``sets`` overrides
+    (``key=value`` strings, as `sppo train --set`) on top."""
     from experiments import presets
+    from experiments.cli import apply_overrides
     from sppo_jax.config import TrainConfig
 
     ov = presets.preset_overrides("sanity")
     if mode != "reference":
         ov = {**ov, "episode_mode": mode, "num_envs": lagged_envs, "unroll_length": ov["min_batch_size"] // lagged_envs}
-    return TrainConfig(task="known-optimum", method="sppo", **ov)
+    return TrainConfig(**apply_overrides({**ov, "task": "known-optimum", "method": method}, list(sets)))
 
 
-def run(mode: str, updates: int, seeds: list, lagged_envs: int = 64, log=lambda s: print(s, flush=True)) -> dict:
+def run(
+    mode: str,
+    updates: int,
+    seeds: list,
+    lagged_envs: int = 64,
+    log=lambda s: print(s, flush=True),
+    method: str = "sppo",
+    sets: tuple = (),
+) -> dict:
     import jax
 
     from sppo_jax.train import make_train
 
-    tr = make_train(layout_config(mode, lagged_envs))
+    tr = make_train(layout_config(mode, lagged_envs, method, sets))
     mode = mode if mode == "reference" else f"{mode} ({lagged_envs} x {tr.config.unroll_length})"
+    mode = " ".join([mode] + ([method] if method != "sppo" else []) + list(sets))
     st = tr.init_seeds(jax.vmap(jax.random.PRNGKey)(np.asarray(seeds)))
     design = jax.jit(jax.vmap(tr.design, in_axes=(0, None)))
     evaluate = tr.jit_evaluate_seeds
@@ -77,7 +92,7 @@ def run(mode: str, updates: int, seeds: list, lagged_envs: int = 64, log=lambda 
                 "update": k,
                 "u": u,
                 "eval_return": r,
-                **{key: [float(x) for x in np.asarray(m[key])[:, -1]] for key in KEYS},
+                **{key: [float(x) for x in np.asarray(m[key])[:, -1]] for key in KEYS if key in m},
             }
         )
         if k % 5 == 0 or k == updates:
@@ -94,9 +109,10 @@ def summarise(result: dict) -> dict:
     first = [int(np.argmax(at[:, s])) if at[:, s].any() else None for s in range(u.shape[1])]
     last = u[-10:]
     stay = [bool(at[-10:, s].all()) for s in range(u.shape[1])]
-    episodes = np.asarray([r["leader/episodes"] for r in result["rows"][1:]])  # [updates, seeds]
-    age = np.asarray([r.get("leader/age_mean", [np.nan] * u.shape[1]) for r in result["rows"][1:]])
-    corr = np.asarray([r.get("leader/age_adv_corr", [np.nan] * u.shape[1]) for r in result["rows"][1:]])
+    none = [np.nan] * u.shape[1]  # a method without the leader batch's metrics (bodygen, transform2act)
+    episodes = np.asarray([r.get("leader/episodes", none) for r in result["rows"][1:]])  # [updates, seeds]
+    age = np.asarray([r.get("leader/age_mean", none) for r in result["rows"][1:]])
+    corr = np.asarray([r.get("leader/age_adv_corr", none) for r in result["rows"][1:]])
     return {
         "mode": result["mode"],
         "first_update_at_optimum": first,
@@ -105,7 +121,7 @@ def summarise(result: dict) -> dict:
         "u_last10_absmax": np.max(np.abs(last), axis=0).round(3).tolist(),
         "eval_return_last10": np.mean([r["eval_return"] for r in result["rows"][-10:]], axis=0).round(2).tolist(),
         "updates_with_leader_data": np.sum(episodes > 0, axis=0).tolist(),
-        "leader_episodes": np.sum(episodes, axis=0).astype(int).tolist(),
+        "leader_episodes": np.nansum(episodes, axis=0).astype(int).tolist(),
         "age_mean": float(np.nanmean(age)),
         "age_adv_corr": float(np.nanmean(corr)) if np.isfinite(corr).any() else None,
         "wall_s": round(result["wall_s"], 1),
@@ -165,13 +181,19 @@ def main(argv=None):
         default="runs/leader_sanity",
         help="<out>.json|md (default runs/leader_sanity; experiments/results/leader_sanity is the curated copy)",
     )
+    p.add_argument("--method", default="sppo", help="sppo (default), bodygen, ppo-decoupled or transform2act")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config value")
     a = p.parse_args(argv)
     seeds = parse_seeds(a.seeds)
     if a.merge:
         results = [r for path in a.merge for r in json.load(open(path))["runs"]]
         a.updates, seeds = len(results[0]["rows"]) - 1, results[0]["seeds"]
     else:
-        results = [run(m, a.updates, seeds, n) for m in a.modes for n in (a.lagged_envs if m != "reference" else [64])]
+        results = [
+            run(m, a.updates, seeds, n, method=a.method, sets=tuple(a.set))
+            for m in a.modes
+            for n in (a.lagged_envs if m != "reference" else [64])
+        ]
     env = envs_mjx.make("known-optimum")
     meta = {
         "host": f"{platform.machine()} CPU, {platform.python_version()}",
