@@ -185,6 +185,49 @@ def train_rate(
     }
 
 
+def evolution_rate(
+    task: str, method: str, overrides: dict, small: bool = False, repeats: int = 3, compile_only: bool = False
+) -> dict:
+    """(c) for a population search (nge, ess): seconds per generation (`Evolution.generation`, one jitted program)
+    at the main table's population and per-candidate budget (`presets.EVOLUTION_SETTINGS`; the `evo-sanity`
+    preset's when ``small``) in the bench's physics; a generation's transitions are P x updates x E x T."""
+    import jax
+
+    from experiments import presets
+    from sppo_jax.config import TrainConfig
+    from sppo_jax.evolution import make_evolution
+
+    settings = presets.preset_overrides("evo-sanity") if small else presets.EVOLUTION_SETTINGS
+    cfg = TrainConfig(task=task, method=method, **{**overrides, **settings})
+    evo = make_evolution(cfg)
+    st = jax.jit(evo.init)(jax.random.PRNGKey(0))
+    fn, c = evo.jit_generation, evo.config
+    row = {"method": method, "num_envs": c.num_envs, "population": c.population}
+    if compile_only:
+        return {**row, "num_seeds": 1, "compile_s": _compile_s(fn, st)}
+    t0 = time.perf_counter()
+    st = _block(fn(st)[0])
+    jit = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    for _ in range(repeats):
+        st = fn(st)[0]
+    _block(st)
+    dt = (time.perf_counter() - t0) / repeats
+    per = evo.transitions_per_generation
+    return {
+        **row,
+        "episode_mode": c.episode_mode,
+        "unroll_length": c.unroll_length,
+        "updates_per_generation": c.updates_per_generation,
+        "num_seeds": 1,
+        "transitions_per_update": float(per),  # an update of these methods is a generation
+        "seconds_per_update": dt,
+        "transitions_per_s": per / dt,
+        "jit_s": jit,
+        "cg_iterations": 0.0,
+    }
+
+
 def run_seconds(per_update: dict) -> float:
     """Wall-clock of a 50M-transition run from a measured per-update time plus its JIT time: the cold compile
     (``compile_s``, from a `--compile-only` bench) where known, else this process's first call (``jit_s``)."""
@@ -428,8 +471,14 @@ def _rollout_part(b: _Bench) -> None:
 
 def _train_part(b: _Bench) -> None:
     """(c) the whole update of each method in the fast physics, with its CG iterations."""
+    from sppo_jax.config import EVOLUTION_METHODS
+
     b.res["train"] = {}
     for m in b.methods:
+        if m in EVOLUTION_METHODS:
+            b.res["train"][m] = r = evolution_rate(b.task, m, b.fast, b.small, repeats=b.repeats, **b.co)
+            b.done(f"(c) train {m} (fast physics, {r['population']} bodies): {b.rate(r)}{b.jit(r)}{b.per_update(r)}")
+            continue
         b.res["train"][m] = r = train_rate(b.task, m, b.fast, repeats=b.repeats, **b.co)
         cg = "" if b.compile_only else f", CG iterations {r['cg_iterations']:.1f}"
         b.done(f"(c) train {m} (fast physics): {b.rate(r)}{b.jit(r)}{b.per_update(r)}{cg}")
@@ -506,9 +555,12 @@ def _check_parts(parts: tuple, methods) -> None:
         raise KeyError(f"unknown bench part(s) {sorted(unknown)}; valid: {', '.join(PARTS)}")
     from sppo_jax.config import EVOLUTION_METHODS, METHODS
 
-    valid = [m for m in METHODS if m not in EVOLUTION_METHODS]  # a population search has no update to time
-    if not methods or set(methods) - set(valid):
-        raise KeyError(f"unknown bench method(s) in {list(methods)}; valid: {', '.join(valid)}")
+    if not methods or set(methods) - set(METHODS):
+        raise KeyError(f"unknown bench method(s) in {list(methods)}; valid: {', '.join(METHODS)}")
+    evolution = [m for m in methods if m in EVOLUTION_METHODS]
+    other = [p for p in parts if p in ("cost", "big")]
+    if evolution and other:  # a population search has a generation to time, no learner update to model
+        raise KeyError(f"method(s) {', '.join(evolution)} have a train row only, not the {', '.join(other)} part(s)")
 
 
 def _bench_header(task: str, dev, batch: dict, parts: tuple, compile_only: bool, sets=()) -> dict:

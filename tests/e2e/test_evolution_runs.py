@@ -17,6 +17,8 @@ from experiments.run import train_run
 from sppo_jax.config import TrainConfig
 from sppo_jax.evolution import make_evolution
 
+pytestmark = pytest.mark.xdist_group("evolution")  # one worker: the bench row below reuses the nge program
+
 GENERATIONS = 4
 EVO = dict(task="known-optimum", **presets.preset_overrides("evo-sanity"))
 
@@ -63,3 +65,14 @@ def test_an_nge_run_writes_its_generations_and_reports_beside_the_paper(tmp_path
     with open(out["markdown"]) as f:
         table = f.read()
     assert "nge (paper)" in table and "ess (paper)" in table
+
+
+def test_the_bench_times_a_generation_as_an_update():
+    """`sppo bench --parts train --methods nge --quick`'s row: a generation of the `evo-sanity` population (the
+    program of the first test here), its transitions P x updates x E x T, per second."""
+    from experiments import bench
+
+    r = bench.evolution_rate("known-optimum", "nge", {}, small=True, repeats=1)
+    assert r["population"] == 6 and r["transitions_per_update"] == 6 * 1 * 2 * 32
+    assert r["seconds_per_update"] > 0 and r["jit_s"] > 0
+    assert r["transitions_per_s"] == pytest.approx(r["transitions_per_update"] / r["seconds_per_update"])

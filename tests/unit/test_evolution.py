@@ -173,12 +173,16 @@ def test_a_fixed_body_episode_starts_in_control_and_resets_to_its_body():
     assert int(np.asarray(count)[first]) == 0  # the state after ``done`` is the body's fresh first control state
 
 
-def test_a_population_search_has_no_trainer_and_no_bench_row():
+def test_a_population_search_has_no_trainer_and_a_train_bench_row_only():
     from experiments import bench
     from sppo_jax.train import make_train
 
     for method in ("nge", "ess"):
         with pytest.raises(ConfigError, match="population search"):
             make_train(TrainConfig(task="known-optimum", method=method))
-        with pytest.raises(KeyError, match="unknown bench method"):
-            bench._check_parts(("train",), (method,))
+        bench._check_parts(("physics", "train"), (method, "sppo"))
+        for part in ("cost", "big"):
+            with pytest.raises(KeyError, match=f"have a train row only, not the {part} part"):
+                bench._check_parts(("train", part), ("sppo", method))
+    with pytest.raises(KeyError, match="unknown bench method"):
+        bench._check_parts(("train",), ("cma-es",))
