@@ -470,7 +470,8 @@ def _rollout_part(b: _Bench) -> None:
 
 
 def _train_part(b: _Bench) -> None:
-    """(c) the whole update of each method in the fast physics, with its CG iterations."""
+    """(c) the whole update of each method in the fast physics, with its CG iterations (a population search: one
+    generation, `evolution_rate`)."""
     from sppo_jax.config import EVOLUTION_METHODS
 
     b.res["train"] = {}
