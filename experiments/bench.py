@@ -145,6 +145,20 @@ def rollout_rate(task: str, overrides: dict, repeats: int = 3, compile_only: boo
     }
 
 
+def _time_calls(fn, state, repeats: int):
+    """(state, metrics, seconds of the first call, seconds per later call) of ``repeats`` calls of ``fn: state ->
+    (state, metrics)`` after a first one that compiles (or loads) the program."""
+    t0 = time.perf_counter()
+    state, metrics = fn(state)
+    _block(state)
+    first = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    for _ in range(repeats):
+        state, metrics = fn(state)
+    _block(state)
+    return state, metrics, first, (time.perf_counter() - t0) / repeats
+
+
 def train_rate(
     task: str, method: str, overrides: dict, num_seeds: int = 1, repeats: int = 3, compile_only: bool = False
 ) -> dict:
@@ -158,15 +172,7 @@ def train_rate(
             "num_seeds": num_seeds,
             "compile_s": _compile_s(fn, st),
         }
-    t0 = time.perf_counter()
-    st, m = fn(st)
-    _block(st)
-    jit = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    for _ in range(repeats):
-        st, m = fn(st)
-    _block(st)
-    dt = (time.perf_counter() - t0) / repeats
+    st, m, jit, dt = _time_calls(fn, st, repeats)
     import numpy as np
 
     cg = np.asarray(m.get("update/cg_iterations", np.zeros(1)))
@@ -205,14 +211,7 @@ def evolution_rate(
     row = {"method": method, "num_envs": c.num_envs, "population": c.population}
     if compile_only:
         return {**row, "num_seeds": 1, "compile_s": _compile_s(fn, st)}
-    t0 = time.perf_counter()
-    st = _block(fn(st)[0])
-    jit = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    for _ in range(repeats):
-        st = fn(st)[0]
-    _block(st)
-    dt = (time.perf_counter() - t0) / repeats
+    _, _, jit, dt = _time_calls(fn, st, repeats)
     per = evo.transitions_per_generation
     return {
         **row,

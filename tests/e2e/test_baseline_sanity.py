@@ -28,7 +28,7 @@ def test_baseline_reaches_the_known_optimum(method, updates, capsys):
     tr = make_train(TrainConfig(task="known-optimum", method=method, **presets.preset_overrides("sanity")))
     st = tr.init(jax.random.PRNGKey(0))
     update, design = jax.jit(tr.update), jax.jit(tr.design)
-    u_of = lambda s: float(np.sin(np.asarray(design(s, jax.random.PRNGKey(0)).theta)[1, 3] * np.pi / 2))  # noqa
+    u_of = lambda s: float(tasks.optimum_design_value(np, np.asarray(design(s, jax.random.PRNGKey(0)).theta)))  # noqa
     us = [u_of(st)]
     for _ in range(updates):
         st, _ = update(st)
