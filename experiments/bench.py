@@ -407,6 +407,7 @@ class _Bench:
     cost_batch: dict = None  # the cost part's batch: the GPU bench's even on a CPU (nothing runs)
     cg_iterations: float = CG_ITERATIONS
     real_nodes: int | None = None  # the cost part's mean real nodes per state (None: every slot)
+    leader_episodes: int | None = None  # the cost part's valid episodes per leader batch (None: its capacity)
     repeats: int = 2
 
     @property
@@ -442,7 +443,9 @@ def _cost_part(b: _Bench) -> None:
     b.res["cost"] = out = {}
     for m in b.methods:
         cfg = TrainConfig(task=b.task, method=m, **{**b.cost_batch, "updates_per_chunk": 1, "num_updates": 10})
-        out[m] = r = cost.learning_phase_cost(make_train(cfg), b.cg_iterations, real_nodes=b.real_nodes)
+        tr = make_train(cfg)
+        r = cost.learning_phase_cost(tr, b.cg_iterations, real_nodes=b.real_nodes, leader_episodes=b.leader_episodes)
+        out[m] = r
         b.done(
             f"(cost) {m}: {r['bytes_per_update'] / 1e12:.2f} TB, {r['flops_per_update'] / 1e12:.1f} TFLOP, "
             f"{r['kernels_per_update']:,.0f} kernels per update; {r['predicted_s']:.2f} s at "
@@ -596,13 +599,15 @@ def run_bench(
     cg_iterations: float = CG_ITERATIONS,
     real_nodes: int | None = None,
     sets=(),
+    leader_episodes: int | None = None,
 ) -> dict:
     """Measure ``parts`` (default: all) in order of cost; after each one ``save(res)`` is called with the results
     so far, so a run cut short by a time limit still leaves its numbers behind. ``compile_only``: only compile
     each part's programs and record ``compile_s`` (no timing): run beside other jobs to fill the
     persistent compilation cache, then merge its compile times into the timed bench (`merge_compile_times`).
-    ``methods``: those of the train, big and cost parts; ``cg_iterations`` and ``real_nodes``: the cost model's CG
-    steps per solve and mean real nodes per state (`experiments.cost.learning_phase_cost`). ``sets``: `sppo train
+    ``methods``: those of the train, big and cost parts; ``cg_iterations``, ``real_nodes`` and ``leader_episodes``:
+    the cost model's CG steps per solve, mean real nodes per state and valid episodes per leader batch
+    (`experiments.cost.learning_phase_cost`). ``sets``: `sppo train
     --set`'s ``key=value`` overrides, applied to every part's configuration (e.g. ``node_buckets=none`` for an A/B)
     and checked before anything is compiled. The default parts are all but ``cost``."""
     import jax
@@ -629,6 +634,7 @@ def run_bench(
         cost_batch=_with_sets(bench_configs(quick)[2], sets, task),
         cg_iterations=cg_iterations,
         real_nodes=real_nodes,
+        leader_episodes=leader_episodes,
     )
     log(
         f"bench on {dev.device_kind} ({dev.platform}), task {task}, parts {', '.join(parts)}"
@@ -813,8 +819,10 @@ def cost_lines(res: dict) -> list:
         share = a.get("bodygen_design_minibatch_share")
         design = f" ({share:.0%} with design states)" if share is not None else ""
         nodes = f"{a['real_nodes']} real nodes per state" if a.get("real_nodes") else f"{c['num_nodes']} padded nodes"
+        episodes = a.get("leader_minibatch_episodes")
+        full = "every minibatch full" if episodes is None else f"leader minibatches of {episodes} episodes"
         out += [
-            f"cost model, {m} learning phase ({cg}every minibatch full{design}; {nodes}, minibatch "
+            f"cost model, {m} learning phase ({cg}{full}{design}; {nodes}, minibatch "
             f"{c['minibatch_size']}, leader capacity {c['leader_capacity']}):",
             "",
             "| loop body | runs per update | kernels | GB | GFLOP |",
@@ -892,6 +900,7 @@ def main(args, compiled: dict | None = None) -> int:
         cg_iterations=getattr(args, "cg_iterations", None) or CG_ITERATIONS,
         real_nodes=getattr(args, "real_nodes", None),
         sets=getattr(args, "set", None) or (),
+        leader_episodes=getattr(args, "leader_episodes", None),
     )
     save(res)
     if compile_only:

@@ -490,6 +490,13 @@ def _positive_int(text: str) -> int:
     return int(text)
 
 
+def _nonnegative_int(text: str) -> int:
+    """argparse type: an integer >= 0, else a one-line usage error."""
+    if not text.strip().isdigit():
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
+    return int(text)
+
+
 def _bench_inputs(paths, flag: str) -> dict:
     """{file name: parsed JSON} of bench result files named on the command line (``flag`` for the error)."""
     out = {}
@@ -708,6 +715,13 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="the cost part's mean real nodes per state in every minibatch, which picks the node bucket "
         "(default: every slot real)",
+    )
+    p.add_argument(
+        "--leader-episodes",
+        type=_nonnegative_int,
+        default=None,
+        help="the cost part's valid episodes in the leader batch, which fill its minibatches in order and pick the "
+        "episode bucket (leader_episode_buckets; default: the batch's capacity, every minibatch full)",
     )
     p.add_argument(
         "--compile-only",

@@ -14,10 +14,12 @@ What is counted (`hlo_cost`):
 - a `while` runs its body ``known_trip_count`` times (XLA annotates scans with it); a loop whose trip count is data
   dependent (the CG solve) runs the count its scope is given in ``trip_counts`` (e.g. ``{"cg": 9.0}``), else once,
   and is listed under ``unknown_trip_counts``;
-- a `conditional` costs one branch: the branch scoped ``nodes{k}`` with the smallest k >= ``real_nodes`` (the
-  minibatches' mean real nodes per state) when the branches are token buckets (`sppo_jax.compact`), else the most
-  expensive branch (every minibatch runs; none is skipped), except in a scope given a share in ``branch_weights``,
-  which mixes its dearest and cheapest branches;
+- a `conditional` costs one branch. Where its branches are buckets (named scopes ``episodes{c}``, leader minibatch
+  episodes, and ``nodes{k}``, tokens per state, `sppo_jax.compact`) and the skip: per run of the ``episodes`` plan
+  (the valid episodes of each leader minibatch of an epoch; None: every one full), the skip for 0 episodes, else
+  the smallest c holding them and the smallest k >= ``real_nodes`` (the minibatches' mean real nodes per state;
+  None: the largest); other conditionals cost their most expensive branch (every minibatch runs; none is
+  skipped), except in a scope given a share in ``branch_weights``, which mixes its dearest and cheapest branches;
 - FLOPs are those of matmuls (2 x output elements x contracted size), which dominate these networks.
 
 The CPU's fusion decisions differ from a GPU's, so kernel counts are indicative; bytes track the GPU's within ~10%
@@ -59,12 +61,19 @@ _HEADER = re.compile(r"^(ENTRY )?%?([\w.\-]+) \(.*\) -> .* \{$")
 _INSTR = re.compile(r"^\s*(ROOT )?%([\w.\-]+) = ")
 _OP_NAME = re.compile(r'op_name="([^"]*)"')
 _TRIP = re.compile(r'"known_trip_count":\{"n":"(\d+)"\}')
+_BUCKET_AXES = ("episodes", "nodes")  # named scopes episodes{c} / nodes{k} of sppo_jax.updates' bucket steps
 
 
 def in_scope(op_name: str, scope: str) -> bool:
     """Whether an op_name lies in the named scope ``scope``, also as transformed by autodiff or vmap
     (``.../transpose(jvp(scope))/...``)."""
     return re.search(rf"(?:^|[/(]){re.escape(scope)}(?:[/)]|$)", op_name) is not None
+
+
+def _scope_tags(op_name: str) -> dict:
+    """{axis: size} of the bucket scopes (``episodes{c}``, ``nodes{k}``) that an op_name lies in."""
+    found = ((a, re.search(rf"(?:^|[/(]){a}(\d+)(?:[/)]|$)", op_name)) for a in _BUCKET_AXES)
+    return {a: int(m.group(1)) for a, m in found if m}
 
 
 def array_bytes(shape: str) -> float:
@@ -150,10 +159,11 @@ class Totals:
 
 
 class _Module:
-    def __init__(self, text: str, trip_counts: dict, real_nodes: int | None, branch_weights: dict):
+    def __init__(self, text: str, trip_counts: dict, real_nodes: int | None, branch_weights: dict, episodes=None):
         self.comps, self.entry = parse_hlo(text)
         self.shapes = {c: {i.name: i.shape for i in instrs} for c, instrs in self.comps.items()}
         self.trip_counts, self.real_nodes, self.branch_weights = trip_counts, real_nodes, branch_weights
+        self.episodes = None if episodes is None else list(episodes)
         self.unknown = {}
         self._own = {}
 
@@ -229,23 +239,44 @@ class _Module:
     def _branches(self, ins: Instr) -> list:
         """[(branch computation, share of the runs)] of a conditional (rules: module docstring)."""
         branches = ins.called("branch_computations") or ins.called("true_computation") + ins.called("false_computation")
-        buckets = {b: k for b in branches if (k := self._bucket(b)) is not None}
-        if buckets and self.real_nodes is not None:
-            fits = [b for b, k in buckets.items() if k >= self.real_nodes] or [max(buckets, key=buckets.get)]
-            return [(min(fits, key=buckets.get), 1.0)]
+        tags = {b: self._tags(b) for b in branches}
+        inside = _scope_tags(ins.op_name)  # a conditional within a bucket is no switch over that bucket's axis
+        axes = [a for a in _BUCKET_AXES if a not in inside and len({t.get(a) for t in tags.values()}) > 1]
+        if axes:  # a switch over buckets (and the skip): a bucket per run of the episode plan
+            plan = self.episodes if "episodes" in axes and self.episodes is not None else [None]
+            shares = defaultdict(float)
+            for e in plan:
+                shares[self._bucket_branch(tags, axes, e)] += 1.0 / len(plan)
+            return list(shares.items())
         by_cost = sorted(branches, key=lambda b: self.cost(b).bytes)
         w = next((w for s, w in self.branch_weights.items() if in_scope(ins.op_name, s)), None)
         if w is None or len(by_cost) == 1:
             return [(by_cost[-1], 1.0)]
         return [(by_cost[-1], w), (by_cost[0], 1.0 - w)]
 
-    def _bucket(self, comp: str) -> int | None:
-        """k of a branch whose instructions carry the scope ``nodes{k}`` (a node-count bucket), else None."""
+    def _bucket_branch(self, tags: dict, axes: list, episodes: int | None) -> str:
+        """The branch of a bucket switch that a minibatch of ``episodes`` valid episodes (None: a full one; 0: the
+        skip) and `real_nodes` real nodes per state (None: every slot) takes: along each axis the smallest bucket
+        holding them (the largest where none does), then the dearest of what is left."""
+        cands = [b for b, t in tags.items() if t]
+        if episodes == 0 or not cands:
+            return min((b for b, t in tags.items() if not t), key=lambda b: self.cost(b).bytes)
+        for axis, target in (("episodes", episodes), ("nodes", self.real_nodes)):
+            vals = {tags[b][axis] for b in cands if axis in tags[b]}
+            if axis not in axes or not vals:
+                continue
+            v = max(vals) if target is None else min([x for x in vals if x >= target] or [max(vals)])
+            cands = [b for b in cands if tags[b].get(axis) == v]
+        return max(cands, key=lambda b: self.cost(b).bytes)
+
+    def _tags(self, comp: str) -> dict:
+        """{axis: size} of the buckets whose named scopes (``episodes{c}``, ``nodes{k}``) a branch's kernels carry."""
+        tags = {}
         for ins in self.comps.get(comp, []):
-            m = re.search(r"(?:^|[/(])nodes(\d+)(?:[/)]|$)", ins.op_name)
-            if m:
-                return int(m.group(1))
-        return None
+            tags = {**_scope_tags(ins.op_name), **tags}
+            if len(tags) == len(_BUCKET_AXES):
+                break
+        return tags
 
     def walk(self, comp: str, times: float, visit, trips: float = 1.0) -> None:
         """Call ``visit(comp, instr, executions, trips)`` for every kernel reachable from ``comp``, run ``times``
@@ -273,7 +304,9 @@ class _Module:
         return self._own[comp]
 
 
-def hlo_cost(text: str, scopes=(), trip_counts=None, real_nodes: int | None = None, branch_weights=None) -> dict:
+def hlo_cost(
+    text: str, scopes=(), trip_counts=None, real_nodes: int | None = None, branch_weights=None, episodes=None
+) -> dict:
     """Kernels, bytes and matmul FLOPs of one run of a compiled module (rules: module docstring).
 
     ``scopes``: named scopes (`jax.named_scope`) to report on their own: for each, the totals of the kernels whose
@@ -281,10 +314,10 @@ def hlo_cost(text: str, scopes=(), trip_counts=None, real_nodes: int | None = No
     ``per_run`` = totals / runs, a mean over the branches it takes). ``trip_counts``: {scope: iterations} of
     data-dependent loops. ``branch_weights``: {scope: share of runs}: a conditional in that scope costs its dearest
     branch in that share of its runs and its cheapest in the others (e.g. the minibatches that hold design
-    states). Returns
+    states). ``episodes``: the valid episodes of each leader minibatch of an epoch (None: all full). Returns
     {"total": {kernels, bytes, flops}, "scopes": {scope: {runs, total, per_run}}, "unknown_trip_counts": [op_name]}.
     """
-    mod = _Module(text, dict(trip_counts or {}), real_nodes, dict(branch_weights or {}))
+    mod = _Module(text, dict(trip_counts or {}), real_nodes, dict(branch_weights or {}), episodes)
     total = Totals()
     by_scope = {s: Totals() for s in scopes}
     runs = {s: defaultdict(float) for s in scopes}
@@ -312,12 +345,12 @@ LOOP_SCOPES = ("leader_minibatch", "follower_minibatch", "bodygen_minibatch", "c
 DESIGN_SCOPE = "design_states"  # sppo_jax.updates: BodyGen's branch for minibatches holding design states
 
 
-def design_minibatch_share(trainer) -> float:
-    """The share of BodyGen's minibatches that hold design states when the leader batch is full: its design
-    transitions come first in every epoch (docs/algorithm.md, the BodyGen baseline), so they fill
-    ceil(capacity x design steps / minibatch) of the epoch's minibatches."""
+def design_minibatch_share(trainer, episodes: int | None = None) -> float:
+    """The share of BodyGen's minibatches that hold design states when the leader batch holds ``episodes`` (None:
+    it is full): its design transitions come first in every epoch (docs/algorithm.md, the BodyGen baseline), so they
+    fill ceil(episodes x design steps / minibatch) of the epoch's minibatches."""
     cfg = trainer.config
-    design = trainer.leader_capacity * trainer.num_design
+    design = (trainer.leader_capacity if episodes is None else episodes) * trainer.num_design
     slots = design + cfg.num_envs * trainer.unroll_length
     mb = min(cfg.minibatch_size, slots)
     return min(1.0, math.ceil(design / mb) / max(1, slots // mb))
@@ -357,26 +390,48 @@ def _loops(c: dict) -> dict:
     return loops
 
 
-def learning_phase_cost(trainer, cg_iterations: float, real_nodes: int | None = None, bandwidth: float = 3.0e12):
+def leader_plan(trainer, episodes: int | None) -> list | None:
+    """The valid episodes of each leader minibatch of an epoch when the leader batch holds ``episodes`` (valid
+    ones first, `sppo_jax.updates.sppo_update`): full minibatches, then the rest, then empty ones. None: None."""
+    if episodes is None:
+        return None
+    per, cap = trainer.config.leader_episodes_per_minibatch, trainer.leader_capacity
+    if not 0 <= episodes <= cap:
+        from sppo_jax.config import ConfigError
+
+        raise ConfigError(f"leader episodes must lie in [0, {cap}], the leader batch's capacity (got {episodes})")
+    return [min(per, max(0, episodes - j * per)) for j in range(max(1, math.ceil(cap / per)))]
+
+
+def learning_phase_cost(
+    trainer,
+    cg_iterations: float,
+    real_nodes: int | None = None,
+    bandwidth: float = 3.0e12,
+    leader_episodes: int | None = None,
+):
     """The cost model's numbers for ``trainer``'s learning phase (`hlo_cost` of `learning_phase_hlo`): per update
     and per loop body (follower / leader / BodyGen minibatch, one CG iteration; the leader minibatch without its
     CG solve). Assumed: ``cg_iterations`` per solve; every minibatch full (BodyGen: design states in
     `design_minibatch_share` of them); with node buckets, every minibatch's states have ``real_nodes`` real nodes
     on average (None: as many as the task has slots, the worst case), and ``by_real_nodes`` gives the update's
-    totals at each bucket. ``predicted_s`` = bytes / ``bandwidth`` (bytes/s; 3.0e12 is what an H100's HBM3
-    sustains on these kernels, docs/performance.md)."""
+    totals at each bucket; the leader batch holds ``leader_episodes`` valid episodes (None: its capacity), which
+    fill its minibatches in order (`leader_plan`; with ``leader_episode_buckets`` a part-full one runs at the
+    smallest bucket holding its episodes). ``predicted_s`` = bytes / ``bandwidth`` (bytes/s; 3.0e12 is what an
+    H100's HBM3 sustains on these kernels, docs/performance.md)."""
     import time
 
     from sppo_jax.compact import bucket_sizes
 
+    plan = leader_plan(trainer, leader_episodes)
     t0 = time.perf_counter()
     text = learning_phase_hlo(trainer)
     compile_s = time.perf_counter() - t0
     cfg, n = trainer.config, trainer.env.obs_spec.num_nodes
-    share = design_minibatch_share(trainer)
+    share = design_minibatch_share(trainer, leader_episodes)
 
     def at(nodes):
-        return hlo_cost(text, LOOP_SCOPES, {"cg": cg_iterations}, nodes, branch_weights={DESIGN_SCOPE: share})
+        return hlo_cost(text, LOOP_SCOPES, {"cg": cg_iterations}, nodes, {DESIGN_SCOPE: share}, plan)
 
     c = at(real_nodes if real_nodes is not None else n)
     total = c["total"]
@@ -392,12 +447,15 @@ def learning_phase_cost(trainer, cg_iterations: float, real_nodes: int | None = 
         "assumptions": {
             "cg_iterations": cg_iterations,
             "real_nodes": real_nodes,
-            "every_minibatch_full": True,
+            "every_minibatch_full": leader_episodes is None,
+            "leader_episodes": leader_episodes,
+            "leader_minibatch_episodes": plan,
             "bodygen_design_minibatch_share": share if cfg.method == "bodygen" else None,
             "unknown_trip_counts": c["unknown_trip_counts"],
         },
         "num_nodes": n,
         "node_buckets": cfg.node_buckets,
+        "leader_episode_buckets": cfg.leader_episode_buckets,
         "minibatch_size": cfg.minibatch_size,
         "leader_capacity": trainer.leader_capacity,
         "compile_s": compile_s,

@@ -281,6 +281,13 @@ class TrainConfig:
     # Stackelberg leader step (docs/algorithm.md, the leader's Stackelberg gradient)
     follower_samples: int = 6  # m per episode per optimisation epoch
     leader_episodes_per_minibatch: int = 342  # ceil(2048 / 6)
+    # episodes per leader minibatch that the leader step is also compiled for: a minibatch holding fewer episodes
+    # than leader_episodes_per_minibatch runs at the smallest of these that holds them, so late in training (long
+    # episodes, few of them per batch) the leader step and its CG solve cost what the episodes present cost, not
+    # the minibatch's capacity; the same math, since every loss is a mean over the episodes present. Each one is
+    # another compiled copy of the leader step (times the node buckets), so None (off) is the default
+    # (docs/performance.md, what moved it)
+    leader_episode_buckets: tuple | None = None
     leader_episodes_cap: int | None = None  # lagged modes: episode slots of a leader batch; None: min(num_envs,
     #                                         3 minibatches)
     leader_is_clip: float = 1.0  # lagged-is: truncation of the leader's importance weight
@@ -328,8 +335,9 @@ class TrainConfig:
             if base in (EnvOverrides, PhysicsOverrides):
                 continue
             object.__setattr__(self, name, _check_type(name, getattr(self, name), base, optional))
-        if self.node_buckets is not None and all(_is_whole(b) for b in self.node_buckets):
-            object.__setattr__(self, "node_buckets", tuple(int(b) for b in self.node_buckets))
+        for name in ("node_buckets", "leader_episode_buckets"):
+            if getattr(self, name) is not None and all(_is_whole(b) for b in getattr(self, name)):
+                object.__setattr__(self, name, tuple(int(b) for b in getattr(self, name)))
         self.validate()
 
     def replace(self, **kw) -> "TrainConfig":
@@ -415,6 +423,13 @@ class TrainConfig:
                 _bad(f"{k} must be > 0 and finite, or none: {what} (got {getattr(self, k)})")
         if self.node_buckets is not None and not all(isinstance(b, int) and b >= 1 for b in self.node_buckets):
             _bad(f"node_buckets must be a list of integers >= 1, or none: no token packing (got {self.node_buckets})")
+        if self.leader_episode_buckets is not None and not all(
+            isinstance(b, int) and b >= 1 for b in self.leader_episode_buckets
+        ):
+            _bad(
+                "leader_episode_buckets must be a list of integers >= 1, or none: full leader minibatches "
+                f"(got {self.leader_episode_buckets})"
+            )
         if not self.damping >= 0:
             _bad(f"damping (lambda) must be >= 0, inf for no Stackelberg term (got {self.damping})")
         for k in ("policy_lr", "critic_lr", "max_grad_norm", "cg_rtol", "leader_is_clip", "obs_clip"):

@@ -283,11 +283,11 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
     return params, opt, met
 
 
-def _bucket_steps(learner: Learner, sizes: tuple, step, scope: str | None = None) -> list:
+def _bucket_steps(learner: Learner, sizes: tuple, step, scopes: tuple = ()) -> list:
     """One minibatch step per token bucket in ``sizes``, for `_run_if`: ``step(learner_k, params, opt)`` with the
     networks packed at ``k`` real nodes per state (`Networks.with_tokens`), under the named scope ``nodes{k}`` (the
     cost model's name for a bucket, experiments/cost.py); with one size (buckets off) today's step alone. Each
-    under ``scope`` when given."""
+    under the named ``scopes``, outermost first."""
 
     def one(k):
         def run(p, o):
@@ -296,30 +296,46 @@ def _bucket_steps(learner: Learner, sizes: tuple, step, scope: str | None = None
             with jax.named_scope(f"nodes{k}"):
                 return step(dataclasses.replace(learner, networks=learner.networks.with_tokens(k)), p, o)
 
-        return jax.named_scope(scope)(run) if scope else run
+        for scope in reversed(scopes):
+            run = jax.named_scope(scope)(run)
+        return run
 
     return [one(k) for k in sizes]
 
 
 def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, sizes: tuple):
-    """(steps(idx), branch(idx)) of the leader minibatch of episodes ``idx`` for `_run_if`: one step per token
-    bucket in ``sizes``, and the smallest bucket holding the real nodes of each state array its networks see --
-    the skeleton states, the attribute states and this epoch's paired follower samples (which the CG's Fisher
-    reads too). One bucket (off): today's step."""
+    """(steps(idx), branch(idx)) of the leader minibatch of episodes ``idx`` (valid ones first) for `_run_if`: a
+    grid of steps, one per episode bucket (``leader_episode_buckets`` and the full minibatch; the step on the first
+    c episodes of ``idx``, under the named scope ``episodes{c}``) and token bucket in ``sizes``; and the branch: the
+    smallest episode bucket holding the minibatch's valid episodes, then the smallest token bucket holding the real
+    nodes of each state array its networks see on those c episodes -- the skeleton states, the attribute states and
+    this epoch's paired follower samples (which the CG's Fisher reads too). Every loss of the step is a mean over
+    the valid episodes, so each bucket computes the full minibatch's update. Both off: today's step, still under
+    ``episodes{c}``, and no branch."""
     m = learner.config.follower_samples
+    per = learner.config.leader_episodes_per_minibatch
+    episodes = cp.bucket_sizes(learner.config.leader_episode_buckets, per)
 
     def steps(idx):
-        step = lambda lr, p, o: _leader_minibatch(lr, p, o, lbp, idx, epoch, num_skel)  # noqa: E731
-        return _bucket_steps(learner, sizes, step, "leader_minibatch")
+        def at(c):
+            step = lambda lr, p, o: _leader_minibatch(lr, p, o, lbp, idx[:c], epoch, num_skel)  # noqa: E731
+            return _bucket_steps(learner, sizes, step, ("leader_minibatch", f"episodes{c}"))
 
-    if len(sizes) == 1:
-        return steps, lambda idx: None
+        grid = [at(c) for c in episodes]
+        return grid[0][0] if len(episodes) == len(sizes) == 1 else grid
 
-    def branch(idx):
-        design = lbp.design_obs.node_mask[idx]
-        sidx = jax.lax.dynamic_slice_in_dim(lbp.sample_idx[idx], epoch * m, m, axis=1)
+    def tokens(sub):
+        design = lbp.design_obs.node_mask[sub]
+        sidx = jax.lax.dynamic_slice_in_dim(lbp.sample_idx[sub], epoch * m, m, axis=1)
         samples = lbp.samples.obs.node_mask[sidx]
         return cp.bucket_index(sizes, cp.tokens_per_state(design[:, :num_skel], design[:, num_skel:], samples))
+
+    def branch(idx):
+        if len(episodes) == len(sizes) == 1:
+            return None
+        e = cp.bucket_index(episodes, jnp.sum(lbp.mask[idx]))
+        k = jnp.stack([tokens(idx[:c]) for c in episodes])[e] if len(sizes) > 1 else jnp.zeros((), jnp.int32)
+        return e, k
 
     return steps, branch
 
@@ -331,11 +347,19 @@ def _follower_buckets(learner: Learner, fb: FollowerBatch, sizes: tuple):
 
     def steps(idx):
         step = lambda lr, p, o: _follower_minibatch(lr, p, o, fb, idx)  # noqa: E731
-        return _bucket_steps(learner, sizes, step, "follower_minibatch")
+        return _bucket_steps(learner, sizes, step, ("follower_minibatch",))
 
     if len(sizes) == 1:
-        return steps, lambda idx: None
-    return steps, lambda idx: cp.bucket_index(sizes, cp.tokens_per_state(fb.obs.node_mask[idx]))
+        return lambda idx: steps(idx)[0], lambda idx: None
+    return steps, lambda idx: (cp.bucket_index(sizes, cp.tokens_per_state(fb.obs.node_mask[idx])),)
+
+
+def _grid(steps, depth: int):
+    """(steps in row-major order, grid shape) of a nested list of steps ``depth`` deep."""
+    if depth == 0:
+        return [steps], ()
+    rows = [_grid(s, depth - 1) for s in steps]
+    return [f for flat, _ in rows for f in flat], (len(steps), *rows[0][1])
 
 
 def _run_if(learner: Learner, run, step, params, opt, branch=None):
@@ -344,10 +368,10 @@ def _run_if(learner: Learner, run, step, params, opt, branch=None):
     the batch's whole minibatches) costs nothing. Under the named seed axis the branch runs when any seed needs it,
     and a seed that does not keeps its parameters and optimiser state (an Adam step on zero gradients would not).
 
-    ``step`` may be a list of steps (one per node bucket), of which ``branch`` [] picks one, all in one
-    `lax.switch` with the skip; under the seed axis the branch is the largest over the seeds, so the switch stays
-    a switch and every running seed's bodies fit."""
-    steps = list(step) if isinstance(step, (list, tuple)) else [step]
+    ``step`` may be a grid of steps (nested lists, one level per bucket axis: episodes, tokens), of which
+    ``branch`` (one index per axis) picks one, all in one `lax.switch` with the skip; under the seed axis each
+    axis's index is the largest over the running seeds, so the switch stays a switch and every running seed's
+    minibatch fits."""
 
     def go(one):
         def run_one(args):
@@ -358,15 +382,17 @@ def _run_if(learner: Learner, run, step, params, opt, branch=None):
 
         return run_one
 
-    def skip(args):
-        return args[0], args[1], _zero_like_metrics(lambda a: steps[-1](*a)[2], args)
-
-    if len(steps) == 1:
-        return jax.lax.cond(_any_seed(learner, run), go(steps[0]), skip, (params, opt))
-    index = jnp.where(run, branch + 1, 0)
+    if branch is None:
+        skip = lambda args: (*args, _zero_like_metrics(lambda a: step(*a)[2], args))  # noqa: E731
+        return jax.lax.cond(_any_seed(learner, run), go(step), skip, (params, opt))
+    steps, shape = _grid(step, len(branch))
+    index = jnp.where(run, jnp.stack([jnp.asarray(b, jnp.int32) for b in branch]), 0)
     if learner.seed_axis is not None:
         index = jax.lax.pmax(index, learner.seed_axis)
-    return jax.lax.switch(index, [skip, *map(go, steps)], (params, opt))
+    strides = [math.prod(shape[i + 1 :]) for i in range(len(shape))]
+    flat = sum(index[i] * s for i, s in enumerate(strides))
+    skip = lambda args: (*args, _zero_like_metrics(lambda a: steps[-1](*a)[2], args))  # noqa: E731
+    return jax.lax.switch(jnp.where(_any_seed(learner, run), flat + 1, 0), [skip, *map(go, steps)], (params, opt))
 
 
 def _zero_like_metrics(fn, args):
@@ -568,13 +594,14 @@ def _bodygen_epoch(
 
     def steps(j):
         step = lambda lr, p, o: _bodygen_minibatch(lr, p, o, _mixed_minibatch(design, fb, dperm, cperm, j, mb))  # noqa: E731
-        return _bucket_steps(learner, sizes, step)
+        one = _bucket_steps(learner, sizes, step)
+        return one[0] if len(sizes) == 1 else one
 
     def branch(j):
         if len(sizes) == 1:
             return None
         _, di, ci, _, _ = design_first_minibatch(dperm, cperm, design.mask, fb.mask, j, mb)
-        return cp.bucket_index(sizes, cp.tokens_per_state(design.obs.node_mask[di], fb.obs.node_mask[ci]))
+        return (cp.bucket_index(sizes, cp.tokens_per_state(design.obs.node_mask[di], fb.obs.node_mask[ci])),)
 
     def step(c, j):
         p, o, met = _run_if(learner, j < n_valid, steps(j), *c, branch(j))

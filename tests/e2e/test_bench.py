@@ -312,3 +312,7 @@ def test_bench_cost_part_models_the_learning_phase_without_running_it(tmp_path):
     assert "| one CG iteration | " in md and "**learning phase**" in md
     with pytest.raises(SystemExit, match="2"):  # argparse's one-line usage error
         cli.main(["bench", "--parts", "cost", "--cg-iterations", "0", "--out", str(out)])
+    with pytest.raises(SystemExit, match="2"):
+        cli.main(["bench", "--parts", "cost", "--leader-episodes", "-1", "--out", str(out)])
+    big = ["bench", "--parts", "cost", "--quick", "--methods", "sppo", "--leader-episodes", "99999", "--out", str(out)]
+    assert cli.main(big) == 2  # before anything is compiled

@@ -119,3 +119,39 @@ def test_vmapped_seeds_in_different_buckets_match_each_seed_alone_padded(tiny_co
     out = both(stack(*[d[0] for d in data]), stack(*[d[1] for d in data]), keys)
     for i, ref in enumerate(singles):
         chex.assert_trees_all_close(jax.tree.map(lambda x: x[i], out), ref, rtol=1e-9, atol=1e-12)
+
+
+def test_leader_minibatches_at_episode_buckets_equal_the_full_minibatch_update(tiny_config):
+    """With ``leader_episode_buckets=(2,)`` (and node buckets (16,)) a leader minibatch of 4 episode slots runs on
+    its first 2 (valid-first) episodes when it holds at most 2 valid ones, else on all 4; the branch picks that
+    bucket, and parameters, optimiser states and metrics after one update equal the full-minibatch update's (both
+    bucket kinds off) to float rounding, for minibatches holding 3 and 1 valid episodes."""
+    from sppo_jax.updates import _leader_buckets, _valid_first_perm, sppo_update
+
+    tr, st, rng, obs = _tiny_learner(tiny_config, "sppo", seed=3)
+    fb, lb = _batches(tr, st, rng, obs)
+    params, key, num_skel = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4), tr.env.config.num_skeleton_steps
+    assert tr.config.leader_episodes_per_minibatch == lb.mask.shape[0] == 4
+
+    def learner(**kw):
+        return dataclasses.replace(tr.learner, config=tr.config.replace(**kw))
+
+    on = learner(leader_episode_buckets=(2,), node_buckets=(16,))
+    for valid, bucket in (([True, True, True, False], 1), ([False, False, True, False], 0)):
+        b = lb.replace(mask=jnp.asarray(valid))
+        _, branch = _leader_buckets(on, b.pad_one(), 0, num_skel, (16, 29))
+        assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), b.mask))[0]) == bucket
+    runs = {}
+    for name, lr in (("on", on), ("off", learner(leader_episode_buckets=None, node_buckets=None))):
+        update = jax.jit(functools.partial(sppo_update, lr, num_skel=num_skel))
+        runs[name] = [
+            update(params, st.opt, fb, lb.replace(mask=jnp.asarray(v)), key)
+            for v in ([True, True, True, False], [False, False, True, False])
+        ]
+    for on_out, off_out in zip(runs["on"], runs["off"]):
+        chex.assert_trees_all_close(on_out[:2], off_out[:2], rtol=1e-9, atol=1e-12)
+        chex.assert_trees_all_close(on_out[2], off_out[2], rtol=1e-7, atol=1e-10)
+    moved = [
+        not np.array_equal(a, b) for a, b in zip(jax.tree.leaves(runs["off"][1][0][0]), jax.tree.leaves(st.leader))
+    ]
+    assert all(moved), "the leader learns from one episode"

@@ -95,6 +95,57 @@ def test_a_conditional_costs_its_dearest_branch_or_the_node_bucket_that_fits():
     assert flops == {5: 2 * B * 8 * D, 8: 2 * B * 8 * D, 9: 2 * B * 16 * D, 40: 2 * B * D * D}
 
 
+def test_a_bucket_switch_follows_the_episode_plan_and_a_conditional_inside_a_bucket_its_own_rule():
+    """Three leader minibatches (a scan) of a skip + a 2 x 2 grid of steps scoped ``episodes{c}`` / ``nodes{k}``
+    (a matmul over the first c rows and k columns): per run of the episode plan, the skip for 0 episodes, else the
+    smallest c holding them and the smallest k >= real_nodes (None: every minibatch full, every slot real). A
+    conditional inside a bucket, whose branches carry the same scopes, costs its dearest branch."""
+
+    def step(c, k):
+        def run(a, w):
+            with jax.named_scope(f"episodes{c}"), jax.named_scope(f"nodes{k}"):
+                out = a[:c, :k] @ w[:k]
+                if (c, k) == (B, D):  # an inner conditional: one more matmul, or none
+                    out = jax.lax.cond(jnp.sum(out) > 0, lambda o: o @ w, lambda o: o, out)
+                return a.at[:c].set(jnp.tanh(out))
+
+        return run
+
+    grid = [step(c, k) for c in (16, B) for k in (8, D)]
+
+    def f(x, w, i):
+        def minibatch(a, j):
+            return jax.lax.switch(i + j, [lambda a, w: a, *grid], a, w), None
+
+        return jax.lax.scan(minibatch, x, jnp.arange(3))[0]
+
+    hlo = _hlo(f, *_x_w(), 0)
+
+    def flops(plan, nodes):
+        return cost.hlo_cost(hlo, real_nodes=nodes, episodes=plan)["total"]["flops"]
+
+    mm = lambda c, k: 2 * c * k * D  # noqa: E731
+    assert flops(None, None) == 3 * (mm(B, D) + DOT_FLOPS)
+    assert flops([B, 10, 0], None) == mm(B, D) + DOT_FLOPS + mm(16, D)
+    assert flops([B, 10, 0], 8) == mm(B, 8) + mm(16, 8)
+    assert flops([17, 0, 0], 9) == mm(B, D) + DOT_FLOPS
+
+
+def test_the_leader_plan_fills_minibatches_in_order():
+    """A leader batch of ``episodes`` valid episodes (valid ones first) fills its minibatches of 342 in order."""
+    from types import SimpleNamespace
+
+    from sppo_jax.config import ConfigError
+
+    tr = SimpleNamespace(config=SimpleNamespace(leader_episodes_per_minibatch=342), leader_capacity=1026)
+    assert cost.leader_plan(tr, None) is None
+    assert cost.leader_plan(tr, 1026) == [342, 342, 342]
+    assert cost.leader_plan(tr, 400) == [342, 58, 0]
+    assert cost.leader_plan(tr, 0) == [0, 0, 0]
+    with pytest.raises(ConfigError, match=r"leader episodes must lie in \[0, 1026\]"):
+        cost.leader_plan(tr, 1027)
+
+
 @pytest.mark.parametrize("n", [4, 16])
 def test_an_operand_read_through_a_dynamic_slice_counts_the_slice_not_the_buffer(n):
     """A minibatch gathered from a large batch costs the minibatch's bytes: a (B*n, D) buffer sliced to (B, D)."""

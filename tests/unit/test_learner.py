@@ -266,3 +266,34 @@ def test_clipped_surrogate_is_the_ppo_objective_over_valid_entries():
     picked = tree_where(jnp.asarray([True, False]), a, b)
     np.testing.assert_array_equal(np.asarray(picked["x"]), [[1, 1, 1], [0, 0, 0]])
     np.testing.assert_array_equal(np.asarray(picked["y"]), [1, 0])
+
+
+def test_run_if_picks_a_grid_step_and_under_the_seed_axis_each_axis_largest():
+    """`_run_if` with a 2 x 3 grid of steps (episode x token buckets) runs the step at ``branch``, or skips with
+    unchanged params and zero metrics; under the named seed axis every seed runs the step at each axis's largest
+    index over the running seeds (seed 0 at (0, 2), seed 1 at (1, 0): both at (1, 2)), and a seed that does not run
+    keeps its params."""
+    import dataclasses
+
+    from sppo_jax.updates import Learner, _run_if
+
+    def step(e, k):
+        return lambda p, o: (p + 10 * e + k, o, {"ran": jnp.float32(1.0)})
+
+    grid = [[step(e, k) for k in range(3)] for e in range(2)]
+    learner = Learner(config=None, networks=None, policy_opt=None, critic_opt=None)
+    p, o, met = _run_if(learner, jnp.bool_(True), grid, jnp.float32(0.0), (), (jnp.int32(1), jnp.int32(2)))
+    assert float(p) == 12.0 and float(met["ran"]) == 1.0
+    p, o, met = _run_if(learner, jnp.bool_(False), grid, jnp.float32(0.0), (), (jnp.int32(1), jnp.int32(2)))
+    assert float(p) == 0.0 and float(met["ran"]) == 0.0
+
+    seeds = dataclasses.replace(learner, seed_axis="seed")
+
+    def one(run, e, k):
+        return _run_if(seeds, run, grid, jnp.float32(0.0), (), (e, k))[0]
+
+    out = jax.vmap(one, axis_name="seed")(jnp.array([True, True, False]), jnp.array([0, 1, 1]), jnp.array([2, 0, 2]))
+    np.testing.assert_array_equal(out, [12.0, 12.0, 0.0])
+    # a seed that does not run takes no part in the largest index
+    out = jax.vmap(one, axis_name="seed")(jnp.array([True, False]), jnp.array([0, 1]), jnp.array([1, 2]))
+    np.testing.assert_array_equal(out, [1.0, 0.0])
