@@ -48,17 +48,22 @@ def _same(x):
     return x
 
 
+def _slot0(x):
+    return x[..., 0, :]
+
+
 def token_layout(node_mask: jax.Array, tokens: int | None):
-    """(pack, unpack, overflow) for states ``node_mask`` [..., N] packed at ``tokens`` rows per state:
+    """(pack, unpack, overflow, root) for states ``node_mask`` [..., N] packed at ``tokens`` rows per state:
     ``pack`` maps [..., N, F] to the real nodes' rows [C, F] in slot order (C = rows x ``tokens``, empty rows
     zero), ``unpack`` maps [C, F] back to [..., N, F] (padded rows zero), ``overflow`` [] is True when the states
-    hold more than C real nodes. ``tokens`` None or >= N: the padded layout (identities, overflow None).
+    hold more than C real nodes, ``root`` maps [C, F] to the roots' (slot 0's) rows [..., F]. ``tokens`` None or
+    >= N: the padded layout (identities, slot 0, overflow None).
 
     Both maps are gathers with unique, in-order indices (out-of-range ones read zero), so their transposes --
     reverse mode -- are collision-free scatters, and forward mode (the Fisher-vector products) stays a gather."""
     lead, n = node_mask.shape[:-1], node_mask.shape[-1]
     if tokens is None or tokens >= n:
-        return _same, _same, None
+        return _same, _same, None, _slot0
     slots = math.prod(lead) * n
     capacity = math.prod(lead) * int(tokens)
     flat = node_mask.reshape(slots)
@@ -77,4 +82,8 @@ def token_layout(node_mask: jax.Array, tokens: int | None):
         out = p.at[place].get(mode="fill", fill_value=0, unique_indices=True)
         return out.reshape(lead + (n,) + p.shape[1:])
 
-    return pack, unpack, total > capacity
+    def root(p):
+        out = p.at[place.reshape(lead + (n,))[..., 0]].get(mode="fill", fill_value=0, unique_indices=True)
+        return out.reshape(lead + p.shape[1:])
+
+    return pack, unpack, total > capacity, root

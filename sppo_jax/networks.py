@@ -158,25 +158,32 @@ class Block(nn.Module):
     are stored in it; h, the LayerNorm statistics, the scores and the softmax stay float32.
 
     ``pack``/``unpack`` (`compact.token_layout`): h is the packed list of real nodes [C, 64] and attention runs on
-    the padded [..., N] layout in between; with the identities h is [..., N, 64].
+    the padded [..., N] layout in between; with the identities h is [..., N, 64]. With ``root`` (the layout's map
+    to the roots' rows) the block returns the root's output alone, [..., 64]: every node's keys and values, but the
+    root's query, attention, LN2 and FFN only (a critic reads its last block at the root alone).
     """
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
 
     @nn.compact
-    def __call__(self, h, node_mask, pack, unpack):
+    def __call__(self, h, node_mask, pack, unpack, root=None):
         dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
         norm = functools.partial(LayerNorm, epsilon=1e-5, param_dtype=self.param_dtype)
         cast, acc = _cast(self.dtype), _accumulating(self.dtype)
         y = cast(norm(name="ln1")(h))
-        q, k, v = (unpack(cast(dense(HIDDEN, name=n)(y))) for n in ("query", "key", "value"))
+        if root is None:
+            q = unpack(cast(dense(HIDDEN, name="query")(y)))
+        else:
+            q = cast(dense(HIDDEN, name="query")(root(y)))[..., None, :]
+        k, v = (unpack(cast(dense(HIDDEN, name=n)(y))) for n in ("key", "value"))
         scores = jnp.einsum("...qd,...kd->...qk", q, k, preferred_element_type=acc) / math.sqrt(HIDDEN)
         # Key-padding mask with a finite floor: padded keys get weight exactly 0, and a row with no real key
         # (never the case for a real graph, whose root is real) stays finite instead of becoming NaN.
         scores = jnp.where(node_mask[..., None, :], scores, jnp.finfo(scores.dtype).min)
         weights = cast(jax.nn.softmax(scores, axis=-1))
-        h = h + pack(jnp.einsum("...qk,...kd->...qd", weights, v, preferred_element_type=acc))
+        attn = jnp.einsum("...qk,...kd->...qd", weights, v, preferred_element_type=acc)
+        h = h + pack(attn) if root is None else root(h) + attn[..., 0, :]
         y = cast(norm(name="ln2")(h))
         return h + dense(HIDDEN, name="ffn_out")(cast(silu(dense(FFN_DIM, name="ffn_in")(y))))
 
@@ -186,17 +193,20 @@ class TransformerSimple(nn.Module):
     64)[body_index], 3 pre-LN blocks, no final LayerNorm. Returns [..., N, 64]; rows of padded nodes are meaningless
     (computed, or zero when packed). ``dtype``: the compute dtype of the projection and the blocks (None: the
     parameters'). ``tokens``: the per-node layers run on the batch's real nodes packed at that many rows per state
-    (`compact.token_layout`; NaN outputs if they do not fit); None: on every slot."""
+    (`compact.token_layout`; NaN outputs if they do not fit); None: on every slot. ``root_only``: return the root's
+    row alone, [..., 64], with the last block computed at the root alone (`Block`; the critics' use); the same
+    parameters and the same root output."""
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
     tokens: int | None = None
+    root_only: bool = False
 
     @nn.compact
     def __call__(self, x, node_mask, body_index):
         x = jnp.where(node_mask[..., None], x, 0)  # padded rows are content-free: garbage (even NaN) cannot leak
         body_index = jnp.where(node_mask, body_index, 0)
-        pack, unpack, overflow = token_layout(node_mask, self.tokens)
+        pack, unpack, overflow, root = token_layout(node_mask, self.tokens)
         x, body_index = pack(x), pack(body_index[..., None])[..., 0]
         h = Linear(HIDDEN, param_dtype=self.param_dtype, dtype=self.dtype, name="input_proj")(x)
         table = nn.Embed(  # the parameter only (index_embed/embedding [256, 64]); the lookup is `index_embed`
@@ -208,8 +218,11 @@ class TransformerSimple(nn.Module):
         ).embedding
         h = h + index_embed(table, body_index)
         for i in range(NUM_BLOCKS):
-            h = Block(self.param_dtype, self.dtype, name=f"block_{i}")(h, node_mask, pack, unpack)
-        h = unpack(h)
+            last = self.root_only and i == NUM_BLOCKS - 1
+            h = Block(self.param_dtype, self.dtype, name=f"block_{i}")(
+                h, node_mask, pack, unpack, root if last else None
+            )
+        h = h if self.root_only else unpack(h)
         return h if overflow is None else jnp.where(overflow, jnp.nan, h)
 
 
@@ -251,9 +264,10 @@ class Critic(nn.Module):
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
-        trunk = TransformerSimple(self.param_dtype, self.dtype, self.tokens, name="transformer")
-        h = trunk(nodes, node_mask, body_index)[..., 0, :]
-        for i, width in enumerate(CRITIC_HIDDEN):  # the MLP is per node, so only the root's row is needed
+        # the value is read at the root alone, so the last block runs there alone (TransformerSimple.root_only)
+        trunk = TransformerSimple(self.param_dtype, self.dtype, self.tokens, root_only=True, name="transformer")
+        h = trunk(nodes, node_mask, body_index)
+        for i, width in enumerate(CRITIC_HIDDEN):
             h = jnp.tanh(Linear(width, param_dtype=self.param_dtype, name=f"mlp_{i}")(h))
         return Linear(1, head=True, param_dtype=self.param_dtype, name="value_head")(h)[..., 0]
 

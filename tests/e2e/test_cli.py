@@ -76,7 +76,7 @@ def _main(capsys, argv):
     return code, capsys.readouterr().out
 
 
-@pytest.mark.timeout(1200)  # four evaluation programs (deterministic, sampled, Euler, RK4) compile here
+@pytest.mark.timeout(1200)  # three evaluation programs (deterministic, sampled, RK4) compile here
 def test_eval_export_render_report(capsys, smoke_run, tmp_path):
     """eval, export and render in this process, as a notebook would call them; report in a subprocess (the
     subprocess path of every command is the same `main`)."""
@@ -90,13 +90,12 @@ def test_eval_export_render_report(capsys, smoke_run, tmp_path):
     ev_s = json.load(open(os.path.join(out, "eval_sampled_design.json")))
     assert ev_s["sampled"] == "design" and np.isfinite(ev_s["eval/episode_return"][0])
     assert json.load(open(os.path.join(out, "eval.json"))) == ev, "the deterministic evaluation stays"
-    # the same learner in other physics: the smoke run trained with Euler; `fast` is the same engine, `paper` RK4
-    code, stdout = _main(capsys, ["eval", out, "--episodes", "2", "--physics", "fast"])
-    ev_f = json.load(open(os.path.join(out, "eval_physics_fast.json")))
-    assert code == 0 and " in fast physics" in stdout and ev_f["eval/episode_return"] == ev["eval/episode_return"]
+    # the same learner in other physics: the smoke run trained with Euler, `paper` is RK4 (which preset's engine
+    # options replace the run's: test_eval_physics_swaps_the_engine_and_keeps_the_runs_other_physics)
     code, stdout = _main(capsys, ["eval", out, "--episodes", "2", "--physics", "paper"])
     ev_p = json.load(open(os.path.join(out, "eval_physics_paper.json")))
-    assert code == 0 and ev_p["physics"] == {"integrator": "RK4", "solver_iterations": 10, "ls_iterations": 10}
+    assert code == 0 and " in paper physics" in stdout
+    assert ev_p["physics"] == {"integrator": "RK4", "solver_iterations": 10, "ls_iterations": 10}
     assert ev_p["trained_physics"]["integrator"] == "Euler" and ev["physics"]["integrator"] == "Euler"
     assert np.isfinite(ev_p["eval/episode_return"][0])
     assert ev_p["eval/episode_return"] != ev["eval/episode_return"], "RK4 steps the same actions elsewhere"

@@ -76,26 +76,34 @@ def _batches(tr, st, rng, obs, control_nodes=(2, 7)):
 
 
 @pytest.mark.parametrize("method", ["sppo", "bodygen"])
-def test_an_update_with_node_buckets_equals_the_padded_update(tiny_config, method):
-    """Parameters and optimiser states after one update with buckets (8, 16) (+ the full 29) equal those of the
-    padded update (buckets off), to float rounding; and the update moved them."""
-    from sppo_jax.updates import bodygen_update, sppo_update
+def test_an_update_with_node_and_episode_buckets_equals_the_padded_full_update(tiny_config, method):
+    """Parameters, optimiser states and metrics after one update with node buckets (8, 16) (+ the full 29) and
+    leader episode buckets (2,) (+ the full 4) equal those of the padded full-minibatch update (both off), to float
+    rounding, for leader batches of 3 and 1 valid episodes, whose sppo leader minibatch runs at episode bucket 4
+    and 2 (BodyGen has no leader minibatch); and the update moved every network."""
+    from sppo_jax.updates import _leader_buckets, _valid_first_perm, bodygen_update, sppo_update
 
     tr, st, rng, obs = _tiny_learner(tiny_config, method, seed=3)
     fb, lb = _batches(tr, st, rng, obs)
     upd = bodygen_update if method == "bodygen" else sppo_update
-    params, key = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4)
-
-    def run(node_buckets):
-        learner = dataclasses.replace(tr.learner, config=tr.config.replace(node_buckets=node_buckets))
-        update = jax.jit(functools.partial(upd, learner, num_skel=tr.env.config.num_skeleton_steps))
-        return update(params, st.opt, fb, lb, key)
-
-    on, off = run((8, 16)), run(None)
-    chex.assert_trees_all_close(on[:2], off[:2], rtol=1e-9, atol=1e-12)
-    chex.assert_trees_all_close(on[2], off[2], rtol=1e-7, atol=1e-10)
-    moved = [not np.array_equal(a, b) for a, b in zip(jax.tree.leaves(off[0]), jax.tree.leaves(params))]
-    assert all(moved), "every network learns"
+    params, key, num_skel = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4), tr.env.config.num_skeleton_steps
+    assert tr.config.leader_episodes_per_minibatch == lb.mask.shape[0] == 4
+    on = dataclasses.replace(tr.learner, config=tr.config.replace(node_buckets=(8, 16), leader_episode_buckets=(2,)))
+    off = dataclasses.replace(tr.learner, config=tr.config.replace(node_buckets=None, leader_episode_buckets=None))
+    batches = [(lb, 1), (lb.replace(mask=jnp.asarray([False, False, True, False])), 0)]  # (batch, episode bucket)
+    for b, bucket in batches:
+        _, branch = _leader_buckets(on, b.pad_one(), 0, num_skel, (8, 16, 29))
+        assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), b.mask))[0]) == bucket
+    outs = {}
+    for name, learner in (("on", on), ("off", off)):
+        update = jax.jit(functools.partial(upd, learner, num_skel=num_skel))
+        outs[name] = [update(params, st.opt, fb, b, key) for b, _ in batches]
+    for a, b in zip(outs["on"], outs["off"]):
+        chex.assert_trees_all_close(a[:2], b[:2], rtol=1e-9, atol=1e-12)
+        chex.assert_trees_all_close(a[2], b[2], rtol=1e-7, atol=1e-10)
+    for out in outs["off"]:
+        moved = [not np.array_equal(a, b) for a, b in zip(jax.tree.leaves(out[0]), jax.tree.leaves(params))]
+        assert all(moved), "every network learns, from one episode too"
 
 
 def test_vmapped_seeds_in_different_buckets_match_each_seed_alone_padded(tiny_config):
@@ -119,39 +127,3 @@ def test_vmapped_seeds_in_different_buckets_match_each_seed_alone_padded(tiny_co
     out = both(stack(*[d[0] for d in data]), stack(*[d[1] for d in data]), keys)
     for i, ref in enumerate(singles):
         chex.assert_trees_all_close(jax.tree.map(lambda x: x[i], out), ref, rtol=1e-9, atol=1e-12)
-
-
-def test_leader_minibatches_at_episode_buckets_equal_the_full_minibatch_update(tiny_config):
-    """With ``leader_episode_buckets=(2,)`` (and node buckets (16,)) a leader minibatch of 4 episode slots runs on
-    its first 2 (valid-first) episodes when it holds at most 2 valid ones, else on all 4; the branch picks that
-    bucket, and parameters, optimiser states and metrics after one update equal the full-minibatch update's (both
-    bucket kinds off) to float rounding, for minibatches holding 3 and 1 valid episodes."""
-    from sppo_jax.updates import _leader_buckets, _valid_first_perm, sppo_update
-
-    tr, st, rng, obs = _tiny_learner(tiny_config, "sppo", seed=3)
-    fb, lb = _batches(tr, st, rng, obs)
-    params, key, num_skel = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4), tr.env.config.num_skeleton_steps
-    assert tr.config.leader_episodes_per_minibatch == lb.mask.shape[0] == 4
-
-    def learner(**kw):
-        return dataclasses.replace(tr.learner, config=tr.config.replace(**kw))
-
-    on = learner(leader_episode_buckets=(2,), node_buckets=(16,))
-    for valid, bucket in (([True, True, True, False], 1), ([False, False, True, False], 0)):
-        b = lb.replace(mask=jnp.asarray(valid))
-        _, branch = _leader_buckets(on, b.pad_one(), 0, num_skel, (16, 29))
-        assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), b.mask))[0]) == bucket
-    runs = {}
-    for name, lr in (("on", on), ("off", learner(leader_episode_buckets=None, node_buckets=None))):
-        update = jax.jit(functools.partial(sppo_update, lr, num_skel=num_skel))
-        runs[name] = [
-            update(params, st.opt, fb, lb.replace(mask=jnp.asarray(v)), key)
-            for v in ([True, True, True, False], [False, False, True, False])
-        ]
-    for on_out, off_out in zip(runs["on"], runs["off"]):
-        chex.assert_trees_all_close(on_out[:2], off_out[:2], rtol=1e-9, atol=1e-12)
-        chex.assert_trees_all_close(on_out[2], off_out[2], rtol=1e-7, atol=1e-10)
-    moved = [
-        not np.array_equal(a, b) for a, b in zip(jax.tree.leaves(runs["off"][1][0][0]), jax.tree.leaves(st.leader))
-    ]
-    assert all(moved), "the leader learns from one episode"

@@ -70,7 +70,7 @@ def _terms(nets, params, obs, act):
 
 def test_pack_lists_the_real_nodes_in_slot_order_and_unpack_restores_them():
     obs, _ = _batch()
-    pack, unpack, overflow = cp.token_layout(obs.node_mask, K)
+    pack, unpack, overflow, root = cp.token_layout(obs.node_mask, K)
     rows = pack(obs.nodes)
     real = np.asarray(obs.nodes)[np.asarray(obs.node_mask)]  # row-major: sample by sample, slots in order
     assert rows.shape == (len(COUNTS) * K, SPEC.feature_dim) and not bool(overflow)
@@ -80,9 +80,12 @@ def test_pack_lists_the_real_nodes_in_slot_order_and_unpack_restores_them():
     mask = np.asarray(obs.node_mask)
     np.testing.assert_array_equal(back[mask], real)
     np.testing.assert_array_equal(back[~mask], 0.0)
+    assert mask[:, 0].all()
+    np.testing.assert_array_equal(np.asarray(root(rows)), np.asarray(obs.nodes)[:, 0])  # each state's slot 0
     assert bool(cp.token_layout(obs.node_mask, K - 1)[2])  # 27 real nodes > 6 x 4 rows
     same = cp.token_layout(obs.node_mask, SPEC.num_nodes)  # no fewer rows than slots: the padded layout
     assert same[2] is None and same[0](obs.nodes) is obs.nodes
+    np.testing.assert_array_equal(np.asarray(same[3](obs.nodes)), np.asarray(obs.nodes)[:, 0])
 
 
 def test_buckets_are_the_smallest_size_holding_the_mean_real_nodes():

@@ -359,3 +359,29 @@ def test_silu_matches_flax_in_value_gradient_and_second_order():
         np.testing.assert_allclose(grad_of(nw.silu)(x), grad_of(nn.silu)(x), rtol=1e-12, atol=1e-14)
         hvp = [jax.jvp(grad_of(f), (x,), (t,))[1] for f in (nw.silu, nn.silu)]
         np.testing.assert_allclose(hvp[0], hvp[1], rtol=1e-11, atol=1e-13)
+
+
+@pytest.mark.parametrize("tokens", [None, 4])
+def test_a_root_only_trunk_equals_the_full_trunks_root_row_in_value_and_gradient(tokens):
+    """`TransformerSimple(root_only=True)` (the critics' trunk: the last block at the root alone) has the full
+    trunk's parameters and returns its root row, with the same parameter and input gradients, padded and packed
+    (``tokens=4``: 9 real nodes in 3 x 4 rows); float64, so the match is to rounding."""
+    with jax.enable_x64(True):
+        obs = make_obs(8, garbage=False)
+        x, mask, index = obs.nodes.astype(jnp.float64), obs.node_mask, obs.body_index
+        full = nw.TransformerSimple(jnp.float64, tokens=tokens)
+        root = nw.TransformerSimple(jnp.float64, tokens=tokens, root_only=True)
+        p = full.init(jax.random.key(1), x, mask, index)
+        assert jax.tree.structure(p) == jax.tree.structure(root.init(jax.random.key(1), x, mask, index))
+        w = jnp.asarray(np.random.default_rng(2).normal(size=(len(REAL), nw.HIDDEN)))
+
+        def loss(module, p, x, pick):
+            return jnp.sum(w * pick(module.apply(p, x, mask, index)))
+
+        ref = loss(full, p, x, lambda h: h[:, 0])
+        np.testing.assert_allclose(loss(root, p, x, lambda h: h), ref, rtol=1e-12)
+        g_full = jax.grad(loss, argnums=(1, 2))(full, p, x, lambda h: h[:, 0])
+        g_root = jax.grad(loss, argnums=(1, 2))(root, p, x, lambda h: h)
+        for a, b in zip(jax.tree.leaves(g_root), jax.tree.leaves(g_full)):
+            np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12)
+        assert float(jnp.max(jnp.abs(g_full[1]))) > 0  # the inputs reach the root

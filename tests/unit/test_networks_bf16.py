@@ -115,10 +115,13 @@ def test_float32_is_bit_identical_to_the_plain_path(nets, params, batch):
         (out["logits"], ref["logits"]),
         (out["attr"][0], ref["attr_mean"]),
         (out["ctrl"][0], ref["ctrl_mean"]),
-        (out["values"][CONTROL], ref["value"]),
     ):
         assert got.dtype == jnp.float32
         np.testing.assert_array_equal(got, want)
+    # the critic's last block runs at the root alone (matmuls of other shapes), so its value is the full trunk's to
+    # float32 rounding (test_networks pins the root-only trunk to the full one in float64)
+    assert out["values"][CONTROL].dtype == jnp.float32
+    np.testing.assert_allclose(out["values"][CONTROL], ref["value"], rtol=1e-5, atol=1e-8)
 
 
 def cosine(a, b):
