@@ -80,8 +80,11 @@ def _adam(lr):
 
 
 def _apply(opt, grads, opt_state, params):
-    updates, opt_state = opt.update(grads, opt_state, params)
-    return optax.apply_updates(params, updates), opt_state
+    """One optimiser step on ``params`` as one flat vector (the optimisers are `optax.flatten`ed, so the same
+    values): one fused update instead of one add per parameter leaf."""
+    flat, unravel = ravel_pytree(params)
+    updates, opt_state = opt.update(ravel_pytree(grads)[0], opt_state, flat)
+    return unravel(flat + updates), opt_state
 
 
 def _valid_first_perm(key, mask):
@@ -189,7 +192,7 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     leader, opt_l = _apply(learner.policy_opt, g_lead, opt["leader"], leader)
     critic = {**critic, **dcrit}
     opt = {**opt, "leader": opt_l, "design_critic": opt_dc, **({} if x0 is None else {"cg_x0": s})}
-    sm = {**sm, "design_value_loss": vloss, "leader_grad_norm": optax.global_norm(g_lead)}
+    sm = {**sm, "design_value_loss": vloss, "leader_grad_norm": sb.tree_norm(g_lead)}
     return (leader, follower, critic), opt, sm
 
 
@@ -219,7 +222,7 @@ def _follower_minibatch(learner: Learner, params, opt, fb: FollowerBatch, idx):
     met = {
         "follower_ppo_loss": ploss,
         "control_value_loss": vloss,
-        "follower_grad_norm": optax.global_norm(g),
+        "follower_grad_norm": sb.tree_norm(g),
         **{f"follower_ppo_{k}": v for k, v in ratio_metrics(lp, fb.old_logp[idx], mask, cfg.clip).items()},
     }
     return (leader, follower, critic), opt, met
@@ -240,6 +243,8 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
     n_valid_f = jnp.sum(fb.mask) // mb
     sizes = cp.bucket_sizes(cfg.node_buckets, fb.obs.node_mask.shape[-1])
 
+    flat, unravel = ravel_pytree(params)  # the scans carry one parameter vector (`_on_flat`)
+
     def epoch(carry, xs):
         params, opt = carry
         k, ek = xs
@@ -251,10 +256,11 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
 
         def leader_step(c, j):
             idx = jax.lax.dynamic_slice_in_dim(ep_perm, j * per, per)
-            p, o, met = _run_if(learner, jnp.any(lbp.mask[idx]), leader_steps(idx), *c, leader_branch(idx))
+            steps = _on_flat(leader_steps(idx), unravel)
+            p, o, met = _run_if(learner, jnp.any(lbp.mask[idx]), steps, *c, leader_branch(idx))
             return (p, o), met
 
-        x0 = {"cg_x0": jax.tree.map(jnp.zeros_like, params[1])} if cfg.cg_warm_start else {}  # CG's warm start
+        x0 = {"cg_x0": jax.tree.map(jnp.zeros_like, unravel(params)[1])} if cfg.cg_warm_start else {}  # CG's start
         (params, opt), lmet = jax.lax.scan(leader_step, (params, {**opt, **x0}), jnp.arange(n_l))
         opt = {k2: v for k2, v in opt.items() if k2 != "cg_x0"}
         perm = _valid_first_perm(k_f, fb.mask)
@@ -263,7 +269,8 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         def follower_step(c, j):
             idx = jax.lax.dynamic_slice_in_dim(perm, j * mb, mb)
             # beyond the whole minibatches: skipped
-            p, o, met = _run_if(learner, j < n_valid_f, follower_steps(idx), *c, follower_branch(idx))
+            steps = _on_flat(follower_steps(idx), unravel)
+            p, o, met = _run_if(learner, j < n_valid_f, steps, *c, follower_branch(idx))
             return (p, o), met
 
         (params, opt), fmet = jax.lax.scan(follower_step, (params, opt), jnp.arange(n_f))
@@ -276,11 +283,26 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         return (params, opt), met
 
     keys = jax.random.split(key, cfg.num_epochs)
-    (params, opt), met = jax.lax.scan(epoch, (params, opt), (jnp.arange(cfg.num_epochs), keys))
+    (flat, opt), met = jax.lax.scan(epoch, (flat, opt), (jnp.arange(cfg.num_epochs), keys))
     met = jax.tree.map(lambda x: x[-1], met)  # the last epoch's metrics, as the reference logs them
     met["leader_episodes"] = jnp.sum(lb.mask).astype(jnp.float32)
     met["follower_minibatches"] = n_valid_f.astype(jnp.float32)
-    return params, opt, met
+    return unravel(flat), opt, met
+
+
+def _on_flat(steps, unravel):
+    """``steps`` (a minibatch step, or a grid of them, `_run_if`) on the parameters as one flat vector: each step
+    unravels it, runs, and ravels what it returns. The scans then carry one array instead of every parameter leaf,
+    so a minibatch writes its parameters back in a few kernels instead of one or more per leaf (the optimisers'
+    states are flat already, `Learner.create`); the values are the same, ravelling only moves them."""
+    if callable(steps):
+
+        def run(flat, opt):
+            p, o, met = steps(unravel(flat), opt)
+            return ravel_pytree(p)[0], o, met
+
+        return run
+    return [_on_flat(s, unravel) for s in steps]
 
 
 def _bucket_steps(learner: Learner, sizes: tuple, step, scopes: tuple = ()) -> list:
@@ -574,7 +596,7 @@ def _bodygen_minibatch(learner: Learner, params, opt, mm: MixedMinibatch):
     met = {
         "bodygen_ppo_loss": ploss,
         "value_loss": vloss,
-        "policy_grad_norm": optax.global_norm(gp),
+        "policy_grad_norm": sb.tree_norm(gp),
         **{f"ppo_{k}": v for k, v in ratio_metrics(lp, mm.old_logp, mask, cfg.clip).items()},
         "design_in_minibatch": jnp.sum(mm.dm).astype(learner.networks.dtype),
     }
@@ -582,11 +604,12 @@ def _bodygen_minibatch(learner: Learner, params, opt, mm: MixedMinibatch):
 
 
 def _bodygen_epoch(
-    learner: Learner, design: DesignTransitions, fb: FollowerBatch, mb: int, n_mb: int, n_valid, carry, key
+    learner: Learner, design: DesignTransitions, fb: FollowerBatch, mb: int, n_mb: int, n_valid, carry, key, unravel
 ):
     """One optimisation epoch: fresh design and control orders, then ``n_mb`` minibatches, those past the
     batch's ``n_valid`` whole minibatches skipped. With ``node_buckets`` a minibatch's per-node layers run on its
-    real nodes only (as `sppo_update`). Returns ((params, opt), metrics averaged over the active)."""
+    real nodes only (as `sppo_update`). The parameters travel as one flat vector (``unravel`` gives the pytree,
+    `_on_flat`). Returns ((flat params, opt), metrics averaged over the active)."""
     kd, kc = jax.random.split(key)
     dperm = _valid_first_perm(kd, design.mask)
     cperm = _valid_first_perm(kc, fb.mask)
@@ -604,7 +627,7 @@ def _bodygen_epoch(
         return (cp.bucket_index(sizes, cp.tokens_per_state(design.obs.node_mask[di], fb.obs.node_mask[ci])),)
 
     def step(c, j):
-        p, o, met = _run_if(learner, j < n_valid, steps(j), *c, branch(j))
+        p, o, met = _run_if(learner, j < n_valid, _on_flat(steps(j), unravel), *c, branch(j))
         return (p, o), met
 
     carry, met = jax.lax.scan(step, carry, jnp.arange(n_mb))
@@ -622,11 +645,13 @@ def bodygen_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderB
     n_mb = max(1, n_slots // mb)
     n_valid = (jnp.sum(design.mask) + jnp.sum(fb.mask)) // mb
 
-    def epoch(carry, k):
-        return _bodygen_epoch(learner, design, fb, mb, n_mb, n_valid, carry, k)
+    flat, unravel = ravel_pytree(params)
 
-    (params, opt), met = jax.lax.scan(epoch, (params, opt), jax.random.split(key, cfg.num_epochs))
+    def epoch(carry, k):
+        return _bodygen_epoch(learner, design, fb, mb, n_mb, n_valid, carry, k, unravel)
+
+    (flat, opt), met = jax.lax.scan(epoch, (flat, opt), jax.random.split(key, cfg.num_epochs))
     met = jax.tree.map(lambda x: x[-1], met)
     met["leader_episodes"] = jnp.sum(lb.mask).astype(jnp.float32)
     met["minibatches"] = n_valid.astype(jnp.float32)
-    return params, opt, met
+    return unravel(flat), opt, met

@@ -297,3 +297,36 @@ def test_run_if_picks_a_grid_step_and_under_the_seed_axis_each_axis_largest():
     # a seed that does not run takes no part in the largest index
     out = jax.vmap(one, axis_name="seed")(jnp.array([True, False]), jnp.array([0, 1]), jnp.array([1, 2]))
     np.testing.assert_array_equal(out, [1.0, 0.0])
+
+
+def test_optimiser_steps_on_the_flat_vector_equal_the_per_leaf_steps():
+    """`_apply` (one update of the parameters as a flat vector) gives the per-leaf `optax.apply_updates` result bit
+    for bit, and `_on_flat` runs a step on the scans' flat parameter vector as the step on the pytree."""
+    import optax
+    from jax.flatten_util import ravel_pytree
+
+    from sppo_jax.updates import _apply, _on_flat
+
+    rng = np.random.default_rng(0)
+    params = {"a": jnp.asarray(rng.normal(size=(3, 4)), jnp.float32), "b": {"c": jnp.asarray(rng.normal(size=5))}}
+    params = jax.tree.map(lambda x: x.astype(jnp.float32), params)
+    grads = jax.tree.map(lambda x: jnp.asarray(rng.normal(size=x.shape), jnp.float32) * 30.0, params)
+    opt = optax.flatten(optax.chain(optax.clip_by_global_norm(40.0), optax.adam(1e-2)))
+    state = opt.init(params)
+    for _ in range(3):
+        updates, ref_state = opt.update(grads, state, params)
+        ref = optax.apply_updates(params, updates)
+        got, got_state = _apply(opt, grads, state, params)
+        for x, y in zip(jax.tree.leaves((got, got_state)), jax.tree.leaves((ref, ref_state))):
+            np.testing.assert_array_equal(x, y)
+        params, state = got, got_state
+
+    def step(p, o):
+        return jax.tree.map(lambda x: 2.0 * x + 1.0, p), o + 1, {"m": p["b"]["c"][0]}
+
+    flat, unravel = ravel_pytree(params)
+    f2, o2, met = _on_flat(step, unravel)(flat, 0)
+    p2, _, ref_met = step(params, 0)
+    np.testing.assert_array_equal(f2, ravel_pytree(p2)[0])
+    assert o2 == 1 and float(met["m"]) == float(ref_met["m"])
+    assert len(_on_flat([[step, step]], unravel)[0]) == 2  # a grid of steps keeps its shape
