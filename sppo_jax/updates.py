@@ -246,7 +246,7 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
     flat, unravel = ravel_pytree(params)  # the scans carry one parameter vector (`_on_flat`)
 
     def epoch(carry, xs):
-        params, opt = carry
+        flat, opt = carry
         k, ek = xs
         k_ep, k_f = jax.random.split(ek)
         ep_perm = _valid_first_perm(k_ep, lb.mask)
@@ -260,8 +260,8 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
             p, o, met = _run_if(learner, jnp.any(lbp.mask[idx]), steps, *c, leader_branch(idx))
             return (p, o), met
 
-        x0 = {"cg_x0": jax.tree.map(jnp.zeros_like, unravel(params)[1])} if cfg.cg_warm_start else {}  # CG's start
-        (params, opt), lmet = jax.lax.scan(leader_step, (params, {**opt, **x0}), jnp.arange(n_l))
+        x0 = {"cg_x0": jax.tree.map(jnp.zeros_like, unravel(flat)[1])} if cfg.cg_warm_start else {}  # CG's start
+        (flat, opt), lmet = jax.lax.scan(leader_step, (flat, {**opt, **x0}), jnp.arange(n_l))
         opt = {k2: v for k2, v in opt.items() if k2 != "cg_x0"}
         perm = _valid_first_perm(k_f, fb.mask)
         follower_steps, follower_branch = _follower_buckets(learner, fb, sizes)
@@ -273,14 +273,14 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
             p, o, met = _run_if(learner, j < n_valid_f, steps, *c, follower_branch(idx))
             return (p, o), met
 
-        (params, opt), fmet = jax.lax.scan(follower_step, (params, opt), jnp.arange(n_f))
+        (flat, opt), fmet = jax.lax.scan(follower_step, (flat, opt), jnp.arange(n_f))
         # the leader metrics of the last non-empty minibatch (docs/algorithm.md, the leader's Stackelberg gradient);
         # follower: mean over active
         last = jnp.maximum(jnp.sum(jnp.any(lbp.mask[ep_perm.reshape(n_l, per)], axis=1)) - 1, 0)
         met = {k2: v[last] for k2, v in lmet.items()}
         act = (jnp.arange(n_f) < n_valid_f).astype(jnp.float32)
         met.update({k2: jnp.sum(v * act) / jnp.maximum(jnp.sum(act), 1.0) for k2, v in fmet.items()})
-        return (params, opt), met
+        return (flat, opt), met
 
     keys = jax.random.split(key, cfg.num_epochs)
     (flat, opt), met = jax.lax.scan(epoch, (flat, opt), (jnp.arange(cfg.num_epochs), keys))
