@@ -483,18 +483,15 @@ def _positive_float(text: str) -> float:
     return x
 
 
-def _positive_int(text: str) -> int:
-    """argparse type: an integer >= 1, else a one-line usage error."""
-    if not text.strip().isdigit() or int(text) < 1:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
-    return int(text)
+def _int_at_least(low: int):
+    """argparse type: an integer >= ``low``, else a one-line usage error."""
 
+    def parse(text: str) -> int:
+        if not text.strip().isdigit() or int(text) < low:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {low}, got {text!r}")
+        return int(text)
 
-def _nonnegative_int(text: str) -> int:
-    """argparse type: an integer >= 0, else a one-line usage error."""
-    if not text.strip().isdigit():
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
-    return int(text)
+    return parse
 
 
 def _bench_inputs(paths, flag: str) -> dict:
@@ -711,14 +708,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--real-nodes",
-        type=_positive_int,
+        type=_int_at_least(1),
         default=None,
         help="the cost part's mean real nodes per state in every minibatch, which picks the node bucket "
         "(default: every slot real)",
     )
     p.add_argument(
         "--leader-episodes",
-        type=_nonnegative_int,
+        type=_int_at_least(0),
         default=None,
         help="the cost part's valid episodes in the leader batch, which fill its minibatches in order and pick the "
         "episode bucket (leader_episode_buckets; default: the batch's capacity, every minibatch full)",

@@ -405,21 +405,25 @@ def _run_if(learner: Learner, run, step, params, opt, branch=None):
         return run_one
 
     if branch is None:
-        skip = lambda args: (*args, _zero_like_metrics(lambda a: step(*a)[2], args))  # noqa: E731
-        return jax.lax.cond(_any_seed(learner, run), go(step), skip, (params, opt))
+        return jax.lax.cond(_any_seed(learner, run), go(step), _skipped(step), (params, opt))
     steps, shape = _grid(step, len(branch))
     index = jnp.where(run, jnp.stack([jnp.asarray(b, jnp.int32) for b in branch]), 0)
     if learner.seed_axis is not None:
         index = jax.lax.pmax(index, learner.seed_axis)
     strides = [math.prod(shape[i + 1 :]) for i in range(len(shape))]
     flat = sum(index[i] * s for i, s in enumerate(strides))
-    skip = lambda args: (*args, _zero_like_metrics(lambda a: steps[-1](*a)[2], args))  # noqa: E731
-    return jax.lax.switch(jnp.where(_any_seed(learner, run), flat + 1, 0), [skip, *map(go, steps)], (params, opt))
+    branches = [_skipped(steps[-1]), *map(go, steps)]
+    return jax.lax.switch(jnp.where(_any_seed(learner, run), flat + 1, 0), branches, (params, opt))
 
 
-def _zero_like_metrics(fn, args):
-    shapes = jax.eval_shape(fn, args)
-    return jax.tree.map(lambda s: jnp.zeros(s.shape, s.dtype), shapes)
+def _skipped(step):
+    """`_run_if`'s skip branch: ``(params, opt)`` unchanged and zero metrics shaped as ``step``'s."""
+
+    def skip(args):
+        shapes = jax.eval_shape(lambda a: step(*a)[2], args)
+        return (*args, jax.tree.map(lambda s: jnp.zeros(s.shape, s.dtype), shapes))
+
+    return skip
 
 
 # ---------------------------------------------------------------------------------------------- BodyGen

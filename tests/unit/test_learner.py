@@ -308,8 +308,10 @@ def test_optimiser_steps_on_the_flat_vector_equal_the_per_leaf_steps():
     from sppo_jax.updates import _apply, _on_flat
 
     rng = np.random.default_rng(0)
-    params = {"a": jnp.asarray(rng.normal(size=(3, 4)), jnp.float32), "b": {"c": jnp.asarray(rng.normal(size=5))}}
-    params = jax.tree.map(lambda x: x.astype(jnp.float32), params)
+    params = {
+        "a": jnp.asarray(rng.normal(size=(3, 4)), jnp.float32),
+        "b": {"c": jnp.asarray(rng.normal(size=5), jnp.float32)},
+    }
     grads = jax.tree.map(lambda x: jnp.asarray(rng.normal(size=x.shape), jnp.float32) * 30.0, params)
     opt = optax.flatten(optax.chain(optax.clip_by_global_norm(40.0), optax.adam(1e-2)))
     state = opt.init(params)
