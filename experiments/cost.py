@@ -20,6 +20,9 @@ What is counted (`hlo_cost`):
   the smallest c holding them and the smallest k >= ``real_nodes`` (the minibatches' mean real nodes per state;
   None: the largest); other conditionals cost their most expensive branch (every minibatch runs; none is
   skipped), except in a scope given a share in ``branch_weights``, which mixes its dearest and cheapest branches;
+- a fused kernel (`sppo_jax.fused`, named scope ``fused_kernel``; on the CPU Pallas' interpret mode lowers it to
+  a loop over its programs, after filling its output buffers) is one kernel that reads its inputs and writes its
+  outputs once (the loop's state), its intermediates staying on chip as on a GPU;
 - FLOPs are those of matmuls (2 x output elements x contracted size), which dominate these networks.
 
 The CPU's fusion decisions differ from a GPU's, so kernel counts are indicative; bytes track the GPU's within ~10%
@@ -61,6 +64,7 @@ _HEADER = re.compile(r"^(ENTRY )?%?([\w.\-]+) \(.*\) -> .* \{$")
 _INSTR = re.compile(r"^\s*(ROOT )?%([\w.\-]+) = ")
 _OP_NAME = re.compile(r'op_name="([^"]*)"')
 _TRIP = re.compile(r'"known_trip_count":\{"n":"(\d+)"\}')
+_FUSED_SCOPE = "fused_kernel"  # sppo_jax.fused.KERNEL_SCOPE
 _BUCKET_AXES = ("episodes", "nodes")  # named scopes episodes{c} / nodes{k} of sppo_jax.updates' bucket steps
 
 
@@ -166,6 +170,7 @@ class _Module:
         self.episodes = None if episodes is None else list(episodes)
         self.unknown = {}
         self._own = {}
+        self._inside_fused = False  # walking a fused kernel's body (its FLOPs)
 
     # --- one kernel
     def _dot_flops(self, comp: str, ins: Instr) -> float:
@@ -215,6 +220,11 @@ class _Module:
         return total
 
     def _kernel(self, comp: str, ins: Instr) -> Totals:
+        if ins.opcode == "while":  # a fused kernel's program loop (`walk`): the matmuls of its programs
+            inner, self._inside_fused = Totals(), True
+            self.walk(ins.called("body")[0], self._trip_count(ins), lambda c, i, n, _: inner.add(self._kernel(c, i), n))
+            self._inside_fused = False
+            return Totals(1, array_bytes(ins.shape), inner.flops)
         if ins.opcode == "fusion":
             return Totals(1, self._fusion_bytes(ins, comp), self._flops_in(ins.called("calls")[0]))
         if ins.opcode in _SLICERS:
@@ -284,7 +294,10 @@ class _Module:
         for ins in self.comps[comp]:
             if ins.opcode in _FREE:
                 continue
-            if ins.opcode == "while":
+            if not self._inside_fused and in_scope(ins.op_name, _FUSED_SCOPE):  # the rest fills output buffers
+                if ins.opcode == "while":
+                    visit(comp, ins, times, trips)
+            elif ins.opcode == "while":
                 n = self._trip_count(ins)
                 self.walk(ins.called("body")[0], times * n, visit, trips * n)
                 self.walk(ins.called("condition")[0], times * (n + 1), visit, trips * (n + 1))

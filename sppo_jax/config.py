@@ -306,6 +306,10 @@ class TrainConfig:
     # networks (docs/algorithm.md, networks): "bfloat16" runs the transformers' matmuls and activations in bf16 with
     # float32 accumulation, parameters float32; float32 runs only (an error under jax_enable_x64)
     compute_dtype: str = "float32"
+    # the transformer blocks of the steps that take gradients alone (the follower's PPO and control critic,
+    # BodyGen's minibatch) as fused kernels on the padded layout (sppo_jax.fused; node buckets then serve the
+    # leader alone); float32 only. Off: XLA's blocks everywhere
+    fused_blocks: bool = False
 
     # evaluation (docs/algorithm.md, evaluation): deterministic episodes from the initial body
     eval_envs: int = 8
@@ -443,6 +447,8 @@ class TrainConfig:
             _bad(f"cg_atol must be >= 0 (got {self.cg_atol})")
         if self.compute_dtype != "float32" and jax.config.jax_enable_x64:
             _bad(f"compute_dtype {self.compute_dtype!r} is for float32 runs: use float32 under jax_enable_x64")
+        if self.fused_blocks and self.compute_dtype != "float32":
+            _bad(f"fused_blocks runs float32 kernels: use compute_dtype 'float32' (got {self.compute_dtype!r})")
         if self.method == "transform2act" and self.compute_dtype != "float32":
             _bad(f"compute_dtype must be 'float32' for method 'transform2act' (got {self.compute_dtype!r})")
         if self.leader_episodes_cap is not None and not self.lagged:

@@ -27,6 +27,7 @@ import numpy as np
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec
 from sppo_jax.compact import token_layout
+from sppo_jax.fused import fused_block
 
 STAGES = (SKELETON, ATTRIBUTE, CONTROL)
 STAGE_NAMES = ("skeleton", "attribute", "control")  # keys of the parameter pytrees, by stage id
@@ -161,13 +162,20 @@ class Block(nn.Module):
     the padded [..., N] layout in between; with the identities h is [..., N, 64]. With ``root`` (the layout's map
     to the roots' rows) the block returns the root's output alone, [..., 64]: every node's keys and values, but the
     root's query, attention, LN2 and FFN only (a critic reads its last block at the root alone).
+
+    ``fused``: once the parameters exist, the padded layout's block as fused kernels (`sppo_jax.fused`; reverse
+    mode only, float32) with the same parameters.
     """
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
+    fused: bool = False
 
     @nn.compact
     def __call__(self, h, node_mask, pack, unpack, root=None):
+        if self.fused and not self.is_initializing():
+            out = fused_block(h, node_mask, self.variables["params"], 16, jax.default_backend() == "cpu")
+            return out if root is None else root(out)
         dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
         norm = functools.partial(LayerNorm, epsilon=1e-5, param_dtype=self.param_dtype)
         cast, acc = _cast(self.dtype), _accumulating(self.dtype)
@@ -195,12 +203,14 @@ class TransformerSimple(nn.Module):
     parameters'). ``tokens``: the per-node layers run on the batch's real nodes packed at that many rows per state
     (`compact.token_layout`; NaN outputs if they do not fit); None: on every slot. ``root_only``: return the root's
     row alone, [..., 64], with the last block computed at the root alone (`Block`; the critics' use); the same
-    parameters and the same root output."""
+    parameters and the same root output. ``fused``: the blocks as fused kernels on the padded layout (`Block`;
+    ``tokens`` must be None)."""
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
     tokens: int | None = None
     root_only: bool = False
+    fused: bool = False
 
     @nn.compact
     def __call__(self, x, node_mask, body_index):
@@ -219,7 +229,7 @@ class TransformerSimple(nn.Module):
         h = h + index_embed(table, body_index)
         for i in range(NUM_BLOCKS):
             last = self.root_only and i == NUM_BLOCKS - 1
-            h = Block(self.param_dtype, self.dtype, name=f"block_{i}")(
+            h = Block(self.param_dtype, self.dtype, self.fused, name=f"block_{i}")(
                 h, node_mask, pack, unpack, root if last else None
             )
         h = h if self.root_only else unpack(h)
@@ -240,11 +250,13 @@ class Policy(nn.Module):
     param_dtype: Any = jnp.float32
     dtype: Any = None
     tokens: int | None = None  # TransformerSimple.tokens
+    fused: bool = False  # TransformerSimple.fused
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
         x = nodes if self.columns is None else nodes[..., np.asarray(self.columns)]
-        h = TransformerSimple(self.param_dtype, self.dtype, self.tokens, name="transformer")(x, node_mask, body_index)
+        trunk = TransformerSimple(self.param_dtype, self.dtype, self.tokens, fused=self.fused, name="transformer")
+        h = trunk(x, node_mask, body_index)
         out = Linear(self.features, head=self.mean_head, param_dtype=self.param_dtype, name=self.head_name)(h)
         if self.log_std_shape is None:
             return out
@@ -261,11 +273,14 @@ class Critic(nn.Module):
     param_dtype: Any = jnp.float32
     dtype: Any = None
     tokens: int | None = None  # TransformerSimple.tokens
+    fused: bool = False  # TransformerSimple.fused
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
         # the value is read at the root alone, so the last block runs there alone (TransformerSimple.root_only)
-        trunk = TransformerSimple(self.param_dtype, self.dtype, self.tokens, root_only=True, name="transformer")
+        trunk = TransformerSimple(
+            self.param_dtype, self.dtype, self.tokens, root_only=True, fused=self.fused, name="transformer"
+        )
         h = trunk(nodes, node_mask, body_index)
         for i, width in enumerate(CRITIC_HIDDEN):
             h = jnp.tanh(Linear(width, param_dtype=self.param_dtype, name=f"mlp_{i}")(h))
@@ -287,8 +302,16 @@ class Networks:
     def with_tokens(self, tokens: int | None) -> "Networks":
         """The same networks (same parameters) with the per-node layers packed at ``tokens`` real nodes per state
         (`compact.token_layout`); None: every slot."""
-        modules = {f: getattr(self, f).clone(tokens=tokens) for f in ("skeleton", "attribute", "control", "critic")}
+        modules = {f: getattr(self, f).clone(tokens=tokens) for f in _MODULES}
         return dataclasses.replace(self, **modules)
+
+    def fused(self) -> "Networks":
+        """The same networks (same parameters) with their transformer blocks as fused kernels on the padded layout
+        (`sppo_jax.fused`): for the steps that take gradients alone (reverse mode), never for forward mode."""
+        return dataclasses.replace(self, **{f: getattr(self, f).clone(tokens=None, fused=True) for f in _MODULES})
+
+
+_MODULES = ("skeleton", "attribute", "control", "critic")  # the Networks fields that are flax modules
 
 
 COMPUTE_DTYPES = ("float32", "bfloat16")

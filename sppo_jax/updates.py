@@ -264,7 +264,7 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         (flat, opt), lmet = jax.lax.scan(leader_step, (flat, {**opt, **x0}), jnp.arange(n_l))
         opt = {k2: v for k2, v in opt.items() if k2 != "cg_x0"}
         perm = _valid_first_perm(k_f, fb.mask)
-        follower_steps, follower_branch = _follower_buckets(learner, fb, sizes)
+        follower_steps, follower_branch = _follower_buckets(*_gradient_only(learner, sizes), fb)
 
         def follower_step(c, j):
             idx = jax.lax.dynamic_slice_in_dim(perm, j * mb, mb)
@@ -362,7 +362,16 @@ def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, si
     return steps, branch
 
 
-def _follower_buckets(learner: Learner, fb: FollowerBatch, sizes: tuple):
+def _gradient_only(learner: Learner, sizes: tuple) -> tuple:
+    """(learner, token buckets) of the minibatch steps that take gradients alone: with ``fused_blocks`` their
+    networks' blocks as fused kernels on the padded layout (`Networks.fused`: reverse mode only, so never in the
+    leader's CG) and no node buckets; else ``learner`` and ``sizes``."""
+    if not learner.config.fused_blocks:
+        return learner, sizes
+    return dataclasses.replace(learner, networks=learner.networks.fused()), sizes[-1:]
+
+
+def _follower_buckets(learner: Learner, sizes: tuple, fb: FollowerBatch):
     """(steps(idx), branch(idx)) of the follower minibatch of transitions ``idx`` for `_run_if`, as
     `_leader_buckets`: one step per token bucket, and the smallest bucket holding the minibatch's real nodes.
     One bucket (off): today's step."""
@@ -617,7 +626,7 @@ def _bodygen_epoch(
     kd, kc = jax.random.split(key)
     dperm = _valid_first_perm(kd, design.mask)
     cperm = _valid_first_perm(kc, fb.mask)
-    sizes = cp.bucket_sizes(learner.config.node_buckets, fb.obs.node_mask.shape[-1])
+    learner, sizes = _gradient_only(learner, cp.bucket_sizes(learner.config.node_buckets, fb.obs.node_mask.shape[-1]))
 
     def steps(j):
         step = lambda lr, p, o: _bodygen_minibatch(lr, p, o, _mixed_minibatch(design, fb, dperm, cperm, j, mb))  # noqa: E731

@@ -1,0 +1,253 @@
+"""One transformer block (`networks.Block`) as two fused kernels: the forward, and its VJP by recomputation.
+
+The learning phase is bandwidth-bound (docs/performance.md): an XLA block writes and reads back every
+intermediate of LayerNorm, q/k/v, the attention scores and the FFN's 256-wide hidden layer, for the forward and
+again for the backward. Here the block runs in Pallas kernels, one program per ``group`` of states, each state's
+[N, 64] rows in on-chip memory: the forward reads h and writes the output, and the backward reads h and the output
+cotangent and writes the input cotangent and one partial parameter gradient per program, recomputing the forward
+(as flash attention does) instead of storing anything. Per block that is ~2 + 3 tensors of [B, N, 64] moved
+instead of ~40.
+
+The math is `networks.Block`'s on the padded layout (every slot computed, keys masked; padded rows meaningless),
+with ``N`` rounded up to a power of two (extra slots masked). Only reverse mode exists (`jax.custom_vjp`): the
+Fisher-vector products of the leader's CG solve need forward mode, so `networks.Networks.fused` networks serve
+the minibatch steps that only take gradients (the follower's PPO and control critic, BodyGen's minibatch), and
+the XLA path stays the reference. On the CPU the kernels run in Pallas' interpret mode (the tests, the cost model);
+on a GPU as Triton kernels.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import jax
+import jax.numpy as jnp
+from jax.experimental import pallas as pl
+
+EPSILON = 1e-5  # networks.Block's LayerNorms
+KERNEL_SCOPE = "fused_kernel"  # named scope of every kernel here (experiments/cost.py: one kernel each)
+_PARAMS = (  # (sub-module, parameter) of a Block, in the kernels' argument order
+    ("ln1", "scale"),
+    ("ln1", "bias"),
+    ("query", "kernel"),
+    ("query", "bias"),
+    ("key", "kernel"),
+    ("key", "bias"),
+    ("value", "kernel"),
+    ("value", "bias"),
+    ("ln2", "scale"),
+    ("ln2", "bias"),
+    ("ffn_in", "kernel"),
+    ("ffn_in", "bias"),
+    ("ffn_out", "kernel"),
+    ("ffn_out", "bias"),
+)
+
+
+def _ln(x, scale, bias):
+    """LayerNorm over the last axis as `networks.layer_norm`: (output, normalised input, 1/std per row)."""
+    mean = jnp.mean(x, axis=-1, keepdims=True)
+    centred = x - mean
+    r = jax.lax.rsqrt(jnp.mean(centred * centred, axis=-1, keepdims=True) + EPSILON)
+    x_hat = centred * r
+    return x_hat * scale + bias, x_hat, r
+
+
+def _ln_vjp(dy, x_hat, r, scale):
+    """(input cotangent, scale cotangent, bias cotangent) of `_ln` for the output cotangent ``dy``."""
+    d_hat = dy * scale
+    dx = r * (d_hat - jnp.mean(d_hat, axis=-1, keepdims=True) - x_hat * jnp.mean(d_hat * x_hat, axis=-1, keepdims=True))
+    return dx, jnp.sum(dy * x_hat, axis=0, keepdims=True), jnp.sum(dy, axis=0, keepdims=True)
+
+
+def _dot(a, b):
+    return jnp.dot(a, b, preferred_element_type=jnp.float32)
+
+
+def _dot_t(a, b):  # a @ b.T
+    return jax.lax.dot_general(a, b, (((1,), (1,)), ((), ())), preferred_element_type=jnp.float32)
+
+
+def _t_dot(a, b):  # a.T @ b
+    return jax.lax.dot_general(a, b, (((0,), (0,)), ((), ())), preferred_element_type=jnp.float32)
+
+
+def _forward(x, key_mask, p):
+    """One state's block, x [N, D] and key_mask [1, N]: the output and what the VJP needs."""
+    s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
+    y1, xh1, r1 = _ln(x, s1, b1)
+    q, k, v = _dot(y1, wq) + bq, _dot(y1, wk) + bk, _dot(y1, wv) + bv
+    scores = _dot_t(q, k) / math.sqrt(x.shape[-1])
+    scores = jnp.where(key_mask > 0, scores, jnp.finfo(jnp.float32).min)
+    e = jnp.exp(scores - jnp.max(scores, axis=-1, keepdims=True))
+    weights = e / jnp.sum(e, axis=-1, keepdims=True)
+    h = x + _dot(weights, v)
+    y2, xh2, r2 = _ln(h, s2, b2)
+    z = _dot(y2, w1) + c1
+    sig = 1.0 / (1.0 + jnp.exp(-z))
+    act = z * sig
+    out = h + _dot(act, w2) + c2
+    return out, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act)
+
+
+def _backward(x, key_mask, p, d_out):
+    """One state's input cotangent and parameter cotangents (in `_PARAMS` order) for the output cotangent."""
+    s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
+    _, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act) = _forward(x, key_mask, p)
+    colsum = functools.partial(jnp.sum, axis=0, keepdims=True)
+    g_w2, g_c2 = _t_dot(act, d_out), colsum(d_out)
+    d_z = _dot_t(d_out, w2) * (sig * (1.0 + z * (1.0 - sig)))
+    g_w1, g_c1 = _t_dot(y2, d_z), colsum(d_z)
+    d_h2, g_s2, g_b2 = _ln_vjp(_dot_t(d_z, w1), xh2, r2, s2)
+    d_h = d_out + d_h2
+    d_weights = _dot_t(d_h, v)
+    g_v = _t_dot(weights, d_h)
+    d_scores = weights * (d_weights - jnp.sum(d_weights * weights, axis=-1, keepdims=True)) / math.sqrt(x.shape[-1])
+    d_q, d_k = _dot(d_scores, k), _t_dot(d_scores, q)
+    d_y1 = _dot_t(d_q, wq) + _dot_t(d_k, wk) + _dot_t(g_v, wv)
+    d_x1, g_s1, g_b1 = _ln_vjp(d_y1, xh1, r1, s1)
+    grads = (
+        g_s1,
+        g_b1,
+        _t_dot(y1, d_q),
+        colsum(d_q),
+        _t_dot(y1, d_k),
+        colsum(d_k),
+        _t_dot(y1, g_v),
+        colsum(g_v),
+        g_s2,
+        g_b2,
+        g_w1,
+        g_c1,
+        g_w2,
+        g_c2,
+    )
+    return d_h + d_x1, grads
+
+
+def _full(a):
+    return pl.BlockSpec(a.shape, lambda i: (0,) * a.ndim)
+
+
+def _forward_kernel(group, n, x_ref, mask_ref, *refs):
+    *p_refs, out_ref = refs
+
+    def state(g, carry):
+        p = tuple(r[...] for r in p_refs)
+        rows = pl.ds(g * n, n)
+        out_ref[rows, :] = _forward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p)[0]
+        return carry
+
+    jax.lax.fori_loop(0, group, state, 0)
+
+
+def _backward_kernel(group, n, x_ref, mask_ref, d_out_ref, *refs):
+    p_refs, (d_x_ref, *g_refs) = refs[: len(_PARAMS)], refs[len(_PARAMS) :]
+
+    def state(g, acc):
+        p = tuple(r[...] for r in p_refs)
+        rows = pl.ds(g * n, n)
+        d_x, grads = _backward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p, d_out_ref[rows, :])
+        d_x_ref[rows, :] = d_x
+        return tuple(a + b for a, b in zip(acc, grads))
+
+    zeros = tuple(jnp.zeros(r.shape, jnp.float32) for r in g_refs)
+    acc = jax.lax.fori_loop(0, group, state, zeros)
+    for r, a in zip(g_refs, acc):
+        r[...] = a
+
+
+def _layout(h, node_mask, group):
+    """h [..., N, D] and node_mask [..., N] as the kernels' rows [S·M, D] and key mask [S, M] (float): M = N rounded
+    up to a power of two, S = the states rounded up to a multiple of ``group``; the added slots are masked."""
+    *lead, n, d = h.shape
+    states, m = math.prod(lead), max(8, 1 << (n - 1).bit_length())
+    padded = -(-states // group) * group
+    x = jnp.zeros((padded, m, d), jnp.float32).at[:states, :n].set(h.reshape(states, n, d).astype(jnp.float32))
+    mask = jnp.zeros((padded, m), jnp.float32).at[:states, :n].set(node_mask.reshape(states, n).astype(jnp.float32))
+    return x.reshape(padded * m, d), mask, m
+
+
+def _flat_params(params):
+    """The block's parameters in `_PARAMS` order, float32, vectors as rows [1, F]."""
+    return [jnp.atleast_2d(jnp.asarray(params[mod][name], jnp.float32)) for mod, name in _PARAMS]
+
+
+def _call(kernel, grid, in_arrays, in_specs, out_shapes, out_specs, interpret):
+    """One Pallas kernel under the named scope `KERNEL_SCOPE` (the cost model counts it as one kernel)."""
+    with jax.named_scope(KERNEL_SCOPE):
+        return pl.pallas_call(
+            kernel, out_shape=out_shapes, grid=grid, in_specs=in_specs, out_specs=out_specs, interpret=interpret
+        )(*in_arrays)
+
+
+def _run_forward(h, node_mask, params, group, interpret):
+    x, mask, m = _layout(h, node_mask, group)
+    p = _flat_params(params)
+    row_spec = pl.BlockSpec((group * m, x.shape[1]), lambda i: (i, 0))
+    out = _call(
+        functools.partial(_forward_kernel, group, m),
+        (mask.shape[0] // group,),
+        [x, mask, *p],
+        [row_spec, pl.BlockSpec((group, m), lambda i: (i, 0)), *map(_full, p)],
+        jax.ShapeDtypeStruct(x.shape, jnp.float32),
+        row_spec,
+        interpret,
+    )
+    return _unlayout(out, h, m)
+
+
+def _unlayout(rows, like, m):
+    """The kernels' rows [S·M, D] (M slots per state) back as ``like`` [..., N, D], in its dtype."""
+    *lead, n, d = like.shape
+    return rows.reshape(-1, m, d)[: math.prod(lead), :n].reshape(like.shape).astype(like.dtype)
+
+
+def _run_backward(h, node_mask, params, d_out, group, interpret):
+    x, mask, m = _layout(h, node_mask, group)
+    dy, _, _ = _layout(d_out, node_mask, group)
+    p = _flat_params(params)
+    rows, d = group * m, x.shape[1]
+    programs = mask.shape[0] // group
+    row_spec = pl.BlockSpec((rows, d), lambda i: (i, 0))
+    # one partial gradient per program, [programs * r, c] for a parameter [r, c]; summed below
+    part_shapes = [jax.ShapeDtypeStruct((programs * a.shape[0], a.shape[1]), jnp.float32) for a in p]
+    part_specs = [pl.BlockSpec(a.shape, lambda i: (i, 0)) for a in p]
+    d_x, *parts = _call(
+        functools.partial(_backward_kernel, group, m),
+        (programs,),
+        [x, mask, dy, *p],
+        [row_spec, pl.BlockSpec((group, m), lambda i: (i, 0)), row_spec, *map(_full, p)],
+        [jax.ShapeDtypeStruct(x.shape, jnp.float32), *part_shapes],
+        [row_spec, *part_specs],
+        interpret,
+    )
+    d_h = _unlayout(d_x, h, m)
+    grads = {}
+    for (mod, name), a, part in zip(_PARAMS, p, parts):
+        g = part.reshape(programs, *a.shape).sum(axis=0)
+        ref = params[mod][name]
+        grads.setdefault(mod, {})[name] = g.reshape(ref.shape).astype(ref.dtype)
+    return d_h, grads
+
+
+@functools.partial(jax.custom_vjp, nondiff_argnums=(3, 4))
+def fused_block(h, node_mask, params, group: int = 16, interpret: bool = False):
+    """`networks.Block` on the padded layout (h [..., N, 64], node_mask [..., N]; ``params`` the block's flax
+    parameters {ln1, query, key, value, ln2, ffn_in, ffn_out}) as fused Pallas kernels, ``group`` states per
+    program; reverse mode only (module docstring). ``interpret``: run the kernels in Pallas' interpret mode (CPU)."""
+    return _run_forward(h, node_mask, params, group, interpret)
+
+
+def _fused_fwd(h, node_mask, params, group, interpret):
+    return _run_forward(h, node_mask, params, group, interpret), (h, node_mask, params)
+
+
+def _fused_bwd(group, interpret, res, d_out):
+    h, node_mask, params = res
+    d_h, grads = _run_backward(h, node_mask, params, d_out, group, interpret)
+    return d_h, None, grads
+
+
+fused_block.defvjp(_fused_fwd, _fused_bwd)

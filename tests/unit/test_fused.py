@@ -1,0 +1,103 @@
+"""The fused transformer block (sppo_jax/fused.py, Pallas interpret mode on the CPU) equals `networks.Block` on the
+padded layout in value and in input and parameter gradients, alone and inside the policy and critic networks; and
+the cost model counts each of its kernels once, by what it reads and writes."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from sppo_jax import networks as nets
+from sppo_jax.fused import fused_block
+
+
+def _same(x):
+    return x
+
+
+def _block_case(lead=(20,), n=29, seed=0):
+    rng = np.random.default_rng(seed)
+    h = jnp.asarray(rng.normal(size=lead + (n, nets.HIDDEN)), jnp.float32)
+    mask = jnp.asarray(rng.random(lead + (n,)) < 0.4).at[..., 0].set(True)
+    block = nets.Block(jnp.float32)
+    params = block.init(jax.random.key(seed), h, mask, _same, _same)["params"]
+    w = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
+    return h, mask, block, params, w
+
+
+def _close(got, want, rtol=2e-5):
+    """Leaves equal to float32 rounding, relative to each leaf's largest entry (the key bias's gradient is zero in
+    exact arithmetic, as softmax ignores a constant per row, so only its rounding is compared)."""
+    for (path, a), b in zip(jax.tree_util.tree_flatten_with_path(want)[0], jax.tree.leaves(got)):
+        scale = max(float(jnp.max(jnp.abs(a))), 1.0 if "key" in jax.tree_util.keystr(path) else 1e-30)
+        np.testing.assert_allclose(np.asarray(b), np.asarray(a), rtol=0, atol=rtol * scale, err_msg=str(path))
+
+
+@pytest.mark.parametrize("lead", [(20,), (2, 3)])
+def test_fused_block_equals_the_xla_block_in_value_and_gradients(lead):
+    """20 states (one program of 16 and a padded one) and a [2, 3] batch (padded to 16 states), 29 slots (32 in the
+    kernels), ~40% of the nodes real: real rows' outputs and the gradients of a weighted sum of them."""
+    h, mask, block, params, w = _block_case(lead)
+
+    def xla(h, p):
+        return block.apply({"params": p}, h, mask, _same, _same)
+
+    def fused(h, p):
+        return fused_block(h, mask, p, 16, True)
+
+    real = mask[..., None]
+    _close(jnp.where(real, fused(h, params), 0), jnp.where(real, xla(h, params), 0))
+
+    def loss(f):
+        return lambda h, p: jnp.sum(jnp.where(real, f(h, p), 0) * w)
+
+    want = jax.grad(loss(xla), argnums=(0, 1))(h, params)
+    got = jax.jit(jax.grad(loss(fused), argnums=(0, 1)))(h, params)
+    _close(got, want)
+    assert float(jnp.max(jnp.abs(want[0]))) > 0.1  # the comparison is not between zeros
+
+
+def test_fused_networks_give_the_policy_and_critic_gradients_of_the_xla_networks():
+    """`Networks.fused` (all three blocks fused; the critic's root-only trunk from the full last block) gives the
+    control log-probs and values, and their parameter gradients, of the plain padded networks."""
+    from envs_mjx.types import CONTROL, ObsSpec
+
+    spec = ObsSpec(num_nodes=13, depth_dim=3, sim_dim=4)
+    net = nets.make_networks(spec, 0.0, jnp.float32)
+    _, follower, critic = nets.init_params(net, jax.random.key(1))
+    rng = np.random.default_rng(2)
+    nodes = jnp.asarray(rng.normal(size=(6, 13, spec.feature_dim)), jnp.float32)
+    mask = jnp.asarray(rng.random((6, 13)) < 0.6).at[:, 0].set(True)
+    index = jnp.asarray(rng.integers(0, 256, (6, 13)), jnp.int32)
+
+    def outputs(n):
+        def f(fp, cp):
+            mean, log_std = nets.control_dist(n, fp, nodes, mask, index)
+            value = nets.stage_value(n, cp, CONTROL, nodes, mask, index)
+            return jnp.sum(jnp.where(mask, mean, 0) ** 2) + jnp.sum(log_std) + jnp.sum(value**2)
+
+        return f
+
+    want = jax.value_and_grad(outputs(net), argnums=(0, 1))(follower, critic)
+    got = jax.jit(jax.value_and_grad(outputs(net.fused()), argnums=(0, 1)))(follower, critic)
+    _close(got, want, rtol=5e-5)
+
+
+def test_the_cost_model_counts_a_fused_kernel_once_by_its_inputs_and_outputs():
+    """The gradient of a fused block compiles to one backward kernel (the forward is dead code): the model counts
+    it as one kernel moving about its inputs and outputs (x, dy, dx: 3 x [32 states x 32 slots x 64]; the partial
+    parameter gradients, 2 programs x 45,824 floats), not the ~20 tensors per state its interpreted body writes."""
+    from experiments.cost import hlo_cost
+
+    h, mask, block, params, _ = _block_case((32,))
+    f = jax.jit(jax.grad(lambda h, p: jnp.sum(fused_block(h, mask, p, 16, True)), argnums=(0, 1)))
+    c = hlo_cost(f.lower(h, params).compile().as_text(), ("fused_kernel",))
+    kernel = c["scopes"]["fused_kernel"]["total"]
+    io = 3 * 32 * 32 * 64 * 4 + 2 * sum(x.size for x in jax.tree.leaves(params)) * 4
+    assert kernel["kernels"] == 1
+    assert io <= kernel["bytes"] <= 1.5 * io
+    # its matmuls, per state of 32 slots: q/k/v and the FFN's input layer recomputed, then their two gradient
+    # matmuls each; the FFN's output layer's two (its recomputed forward is dead code); attention's 2 + 4
+    n, d, f = 32, 64, 256
+    per_state = 2 * n * (9 * d * d + 3 * d * f + 2 * f * d + 6 * n * d)
+    assert kernel["flops"] == pytest.approx(32 * per_state, rel=1e-6)
