@@ -127,3 +127,41 @@ def test_vmapped_seeds_in_different_buckets_match_each_seed_alone_padded(tiny_co
     out = both(stack(*[d[0] for d in data]), stack(*[d[1] for d in data]), keys)
     for i, ref in enumerate(singles):
         chex.assert_trees_all_close(jax.tree.map(lambda x: x[i], out), ref, rtol=1e-9, atol=1e-12)
+
+
+def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config):
+    """One sppo update with ``fused_blocks`` (the follower's PPO and control-critic steps on fused kernels, which
+    compute in float32) equals the float64 XLA update to float32 rounding, and its leader minibatch and CG keep
+    the XLA blocks. The key biases are left out of the comparison: their gradient is zero in exact arithmetic
+    (softmax ignores a constant per query), so their Adam steps follow the sign of rounding noise; each is
+    checked to stay within its Adam bound instead (one learning rate per step)."""
+    from experiments.cost import in_scope, parse_hlo
+    from sppo_jax.updates import sppo_update
+
+    tr, st, rng, obs = _tiny_learner(tiny_config, "sppo", seed=3)
+    fb, lb = _batches(tr, st, rng, obs)
+    params, key, num_skel = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4), tr.env.config.num_skeleton_steps
+    outs, texts = {}, {}
+    for fused in (True, False):
+        learner = dataclasses.replace(tr.learner, config=tr.config.replace(fused_blocks=fused))
+        update = jax.jit(functools.partial(sppo_update, learner, num_skel=num_skel))
+        texts[fused] = update.lower(params, st.opt, fb, lb, key).compile().as_text()
+        outs[fused] = update(params, st.opt, fb, lb, key)
+    names = [i.op_name for instrs in parse_hlo(texts[True])[0].values() for i in instrs]
+    assert any(in_scope(n, "follower_minibatch") and in_scope(n, "fused_kernel") for n in names)
+    assert not any(in_scope(n, "leader_minibatch") and in_scope(n, "fused_kernel") for n in names)
+    assert "fused_kernel" not in texts[False]
+
+    def split(tree):
+        flat = [(jax.tree_util.keystr(p), v) for p, v in jax.tree_util.tree_flatten_with_path(tree)[0]]
+        is_kb = [("'key'" in p and "bias" in p) for p, _ in flat]
+        return [v for (_, v), k in zip(flat, is_kb) if not k], [v for (_, v), k in zip(flat, is_kb) if k]
+
+    (got, got_kb), (want, want_kb) = split(outs[True][0]), split(outs[False][0])
+    for a, b in zip(got, want):
+        np.testing.assert_allclose(a, b, rtol=1e-4, atol=1e-6)
+    steps = tr.config.num_epochs * 2  # follower minibatches of 16 from 32 slots, per epoch
+    lr = max(tr.config.policy_lr, tr.config.critic_lr)
+    for a, b in zip(got_kb, want_kb):
+        assert float(jnp.max(jnp.abs(a - b))) <= 2 * steps * lr * 1.01
+    chex.assert_trees_all_close(outs[True][2], outs[False][2], rtol=1e-4, atol=1e-6)
