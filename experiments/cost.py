@@ -21,8 +21,8 @@ What is counted (`hlo_cost`):
   None: the largest); other conditionals cost their most expensive branch (every minibatch runs; none is
   skipped), except in a scope given a share in ``branch_weights``, which mixes its dearest and cheapest branches;
 - a fused kernel (`sppo_jax.fused`, named scope ``fused_kernel``; on the CPU Pallas' interpret mode lowers it to
-  a loop over its programs, after filling its output buffers) is one kernel that reads its inputs and writes its
-  outputs once (the loop's state), its intermediates staying on chip as on a GPU;
+  a loop over its programs, after filling its output buffers and copying its arguments) is one kernel that reads
+  its inputs and writes its outputs once (the loop's state), its intermediates staying on chip as on a GPU;
 - FLOPs are those of matmuls (2 x output elements x contracted size), which dominate these networks.
 
 The CPU's fusion decisions differ from a GPU's, so kernel counts are indicative; bytes track the GPU's within ~10%
@@ -171,6 +171,7 @@ class _Module:
         self.unknown = {}
         self._own = {}
         self._inside_fused = False  # walking a fused kernel's body (its FLOPs)
+        self._copies = {}  # computation -> the copies into its fused kernels' loops (`_loop_copies`)
 
     # --- one kernel
     def _dot_flops(self, comp: str, ins: Instr) -> float:
@@ -291,8 +292,9 @@ class _Module:
     def walk(self, comp: str, times: float, visit, trips: float = 1.0) -> None:
         """Call ``visit(comp, instr, executions, trips)`` for every kernel reachable from ``comp``, run ``times``
         times; ``trips`` counts the loop iterations alone (a branch's share of the runs left out)."""
+        copies = self._loop_copies(comp)
         for ins in self.comps[comp]:
-            if ins.opcode in _FREE:
+            if ins.opcode in _FREE or ins.name in copies:
                 continue
             if not self._inside_fused and in_scope(ins.op_name, _FUSED_SCOPE):  # the rest fills output buffers
                 if ins.opcode == "while":
@@ -308,6 +310,20 @@ class _Module:
                 self.walk(ins.called("to_apply")[0], times, visit, trips)
             else:
                 visit(comp, ins, times, trips)
+
+    def _loop_copies(self, comp: str) -> set:
+        """The copies that XLA puts in front of a fused kernel's program loop (its state may not alias the
+        arguments): interpret mode's, as the loop is; a GPU kernel reads its arguments in place."""
+        if comp not in self._copies:
+            by_name = {i.name: i for i in self.comps[comp]}
+            states = [
+                by_name.get(i.operands[0])
+                for i in self.comps[comp]
+                if i.opcode == "while" and i.operands and in_scope(i.op_name, _FUSED_SCOPE)
+            ]
+            ops = [by_name.get(o) for t in states if t is not None and t.opcode == "tuple" for o in t.operands]
+            self._copies[comp] = {o.name for o in ops if o is not None and o.opcode == "copy"}
+        return self._copies[comp]
 
     def cost(self, comp: str) -> Totals:
         if comp not in self._own:

@@ -54,11 +54,13 @@ def _ln(x, scale, bias):
     return x_hat * scale + bias, x_hat, r
 
 
-def _ln_vjp(dy, x_hat, r, scale):
-    """(input cotangent, scale cotangent, bias cotangent) of `_ln` for the output cotangent ``dy``."""
-    d_hat = dy * scale
-    dx = r * (d_hat - jnp.mean(d_hat, axis=-1, keepdims=True) - x_hat * jnp.mean(d_hat * x_hat, axis=-1, keepdims=True))
-    return dx, jnp.sum(dy * x_hat, axis=0, keepdims=True), jnp.sum(dy, axis=0, keepdims=True)
+def _ln_vjp(dy, x_hat, r, scale_ref, g_scale, g_bias):
+    """The input cotangent of `_ln` for the output cotangent ``dy``; the scale's and bias's added into their refs."""
+    _add(g_scale, _colsum(dy * x_hat))
+    _add(g_bias, _colsum(dy))
+    d_hat = dy * scale_ref[...]
+    mean = functools.partial(jnp.mean, axis=-1, keepdims=True)
+    return r * (d_hat - mean(d_hat) - x_hat * mean(d_hat * x_hat))
 
 
 def _dot(a, b):
@@ -74,56 +76,53 @@ def _t_dot(a, b):  # a.T @ b
 
 
 def _forward(x, key_mask, p):
-    """One state's block, x [N, D] and key_mask [1, N]: the output and what the VJP needs."""
+    """One state's block, x [N, D] and key_mask [1, N], with the parameter refs ``p`` (`_PARAMS` order; each read
+    where it is used, to keep the kernel's live values few): the output and what the VJP needs."""
     s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
-    y1, xh1, r1 = _ln(x, s1, b1)
-    q, k, v = _dot(y1, wq) + bq, _dot(y1, wk) + bk, _dot(y1, wv) + bv
+    y1, xh1, r1 = _ln(x, s1[...], b1[...])
+    q, k, v = _dot(y1, wq[...]) + bq[...], _dot(y1, wk[...]) + bk[...], _dot(y1, wv[...]) + bv[...]
     scores = _dot_t(q, k) / math.sqrt(x.shape[-1])
     scores = jnp.where(key_mask > 0, scores, jnp.finfo(jnp.float32).min)
     e = jnp.exp(scores - jnp.max(scores, axis=-1, keepdims=True))
     weights = e / jnp.sum(e, axis=-1, keepdims=True)
     h = x + _dot(weights, v)
-    y2, xh2, r2 = _ln(h, s2, b2)
-    z = _dot(y2, w1) + c1
+    y2, xh2, r2 = _ln(h, s2[...], b2[...])
+    z = _dot(y2, w1[...]) + c1[...]
     sig = 1.0 / (1.0 + jnp.exp(-z))
     act = z * sig
-    out = h + _dot(act, w2) + c2
+    out = h + _dot(act, w2[...]) + c2[...]
     return out, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act)
 
 
-def _backward(x, key_mask, p, d_out):
-    """One state's input cotangent and parameter cotangents (in `_PARAMS` order) for the output cotangent."""
+def _backward(x, key_mask, p, d_out, g):
+    """One state's input cotangent for the output cotangent ``d_out``, its parameter cotangents added into the
+    refs ``g`` (`_PARAMS` order) as they are formed."""
     s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
+    g_s1, g_b1, g_wq, g_bq, g_wk, g_bk, g_wv, g_bv, g_s2, g_b2, g_w1, g_c1, g_w2, g_c2 = g
     _, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act) = _forward(x, key_mask, p)
-    colsum = functools.partial(jnp.sum, axis=0, keepdims=True)
-    g_w2, g_c2 = _t_dot(act, d_out), colsum(d_out)
-    d_z = _dot_t(d_out, w2) * (sig * (1.0 + z * (1.0 - sig)))
-    g_w1, g_c1 = _t_dot(y2, d_z), colsum(d_z)
-    d_h2, g_s2, g_b2 = _ln_vjp(_dot_t(d_z, w1), xh2, r2, s2)
-    d_h = d_out + d_h2
+    _add(g_w2, _t_dot(act, d_out))
+    _add(g_c2, _colsum(d_out))
+    d_z = _dot_t(d_out, w2[...]) * (sig * (1.0 + z * (1.0 - sig)))
+    _add(g_w1, _t_dot(y2, d_z))
+    _add(g_c1, _colsum(d_z))
+    d_h = d_out + _ln_vjp(_dot_t(d_z, w1[...]), xh2, r2, s2, g_s2, g_b2)
     d_weights = _dot_t(d_h, v)
-    g_v = _t_dot(weights, d_h)
+    d_v = _t_dot(weights, d_h)
     d_scores = weights * (d_weights - jnp.sum(d_weights * weights, axis=-1, keepdims=True)) / math.sqrt(x.shape[-1])
     d_q, d_k = _dot(d_scores, k), _t_dot(d_scores, q)
-    d_y1 = _dot_t(d_q, wq) + _dot_t(d_k, wk) + _dot_t(g_v, wv)
-    d_x1, g_s1, g_b1 = _ln_vjp(d_y1, xh1, r1, s1)
-    grads = (
-        g_s1,
-        g_b1,
-        _t_dot(y1, d_q),
-        colsum(d_q),
-        _t_dot(y1, d_k),
-        colsum(d_k),
-        _t_dot(y1, g_v),
-        colsum(g_v),
-        g_s2,
-        g_b2,
-        g_w1,
-        g_c1,
-        g_w2,
-        g_c2,
-    )
-    return d_h + d_x1, grads
+    for d, g_w, g_b in ((d_q, g_wq, g_bq), (d_k, g_wk, g_bk), (d_v, g_wv, g_bv)):
+        _add(g_w, _t_dot(y1, d))
+        _add(g_b, _colsum(d))
+    d_y1 = _dot_t(d_q, wq[...]) + _dot_t(d_k, wk[...]) + _dot_t(d_v, wv[...])
+    return d_h + _ln_vjp(d_y1, xh1, r1, s1, g_s1, g_b1)
+
+
+def _colsum(x):
+    return jnp.sum(x, axis=0, keepdims=True)
+
+
+def _add(ref, value):
+    ref[...] += value
 
 
 def _full(a):
@@ -134,28 +133,25 @@ def _forward_kernel(group, n, x_ref, mask_ref, *refs):
     *p_refs, out_ref = refs
 
     def state(g, carry):
-        p = tuple(r[...] for r in p_refs)
         rows = pl.ds(g * n, n)
-        out_ref[rows, :] = _forward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p)[0]
+        out_ref[rows, :] = _forward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p_refs)[0]
         return carry
 
     jax.lax.fori_loop(0, group, state, 0)
 
 
 def _backward_kernel(group, n, x_ref, mask_ref, d_out_ref, *refs):
+    """The program's states one after the other; its parameter cotangents summed in its blocks of the outputs."""
     p_refs, (d_x_ref, *g_refs) = refs[: len(_PARAMS)], refs[len(_PARAMS) :]
+    for r in g_refs:
+        r[...] = jnp.zeros(r.shape, jnp.float32)
 
-    def state(g, acc):
-        p = tuple(r[...] for r in p_refs)
+    def state(g, carry):
         rows = pl.ds(g * n, n)
-        d_x, grads = _backward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p, d_out_ref[rows, :])
-        d_x_ref[rows, :] = d_x
-        return tuple(a + b for a, b in zip(acc, grads))
+        d_x_ref[rows, :] = _backward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p_refs, d_out_ref[rows, :], g_refs)
+        return carry
 
-    zeros = tuple(jnp.zeros(r.shape, jnp.float32) for r in g_refs)
-    acc = jax.lax.fori_loop(0, group, state, zeros)
-    for r, a in zip(g_refs, acc):
-        r[...] = a
+    jax.lax.fori_loop(0, group, state, 0)
 
 
 def _layout(h, node_mask, group):
