@@ -177,6 +177,7 @@ def test_set_overrides_reach_the_typed_config():
         (dict(obs_clip=-1), "obs_clip must be > 0"),
         (dict(cg_atol=-1), "cg_atol must be >= 0"),
         (dict(fused_blocks=True, compute_dtype="bfloat16"), "fused_blocks runs float32 kernels: use compute_dtype"),
+        (dict(fused_blocks=True, method="transform2act"), "fused_blocks fuses the transformer blocks"),
         (dict(reward_shift=math.nan), "reward_shift must be finite (got nan)"),
         (dict(eval_interval=0), "eval_interval must be an integer >= 1, or none: never evaluate (got 0)"),
         (dict(leader_max_age=-1), "leader_max_age must be an integer >= 0, or none: no age cap (got -1)"),
