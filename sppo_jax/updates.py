@@ -128,11 +128,14 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     t_d = lb.design_old_logp.shape[1]
     d_mask = jnp.broadcast_to(ep_mask[:, None], (idx.shape[0], t_d))
 
+    # the design critics and the leader's log-probs are differentiated in reverse mode alone (fused blocks may serve)
+    reverse = _reverse_only(learner).networks
+
     # (a) one critic step on the design states, skeleton + attribute critics only
     dcrit = {k: critic[k] for k in ("skeleton", "attribute")}
 
     def critic_loss(dc):
-        return value_loss(design_values(learner.networks, dc, obs_d, num_skel), lb.design_target[idx], d_mask)
+        return value_loss(design_values(reverse, dc, obs_d, num_skel), lb.design_target[idx], d_mask)
 
     vloss, g = jax.value_and_grad(critic_loss)(dcrit)
     dcrit, opt_dc = _apply(learner.critic_opt, g, opt["design_critic"], dcrit)
@@ -154,7 +157,7 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     flat_obs_f = _flat2(obs_f)
 
     def leader_logp(theta_l):
-        return design_logp(learner.networks, theta_l, obs_d, act_d, num_skel)
+        return design_logp(reverse, theta_l, obs_d, act_d, num_skel)
 
     def follower_logp(theta_f):
         return control_logp(learner.networks, theta_f, flat_obs_f, _flat2(ctrl_f)).reshape(f_mask.shape)
@@ -362,13 +365,21 @@ def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, si
     return steps, branch
 
 
+def _reverse_only(learner: Learner) -> Learner:
+    """``learner`` for networks that are differentiated in reverse mode alone: with ``fused_blocks`` their blocks
+    as fused kernels on the padded layout (`Networks.fused`; never where forward mode runs, as in the follower's
+    linearisation for the leader's CG)."""
+    if not learner.config.fused_blocks:
+        return learner
+    return dataclasses.replace(learner, networks=learner.networks.fused())
+
+
 def _gradient_only(learner: Learner, sizes: tuple) -> tuple:
-    """(learner, token buckets) of the minibatch steps that take gradients alone: with ``fused_blocks`` their
-    networks' blocks as fused kernels on the padded layout (`Networks.fused`: reverse mode only, so never in the
-    leader's CG) and no node buckets; else ``learner`` and ``sizes``."""
+    """(learner, token buckets) of the minibatch steps that take gradients alone: with ``fused_blocks``
+    `_reverse_only` and no node buckets (the fused blocks run the padded layout); else ``learner`` and ``sizes``."""
     if not learner.config.fused_blocks:
         return learner, sizes
-    return dataclasses.replace(learner, networks=learner.networks.fused()), sizes[-1:]
+    return _reverse_only(learner), sizes[-1:]
 
 
 def _follower_buckets(learner: Learner, sizes: tuple, fb: FollowerBatch):
