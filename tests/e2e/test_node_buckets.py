@@ -132,9 +132,10 @@ def test_vmapped_seeds_in_different_buckets_match_each_seed_alone_padded(tiny_co
 def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config):
     """One sppo update with ``fused_blocks`` (fused kernels, which compute in float32, in the follower's PPO and
     control-critic steps and in the leader minibatch's design critics and leader log-probs) equals the float64 XLA
-    update to float32 rounding, and the CG solve keeps the XLA blocks. The key biases are left out of the comparison: their gradient is zero in exact arithmetic
-    (softmax ignores a constant per query), so their Adam steps follow the sign of rounding noise; each is
-    checked to stay within its Adam bound instead (one learning rate per step)."""
+    update to float32 rounding, and the CG solve keeps the XLA blocks. The key biases are left out of the
+    comparison: their gradient is zero in exact arithmetic (softmax ignores a constant per query), so their Adam
+    steps follow the sign of rounding noise; each is checked to stay within its Adam bound instead (one learning
+    rate per step)."""
     from experiments.cost import in_scope, parse_hlo
     from sppo_jax.updates import sppo_update
 

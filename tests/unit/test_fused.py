@@ -33,11 +33,10 @@ def _close(got, want, rtol=2e-5):
         np.testing.assert_allclose(np.asarray(b), np.asarray(a), rtol=0, atol=rtol * scale, err_msg=str(path))
 
 
-@pytest.mark.parametrize("lead", [(20,), (2, 3)])
-def test_fused_block_equals_the_xla_block_in_value_and_gradients(lead):
-    """20 states (one program of 16 and a padded one) and a [2, 3] batch (padded to 16 states), 29 slots (32 in the
-    kernels), ~40% of the nodes real: real rows' outputs and the gradients of a weighted sum of them."""
-    h, mask, block, params, w = _block_case(lead)
+def test_fused_block_equals_the_xla_block_in_value_and_gradients():
+    """A [4, 5] batch of states (two programs of 16, the second padded), 29 slots (32 in the kernels), ~40% of the
+    nodes real: real rows' outputs and the gradients of a weighted sum of them."""
+    h, mask, block, params, w = _block_case((4, 5))
 
     def xla(h, p):
         return block.apply({"params": p}, h, mask, _same, _same)
