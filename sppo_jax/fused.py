@@ -117,6 +117,32 @@ def _backward(x, key_mask, p, d_out, g):
     return d_h + _ln_vjp(d_y1, xh1, r1, s1, g_s1, g_b1)
 
 
+def _ln_jvp(dx, x_hat, r, scale, d_scale, d_bias):
+    """The tangent of `_ln`'s output for the input tangent ``dx`` and the scale's and bias's tangents."""
+    mean = functools.partial(jnp.mean, axis=-1, keepdims=True)
+    d_hat = r * (dx - mean(dx) - x_hat * mean(x_hat * dx))
+    return d_hat * scale + x_hat * d_scale + d_bias
+
+
+def _tangent(x, dx, key_mask, p, dp):
+    """One state's output tangent for the input tangent ``dx`` and the parameter tangents ``dp`` (refs, as ``p``)."""
+    s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
+    ds1, db1, dwq, dbq, dwk, dbk, dwv, dbv, ds2, db2, dw1, dc1, dw2, dc2 = dp
+    _, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act) = _forward(x, key_mask, p)
+    dy1 = _ln_jvp(dx, xh1, r1, s1[...], ds1[...], db1[...])
+    dq, dk, dv = (
+        _dot(dy1, w[...]) + _dot(y1, dw[...]) + db[...]
+        for w, dw, db in ((wq, dwq, dbq), (wk, dwk, dbk), (wv, dwv, dbv))
+    )
+    d_scores = (_dot_t(dq, k) + _dot_t(q, dk)) / math.sqrt(x.shape[-1])
+    d_weights = weights * (d_scores - jnp.sum(weights * d_scores, axis=-1, keepdims=True))
+    dh = dx + _dot(d_weights, v) + _dot(weights, dv)
+    dy2 = _ln_jvp(dh, xh2, r2, s2[...], ds2[...], db2[...])
+    dz = _dot(dy2, w1[...]) + _dot(y2, dw1[...]) + dc1[...]
+    d_act = dz * (sig * (1.0 + z * (1.0 - sig)))
+    return dh + _dot(d_act, w2[...]) + _dot(act, dw2[...]) + dc2[...]
+
+
 def _colsum(x):
     return jnp.sum(x, axis=0, keepdims=True)
 
@@ -149,6 +175,17 @@ def _backward_kernel(group, n, x_ref, mask_ref, d_out_ref, *refs):
     def state(g, carry):
         rows = pl.ds(g * n, n)
         d_x_ref[rows, :] = _backward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p_refs, d_out_ref[rows, :], g_refs)
+        return carry
+
+    jax.lax.fori_loop(0, group, state, 0)
+
+
+def _tangent_kernel(group, n, x_ref, dx_ref, mask_ref, *refs):
+    p_refs, dp_refs, d_out_ref = refs[: len(_PARAMS)], refs[len(_PARAMS) : 2 * len(_PARAMS)], refs[-1]
+
+    def state(g, carry):
+        rows = pl.ds(g * n, n)
+        d_out_ref[rows, :] = _tangent(x_ref[rows, :], dx_ref[rows, :], mask_ref[pl.ds(g, 1), :], p_refs, dp_refs)
         return carry
 
     jax.lax.fori_loop(0, group, state, 0)
@@ -228,6 +265,23 @@ def _run_backward(h, node_mask, params, d_out, group, interpret):
     return d_h, grads
 
 
+def _run_tangent(h, node_mask, params, dh, d_params, group, interpret):
+    x, mask, m = _layout(h, node_mask, group)
+    dx, _, _ = _layout(dh, node_mask, group)
+    p, dp = _flat_params(params), _flat_params(d_params)
+    row_spec = pl.BlockSpec((group * m, x.shape[1]), lambda i: (i, 0))
+    d_out = _call(
+        functools.partial(_tangent_kernel, group, m),
+        (mask.shape[0] // group,),
+        [x, dx, mask, *p, *dp],
+        [row_spec, row_spec, pl.BlockSpec((group, m), lambda i: (i, 0)), *map(_full, p), *map(_full, dp)],
+        jax.ShapeDtypeStruct(x.shape, jnp.float32),
+        row_spec,
+        interpret,
+    )
+    return _unlayout(d_out, h, m)
+
+
 @functools.partial(jax.custom_vjp, nondiff_argnums=(3, 4))
 def fused_block(h, node_mask, params, group: int = 16, interpret: bool = False):
     """`networks.Block` on the padded layout (h [..., N, 64], node_mask [..., N]; ``params`` the block's flax
@@ -247,3 +301,20 @@ def _fused_bwd(group, interpret, res, d_out):
 
 
 fused_block.defvjp(_fused_fwd, _fused_bwd)
+
+
+@functools.partial(jax.custom_jvp, nondiff_argnums=(3, 4))
+def fused_block_tangent(h, node_mask, params, group: int = 16, interpret: bool = False):
+    """`fused_block` for forward mode: the same forward kernel, and its JVP as a third kernel (input and parameter
+    tangents in, output tangent out, the forward recomputed inside). Its tangent is no transposable map, so reverse
+    mode goes through `fused_block`; the Fisher-vector products take J u here and Jᵀ there (`sppo_jax.stackelberg`,
+    `linearise_dist`)."""
+    return _run_forward(h, node_mask, params, group, interpret)
+
+
+@fused_block_tangent.defjvp
+def _fused_block_tangent_jvp(group, interpret, primals, tangents):
+    h, node_mask, params = primals
+    dh, _, d_params = tangents
+    out = _run_forward(h, node_mask, params, group, interpret)
+    return out, _run_tangent(h, node_mask, params, dh, d_params, group, interpret)

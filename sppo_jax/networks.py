@@ -27,7 +27,7 @@ import numpy as np
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec
 from sppo_jax.compact import token_layout
-from sppo_jax.fused import fused_block
+from sppo_jax.fused import fused_block, fused_block_tangent
 
 STAGES = (SKELETON, ATTRIBUTE, CONTROL)
 STAGE_NAMES = ("skeleton", "attribute", "control")  # keys of the parameter pytrees, by stage id
@@ -163,18 +163,20 @@ class Block(nn.Module):
     to the roots' rows) the block returns the root's output alone, [..., 64]: every node's keys and values, but the
     root's query, attention, LN2 and FFN only (a critic reads its last block at the root alone).
 
-    ``fused``: once the parameters exist, the padded layout's block as fused kernels (`sppo_jax.fused`; reverse
-    mode only, float32) with the same parameters.
+    ``fused``: once the parameters exist, the padded layout's block as fused kernels with the same parameters
+    (`sppo_jax.fused`, float32): "reverse" differentiable in reverse mode only (`fused_block`), "forward" in
+    forward mode only (`fused_block_tangent`); None: XLA's.
     """
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
-    fused: bool = False
+    fused: str | None = None
 
     @nn.compact
     def __call__(self, h, node_mask, pack, unpack, root=None):
-        if self.fused and not self.is_initializing():
-            out = fused_block(h, node_mask, self.variables["params"], 16, jax.default_backend() == "cpu")
+        if self.fused is not None and not self.is_initializing():
+            kernels = {"reverse": fused_block, "forward": fused_block_tangent}[self.fused]
+            out = kernels(h, node_mask, self.variables["params"], 16, jax.default_backend() == "cpu")
             return out if root is None else root(out)
         dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
         norm = functools.partial(LayerNorm, epsilon=1e-5, param_dtype=self.param_dtype)
@@ -203,14 +205,14 @@ class TransformerSimple(nn.Module):
     parameters'). ``tokens``: the per-node layers run on the batch's real nodes packed at that many rows per state
     (`compact.token_layout`; NaN outputs if they do not fit); None: on every slot. ``root_only``: return the root's
     row alone, [..., 64], with the last block computed at the root alone (`Block`; the critics' use); the same
-    parameters and the same root output. ``fused``: the blocks as fused kernels on the padded layout (`Block`;
-    ``tokens`` must be None)."""
+    parameters and the same root output. ``fused``: the blocks as fused kernels on the padded layout (`Block`'s
+    modes; ``tokens`` must be None)."""
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
     tokens: int | None = None
     root_only: bool = False
-    fused: bool = False
+    fused: str | None = None
 
     @nn.compact
     def __call__(self, x, node_mask, body_index):
@@ -250,7 +252,7 @@ class Policy(nn.Module):
     param_dtype: Any = jnp.float32
     dtype: Any = None
     tokens: int | None = None  # TransformerSimple.tokens
-    fused: bool = False  # TransformerSimple.fused
+    fused: str | None = None  # TransformerSimple.fused
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
@@ -273,7 +275,7 @@ class Critic(nn.Module):
     param_dtype: Any = jnp.float32
     dtype: Any = None
     tokens: int | None = None  # TransformerSimple.tokens
-    fused: bool = False  # TransformerSimple.fused
+    fused: str | None = None  # TransformerSimple.fused
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
@@ -305,10 +307,10 @@ class Networks:
         modules = {f: getattr(self, f).clone(tokens=tokens) for f in _MODULES}
         return dataclasses.replace(self, **modules)
 
-    def fused(self) -> "Networks":
+    def fused(self, mode: str = "reverse") -> "Networks":
         """The same networks (same parameters) with their transformer blocks as fused kernels on the padded layout
-        (`sppo_jax.fused`): for the steps that take gradients alone (reverse mode), never for forward mode."""
-        return dataclasses.replace(self, **{f: getattr(self, f).clone(tokens=None, fused=True) for f in _MODULES})
+        (`sppo_jax.fused`), differentiable in reverse mode alone ("reverse") or in forward mode alone ("forward")."""
+        return dataclasses.replace(self, **{f: getattr(self, f).clone(tokens=None, fused=mode) for f in _MODULES})
 
 
 _MODULES = ("skeleton", "attribute", "control", "critic")  # the Networks fields that are flax modules

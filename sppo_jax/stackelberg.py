@@ -204,16 +204,23 @@ def fisher_vector_product(dist_fn: Callable, theta_F: Params, form: str = "gauss
     return gauss_newton_fisher(jvp, vjp, log_std0, _node_weights(mask, mean0))
 
 
-def linearise_dist(dist_fn: Callable, theta_F: Params):
+def linearise_dist(dist_fn: Callable, theta_F: Params, reverse_dist_fn: Callable | None = None):
     """One linearisation of the follower's distribution outputs at theta_F: ((mean, log_std broadcast to mean),
-    jvp, vjp (its transpose), node_mask), for `gauss_newton_fisher` and `shared_follower_linearisation`."""
+    jvp, vjp (its transpose), node_mask), for `gauss_newton_fisher` and `shared_follower_linearisation`.
+    ``reverse_dist_fn``: the same function differentiable in reverse mode, for a ``dist_fn`` that is only
+    differentiable in forward mode (fused blocks, `networks.Networks.fused`): the vjp is then its VJP."""
 
-    def outputs(theta):
-        mean, log_std, mask = dist_fn(theta)
-        return (mean, jnp.broadcast_to(log_std, mean.shape)), jax.lax.stop_gradient(mask)
+    def outputs(fn):
+        def out(theta):
+            mean, log_std, mask = fn(theta)
+            return (mean, jnp.broadcast_to(log_std, mean.shape)), jax.lax.stop_gradient(mask)
 
-    dist0, jvp, mask = jax.linearize(outputs, theta_F, has_aux=True)
-    return dist0, jvp, jax.linear_transpose(jvp, theta_F), mask
+        return out
+
+    dist0, jvp, mask = jax.linearize(outputs(dist_fn), theta_F, has_aux=True)
+    if reverse_dist_fn is None:
+        return dist0, jvp, jax.linear_transpose(jvp, theta_F), mask
+    return dist0, jvp, jax.vjp(outputs(reverse_dist_fn), theta_F, has_aux=True)[1], mask
 
 
 def gauss_newton_fisher(jvp: Callable, vjp: Callable, log_std0, w) -> Matvec:
@@ -246,13 +253,16 @@ def follower_linearisation(follower_logp: Callable, theta_F: Params) -> Follower
     return FollowerLinearisation(logp, jvp, lambda ct: transpose(ct)[0], None)
 
 
-def shared_follower_linearisation(dist_fn: Callable, logp_of_dist: Callable, theta_F: Params) -> FollowerLinearisation:
+def shared_follower_linearisation(
+    dist_fn: Callable, logp_of_dist: Callable, theta_F: Params, reverse_dist_fn: Callable | None = None
+) -> FollowerLinearisation:
     """One linearisation of the control network's (mean, log_std) serving both v and the Fisher (docs/algorithm.md,
     the leader's CG solve): log-probs logp_F = `logp_of_dist(mean, log_std) -> [E, m]` (log_std broadcast to mean)
     are a cheap function of the outputs, so their jvp/vjp are the chain rule through that function composed with
     the outputs' jvp/vjp, and `fvp` is `gauss_newton_fisher` of the same jvp/vjp. Equals `follower_linearisation`
-    of logp_of_dist ∘ dist_fn plus `fisher_vector_product(dist_fn, θ_F)` with one network forward instead of two."""
-    (mean0, log_std0), dist_jvp, dist_vjp, mask = linearise_dist(dist_fn, theta_F)
+    of logp_of_dist ∘ dist_fn plus `fisher_vector_product(dist_fn, θ_F)` with one network forward instead of two.
+    ``reverse_dist_fn``: as `linearise_dist`."""
+    (mean0, log_std0), dist_jvp, dist_vjp, mask = linearise_dist(dist_fn, theta_F, reverse_dist_fn)
     logp, logp_jvp = jax.linearize(logp_of_dist, mean0, log_std0)
     logp_vjp = jax.linear_transpose(logp_jvp, mean0, log_std0)
     fvp = gauss_newton_fisher(dist_jvp, dist_vjp, log_std0, _node_weights(mask, mean0))
@@ -393,6 +403,7 @@ def implicit_leader_gradient(
     cg_preconditioner: str | None = None,
     cg_probes: int = 4,
     return_solution: bool = False,
+    follower_dist_reverse: Callable | None = None,
 ):
     """The leader's Stackelberg LOSS gradient g = g_surr − α g_δ on one leader minibatch (docs/algorithm.md, the clipped
     surrogates).
@@ -410,7 +421,9 @@ def implicit_leader_gradient(
     per CG step one jvp + one vjp of `follower_dist` (Gauss–Newton form), which linearises the control network a
     second time. With `follower_logp_of_dist(mean, log_std) -> [E, m]` (log-probs of the follower samples from
     `follower_dist`'s outputs, log_std broadcast to mean) and the Gauss–Newton Fisher, one linearisation of
-    `follower_dist` serves v, d and the Fisher (`shared_follower_linearisation`); other modes ignore it. `cg_x0`,
+    `follower_dist` serves v, d and the Fisher (`shared_follower_linearisation`); other modes ignore it, and
+    `follower_dist_reverse`, the same function for reverse mode where `follower_dist` runs forward mode alone
+    (`linearise_dist`), serves that shared linearisation only. `cg_x0`,
     `cg_preconditioner` and `cg_probes` go to `implicit_correction`. Returns (g like θ_L, metrics dict of scalars;
     `delta_scale` = α, `*_raw` = before the cap), and s as a third element with `return_solution`.
     """
@@ -425,8 +438,10 @@ def implicit_leader_gradient(
     # Follower: one linearisation gives v (transpose) and d_e (jvp), and with a shared one the Fisher too.
     shared = follower_logp_of_dist is not None and follower_dist is not None
     shared &= curvature == "fisher" and fvp_form == "gauss_newton"
+    if follower_dist_reverse is not None and not shared:
+        raise ValueError("follower_dist_reverse serves the shared Gauss-Newton linearisation (curvature 'fisher') only")
     if shared:
-        lin = shared_follower_linearisation(follower_dist, follower_logp_of_dist, theta_F)
+        lin = shared_follower_linearisation(follower_dist, follower_logp_of_dist, theta_F, follower_dist_reverse)
     else:
         lin = follower_linearisation(follower_logp, theta_F)
     logp_F, follower_jvp = lin.logp, lin.jvp

@@ -16,6 +16,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from typing import Any
 
@@ -162,8 +163,13 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     def follower_logp(theta_f):
         return control_logp(learner.networks, theta_f, flat_obs_f, _flat2(ctrl_f)).reshape(f_mask.shape)
 
-    def follower_dist(theta_f):
-        mean, log_std = nets.control_dist(learner.networks, theta_f, *graph(flat_obs_f))
+    # with fused blocks the shared Gauss-Newton linearisation takes J u from forward-mode kernels and Jᵀ from
+    # reverse-mode ones (`sb.linearise_dist`); the other curvatures keep XLA's blocks
+    fused_fisher = cfg.fused_blocks and cfg.curvature == "fisher" and shared_linearisation
+    forward = learner.networks.fused("forward") if fused_fisher else learner.networks
+
+    def follower_dist(theta_f, networks=forward):
+        mean, log_std = nets.control_dist(networks, theta_f, *graph(flat_obs_f))
         node_mask = flat_obs_f.node_mask & f_mask.reshape(-1)[:, None]
         return mean, log_std, node_mask
 
@@ -191,6 +197,7 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
         cg_preconditioner=cfg.cg_preconditioner,
         cg_probes=cfg.cg_probes,
         return_solution=True,
+        follower_dist_reverse=functools.partial(follower_dist, networks=reverse) if fused_fisher else None,
     )
     leader, opt_l = _apply(learner.policy_opt, g_lead, opt["leader"], leader)
     critic = {**critic, **dcrit}

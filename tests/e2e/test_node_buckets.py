@@ -131,11 +131,11 @@ def test_vmapped_seeds_in_different_buckets_match_each_seed_alone_padded(tiny_co
 
 def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config):
     """One sppo update with ``fused_blocks`` (fused kernels, which compute in float32, in the follower's PPO and
-    control-critic steps and in the leader minibatch's design critics and leader log-probs) equals the float64 XLA
-    update to float32 rounding, and the CG solve keeps the XLA blocks. The key biases are left out of the
-    comparison: their gradient is zero in exact arithmetic (softmax ignores a constant per query), so their Adam
-    steps follow the sign of rounding noise; each is checked to stay within its Adam bound instead (one learning
-    rate per step)."""
+    control-critic steps, and in the leader minibatch's design critics, leader log-probs and the follower
+    linearisation of its CG solve) equals the float64 XLA update to float32 rounding. The key biases are left out
+    of the comparison: their gradient is zero in exact arithmetic (softmax ignores a constant per query), so their
+    Adam steps follow the sign of rounding noise; each is checked to stay within its Adam bound instead (one
+    learning rate per step)."""
     from experiments.cost import in_scope, parse_hlo
     from sppo_jax.updates import sppo_update
 
@@ -149,9 +149,8 @@ def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config):
         texts[fused] = update.lower(params, st.opt, fb, lb, key).compile().as_text()
         outs[fused] = update(params, st.opt, fb, lb, key)
     names = [i.op_name for instrs in parse_hlo(texts[True])[0].values() for i in instrs]
-    for scope in ("follower_minibatch", "leader_minibatch"):
+    for scope in ("follower_minibatch", "leader_minibatch", "cg"):
         assert any(in_scope(n, scope) and in_scope(n, "fused_kernel") for n in names), scope
-    assert not any(in_scope(n, "cg") and in_scope(n, "fused_kernel") for n in names)
     assert "fused_kernel" not in texts[False]
 
     def split(tree):

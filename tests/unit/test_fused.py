@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sppo_jax import networks as nets
-from sppo_jax.fused import fused_block
+from sppo_jax.fused import fused_block, fused_block_tangent
 
 
 def _same(x):
@@ -54,6 +54,28 @@ def test_fused_block_equals_the_xla_block_in_value_and_gradients():
     got = jax.jit(jax.grad(loss(fused), argnums=(0, 1)))(h, params)
     _close(got, want)
     assert float(jnp.max(jnp.abs(want[0]))) > 0.1  # the comparison is not between zeros
+
+
+def test_the_forward_mode_fused_block_equals_the_xla_block_in_value_and_tangent():
+    """`fused_block_tangent`: value and JVP (input and parameter tangents together, also through `jax.linearize`,
+    as the Fisher products take it) equal the XLA block's on the real rows."""
+    h, mask, block, params, _ = _block_case((4, 5), seed=1)
+    rng = np.random.default_rng(3)
+    dh = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
+    dp = jax.tree.map(lambda x: jnp.asarray(rng.normal(size=x.shape), jnp.float32), params)
+    real = mask[..., None]
+
+    def xla(h, p):
+        return jnp.where(real, block.apply({"params": p}, h, mask, _same, _same), 0)
+
+    def fused(h, p):
+        return jnp.where(real, fused_block_tangent(h, mask, p, 16, True), 0)
+
+    want = jax.jvp(xla, (h, params), (dh, dp))
+    _close(jax.jit(lambda *a: jax.jvp(fused, a[:2], a[2:]))(h, params, dh, dp), want)
+    _, lin = jax.linearize(fused, h, params)
+    _close(jax.jit(lin)(dh, dp), want[1])
+    assert float(jnp.max(jnp.abs(want[1]))) > 1.0
 
 
 def test_fused_networks_give_the_policy_and_critic_gradients_of_the_xla_networks():
