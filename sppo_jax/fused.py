@@ -1,19 +1,20 @@
-"""One transformer block (`networks.Block`) as two fused kernels: the forward, and its VJP by recomputation.
+"""One transformer block (`networks.Block`) as fused kernels: its forward, its VJP and its JVP, by recomputation.
 
 The learning phase is bandwidth-bound (docs/performance.md): an XLA block writes and reads back every
 intermediate of LayerNorm, q/k/v, the attention scores and the FFN's 256-wide hidden layer, for the forward and
-again for the backward. Here the block runs in Pallas kernels, one program per ``group`` of states, each state's
-[N, 64] rows in on-chip memory: the forward reads h and writes the output, and the backward reads h and the output
-cotangent and writes the input cotangent and one partial parameter gradient per program, recomputing the forward
-(as flash attention does) instead of storing anything. Per block that is ~2 + 3 tensors of [B, N, 64] moved
-instead of ~40.
+again for each derivative. Here the block runs in Pallas kernels, one program per ``group`` of states, each state's
+[N, 64] rows in on-chip memory: the forward reads h and writes the output; the VJP reads h and the output cotangent
+and writes the input cotangent and one partial parameter gradient per program; the JVP reads h and its tangent
+(and the parameter tangents) and writes the output tangent. Both derivatives recompute the forward (as flash
+attention does) instead of storing anything, so a block moves a few tensors of [B, N, 64] instead of ~40.
 
 The math is `networks.Block`'s on the padded layout (every slot computed, keys masked; padded rows meaningless),
-with ``N`` rounded up to a power of two (extra slots masked). Only reverse mode exists (`jax.custom_vjp`): the
-Fisher-vector products of the leader's CG solve need forward mode, so `networks.Networks.fused` networks serve
-the minibatch steps that only take gradients (the follower's PPO and control critic, BodyGen's minibatch), and
-the XLA path stays the reference. On the CPU the kernels run in Pallas' interpret mode (the tests, the cost model);
-on a GPU as Triton kernels.
+with ``N`` rounded up to a power of two (extra slots masked), in float32. A kernel has no transpose, so one
+function cannot serve both modes: `fused_block` (`jax.custom_vjp`) is differentiable in reverse mode and
+`fused_block_tangent` (`jax.custom_jvp`) in forward mode. `networks.Networks.fused` builds networks of either;
+the Fisher-vector products of the leader's CG solve take J u from the forward ones and Jᵀ from the reverse ones
+(`sppo_jax.stackelberg.linearise_dist`). The XLA path stays the reference. On the CPU the kernels run in Pallas'
+interpret mode (the tests, the cost model); on a GPU as Triton kernels.
 """
 
 from __future__ import annotations
@@ -286,7 +287,8 @@ def _run_tangent(h, node_mask, params, dh, d_params, group, interpret):
 def fused_block(h, node_mask, params, group: int = 16, interpret: bool = False):
     """`networks.Block` on the padded layout (h [..., N, 64], node_mask [..., N]; ``params`` the block's flax
     parameters {ln1, query, key, value, ln2, ffn_in, ffn_out}) as fused Pallas kernels, ``group`` states per
-    program; reverse mode only (module docstring). ``interpret``: run the kernels in Pallas' interpret mode (CPU)."""
+    program; reverse mode only (`fused_block_tangent` is the forward-mode twin). ``interpret``: run the kernels in
+    Pallas' interpret mode (CPU)."""
     return _run_forward(h, node_mask, params, group, interpret)
 
 

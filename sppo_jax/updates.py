@@ -165,7 +165,7 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
 
     # with fused blocks the shared Gauss-Newton linearisation takes J u from forward-mode kernels and Jᵀ from
     # reverse-mode ones (`sb.linearise_dist`); the other curvatures keep XLA's blocks
-    fused_fisher = cfg.fused_blocks and cfg.curvature == "fisher" and shared_linearisation
+    fused_fisher = _fused_fisher(cfg) and shared_linearisation
     forward = learner.networks.fused("forward") if fused_fisher else learner.networks
 
     def follower_dist(theta_f, networks=forward):
@@ -262,7 +262,9 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         ep_perm = _valid_first_perm(k_ep, lb.mask)
         ep_perm = jnp.concatenate([ep_perm, jnp.full((n_l * per - e_cap,), e_cap, ep_perm.dtype)])
         lbp = lb.pad_one()  # pad index e_cap -> an invalid episode slot (mask False)
-        leader_steps, leader_branch = _leader_buckets(learner, lbp, k, num_skel, sizes)
+        # with the CG on fused kernels every network of the leader step runs the padded layout: no node buckets
+        leader_sizes = sizes[-1:] if _fused_fisher(cfg) else sizes
+        leader_steps, leader_branch = _leader_buckets(learner, lbp, k, num_skel, leader_sizes)
 
         def leader_step(c, j):
             idx = jax.lax.dynamic_slice_in_dim(ep_perm, j * per, per)
@@ -372,10 +374,15 @@ def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, si
     return steps, branch
 
 
+def _fused_fisher(config) -> bool:
+    """Whether the leader's CG takes its Fisher products from fused kernels (`_leader_minibatch`)."""
+    return config.fused_blocks and config.curvature == "fisher"
+
+
 def _reverse_only(learner: Learner) -> Learner:
     """``learner`` for networks that are differentiated in reverse mode alone: with ``fused_blocks`` their blocks
-    as fused kernels on the padded layout (`Networks.fused`; never where forward mode runs, as in the follower's
-    linearisation for the leader's CG)."""
+    as fused kernels on the padded layout (`Networks.fused`; where forward mode runs, as in the follower's
+    linearisation for the leader's CG, the forward-mode twins serve instead, `_leader_minibatch`)."""
     if not learner.config.fused_blocks:
         return learner
     return dataclasses.replace(learner, networks=learner.networks.fused())

@@ -143,14 +143,16 @@ def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config):
     fb, lb = _batches(tr, st, rng, obs)
     params, key, num_skel = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4), tr.env.config.num_skeleton_steps
     outs, texts = {}, {}
-    for fused in (True, False):
-        learner = dataclasses.replace(tr.learner, config=tr.config.replace(fused_blocks=fused))
+    for fused in (True, False):  # fused with node buckets set, which its padded kernels leave unused
+        cfg = tr.config.replace(fused_blocks=fused, node_buckets=(8, 16) if fused else None)
+        learner = dataclasses.replace(tr.learner, config=cfg)
         update = jax.jit(functools.partial(sppo_update, learner, num_skel=num_skel))
         texts[fused] = update.lower(params, st.opt, fb, lb, key).compile().as_text()
         outs[fused] = update(params, st.opt, fb, lb, key)
     names = [i.op_name for instrs in parse_hlo(texts[True])[0].values() for i in instrs]
     for scope in ("follower_minibatch", "leader_minibatch", "cg"):
         assert any(in_scope(n, scope) and in_scope(n, "fused_kernel") for n in names), scope
+    assert not any(in_scope(n, "nodes8") or in_scope(n, "nodes16") for n in names)  # one step, no bucket copies
     assert "fused_kernel" not in texts[False]
 
     def split(tree):
