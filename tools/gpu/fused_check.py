@@ -1,6 +1,6 @@
 """The fused transformer block (sppo_jax/fused.py) on this machine's device against the XLA block: the largest
-error of its output and of its input and parameter gradients, and the time of one gradient (forward + backward) of
-each at the follower minibatch's shape (2048 states x 29 slots x 64).
+errors of its gradients (reverse mode, `fused_block`) and of its tangents (forward mode, `fused_block_tangent`), and
+the time of one gradient and of one JVP of each at the follower minibatch's shape (2048 states x 29 slots x 64).
 
   python tools/gpu/fused_check.py [--states 2048] [--repeats 20] [--group 16] [--out FILE.json]
 
@@ -17,7 +17,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from sppo_jax import networks as nets
-from sppo_jax.fused import fused_block
+from sppo_jax.fused import fused_block, fused_block_tangent
 
 
 def _same(x):
@@ -40,29 +40,41 @@ def main(argv=None) -> dict:
     params = block.init(jax.random.key(0), h[:2], mask[:2], _same, _same)["params"]
     interpret = jax.default_backend() == "cpu"
     paths = {
-        "xla": lambda h, p: block.apply({"params": p}, h, mask, _same, _same),
-        "fused": lambda h, p: fused_block(h, mask, p, a.group, interpret),
+        "xla": (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2,
+        "fused": (
+            lambda h, p: fused_block(h, mask, p, a.group, interpret),
+            lambda h, p: fused_block_tangent(h, mask, p, a.group, interpret),
+        ),
     }
+    dh = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
+    dp = jax.tree.map(lambda x: jnp.asarray(rng.normal(size=x.shape), jnp.float32), params)
     out = {"device": str(jax.devices()[0]), "jax": jax.__version__, "states": a.states, "group": a.group}
-    grads = {}
-    for name, f in paths.items():
-        loss = lambda h, p, f=f: jnp.sum(jnp.where(mask[..., None], f(h, p), 0) * w)  # noqa: E731
-        g = jax.jit(jax.value_and_grad(loss, argnums=(0, 1)))
-        t0 = time.perf_counter()
-        grads[name] = jax.block_until_ready(g(h, params))
-        compile_s = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        for _ in range(a.repeats):
-            r = g(h, params)
-        jax.block_until_ready(r)
-        out[name] = {"compile_s": compile_s, "grad_ms": 1e3 * (time.perf_counter() - t0) / a.repeats}
+    results = {}
+    for name, (reverse, forward) in paths.items():
+        loss = lambda h, p, f=reverse: jnp.sum(jnp.where(mask[..., None], f(h, p), 0) * w)  # noqa: E731
+        tangent = lambda h, p, f=forward: jnp.where(mask[..., None], jax.jvp(f, (h, p), (dh, dp))[1], 0)  # noqa: E731
+        out[name] = {}
+        for kind, fn in (("grad", jax.value_and_grad(loss, argnums=(0, 1))), ("jvp", tangent)):
+            g = jax.jit(fn)
+            t0 = time.perf_counter()
+            results[name, kind] = jax.block_until_ready(g(h, params))
+            compile_s = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            for _ in range(a.repeats):
+                r = g(h, params)
+            jax.block_until_ready(r)
+            out[name][kind] = {"compile_s": compile_s, "ms": 1e3 * (time.perf_counter() - t0) / a.repeats}
         print(name, out[name], flush=True)
     errs = {}
-    for (path, x), y in zip(jax.tree_util.tree_flatten_with_path(grads["xla"])[0], jax.tree.leaves(grads["fused"])):
-        scale = float(jnp.max(jnp.abs(x)))
-        errs[jax.tree_util.keystr(path)] = float(jnp.max(jnp.abs(x - y))) / max(scale, 1e-30)
+    for kind in ("grad", "jvp"):
+        want = jax.tree_util.tree_flatten_with_path(results["xla", kind])[0]
+        for (path, x), y in zip(want, jax.tree.leaves(results["fused", kind])):
+            scale = float(jnp.max(jnp.abs(x)))
+            errs[kind + jax.tree_util.keystr(path)] = float(jnp.max(jnp.abs(x - y))) / max(scale, 1e-30)
     out["max_relative_error"] = errs
-    print("worst relative error (key bias: zero gradient, rounding only):", max(errs.items(), key=lambda kv: kv[1]))
+    # the key bias's gradient is zero in exact arithmetic (softmax ignores a constant per row): rounding only
+    worst = max(((k, v) for k, v in errs.items() if "['key']['bias']" not in k), key=lambda kv: kv[1])
+    print("worst relative error (the key bias's gradient left out):", worst)
     if a.out:
         with open(a.out, "w") as fh:
             json.dump(out, fh, indent=1)
