@@ -1,6 +1,7 @@
 """The fused transformer block (sppo_jax/fused.py, Pallas interpret mode on the CPU) equals `networks.Block` on the
-padded layout in value and in input and parameter gradients, alone and inside the policy and critic networks; and
-the cost model counts each of its kernels once, by what it reads and writes."""
+padded layout in value, in input and parameter gradients (also vmapped) and in forward-mode tangents; and the cost
+model counts each of its kernels once, by what it reads and writes. Inside the networks, a whole update:
+tests/e2e/test_node_buckets.py."""
 
 import jax
 import jax.numpy as jnp
@@ -56,6 +57,22 @@ def test_fused_block_equals_the_xla_block_in_value_and_gradients():
     assert float(jnp.max(jnp.abs(want[0]))) > 0.1  # the comparison is not between zeros
 
 
+def test_fused_block_gradients_under_vmap_over_seeds():
+    """Two seeds' parameters and inputs vmapped (as `--seeds` trains them, a named axis): each seed's gradients
+    equal the XLA block's."""
+    h, mask, block, params, w = _block_case((20,), seed=2)
+    hs = jnp.stack([h, -h])
+    ps = jax.tree.map(lambda x: jnp.stack([x, 1.1 * x]), params)
+    real = mask[..., None]
+
+    def grads(f):
+        loss = lambda h, p: jnp.sum(jnp.where(real, f(h, p), 0) * w)  # noqa: E731
+        return jax.vmap(jax.grad(loss, argnums=(0, 1)), axis_name="seed")
+
+    want = grads(lambda h, p: block.apply({"params": p}, h, mask, _same, _same))(hs, ps)
+    _close(jax.jit(grads(lambda h, p: fused_block(h, mask, p, 16, True)))(hs, ps), want)
+
+
 def test_the_forward_mode_fused_block_equals_the_xla_block_in_value_and_tangent():
     """`fused_block_tangent`: value and JVP (input and parameter tangents together, also through `jax.linearize`,
     as the Fisher products take it) equal the XLA block's on the real rows."""
@@ -76,32 +93,6 @@ def test_the_forward_mode_fused_block_equals_the_xla_block_in_value_and_tangent(
     _, lin = jax.linearize(fused, h, params)
     _close(jax.jit(lin)(dh, dp), want[1])
     assert float(jnp.max(jnp.abs(want[1]))) > 1.0
-
-
-def test_fused_networks_give_the_policy_and_critic_gradients_of_the_xla_networks():
-    """`Networks.fused` (all three blocks fused; the critic's root-only trunk from the full last block) gives the
-    control log-probs and values, and their parameter gradients, of the plain padded networks."""
-    from envs_mjx.types import CONTROL, ObsSpec
-
-    spec = ObsSpec(num_nodes=13, depth_dim=3, sim_dim=4)
-    net = nets.make_networks(spec, 0.0, jnp.float32)
-    _, follower, critic = nets.init_params(net, jax.random.key(1))
-    rng = np.random.default_rng(2)
-    nodes = jnp.asarray(rng.normal(size=(6, 13, spec.feature_dim)), jnp.float32)
-    mask = jnp.asarray(rng.random((6, 13)) < 0.6).at[:, 0].set(True)
-    index = jnp.asarray(rng.integers(0, 256, (6, 13)), jnp.int32)
-
-    def outputs(n):
-        def f(fp, cp):
-            mean, log_std = nets.control_dist(n, fp, nodes, mask, index)
-            value = nets.stage_value(n, cp, CONTROL, nodes, mask, index)
-            return jnp.sum(jnp.where(mask, mean, 0) ** 2) + jnp.sum(log_std) + jnp.sum(value**2)
-
-        return f
-
-    want = jax.value_and_grad(outputs(net), argnums=(0, 1))(follower, critic)
-    got = jax.jit(jax.value_and_grad(outputs(net.fused()), argnums=(0, 1)))(follower, critic)
-    _close(got, want, rtol=5e-5)
 
 
 def test_the_cost_model_counts_a_fused_kernel_once_by_its_inputs_and_outputs():
