@@ -27,6 +27,7 @@ import jax.numpy as jnp
 from jax.experimental import pallas as pl
 
 EPSILON = 1e-5  # networks.Block's LayerNorms
+GROUP = 16  # states per program: 2048 states make 128 programs (an H100 has 132 SMs)
 KERNEL_SCOPE = "fused_kernel"  # named scope of every kernel here (experiments/cost.py: one kernel each)
 _PARAMS = (  # (sub-module, parameter) of a Block, in the kernels' argument order
     ("ln1", "scale"),
@@ -284,7 +285,7 @@ def _run_tangent(h, node_mask, params, dh, d_params, group, interpret):
 
 
 @functools.partial(jax.custom_vjp, nondiff_argnums=(3, 4))
-def fused_block(h, node_mask, params, group: int = 16, interpret: bool = False):
+def fused_block(h, node_mask, params, group: int = GROUP, interpret: bool = False):
     """`networks.Block` on the padded layout (h [..., N, 64], node_mask [..., N]; ``params`` the block's flax
     parameters {ln1, query, key, value, ln2, ffn_in, ffn_out}) as fused Pallas kernels, ``group`` states per
     program; reverse mode only (`fused_block_tangent` is the forward-mode twin). ``interpret``: run the kernels in
@@ -306,7 +307,7 @@ fused_block.defvjp(_fused_fwd, _fused_bwd)
 
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(3, 4))
-def fused_block_tangent(h, node_mask, params, group: int = 16, interpret: bool = False):
+def fused_block_tangent(h, node_mask, params, group: int = GROUP, interpret: bool = False):
     """`fused_block` for forward mode: the same forward kernel, and its JVP as a third kernel (input and parameter
     tangents in, output tangent out, the forward recomputed inside). Its tangent is no transposable map, so reverse
     mode goes through `fused_block`; the Fisher-vector products take J u here and Jᵀ there (`sppo_jax.stackelberg`,
