@@ -25,6 +25,7 @@ import math
 import jax
 import jax.numpy as jnp
 from jax.experimental import pallas as pl
+from jax.experimental.pallas import triton as pltriton
 
 EPSILON = 1e-5  # networks.Block's LayerNorms
 GROUP = 16  # states per program: 2048 states make 128 programs (an H100 has 132 SMs)
@@ -210,10 +211,18 @@ def _flat_params(params):
 
 
 def _call(kernel, grid, in_arrays, in_specs, out_shapes, out_specs, interpret):
-    """One Pallas kernel under the named scope `KERNEL_SCOPE` (the cost model counts it as one kernel)."""
+    """One Pallas kernel under the named scope `KERNEL_SCOPE` (the cost model counts it as one kernel), a Triton
+    kernel on a GPU (Pallas' other GPU backend, Mosaic GPU, stages every block in shared memory, which these
+    blocks overflow)."""
     with jax.named_scope(KERNEL_SCOPE):
         return pl.pallas_call(
-            kernel, out_shape=out_shapes, grid=grid, in_specs=in_specs, out_specs=out_specs, interpret=interpret
+            kernel,
+            out_shape=out_shapes,
+            grid=grid,
+            in_specs=in_specs,
+            out_specs=out_specs,
+            interpret=interpret,
+            compiler_params=None if interpret else pltriton.CompilerParams(),
         )(*in_arrays)
 
 

@@ -113,3 +113,23 @@ def test_the_cost_model_counts_a_fused_kernel_once_by_its_inputs_and_outputs():
     n, d, f = 32, 64, 256
     per_state = 2 * n * (9 * d * d + 3 * d * f + 2 * f * d + 6 * n * d)
     assert kernel["flops"] == pytest.approx(32 * per_state, rel=1e-6)
+
+
+def test_the_kernels_lower_to_triton_for_a_gpu():
+    """Lowered for CUDA from this CPU (`jax.export`, no GPU needed): the forward, VJP and JVP kernels become Triton
+    kernels, so every operation in them has a Triton lowering (compiling them to GPU code needs a GPU)."""
+    from jax import export
+
+    h, mask, _, params, w = _block_case((32,))
+
+    def value_and_grad(h, p):
+        return jax.value_and_grad(lambda h, p: jnp.sum(fused_block(h, mask, p) * w), argnums=(0, 1))(h, p)
+
+    def tangent(h, p, dh, dp):
+        return jax.jvp(lambda a, b: fused_block_tangent(a, mask, b), (h, p), (dh, dp))
+
+    triton = "__gpu$xla.gpu.triton"
+    checks = [export.DisabledSafetyCheck.custom_call(triton)]
+    for fn, args, kernels in ((value_and_grad, (h, params), 2), (tangent, (h, params, h, params), 2)):
+        module = export.export(jax.jit(fn), platforms=["cuda"], disabled_checks=checks)(*args).mlir_module()
+        assert module.count(f"@{triton}(") == kernels, fn.__name__
