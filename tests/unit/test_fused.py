@@ -30,7 +30,8 @@ def _close(got, want, rtol=2e-5):
     """Leaves equal to float32 rounding, relative to each leaf's largest entry (the key bias's gradient is zero in
     exact arithmetic, as softmax ignores a constant per row, so only its rounding is compared)."""
     for (path, a), b in zip(jax.tree_util.tree_flatten_with_path(want)[0], jax.tree.leaves(got)):
-        scale = max(float(jnp.max(jnp.abs(a))), 1.0 if "key" in jax.tree_util.keystr(path) else 1e-30)
+        key_bias = "['key']['bias']" in jax.tree_util.keystr(path)
+        scale = max(float(jnp.max(jnp.abs(a))), 1.0 if key_bias else 1e-30)
         np.testing.assert_allclose(np.asarray(b), np.asarray(a), rtol=0, atol=rtol * scale, err_msg=str(path))
 
 
