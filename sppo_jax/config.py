@@ -447,8 +447,8 @@ class TrainConfig:
             _bad(f"cg_atol must be >= 0 (got {self.cg_atol})")
         if self.compute_dtype != "float32" and jax.config.jax_enable_x64:
             _bad(f"compute_dtype {self.compute_dtype!r} is for float32 runs: use float32 under jax_enable_x64")
-        if self.fused_blocks and self.method == "transform2act":
-            _bad("fused_blocks fuses the transformer blocks: method 'transform2act' has GNNs")
+        if self.fused_blocks and self.method in ("transform2act", *EVOLUTION_METHODS):
+            _bad(f"fused_blocks fuses the transformer blocks: method {self.method!r} has GNNs")
         if self.fused_blocks and self.compute_dtype != "float32":
             _bad(f"fused_blocks runs float32 kernels: use compute_dtype 'float32' (got {self.compute_dtype!r})")
         if self.method == "transform2act" and self.compute_dtype != "float32":
