@@ -221,7 +221,7 @@ class _Module:
         return total
 
     def _kernel(self, comp: str, ins: Instr) -> Totals:
-        if ins.opcode == "while":  # a fused kernel's program loop (`walk`): the matmuls of its programs
+        if ins.opcode == "while" and in_scope(ins.op_name, _FUSED_SCOPE):  # a fused kernel's program loop
             inner, self._inside_fused = Totals(), True
             self.walk(ins.called("body")[0], self._trip_count(ins), lambda c, i, n, _: inner.add(self._kernel(c, i), n))
             self._inside_fused = False

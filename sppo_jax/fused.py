@@ -158,51 +158,44 @@ def _full(a):
     return pl.BlockSpec(a.shape, lambda i: (0,) * a.ndim)
 
 
+def _each_state(group, n, state):
+    """``state(rows, g)`` for the program's states one after the other (``rows``: state g's slots)."""
+
+    def body(g, carry):
+        state(pl.ds(g * n, n), g)
+        return carry
+
+    jax.lax.fori_loop(0, group, body, 0)
+
+
 def _forward_kernel(group, n, x_ref, mask_ref, *refs):
     *p_refs, out_ref = refs
 
-    def state(g, carry):
-        rows = pl.ds(g * n, n)
+    def state(rows, g):
         out_ref[rows, :] = _forward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p_refs)[0]
-        return carry
 
-    jax.lax.fori_loop(0, group, state, 0)
+    _each_state(group, n, state)
 
 
 def _backward_kernel(group, n, x_ref, mask_ref, d_out_ref, *refs):
-    """The program's states one after the other; its parameter cotangents summed in its blocks of the outputs."""
+    """The program's parameter cotangents summed over its states in its blocks of the outputs."""
     p_refs, (d_x_ref, *g_refs) = refs[: len(_PARAMS)], refs[len(_PARAMS) :]
     for r in g_refs:
         r[...] = jnp.zeros(r.shape, jnp.float32)
 
-    def state(g, carry):
-        rows = pl.ds(g * n, n)
+    def state(rows, g):
         d_x_ref[rows, :] = _backward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p_refs, d_out_ref[rows, :], g_refs)
-        return carry
 
-    jax.lax.fori_loop(0, group, state, 0)
+    _each_state(group, n, state)
 
 
-def _tangent_kernel(group, n, x_ref, dx_ref, mask_ref, *refs):
+def _tangent_kernel(group, n, x_ref, mask_ref, dx_ref, *refs):
     p_refs, dp_refs, d_out_ref = refs[: len(_PARAMS)], refs[len(_PARAMS) : 2 * len(_PARAMS)], refs[-1]
 
-    def state(g, carry):
-        rows = pl.ds(g * n, n)
+    def state(rows, g):
         d_out_ref[rows, :] = _tangent(x_ref[rows, :], dx_ref[rows, :], mask_ref[pl.ds(g, 1), :], p_refs, dp_refs)
-        return carry
 
-    jax.lax.fori_loop(0, group, state, 0)
-
-
-def _layout(h, node_mask, group):
-    """h [..., N, D] and node_mask [..., N] as the kernels' rows [S·M, D] and key mask [S, M] (float): M = N rounded
-    up to a power of two, S = the states rounded up to a multiple of ``group``; the added slots are masked."""
-    *lead, n, d = h.shape
-    states, m = math.prod(lead), max(8, 1 << (n - 1).bit_length())
-    padded = -(-states // group) * group
-    x = jnp.zeros((padded, m, d), jnp.float32).at[:states, :n].set(h.reshape(states, n, d).astype(jnp.float32))
-    mask = jnp.zeros((padded, m), jnp.float32).at[:states, :n].set(node_mask.reshape(states, n).astype(jnp.float32))
-    return x.reshape(padded * m, d), mask, m
+    _each_state(group, n, state)
 
 
 def _flat_params(params):
@@ -210,11 +203,13 @@ def _flat_params(params):
     return [jnp.atleast_2d(jnp.asarray(params[mod][name], jnp.float32)) for mod, name in _PARAMS]
 
 
-def _call(kernel, grid, in_arrays, in_specs, out_shapes, out_specs, interpret):
-    """One Pallas kernel under the named scope `KERNEL_SCOPE` (the cost model counts it as one kernel), a Triton
-    kernel on a GPU (Pallas' other GPU backend, Mosaic GPU, stages every block in shared memory, which these
-    blocks overflow)."""
-    with jax.named_scope(KERNEL_SCOPE):
+def _call(kernel, grid, in_arrays, in_specs, out_shapes, out_specs):
+    """One Pallas kernel under the named scope `KERNEL_SCOPE` (the cost model counts it as one kernel): in
+    interpret mode where the program is lowered for the CPU, else a Triton kernel (Pallas' other GPU backend,
+    Mosaic GPU, stages every block in shared memory, which these blocks overflow). The choice follows the
+    platform lowered for, not the default backend: the cost model compiles for the CPU on a GPU machine too."""
+
+    def run(interpret):
         return pl.pallas_call(
             kernel,
             out_shape=out_shapes,
@@ -223,110 +218,93 @@ def _call(kernel, grid, in_arrays, in_specs, out_shapes, out_specs, interpret):
             out_specs=out_specs,
             interpret=interpret,
             compiler_params=None if interpret else pltriton.CompilerParams(),
-        )(*in_arrays)
+        )
+
+    with jax.named_scope(KERNEL_SCOPE):
+        return jax.lax.platform_dependent(*in_arrays, cpu=run(True), default=run(False))
 
 
-def _run_forward(h, node_mask, params, group, interpret):
-    x, mask, m = _layout(h, node_mask, group)
-    p = _flat_params(params)
-    row_spec = pl.BlockSpec((group * m, x.shape[1]), lambda i: (i, 0))
-    out = _call(
-        functools.partial(_forward_kernel, group, m),
-        (mask.shape[0] // group,),
-        [x, mask, *p],
-        [row_spec, pl.BlockSpec((group, m), lambda i: (i, 0)), *map(_full, p)],
-        jax.ShapeDtypeStruct(x.shape, jnp.float32),
-        row_spec,
-        interpret,
-    )
-    return _unlayout(out, h, m)
+def _rows_call(kernel, group, h, node_mask, rows, params, partials=()):
+    """``kernel`` over the states of h [..., N, D], ``group`` per program, each state's N slots rounded up to
+    M (a power of two) and the states to a multiple of ``group``, the added ones masked. Its inputs: h and the key
+    mask of node_mask [..., N] as rows [S·M, D] and [S, M], the arrays ``rows`` (shaped as h) as rows, and the 2-d
+    ``params`` (`_flat_params`) whole in every program. Returns its row output shaped as h, and per 2-d array of
+    ``partials`` the sum over programs of the block [r, c] each writes."""
+    *lead, n, d = h.shape
+    states, m = math.prod(lead), max(8, 1 << (n - 1).bit_length())
+    padded = -(-states // group) * group
+    programs = padded // group
 
+    def as_rows(a):
+        x = jnp.zeros((padded, m, d), jnp.float32)
+        return x.at[:states, :n].set(a.reshape(states, n, d).astype(jnp.float32)).reshape(padded * m, d)
 
-def _unlayout(rows, like, m):
-    """The kernels' rows [S·M, D] (M slots per state) back as ``like`` [..., N, D], in its dtype."""
-    *lead, n, d = like.shape
-    return rows.reshape(-1, m, d)[: math.prod(lead), :n].reshape(like.shape).astype(like.dtype)
-
-
-def _run_backward(h, node_mask, params, d_out, group, interpret):
-    x, mask, m = _layout(h, node_mask, group)
-    dy, _, _ = _layout(d_out, node_mask, group)
-    p = _flat_params(params)
-    rows, d = group * m, x.shape[1]
-    programs = mask.shape[0] // group
-    row_spec = pl.BlockSpec((rows, d), lambda i: (i, 0))
-    # one partial gradient per program, [programs * r, c] for a parameter [r, c]; summed below
-    part_shapes = [jax.ShapeDtypeStruct((programs * a.shape[0], a.shape[1]), jnp.float32) for a in p]
-    part_specs = [pl.BlockSpec(a.shape, lambda i: (i, 0)) for a in p]
-    d_x, *parts = _call(
-        functools.partial(_backward_kernel, group, m),
+    mask = jnp.zeros((padded, m), jnp.float32).at[:states, :n].set(node_mask.reshape(states, n).astype(jnp.float32))
+    row_spec = pl.BlockSpec((group * m, d), lambda i: (i, 0))
+    out, *parts = _call(
+        functools.partial(kernel, group, m),
         (programs,),
-        [x, mask, dy, *p],
-        [row_spec, pl.BlockSpec((group, m), lambda i: (i, 0)), row_spec, *map(_full, p)],
-        [jax.ShapeDtypeStruct(x.shape, jnp.float32), *part_shapes],
-        [row_spec, *part_specs],
-        interpret,
+        [as_rows(h), mask, *map(as_rows, rows), *params],
+        [row_spec, pl.BlockSpec((group, m), lambda i: (i, 0)), *(row_spec for _ in rows), *map(_full, params)],
+        [jax.ShapeDtypeStruct((padded * m, d), jnp.float32)]
+        + [jax.ShapeDtypeStruct((programs * a.shape[0], a.shape[1]), jnp.float32) for a in partials],
+        [row_spec, *(pl.BlockSpec(a.shape, lambda i: (i, 0)) for a in partials)],
     )
-    d_h = _unlayout(d_x, h, m)
+    out = out.reshape(padded, m, d)[:states, :n].reshape(h.shape).astype(h.dtype)
+    return out, [part.reshape(programs, *a.shape).sum(axis=0) for a, part in zip(partials, parts)]
+
+
+def _run_forward(h, node_mask, params, group):
+    return _rows_call(_forward_kernel, group, h, node_mask, [], _flat_params(params))[0]
+
+
+def _run_backward(h, node_mask, params, d_out, group):
+    p = _flat_params(params)
+    d_h, sums = _rows_call(_backward_kernel, group, h, node_mask, [d_out], p, partials=p)
     grads = {}
-    for (mod, name), a, part in zip(_PARAMS, p, parts):
-        g = part.reshape(programs, *a.shape).sum(axis=0)
+    for (mod, name), g in zip(_PARAMS, sums):
         ref = params[mod][name]
         grads.setdefault(mod, {})[name] = g.reshape(ref.shape).astype(ref.dtype)
     return d_h, grads
 
 
-def _run_tangent(h, node_mask, params, dh, d_params, group, interpret):
-    x, mask, m = _layout(h, node_mask, group)
-    dx, _, _ = _layout(dh, node_mask, group)
-    p, dp = _flat_params(params), _flat_params(d_params)
-    row_spec = pl.BlockSpec((group * m, x.shape[1]), lambda i: (i, 0))
-    d_out = _call(
-        functools.partial(_tangent_kernel, group, m),
-        (mask.shape[0] // group,),
-        [x, dx, mask, *p, *dp],
-        [row_spec, row_spec, pl.BlockSpec((group, m), lambda i: (i, 0)), *map(_full, p), *map(_full, dp)],
-        jax.ShapeDtypeStruct(x.shape, jnp.float32),
-        row_spec,
-        interpret,
-    )
-    return _unlayout(d_out, h, m)
+def _run_tangent(h, node_mask, params, dh, d_params, group):
+    p = _flat_params(params) + _flat_params(d_params)
+    return _rows_call(_tangent_kernel, group, h, node_mask, [dh], p)[0]
 
 
-@functools.partial(jax.custom_vjp, nondiff_argnums=(3, 4))
-def fused_block(h, node_mask, params, group: int = GROUP, interpret: bool = False):
+@functools.partial(jax.custom_vjp, nondiff_argnums=(3,))
+def fused_block(h, node_mask, params, group: int = GROUP):
     """`networks.Block` on the padded layout (h [..., N, 64], node_mask [..., N]; ``params`` the block's flax
     parameters {ln1, query, key, value, ln2, ffn_in, ffn_out}) as fused Pallas kernels, ``group`` states per
-    program; reverse mode only (`fused_block_tangent` is the forward-mode twin). ``interpret``: run the kernels in
-    Pallas' interpret mode (CPU)."""
-    return _run_forward(h, node_mask, params, group, interpret)
+    program; reverse mode only (`fused_block_tangent` is the forward-mode twin)."""
+    return _run_forward(h, node_mask, params, group)
 
 
-def _fused_fwd(h, node_mask, params, group, interpret):
-    return _run_forward(h, node_mask, params, group, interpret), (h, node_mask, params)
+def _fused_fwd(h, node_mask, params, group):
+    return _run_forward(h, node_mask, params, group), (h, node_mask, params)
 
 
-def _fused_bwd(group, interpret, res, d_out):
+def _fused_bwd(group, res, d_out):
     h, node_mask, params = res
-    d_h, grads = _run_backward(h, node_mask, params, d_out, group, interpret)
+    d_h, grads = _run_backward(h, node_mask, params, d_out, group)
     return d_h, None, grads
 
 
 fused_block.defvjp(_fused_fwd, _fused_bwd)
 
 
-@functools.partial(jax.custom_jvp, nondiff_argnums=(3, 4))
-def fused_block_tangent(h, node_mask, params, group: int = GROUP, interpret: bool = False):
+@functools.partial(jax.custom_jvp, nondiff_argnums=(3,))
+def fused_block_tangent(h, node_mask, params, group: int = GROUP):
     """`fused_block` for forward mode: the same forward kernel, and its JVP as a third kernel (input and parameter
     tangents in, output tangent out, the forward recomputed inside). Its tangent is no transposable map, so reverse
     mode goes through `fused_block`; the Fisher-vector products take J u here and Jᵀ there (`sppo_jax.stackelberg`,
     `linearise_dist`)."""
-    return _run_forward(h, node_mask, params, group, interpret)
+    return _run_forward(h, node_mask, params, group)
 
 
 @fused_block_tangent.defjvp
-def _fused_block_tangent_jvp(group, interpret, primals, tangents):
+def _fused_block_tangent_jvp(group, primals, tangents):
     h, node_mask, params = primals
     dh, _, d_params = tangents
-    out = _run_forward(h, node_mask, params, group, interpret)
-    return out, _run_tangent(h, node_mask, params, dh, d_params, group, interpret)
+    return _run_forward(h, node_mask, params, group), _run_tangent(h, node_mask, params, dh, d_params, group)

@@ -176,7 +176,7 @@ class Block(nn.Module):
     def __call__(self, h, node_mask, pack, unpack, root=None):
         if self.fused is not None and not self.is_initializing():
             kernels = {"reverse": fused_block, "forward": fused_block_tangent}[self.fused]
-            out = kernels(h, node_mask, self.variables["params"], GROUP, jax.default_backend() == "cpu")
+            out = kernels(h, node_mask, self.variables["params"], GROUP)
             return out if root is None else root(out)
         dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
         norm = functools.partial(LayerNorm, epsilon=1e-5, param_dtype=self.param_dtype)

@@ -44,7 +44,7 @@ def test_fused_block_equals_the_xla_block_in_value_and_gradients():
         return block.apply({"params": p}, h, mask, _same, _same)
 
     def fused(h, p):
-        return fused_block(h, mask, p, 16, True)
+        return fused_block(h, mask, p, 16)
 
     real = mask[..., None]
     _close(jnp.where(real, fused(h, params), 0), jnp.where(real, xla(h, params), 0))
@@ -71,7 +71,7 @@ def test_fused_block_gradients_under_vmap_over_seeds():
         return jax.vmap(jax.grad(loss, argnums=(0, 1)), axis_name="seed")
 
     want = grads(lambda h, p: block.apply({"params": p}, h, mask, _same, _same))(hs, ps)
-    _close(jax.jit(grads(lambda h, p: fused_block(h, mask, p, 16, True)))(hs, ps), want)
+    _close(jax.jit(grads(lambda h, p: fused_block(h, mask, p, 16)))(hs, ps), want)
 
 
 def test_the_forward_mode_fused_block_equals_the_xla_block_in_value_and_tangent():
@@ -87,7 +87,7 @@ def test_the_forward_mode_fused_block_equals_the_xla_block_in_value_and_tangent(
         return jnp.where(real, block.apply({"params": p}, h, mask, _same, _same), 0)
 
     def fused(h, p):
-        return jnp.where(real, fused_block_tangent(h, mask, p, 16, True), 0)
+        return jnp.where(real, fused_block_tangent(h, mask, p, 16), 0)
 
     want = jax.jvp(xla, (h, params), (dh, dp))
     _close(jax.jit(lambda *a: jax.jvp(fused, a[:2], a[2:]))(h, params, dh, dp), want)
@@ -103,7 +103,7 @@ def test_the_cost_model_counts_a_fused_kernel_once_by_its_inputs_and_outputs():
     from experiments.cost import hlo_cost
 
     h, mask, block, params, _ = _block_case((32,))
-    f = jax.jit(jax.grad(lambda h, p: jnp.sum(fused_block(h, mask, p, 16, True)), argnums=(0, 1)))
+    f = jax.jit(jax.grad(lambda h, p: jnp.sum(fused_block(h, mask, p, 16)), argnums=(0, 1)))
     c = hlo_cost(f.lower(h, params).compile().as_text(), ("fused_kernel",))
     kernel = c["scopes"]["fused_kernel"]["total"]
     io = 3 * 32 * 32 * 64 * 4 + 2 * sum(x.size for x in jax.tree.leaves(params)) * 4
@@ -118,7 +118,8 @@ def test_the_cost_model_counts_a_fused_kernel_once_by_its_inputs_and_outputs():
 
 def test_the_kernels_lower_to_triton_for_a_gpu():
     """Lowered for CUDA from this CPU (`jax.export`, no GPU needed): the forward, VJP and JVP kernels become Triton
-    kernels, so every operation in them has a Triton lowering (compiling them to GPU code needs a GPU)."""
+    kernels, so every operation in them has a Triton lowering (compiling them to GPU code needs a GPU). Lowered for
+    the CPU they are interpreted: the mode follows the platform lowered for, not the machine's default backend."""
     from jax import export
 
     h, mask, _, params, w = _block_case((32,))
@@ -134,3 +135,4 @@ def test_the_kernels_lower_to_triton_for_a_gpu():
     for fn, args, kernels in ((value_and_grad, (h, params), 2), (tangent, (h, params, h, params), 2)):
         module = export.export(jax.jit(fn), platforms=["cuda"], disabled_checks=checks)(*args).mlir_module()
         assert module.count(f"@{triton}(") == kernels, fn.__name__
+        assert triton not in export.export(jax.jit(fn), platforms=["cpu"])(*args).mlir_module()

@@ -38,12 +38,11 @@ def main(argv=None) -> dict:
     w = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     block = nets.Block(jnp.float32)
     params = block.init(jax.random.key(0), h[:2], mask[:2], _same, _same)["params"]
-    interpret = jax.default_backend() == "cpu"
     paths = {
         "xla": (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2,
         "fused": (
-            lambda h, p: fused_block(h, mask, p, a.group, interpret),
-            lambda h, p: fused_block_tangent(h, mask, p, a.group, interpret),
+            lambda h, p: fused_block(h, mask, p, a.group),
+            lambda h, p: fused_block_tangent(h, mask, p, a.group),
         ),
     }
     dh = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
