@@ -29,6 +29,7 @@ from jax.experimental.pallas import triton as pltriton
 
 EPSILON = 1e-5  # networks.Block's LayerNorms
 GROUP = 16  # states per program: 2048 states make 128 programs (an H100 has 132 SMs)
+NUM_WARPS = None  # Triton warps per program (None: Pallas' default); tools/gpu/fused_check.py --num-warps sweeps it
 KERNEL_SCOPE = "fused_kernel"  # named scope of every kernel here (experiments/cost.py: one kernel each)
 _PARAMS = (  # (sub-module, parameter) of a Block, in the kernels' argument order
     ("ln1", "scale"),
@@ -217,7 +218,7 @@ def _call(kernel, grid, in_arrays, in_specs, out_shapes, out_specs):
             in_specs=in_specs,
             out_specs=out_specs,
             interpret=interpret,
-            compiler_params=None if interpret else pltriton.CompilerParams(),
+            compiler_params=None if interpret else pltriton.CompilerParams(num_warps=NUM_WARPS),
         )
 
     with jax.named_scope(KERNEL_SCOPE):

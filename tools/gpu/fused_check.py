@@ -1,8 +1,10 @@
 """The fused transformer block (sppo_jax/fused.py) on this machine's device against the XLA block: the largest
 errors of its gradients (reverse mode, `fused_block`) and of its tangents (forward mode, `fused_block_tangent`), and
-the time of one gradient and of one JVP of each at the follower minibatch's shape (2048 states x 29 slots x 64).
+the time of one gradient and of one JVP of each at the follower minibatch's shape (2048 states x 29 slots x 64),
+for every pair of states per program (``--groups``) and Triton warps per program (``--num-warps``; 0: Pallas'
+default).
 
-  python tools/gpu/fused_check.py [--states 2048] [--repeats 20] [--group 16] [--out FILE.json]
+  python tools/gpu/fused_check.py [--states 2048] [--repeats 20] [--groups 16] [--num-warps 0] [--out FILE.json]
 
 On a GPU the kernels run as Triton kernels; on the CPU in interpret mode (slow; use --states 64)."""
 
@@ -16,6 +18,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from sppo_jax import fused
 from sppo_jax import networks as nets
 from sppo_jax.fused import fused_block, fused_block_tangent
 
@@ -29,7 +32,8 @@ def main(argv=None) -> dict:
     ap.add_argument("--states", type=int, default=2048)
     ap.add_argument("--slots", type=int, default=29)
     ap.add_argument("--repeats", type=int, default=20)
-    ap.add_argument("--group", type=int, default=16)
+    ap.add_argument("--groups", default="16", help="comma-separated states per program")
+    ap.add_argument("--num-warps", default="0", help="comma-separated Triton warps per program (0: default)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args(argv)
     rng = np.random.default_rng(0)
@@ -38,46 +42,62 @@ def main(argv=None) -> dict:
     w = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     block = nets.Block(jnp.float32)
     params = block.init(jax.random.key(0), h[:2], mask[:2], _same, _same)["params"]
-    paths = {
-        "xla": (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2,
-        "fused": (
-            lambda h, p: fused_block(h, mask, p, a.group),
-            lambda h, p: fused_block_tangent(h, mask, p, a.group),
-        ),
-    }
+    paths = {"xla": (None, None, (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2)}
+    for g in map(int, a.groups.split(",")):
+        for warps in map(int, a.num_warps.split(",")):
+            reverse = lambda h, p, g=g: fused_block(h, mask, p, g)  # noqa: E731
+            forward = lambda h, p, g=g: fused_block_tangent(h, mask, p, g)  # noqa: E731
+            paths[f"fused g{g} w{warps or 'default'}"] = (g, warps or None, (reverse, forward))
     dh = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     dp = jax.tree.map(lambda x: jnp.asarray(rng.normal(size=x.shape), jnp.float32), params)
-    out = {"device": str(jax.devices()[0]), "jax": jax.__version__, "states": a.states, "group": a.group}
+    out = {"device": str(jax.devices()[0]), "jax": jax.__version__, "states": a.states, "slots": a.slots}
     results = {}
-    for name, (reverse, forward) in paths.items():
+    for name, (_, warps, (reverse, forward)) in paths.items():
+        fused.NUM_WARPS = warps  # read when the kernels are traced, under the jit below
         loss = lambda h, p, f=reverse: jnp.sum(jnp.where(mask[..., None], f(h, p), 0) * w)  # noqa: E731
         tangent = lambda h, p, f=forward: jnp.where(mask[..., None], jax.jvp(f, (h, p), (dh, dp))[1], 0)  # noqa: E731
         out[name] = {}
         for kind, fn in (("grad", jax.value_and_grad(loss, argnums=(0, 1))), ("jvp", tangent)):
-            g = jax.jit(fn)
-            t0 = time.perf_counter()
-            results[name, kind] = jax.block_until_ready(g(h, params))
-            compile_s = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            for _ in range(a.repeats):
-                r = g(h, params)
-            jax.block_until_ready(r)
-            out[name][kind] = {"compile_s": compile_s, "ms": 1e3 * (time.perf_counter() - t0) / a.repeats}
-        print(name, out[name], flush=True)
-    errs = {}
-    for kind in ("grad", "jvp"):
-        want = jax.tree_util.tree_flatten_with_path(results["xla", kind])[0]
-        for (path, x), y in zip(want, jax.tree.leaves(results["fused", kind])):
-            scale = float(jnp.max(jnp.abs(x)))
-            errs[kind + jax.tree_util.keystr(path)] = float(jnp.max(jnp.abs(x - y))) / max(scale, 1e-30)
-    out["max_relative_error"] = errs
-    # the key bias's gradient is zero in exact arithmetic (softmax ignores a constant per row): rounding only
-    worst = max(((k, v) for k, v in errs.items() if "['key']['bias']" not in k), key=lambda kv: kv[1])
-    print("worst relative error (the key bias's gradient left out):", worst)
+            try:
+                out[name][kind], results[name, kind] = _timed(jax.jit(fn), (h, params), a.repeats)
+            except Exception as e:  # a configuration Triton cannot compile: reported, the others still run
+                out[name][kind] = {"error": f"{type(e).__name__}: {str(e)[:300]}"}
+        if name != "xla":
+            out[name]["max_relative_error"] = _errors(results, name)
+        shown = {k: v.get("worst", v) if k == "max_relative_error" else v for k, v in out[name].items()}
+        print(name, shown, flush=True)
     if a.out:
         with open(a.out, "w") as fh:
             json.dump(out, fh, indent=1)
     return out
+
+
+def _timed(fn, args, repeats):
+    """({compile_s, ms}, the result) of ``fn(*args)``: the first call's seconds, then the mean of ``repeats``."""
+    t0 = time.perf_counter()
+    result = jax.block_until_ready(fn(*args))
+    compile_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    for _ in range(repeats):
+        r = fn(*args)
+    jax.block_until_ready(r)
+    return {"compile_s": compile_s, "ms": 1e3 * (time.perf_counter() - t0) / repeats}, result
+
+
+def _errors(results, name):
+    """The largest error of each leaf of path ``name``'s gradient and tangent relative to the leaf's largest XLA
+    value, and the worst of them without the key bias's gradient (zero in exact arithmetic: softmax ignores a
+    constant per row, so rounding only)."""
+    errs = {}
+    for kind in ("grad", "jvp"):
+        if (name, kind) not in results:
+            continue
+        want = jax.tree_util.tree_flatten_with_path(results["xla", kind])[0]
+        for (path, x), y in zip(want, jax.tree.leaves(results[name, kind])):
+            scale = float(jnp.max(jnp.abs(x)))
+            errs[kind + jax.tree_util.keystr(path)] = float(jnp.max(jnp.abs(x - y))) / max(scale, 1e-30)
+    kept = {k: v for k, v in errs.items() if "['key']['bias']" not in k}
+    return {"worst": max(kept.items(), key=lambda kv: kv[1]) if kept else None, "leaves": errs}
 
 
 if __name__ == "__main__":
