@@ -66,9 +66,9 @@ def main(argv=None) -> dict:
             out[name]["max_relative_error"] = _errors(results, name)
         shown = {k: v.get("worst", v) if k == "max_relative_error" else v for k, v in out[name].items()}
         print(name, shown, flush=True)
-    if a.out:
-        with open(a.out, "w") as fh:
-            json.dump(out, fh, indent=1)
+        if a.out:  # after every path, so that a run cut short keeps what it measured
+            with open(a.out, "w") as fh:
+                json.dump(out, fh, indent=1)
     return out
 
 
