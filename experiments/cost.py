@@ -432,6 +432,20 @@ def leader_plan(trainer, episodes: int | None) -> list | None:
     return [min(per, max(0, episodes - j * per)) for j in range(max(1, math.ceil(cap / per)))]
 
 
+def bucket_tokens(config, num_nodes: int, real_nodes: int) -> int:
+    """What the update's node-bucket switch measures on minibatches of states with ``real_nodes`` real nodes each:
+    that mean, or with ``fused_blocks`` the rows per state of their tiles (`compact.tiled_tokens_per_state`:
+    2 states of 13 per 32-row tile make 16)."""
+    if not config.fused_blocks:
+        return real_nodes
+    import jax.numpy as jnp
+
+    from sppo_jax.compact import tiled_tokens_per_state
+
+    states = jnp.broadcast_to(jnp.arange(num_nodes) < real_nodes, (config.minibatch_size, num_nodes))
+    return int(tiled_tokens_per_state(states))
+
+
 def learning_phase_cost(
     trainer,
     cg_iterations: float,
@@ -443,7 +457,8 @@ def learning_phase_cost(
     and per loop body (follower / leader / BodyGen minibatch, one CG iteration; the leader minibatch without its
     CG solve). Assumed: ``cg_iterations`` per solve; every minibatch full (BodyGen: design states in
     `design_minibatch_share` of them); with node buckets, every minibatch's states have ``real_nodes`` real nodes
-    on average (None: as many as the task has slots, the worst case), and ``by_real_nodes`` gives the update's
+    on average (None: as many as the task has slots, the worst case; with ``fused_blocks`` every state has that
+    many, and the bucket is the one its tiles pick, `bucket_tokens`), and ``by_real_nodes`` gives the update's
     totals at each bucket; the leader batch holds ``leader_episodes`` valid episodes (None: its capacity), which
     fill its minibatches in order (`leader_plan`; with ``leader_episode_buckets`` a part-full one runs at the
     smallest bucket holding its episodes). ``predicted_s`` = bytes / ``bandwidth`` (bytes/s; 3.0e12 is what an
@@ -462,7 +477,8 @@ def learning_phase_cost(
     def at(nodes):
         return hlo_cost(text, LOOP_SCOPES, {"cg": cg_iterations}, nodes, {DESIGN_SCOPE: share}, plan)
 
-    c = at(real_nodes if real_nodes is not None else n)
+    tokens = bucket_tokens(cfg, n, real_nodes if real_nodes is not None else n)
+    c = at(tokens)
     total = c["total"]
     return {
         "method": cfg.method,
@@ -476,6 +492,7 @@ def learning_phase_cost(
         "assumptions": {
             "cg_iterations": cg_iterations,
             "real_nodes": real_nodes,
+            "bucket_tokens": tokens,
             "every_minibatch_full": leader_episodes is None,
             "leader_episodes": leader_episodes,
             "leader_minibatch_episodes": plan,

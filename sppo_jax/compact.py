@@ -87,3 +87,81 @@ def token_layout(node_mask: jax.Array, tokens: int | None):
         return out.reshape(lead + p.shape[1:])
 
     return pack, unpack, total > capacity, root
+
+
+def tile_rows(num_nodes: int) -> int:
+    """Rows per tile of `tile_layout` for a template of ``num_nodes`` slots: the power of two >= it (>= 8), the row
+    count the fused kernels take per state on the padded layout (`sppo_jax.fused`)."""
+    return max(8, 1 << (int(num_nodes) - 1).bit_length())
+
+
+def _next_fit(counts: jax.Array, tile: int):
+    """Where states of ``counts`` [S] real nodes (each <= ``tile``) go when they are laid out in order, each whole
+    in one tile, a new tile opened when a state does not fit in the open one (next fit): (tile [S], row offset in
+    it [S], tiles used []). An associative scan over each state's map 'rows used in the open tile -> rows used
+    after the state, tiles opened', tabulated over the ``tile`` + 1 values (a map of a finite set: composing
+    tables is associative), so the layout is log-depth, not a loop over states."""
+    used = jnp.arange(tile + 1, dtype=jnp.int32)[None, :]
+    c = counts.astype(jnp.int32)[:, None]
+    fits = used + c <= tile
+    after, opened = jnp.where(fits, used + c, c), (~fits).astype(jnp.int32)
+
+    def then(a, b):  # a's map, then b's
+        return jnp.take_along_axis(b[0], a[0], -1), a[1] + jnp.take_along_axis(b[1], a[0], -1)
+
+    after, opened = jax.lax.associative_scan(then, (after, opened))
+    zero = jnp.zeros((1,), jnp.int32)
+    before = jnp.concatenate([zero, after[:-1, 0]])  # rows used in the open tile when state s comes, from empty
+    tiles_before = jnp.concatenate([zero, opened[:-1, 0]])
+    fit = before + counts <= tile
+    return tiles_before + (~fit), jnp.where(fit, before, 0), opened[-1, 0] + (after[-1, 0] > 0)
+
+
+def tile_layout(node_mask: jax.Array, tokens: int):
+    """(pack, unpack, overflow, root, segments) for the fused kernels: the states ``node_mask`` [..., N]'s real
+    nodes in tiles of `tile_rows` (N) rows, each state's nodes whole and in slot order in one tile (`_next_fit`),
+    ``tokens`` rows per state in all (the tiles: states x ``tokens`` / tile, rounded up). ``pack`` maps
+    [..., N, F] to [tiles, tile, F] (empty rows zero), ``unpack`` back (padded rows zero), ``root`` maps
+    [tiles, tile, F] to the roots' (slot 0's) rows [..., F], ``overflow`` [] is True when the states need more
+    tiles than there are, and ``segments`` [tiles, tile] float32 numbers the rows by state (1 + the state's
+    index; 0: empty): attention stays within a segment. As `token_layout`, every map is a gather with unique
+    indices, so reverse mode is a collision-free scatter and forward mode a gather."""
+    lead, n = node_mask.shape[:-1], node_mask.shape[-1]
+    tile, states = tile_rows(n), math.prod(lead)
+    capacity = -(-states * int(tokens) // tile) * tile
+    mask = node_mask.reshape(states, n)
+    tile_of, offset, used = _next_fit(jnp.sum(mask, axis=1, dtype=jnp.int32), tile)
+    place = (tile_of * tile + offset)[:, None] + jnp.cumsum(mask, axis=1, dtype=jnp.int32) - 1
+    slots = states * n
+    place = jnp.where(mask, place, capacity + jnp.arange(slots, dtype=jnp.int32).reshape(states, n)).reshape(slots)
+    rows = jnp.arange(capacity, dtype=jnp.int32)
+    source = (slots + rows).at[place].set(jnp.arange(slots, dtype=jnp.int32), mode="drop", unique_indices=True)
+    segments = jnp.where(source < slots, source // n + 1, 0).astype(jnp.float32).reshape(-1, tile)
+
+    def pack(x):
+        x = x.reshape((slots,) + x.shape[len(lead) + 1 :])
+        p = x.at[source].get(mode="fill", fill_value=0, unique_indices=True)
+        return p.reshape((-1, tile) + p.shape[1:])
+
+    def unpack(p):
+        p = p.reshape((capacity,) + p.shape[2:])
+        return p.at[place].get(mode="fill", fill_value=0, unique_indices=True).reshape(lead + (n,) + p.shape[1:])
+
+    def root(p):
+        p = p.reshape((capacity,) + p.shape[2:])
+        out = p.at[place.reshape(states, n)[:, 0]].get(mode="fill", fill_value=0, unique_indices=True)
+        return out.reshape(lead + p.shape[1:])
+
+    return pack, unpack, used * tile > capacity, root, segments
+
+
+def tiled_tokens_per_state(*node_masks: jax.Array) -> jax.Array:
+    """`tokens_per_state` for `tile_layout`: the smallest ``k`` whose tiles hold each of ``node_masks``' states,
+    the largest over them. At least `tokens_per_state` (a tile may keep empty rows). int32 []."""
+    need = []
+    for m in node_masks:
+        states = math.prod(m.shape[:-1])
+        tiles = _next_fit(jnp.sum(m.reshape(states, -1), axis=1, dtype=jnp.int32), tile_rows(m.shape[-1]))[2]
+        # the smallest k with ceil(states k / tile) >= tiles
+        need.append(jnp.where(tiles > 0, (tiles - 1) * tile_rows(m.shape[-1]) // states + 1, 0))
+    return jnp.max(jnp.stack(need)).astype(jnp.int32)

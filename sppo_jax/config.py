@@ -306,9 +306,9 @@ class TrainConfig:
     # networks (docs/algorithm.md, networks): "bfloat16" runs the transformers' matmuls and activations in bf16 with
     # float32 accumulation, parameters float32; float32 runs only (an error under jax_enable_x64)
     compute_dtype: str = "float32"
-    # the transformer blocks as fused kernels on the padded layout (sppo_jax.fused): in every minibatch step, and
-    # in the leader's CG with the "fisher" curvature (node buckets then serve only the other curvatures' CG);
-    # float32 only. Off: XLA's blocks everywhere
+    # the transformer blocks as fused kernels (sppo_jax.fused): in every minibatch step, and in the leader's CG
+    # with the "fisher" curvature; with node_buckets on the real nodes, several designs per tile
+    # (compact.tile_layout), the bucket picked by the tiles' rows per state; float32 only. Off: XLA's blocks
     fused_blocks: bool = False
 
     # evaluation (docs/algorithm.md, evaluation): deterministic episodes from the initial body

@@ -2,19 +2,22 @@
 
 The learning phase is bandwidth-bound (docs/performance.md): an XLA block writes and reads back every
 intermediate of LayerNorm, q/k/v, the attention scores and the FFN's 256-wide hidden layer, for the forward and
-again for each derivative. Here the block runs in Pallas kernels, one program per ``group`` of states, each state's
-[N, 64] rows in on-chip memory: the forward reads h and writes the output; the VJP reads h and the output cotangent
-and writes the input cotangent and one partial parameter gradient per program; the JVP reads h and its tangent
-(and the parameter tangents) and writes the output tangent. Both derivatives recompute the forward (as flash
-attention does) instead of storing anything, so a block moves a few tensors of [B, N, 64] instead of ~40.
+again for each derivative. Here the block runs in Pallas kernels on tiles of N rows, one program per ``group`` of
+tiles, each tile's [N, 64] rows in on-chip memory: the forward reads h and writes the output; the VJP reads h and
+the output cotangent and writes the input cotangent and one partial parameter gradient per program; the JVP reads
+h and its tangent (and the parameter tangents) and writes the output tangent. Both derivatives recompute the
+forward (as flash attention does) instead of storing anything, so a block moves a few tensors of [B, N, 64]
+instead of ~40.
 
-The math is `networks.Block`'s on the padded layout (every slot computed, keys masked; padded rows meaningless),
-with ``N`` rounded up to a power of two (extra slots masked), in float32. A kernel has no transpose, so one
-function cannot serve both modes: `fused_block` (`jax.custom_vjp`) is differentiable in reverse mode and
-`fused_block_tangent` (`jax.custom_jvp`) in forward mode. `networks.Networks.fused` builds networks of either;
-the Fisher-vector products of the leader's CG solve take J u from the forward ones and Jᵀ from the reverse ones
-(`sppo_jax.stackelberg.linearise_dist`). The XLA path stays the reference. On the CPU the kernels run in Pallas'
-interpret mode (the tests, the cost model); on a GPU as Triton kernels.
+The math is `networks.Block`'s, in float32, with attention confined to segments: a tile is one state on the padded
+layout (every slot computed, padded keys masked, padded rows meaningless), or several states' real nodes
+(`compact.tile_layout`, so the cost follows the real bodies), with ``N`` rounded up to a power of two (extra rows in
+no segment). A kernel has no transpose, so one function cannot serve both modes: `fused_block` (`jax.custom_vjp`) is
+differentiable in reverse mode and `fused_block_tangent` (`jax.custom_jvp`) in forward mode.
+`networks.Networks.fused` builds networks of either; the Fisher-vector products of the leader's CG solve take J u
+from the forward ones and Jᵀ from the reverse ones (`sppo_jax.stackelberg.linearise_dist`). The XLA path stays the
+reference. On the CPU the kernels run in Pallas' interpret mode (the tests, the cost model); on a GPU as Triton
+kernels.
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ from jax.experimental import pallas as pl
 from jax.experimental.pallas import triton as pltriton
 
 EPSILON = 1e-5  # networks.Block's LayerNorms
-GROUP = 16  # states per program: 2048 states make 128 programs (an H100 has 132 SMs)
+GROUP = 16  # tiles per program: 2048 tiles make 128 programs (an H100 has 132 SMs)
 NUM_WARPS = None  # Triton warps per program (None: Pallas' default); tools/gpu/fused_check.py --num-warps sweeps it
 KERNEL_SCOPE = "fused_kernel"  # named scope of every kernel here (experiments/cost.py: one kernel each)
 _PARAMS = (  # (sub-module, parameter) of a Block, in the kernels' argument order
@@ -79,14 +82,16 @@ def _t_dot(a, b):  # a.T @ b
     return jax.lax.dot_general(a, b, (((0,), (0,)), ((), ())), preferred_element_type=jnp.float32)
 
 
-def _forward(x, key_mask, p):
-    """One state's block, x [N, D] and key_mask [1, N], with the parameter refs ``p`` (`_PARAMS` order; each read
-    where it is used, to keep the kernel's live values few): the output and what the VJP needs."""
+def _forward(x, seg, p):
+    """One tile's block, x [N, D] with its rows' segments ``seg`` ([N, 1] and [1, N]: a row attends to the rows
+    of its own nonzero segment), with the parameter refs ``p`` (`_PARAMS` order; each read where it is used, to
+    keep the kernel's live values few): the output and what the VJP needs."""
     s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
     y1, xh1, r1 = _ln(x, s1[...], b1[...])
     q, k, v = _dot(y1, wq[...]) + bq[...], _dot(y1, wk[...]) + bk[...], _dot(y1, wv[...]) + bv[...]
     scores = _dot_t(q, k) / math.sqrt(x.shape[-1])
-    scores = jnp.where(key_mask > 0, scores, jnp.finfo(jnp.float32).min)
+    (seg_q, seg_k) = seg
+    scores = jnp.where((seg_q == seg_k) & (seg_k > 0), scores, jnp.finfo(jnp.float32).min)
     e = jnp.exp(scores - jnp.max(scores, axis=-1, keepdims=True))
     weights = e / jnp.sum(e, axis=-1, keepdims=True)
     h = x + _dot(weights, v)
@@ -98,12 +103,12 @@ def _forward(x, key_mask, p):
     return out, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act)
 
 
-def _backward(x, key_mask, p, d_out, g):
-    """One state's input cotangent for the output cotangent ``d_out``, its parameter cotangents added into the
+def _backward(x, seg, p, d_out, g):
+    """One tile's input cotangent for the output cotangent ``d_out``, its parameter cotangents added into the
     refs ``g`` (`_PARAMS` order) as they are formed."""
     s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
     g_s1, g_b1, g_wq, g_bq, g_wk, g_bk, g_wv, g_bv, g_s2, g_b2, g_w1, g_c1, g_w2, g_c2 = g
-    _, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act) = _forward(x, key_mask, p)
+    _, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act) = _forward(x, seg, p)
     _add(g_w2, _t_dot(act, d_out))
     _add(g_c2, _colsum(d_out))
     d_z = _dot_t(d_out, w2[...]) * (sig * (1.0 + z * (1.0 - sig)))
@@ -128,11 +133,11 @@ def _ln_jvp(dx, x_hat, r, scale, d_scale, d_bias):
     return d_hat * scale + x_hat * d_scale + d_bias
 
 
-def _tangent(x, dx, key_mask, p, dp):
-    """One state's output tangent for the input tangent ``dx`` and the parameter tangents ``dp`` (refs, as ``p``)."""
+def _tangent(x, dx, seg, p, dp):
+    """One tile's output tangent for the input tangent ``dx`` and the parameter tangents ``dp`` (refs, as ``p``)."""
     s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
     ds1, db1, dwq, dbq, dwk, dbk, dwv, dbv, ds2, db2, dw1, dc1, dw2, dc2 = dp
-    _, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act) = _forward(x, key_mask, p)
+    _, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act) = _forward(x, seg, p)
     dy1 = _ln_jvp(dx, xh1, r1, s1[...], ds1[...], db1[...])
     dq, dk, dv = (
         _dot(dy1, w[...]) + _dot(y1, dw[...]) + db[...]
@@ -159,44 +164,46 @@ def _full(a):
     return pl.BlockSpec(a.shape, lambda i: (0,) * a.ndim)
 
 
-def _each_state(group, n, state):
-    """``state(rows, g)`` for the program's states one after the other (``rows``: state g's slots)."""
+def _each_tile(group, n, seg_ref, seg_col_ref, tile):
+    """``tile(rows, seg)`` for the program's ``group`` tiles of ``n`` rows one after the other (``rows``: tile g's
+    rows; ``seg``: their segments as a column and as a row, `_forward`)."""
 
     def body(g, carry):
-        state(pl.ds(g * n, n), g)
+        rows = pl.ds(g * n, n)
+        tile(rows, (seg_col_ref[rows, :], seg_ref[pl.ds(g, 1), :]))
         return carry
 
     jax.lax.fori_loop(0, group, body, 0)
 
 
-def _forward_kernel(group, n, x_ref, mask_ref, *refs):
+def _forward_kernel(group, n, x_ref, seg_ref, seg_col_ref, *refs):
     *p_refs, out_ref = refs
 
-    def state(rows, g):
-        out_ref[rows, :] = _forward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p_refs)[0]
+    def tile(rows, seg):
+        out_ref[rows, :] = _forward(x_ref[rows, :], seg, p_refs)[0]
 
-    _each_state(group, n, state)
+    _each_tile(group, n, seg_ref, seg_col_ref, tile)
 
 
-def _backward_kernel(group, n, x_ref, mask_ref, d_out_ref, *refs):
-    """The program's parameter cotangents summed over its states in its blocks of the outputs."""
+def _backward_kernel(group, n, x_ref, seg_ref, seg_col_ref, d_out_ref, *refs):
+    """The program's parameter cotangents summed over its tiles in its blocks of the outputs."""
     p_refs, (d_x_ref, *g_refs) = refs[: len(_PARAMS)], refs[len(_PARAMS) :]
     for r in g_refs:
         r[...] = jnp.zeros(r.shape, jnp.float32)
 
-    def state(rows, g):
-        d_x_ref[rows, :] = _backward(x_ref[rows, :], mask_ref[pl.ds(g, 1), :], p_refs, d_out_ref[rows, :], g_refs)
+    def tile(rows, seg):
+        d_x_ref[rows, :] = _backward(x_ref[rows, :], seg, p_refs, d_out_ref[rows, :], g_refs)
 
-    _each_state(group, n, state)
+    _each_tile(group, n, seg_ref, seg_col_ref, tile)
 
 
-def _tangent_kernel(group, n, x_ref, mask_ref, dx_ref, *refs):
+def _tangent_kernel(group, n, x_ref, seg_ref, seg_col_ref, dx_ref, *refs):
     p_refs, dp_refs, d_out_ref = refs[: len(_PARAMS)], refs[len(_PARAMS) : 2 * len(_PARAMS)], refs[-1]
 
-    def state(rows, g):
-        d_out_ref[rows, :] = _tangent(x_ref[rows, :], dx_ref[rows, :], mask_ref[pl.ds(g, 1), :], p_refs, dp_refs)
+    def tile(rows, seg):
+        d_out_ref[rows, :] = _tangent(x_ref[rows, :], dx_ref[rows, :], seg, p_refs, dp_refs)
 
-    _each_state(group, n, state)
+    _each_tile(group, n, seg_ref, seg_col_ref, tile)
 
 
 def _flat_params(params):
@@ -225,12 +232,12 @@ def _call(kernel, grid, in_arrays, in_specs, out_shapes, out_specs):
         return jax.lax.platform_dependent(*in_arrays, cpu=run(True), default=run(False))
 
 
-def _rows_call(kernel, group, h, node_mask, rows, params, partials=()):
-    """``kernel`` over the states of h [..., N, D], ``group`` per program, each state's N slots rounded up to
-    M (a power of two) and the states to a multiple of ``group``, the added ones masked. Its inputs: h and the key
-    mask of node_mask [..., N] as rows [S·M, D] and [S, M], the arrays ``rows`` (shaped as h) as rows, and the 2-d
-    ``params`` (`_flat_params`) whole in every program. Returns its row output shaped as h, and per 2-d array of
-    ``partials`` the sum over programs of the block [r, c] each writes."""
+def _rows_call(kernel, group, h, segments, rows, params, partials=()):
+    """``kernel`` over the tiles of h [..., N, D], ``group`` per program, each tile's N rows rounded up to M (a
+    power of two) and the tiles to a multiple of ``group``, the added rows in segment 0. Its inputs: h as rows
+    [S·M, D], the rows' ``segments`` [..., N] as [S, M] and as a column [S·M, 1], the arrays ``rows`` (shaped as
+    h) as rows, and the 2-d ``params`` (`_flat_params`) whole in every program. Returns its row output shaped as
+    h, and per 2-d array of ``partials`` the sum over programs of the block [r, c] each writes."""
     *lead, n, d = h.shape
     states, m = math.prod(lead), max(8, 1 << (n - 1).bit_length())
     padded = -(-states // group) * group
@@ -240,13 +247,14 @@ def _rows_call(kernel, group, h, node_mask, rows, params, partials=()):
         x = jnp.zeros((padded, m, d), jnp.float32)
         return x.at[:states, :n].set(a.reshape(states, n, d).astype(jnp.float32)).reshape(padded * m, d)
 
-    mask = jnp.zeros((padded, m), jnp.float32).at[:states, :n].set(node_mask.reshape(states, n).astype(jnp.float32))
+    seg = jnp.zeros((padded, m), jnp.float32).at[:states, :n].set(segments.reshape(states, n).astype(jnp.float32))
     row_spec = pl.BlockSpec((group * m, d), lambda i: (i, 0))
+    seg_specs = [pl.BlockSpec((group, m), lambda i: (i, 0)), pl.BlockSpec((group * m, 1), lambda i: (i, 0))]
     out, *parts = _call(
         functools.partial(kernel, group, m),
         (programs,),
-        [as_rows(h), mask, *map(as_rows, rows), *params],
-        [row_spec, pl.BlockSpec((group, m), lambda i: (i, 0)), *(row_spec for _ in rows), *map(_full, params)],
+        [as_rows(h), seg, seg.reshape(padded * m, 1), *map(as_rows, rows), *params],
+        [row_spec, *seg_specs, *(row_spec for _ in rows), *map(_full, params)],
         [jax.ShapeDtypeStruct((padded * m, d), jnp.float32)]
         + [jax.ShapeDtypeStruct((programs * a.shape[0], a.shape[1]), jnp.float32) for a in partials],
         [row_spec, *(pl.BlockSpec(a.shape, lambda i: (i, 0)) for a in partials)],
@@ -255,13 +263,13 @@ def _rows_call(kernel, group, h, node_mask, rows, params, partials=()):
     return out, [part.reshape(programs, *a.shape).sum(axis=0) for a, part in zip(partials, parts)]
 
 
-def _run_forward(h, node_mask, params, group):
-    return _rows_call(_forward_kernel, group, h, node_mask, [], _flat_params(params))[0]
+def _run_forward(h, segments, params, group):
+    return _rows_call(_forward_kernel, group, h, segments, [], _flat_params(params))[0]
 
 
-def _run_backward(h, node_mask, params, d_out, group):
+def _run_backward(h, segments, params, d_out, group):
     p = _flat_params(params)
-    d_h, sums = _rows_call(_backward_kernel, group, h, node_mask, [d_out], p, partials=p)
+    d_h, sums = _rows_call(_backward_kernel, group, h, segments, [d_out], p, partials=p)
     grads = {}
     for (mod, name), g in zip(_PARAMS, sums):
         ref = params[mod][name]
@@ -269,26 +277,29 @@ def _run_backward(h, node_mask, params, d_out, group):
     return d_h, grads
 
 
-def _run_tangent(h, node_mask, params, dh, d_params, group):
+def _run_tangent(h, segments, params, dh, d_params, group):
     p = _flat_params(params) + _flat_params(d_params)
-    return _rows_call(_tangent_kernel, group, h, node_mask, [dh], p)[0]
+    return _rows_call(_tangent_kernel, group, h, segments, [dh], p)[0]
 
 
 @functools.partial(jax.custom_vjp, nondiff_argnums=(3,))
-def fused_block(h, node_mask, params, group: int = GROUP):
-    """`networks.Block` on the padded layout (h [..., N, 64], node_mask [..., N]; ``params`` the block's flax
-    parameters {ln1, query, key, value, ln2, ffn_in, ffn_out}) as fused Pallas kernels, ``group`` states per
-    program; reverse mode only (`fused_block_tangent` is the forward-mode twin)."""
-    return _run_forward(h, node_mask, params, group)
+def fused_block(h, segments, params, group: int = GROUP):
+    """`networks.Block` as fused Pallas kernels on tiles h [..., N, 64] (``params``: the block's flax parameters
+    {ln1, query, key, value, ln2, ffn_in, ffn_out}), ``group`` tiles per program. ``segments`` [..., N] numbers
+    each tile's rows: a row attends to the rows of its tile in its own segment, none in segment 0. A node mask
+    is the padded layout (a tile per state, its real nodes segment 1); `compact.tile_layout` packs several states
+    per tile. Rows in segment 0 come out meaningless. Reverse mode only (`fused_block_tangent` is the forward-mode
+    twin)."""
+    return _run_forward(h, segments, params, group)
 
 
-def _fused_fwd(h, node_mask, params, group):
-    return _run_forward(h, node_mask, params, group), (h, node_mask, params)
+def _fused_fwd(h, segments, params, group):
+    return _run_forward(h, segments, params, group), (h, segments, params)
 
 
 def _fused_bwd(group, res, d_out):
-    h, node_mask, params = res
-    d_h, grads = _run_backward(h, node_mask, params, d_out, group)
+    h, segments, params = res
+    d_h, grads = _run_backward(h, segments, params, d_out, group)
     return d_h, None, grads
 
 
@@ -296,16 +307,16 @@ fused_block.defvjp(_fused_fwd, _fused_bwd)
 
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(3,))
-def fused_block_tangent(h, node_mask, params, group: int = GROUP):
+def fused_block_tangent(h, segments, params, group: int = GROUP):
     """`fused_block` for forward mode: the same forward kernel, and its JVP as a third kernel (input and parameter
     tangents in, output tangent out, the forward recomputed inside). Its tangent is no transposable map, so reverse
     mode goes through `fused_block`; the Fisher-vector products take J u here and Jᵀ there (`sppo_jax.stackelberg`,
     `linearise_dist`)."""
-    return _run_forward(h, node_mask, params, group)
+    return _run_forward(h, segments, params, group)
 
 
 @fused_block_tangent.defjvp
 def _fused_block_tangent_jvp(group, primals, tangents):
-    h, node_mask, params = primals
+    h, segments, params = primals
     dh, _, d_params = tangents
-    return _run_forward(h, node_mask, params, group), _run_tangent(h, node_mask, params, dh, d_params, group)
+    return _run_forward(h, segments, params, group), _run_tangent(h, segments, params, dh, d_params, group)

@@ -26,7 +26,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec
-from sppo_jax.compact import token_layout
+from sppo_jax.compact import tile_layout, token_layout
 from sppo_jax.fused import GROUP, fused_block, fused_block_tangent
 
 STAGES = (SKELETON, ATTRIBUTE, CONTROL)
@@ -163,9 +163,10 @@ class Block(nn.Module):
     to the roots' rows) the block returns the root's output alone, [..., 64]: every node's keys and values, but the
     root's query, attention, LN2 and FFN only (a critic reads its last block at the root alone).
 
-    ``fused``: once the parameters exist, the padded layout's block as fused kernels with the same parameters
-    (`sppo_jax.fused`, float32): "reverse" differentiable in reverse mode only (`fused_block`), "forward" in
-    forward mode only (`fused_block_tangent`); None: XLA's.
+    ``fused``: once the parameters exist, the block as fused kernels with the same parameters (`sppo_jax.fused`,
+    float32) on the tiles that ``segments`` number (`compact.tile_layout`; None: the padded layout, a tile per
+    state): "reverse" differentiable in reverse mode only (`fused_block`), "forward" in forward mode only
+    (`fused_block_tangent`); None: XLA's, for which a tile layout's pack/unpack serve as any other.
     """
 
     param_dtype: Any = jnp.float32
@@ -173,10 +174,10 @@ class Block(nn.Module):
     fused: str | None = None
 
     @nn.compact
-    def __call__(self, h, node_mask, pack, unpack, root=None):
+    def __call__(self, h, node_mask, pack, unpack, root=None, segments=None):
         if self.fused is not None and not self.is_initializing():
             kernels = {"reverse": fused_block, "forward": fused_block_tangent}[self.fused]
-            out = kernels(h, node_mask, self.variables["params"], GROUP)
+            out = kernels(h, node_mask if segments is None else segments, self.variables["params"], GROUP)
             return out if root is None else root(out)
         dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
         norm = functools.partial(LayerNorm, epsilon=1e-5, param_dtype=self.param_dtype)
@@ -205,8 +206,8 @@ class TransformerSimple(nn.Module):
     parameters'). ``tokens``: the per-node layers run on the batch's real nodes packed at that many rows per state
     (`compact.token_layout`; NaN outputs if they do not fit); None: on every slot. ``root_only``: return the root's
     row alone, [..., 64], with the last block computed at the root alone (`Block`; the critics' use); the same
-    parameters and the same root output. ``fused``: the blocks as fused kernels on the padded layout (`Block`'s
-    modes; ``tokens`` must be None)."""
+    parameters and the same root output. ``fused``: the blocks as fused kernels (`Block`'s modes), with ``tokens``
+    on the real nodes in tiles (`compact.tile_layout`), else on the padded layout."""
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
@@ -218,7 +219,11 @@ class TransformerSimple(nn.Module):
     def __call__(self, x, node_mask, body_index):
         x = jnp.where(node_mask[..., None], x, 0)  # padded rows are content-free: garbage (even NaN) cannot leak
         body_index = jnp.where(node_mask, body_index, 0)
-        pack, unpack, overflow, root = token_layout(node_mask, self.tokens)
+        segments = None
+        if self.fused is not None and self.tokens is not None and self.tokens < node_mask.shape[-1]:
+            pack, unpack, overflow, root, segments = tile_layout(node_mask, self.tokens)
+        else:
+            pack, unpack, overflow, root = token_layout(node_mask, self.tokens)
         x, body_index = pack(x), pack(body_index[..., None])[..., 0]
         h = Linear(HIDDEN, param_dtype=self.param_dtype, dtype=self.dtype, name="input_proj")(x)
         table = nn.Embed(  # the parameter only (index_embed/embedding [256, 64]); the lookup is `index_embed`
@@ -232,7 +237,7 @@ class TransformerSimple(nn.Module):
         for i in range(NUM_BLOCKS):
             last = self.root_only and i == NUM_BLOCKS - 1
             h = Block(self.param_dtype, self.dtype, self.fused, name=f"block_{i}")(
-                h, node_mask, pack, unpack, root if last else None
+                h, node_mask, pack, unpack, root if last else None, segments
             )
         h = h if self.root_only else unpack(h)
         return h if overflow is None else jnp.where(overflow, jnp.nan, h)
@@ -308,9 +313,9 @@ class Networks:
         return dataclasses.replace(self, **modules)
 
     def fused(self, mode: str = "reverse") -> "Networks":
-        """The same networks (same parameters) with their transformer blocks as fused kernels on the padded layout
+        """The same networks (same parameters, same tokens per state) with their transformer blocks as fused kernels
         (`sppo_jax.fused`), differentiable in reverse mode alone ("reverse") or in forward mode alone ("forward")."""
-        return dataclasses.replace(self, **{f: getattr(self, f).clone(tokens=None, fused=mode) for f in _MODULES})
+        return dataclasses.replace(self, **{f: getattr(self, f).clone(fused=mode) for f in _MODULES})
 
 
 _MODULES = ("skeleton", "attribute", "control", "critic")  # the Networks fields that are flax modules

@@ -262,9 +262,7 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         ep_perm = _valid_first_perm(k_ep, lb.mask)
         ep_perm = jnp.concatenate([ep_perm, jnp.full((n_l * per - e_cap,), e_cap, ep_perm.dtype)])
         lbp = lb.pad_one()  # pad index e_cap -> an invalid episode slot (mask False)
-        # with the CG on fused kernels every network of the leader step runs the padded layout: no node buckets
-        leader_sizes = sizes[-1:] if _fused_fisher(cfg) else sizes
-        leader_steps, leader_branch = _leader_buckets(learner, lbp, k, num_skel, leader_sizes)
+        leader_steps, leader_branch = _leader_buckets(learner, lbp, k, num_skel, sizes)
 
         def leader_step(c, j):
             idx = jax.lax.dynamic_slice_in_dim(ep_perm, j * per, per)
@@ -276,7 +274,7 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         (flat, opt), lmet = jax.lax.scan(leader_step, (flat, {**opt, **x0}), jnp.arange(n_l))
         opt = {k2: v for k2, v in opt.items() if k2 != "cg_x0"}
         perm = _valid_first_perm(k_f, fb.mask)
-        follower_steps, follower_branch = _follower_buckets(*_gradient_only(learner, sizes), fb)
+        follower_steps, follower_branch = _follower_buckets(_reverse_only(learner), sizes, fb)
 
         def follower_step(c, j):
             idx = jax.lax.dynamic_slice_in_dim(perm, j * mb, mb)
@@ -362,7 +360,8 @@ def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, si
         design = lbp.design_obs.node_mask[sub]
         sidx = jax.lax.dynamic_slice_in_dim(lbp.sample_idx[sub], epoch * m, m, axis=1)
         samples = lbp.samples.obs.node_mask[sidx]
-        return cp.bucket_index(sizes, cp.tokens_per_state(design[:, :num_skel], design[:, num_skel:], samples))
+        tokens = _tokens_per_state(learner.config)
+        return cp.bucket_index(sizes, tokens(design[:, :num_skel], design[:, num_skel:], samples))
 
     def branch(idx):
         if len(episodes) == len(sizes) == 1:
@@ -381,19 +380,19 @@ def _fused_fisher(config) -> bool:
 
 def _reverse_only(learner: Learner) -> Learner:
     """``learner`` for networks that are differentiated in reverse mode alone: with ``fused_blocks`` their blocks
-    as fused kernels on the padded layout (`Networks.fused`; where forward mode runs, as in the follower's
-    linearisation for the leader's CG, the forward-mode twins serve instead, `_leader_minibatch`)."""
+    as fused kernels (`Networks.fused`, with node buckets on `compact.tile_layout`'s tiles; where forward mode
+    runs, as in the follower's linearisation for the leader's CG, the forward-mode twins serve instead,
+    `_leader_minibatch`)."""
     if not learner.config.fused_blocks:
         return learner
     return dataclasses.replace(learner, networks=learner.networks.fused())
 
 
-def _gradient_only(learner: Learner, sizes: tuple) -> tuple:
-    """(learner, token buckets) of the minibatch steps that take gradients alone: with ``fused_blocks``
-    `_reverse_only` and no node buckets (the fused blocks run the padded layout); else ``learner`` and ``sizes``."""
-    if not learner.config.fused_blocks:
-        return learner, sizes
-    return _reverse_only(learner), sizes[-1:]
+def _tokens_per_state(config):
+    """The statistic that picks a minibatch's token bucket: the rows per state of `compact.tile_layout` with
+    ``fused_blocks`` (which also hold `compact.token_layout`'s, for the XLA blocks beside the fused ones), else
+    the mean real nodes per state (`compact.tokens_per_state`)."""
+    return cp.tiled_tokens_per_state if config.fused_blocks else cp.tokens_per_state
 
 
 def _follower_buckets(learner: Learner, sizes: tuple, fb: FollowerBatch):
@@ -407,7 +406,8 @@ def _follower_buckets(learner: Learner, sizes: tuple, fb: FollowerBatch):
 
     if len(sizes) == 1:
         return lambda idx: steps(idx)[0], lambda idx: None
-    return steps, lambda idx: (cp.bucket_index(sizes, cp.tokens_per_state(fb.obs.node_mask[idx])),)
+    tokens = _tokens_per_state(learner.config)
+    return steps, lambda idx: (cp.bucket_index(sizes, tokens(fb.obs.node_mask[idx])),)
 
 
 def _grid(steps, depth: int):
@@ -651,7 +651,8 @@ def _bodygen_epoch(
     kd, kc = jax.random.split(key)
     dperm = _valid_first_perm(kd, design.mask)
     cperm = _valid_first_perm(kc, fb.mask)
-    learner, sizes = _gradient_only(learner, cp.bucket_sizes(learner.config.node_buckets, fb.obs.node_mask.shape[-1]))
+    learner, sizes = _reverse_only(learner), cp.bucket_sizes(learner.config.node_buckets, fb.obs.node_mask.shape[-1])
+    tokens = _tokens_per_state(learner.config)
 
     def steps(j):
         step = lambda lr, p, o: _bodygen_minibatch(lr, p, o, _mixed_minibatch(design, fb, dperm, cperm, j, mb))  # noqa: E731
@@ -662,7 +663,7 @@ def _bodygen_epoch(
         if len(sizes) == 1:
             return None
         _, di, ci, _, _ = design_first_minibatch(dperm, cperm, design.mask, fb.mask, j, mb)
-        return (cp.bucket_index(sizes, cp.tokens_per_state(design.obs.node_mask[di], fb.obs.node_mask[ci])),)
+        return (cp.bucket_index(sizes, tokens(design.obs.node_mask[di], fb.obs.node_mask[ci])),)
 
     def step(c, j):
         p, o, met = _run_if(learner, j < n_valid, _on_flat(steps(j), unravel), *c, branch(j))

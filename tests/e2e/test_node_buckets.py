@@ -132,18 +132,19 @@ def test_vmapped_seeds_in_different_buckets_match_each_seed_alone_padded(tiny_co
 def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config):
     """One sppo update with ``fused_blocks`` (fused kernels, which compute in float32, in the follower's PPO and
     control-critic steps, and in the leader minibatch's design critics, leader log-probs and the follower
-    linearisation of its CG solve) equals the float64 XLA update to float32 rounding. The key biases are left out
+    linearisation of its CG solve), with node buckets (8, 16) and so on tiles of several designs
+    (`compact.tile_layout`), equals the padded float64 XLA update to float32 rounding. The key biases are left out
     of the comparison: their gradient is zero in exact arithmetic (softmax ignores a constant per query), so their
     Adam steps follow the sign of rounding noise; each is checked to stay within its Adam bound instead (one
     learning rate per step)."""
     from experiments.cost import in_scope, parse_hlo
-    from sppo_jax.updates import sppo_update
+    from sppo_jax.updates import _leader_buckets, _valid_first_perm, sppo_update
 
     tr, st, rng, obs = _tiny_learner(tiny_config, "sppo", seed=3)
     fb, lb = _batches(tr, st, rng, obs)
     params, key, num_skel = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4), tr.env.config.num_skeleton_steps
     outs, texts = {}, {}
-    for fused in (True, False):  # fused with node buckets set, which its padded kernels leave unused
+    for fused in (True, False):
         cfg = tr.config.replace(fused_blocks=fused, node_buckets=(8, 16) if fused else None)
         learner = dataclasses.replace(tr.learner, config=cfg)
         update = jax.jit(functools.partial(sppo_update, learner, num_skel=num_skel))
@@ -152,8 +153,12 @@ def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config):
     names = [i.op_name for instrs in parse_hlo(texts[True])[0].values() for i in instrs]
     for scope in ("follower_minibatch", "leader_minibatch", "cg"):
         assert any(in_scope(n, scope) and in_scope(n, "fused_kernel") for n in names), scope
-    assert not any(in_scope(n, "nodes8") or in_scope(n, "nodes16") for n in names)  # one step, no bucket copies
+    for scope in ("nodes8", "nodes16"):  # a tiled copy of the steps per bucket
+        assert any(in_scope(n, scope) and in_scope(n, "fused_kernel") for n in names), scope
     assert "fused_kernel" not in texts[False]
+    on = dataclasses.replace(tr.learner, config=tr.config.replace(fused_blocks=True, node_buckets=(8, 16)))
+    _, branch = _leader_buckets(on, lb.pad_one(), 0, num_skel, (8, 16, 29))
+    assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), lb.mask))[1]) == 1  # the leader runs on tiles
 
     def split(tree):
         flat = [(jax.tree_util.keystr(p), v) for p, v in jax.tree_util.tree_flatten_with_path(tree)[0]]

@@ -142,6 +142,45 @@ def test_fisher_vector_product_on_packed_real_nodes_equals_the_padded_one(form):
     chex.assert_trees_all_close(fvp_of(nets.with_tokens(K), u), fvp_of(nets, u), rtol=1e-10, atol=1e-13)
 
 
+def test_tile_layout_packs_each_state_whole_into_one_tile_in_order():
+    """`compact.tile_layout` (the fused kernels' packing): next fit in state order, as a loop over the states would
+    place them; no state crosses a tile; pack/unpack/root and the segments agree with the real nodes; and
+    `tiled_tokens_per_state` is the fewest rows per state whose tiles hold the states (one fewer overflows)."""
+    rng = np.random.default_rng(4)
+    counts = rng.integers(0, 30, 300)
+    tile_of, offset, used = cp._next_fit(jnp.asarray(counts), 32)
+    want, tile, rows = [], 0, 0
+    for c in counts:
+        if rows + c > 32:
+            tile, rows = tile + 1, 0
+        want.append((tile, rows))
+        rows += c
+    np.testing.assert_array_equal(np.stack([tile_of, offset], 1), want)
+    assert int(used) == tile + 1
+
+    n = 29
+    mask = np.zeros((3, 7, n), bool)
+    for i in np.ndindex(3, 7):
+        mask[i + (0,)] = True
+        mask[i + tuple([1 + rng.choice(n - 1, rng.integers(0, 19), replace=False)])] = True
+    mask = jnp.asarray(mask)
+    k = int(cp.tiled_tokens_per_state(mask))
+    assert int(cp.tokens_per_state(mask)) <= k < n and cp.tile_rows(n) == 32
+    pack, unpack, overflow, root, segments = cp.tile_layout(mask, k)
+    assert not bool(overflow) and bool(cp.tile_layout(mask, k - 1)[2])
+    x = jnp.asarray(rng.normal(size=(3, 7, n, 2)))
+    packed = pack(x)
+    assert packed.shape == (-(-21 * k // 32), 32, 2) and segments.shape == packed.shape[:2]
+    np.testing.assert_array_equal(unpack(packed), jnp.where(mask[..., None], x, 0))
+    np.testing.assert_array_equal(root(packed), x[..., 0, :])
+    seg = np.asarray(segments).astype(int)
+    for s in range(1, 22):  # each state's rows: its real nodes in slot order, in one tile
+        tiles, cols = np.nonzero(seg == s)
+        assert len(set(tiles)) == 1 and len(cols) == int(mask.reshape(21, n)[s - 1].sum())
+        np.testing.assert_array_equal(packed[tiles, cols], x.reshape(21, n, 2)[s - 1][mask.reshape(21, n)[s - 1]])
+    assert np.all(np.asarray(packed)[seg == 0] == 0)
+
+
 def test_node_buckets_config_takes_integers_or_none():
     from sppo_jax.config import ConfigError, TrainConfig
 

@@ -8,6 +8,8 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from envs_mjx.types import CONTROL, ObsSpec
+from sppo_jax import compact as cp
 from sppo_jax import networks as nets
 from sppo_jax.fused import fused_block, fused_block_tangent
 
@@ -94,6 +96,61 @@ def test_the_forward_mode_fused_block_equals_the_xla_block_in_value_and_tangent(
     _, lin = jax.linearize(fused, h, params)
     _close(jax.jit(lin)(dh, dp), want[1])
     assert float(jnp.max(jnp.abs(want[1]))) > 1.0
+
+
+def _graph(states=24, seed=0):
+    """``states`` designs of 3-19 real nodes (the root and random other slots) in the crawler's 29 slots, padded
+    rows holding garbage: (spec, nodes, node_mask, body_index)."""
+    spec = ObsSpec(num_nodes=29, depth_dim=4, sim_dim=5)
+    rng = np.random.default_rng(seed)
+    mask = np.zeros((states, spec.num_nodes), bool)
+    for i, c in enumerate(rng.integers(3, 20, states)):
+        mask[i, 0] = True
+        mask[i, 1 + rng.choice(spec.num_nodes - 1, c - 1, replace=False)] = True
+    nodes = np.where(mask[..., None], rng.normal(size=(states, spec.num_nodes, spec.feature_dim)), 30.0)
+    index = rng.integers(0, 256, mask.shape)
+    return spec, jnp.asarray(nodes, jnp.float32), jnp.asarray(mask), jnp.asarray(index, jnp.int32)
+
+
+def test_networks_on_real_nodes_in_tiles_equal_the_padded_xla_networks():
+    """Fused blocks with ``tokens`` run on `compact.tile_layout`'s tiles, several designs per tile: the control
+    policy's means on real nodes, the control critic's values and the gradients of a weighted sum of both equal
+    the padded XLA networks' to float32 rounding; forward mode (the Fisher products' J u) too. With the tiles one
+    token per state too few: NaN, never a silently different number."""
+    spec, nodes, mask, index = _graph()
+    xla = nets.make_networks(spec, control_log_std_init=-0.5)
+    _, follower, critic = nets.init_params(xla, jax.random.key(0))
+    k = int(cp.tiled_tokens_per_state(mask))
+    assert int(cp.tokens_per_state(mask)) <= k < 16  # several designs share a tile
+    w = jnp.asarray(np.random.default_rng(1).normal(size=mask.shape), jnp.float32)
+
+    def outputs(networks, f, c):
+        mean = nets.control_dist(networks, f, nodes, mask, index)[0]  # [states, 29]: one control per node
+        return jnp.where(mask, mean, 0), nets.stage_value(networks, c, CONTROL, nodes, mask, index)
+
+    def loss(networks):
+        def total(f, c):
+            mean, v = outputs(networks, f, c)
+            return jnp.sum(mean * w) + jnp.sum(v)
+
+        return total
+
+    tiled = xla.with_tokens(k).fused("reverse")
+    want = outputs(xla, follower, critic)
+    _close(jax.jit(lambda f, c: outputs(tiled, f, c))(follower, critic), want)
+    grads = jax.grad(loss(xla), argnums=(0, 1))(follower, critic)
+    _close(jax.jit(jax.grad(loss(tiled), argnums=(0, 1)))(follower, critic), grads)
+    assert float(jnp.max(jnp.abs(want[0]))) > 0.1  # the comparisons are not between zeros
+    assert max(float(jnp.max(jnp.abs(g))) for g in jax.tree.leaves(grads)) > 0.1
+
+    u = jax.tree.map(lambda x: jnp.asarray(np.random.default_rng(2).normal(size=x.shape), jnp.float32), follower)
+    forward = xla.with_tokens(k).fused("forward")
+    tangent = jax.jvp(lambda f: outputs(xla, f, critic)[0], (follower,), (u,))[1]
+    jvp = jax.jit(lambda f, v: jax.jvp(lambda f_: outputs(forward, f_, critic)[0], (f,), (v,))[1])
+    _close(jvp(follower, u), tangent)
+
+    short = xla.with_tokens(k - 1).fused("reverse")
+    assert np.all(np.isnan(np.asarray(jax.jit(lambda f, c: outputs(short, f, c)[1])(follower, critic))))
 
 
 def test_the_cost_model_counts_a_fused_kernel_once_by_its_inputs_and_outputs():
