@@ -95,31 +95,24 @@ def tile_rows(num_nodes: int) -> int:
     return max(8, 1 << (int(num_nodes) - 1).bit_length())
 
 
-def _next_fit(counts: jax.Array, tile: int):
-    """Where states of ``counts`` [S] real nodes (each <= ``tile``) go when they are laid out in order, each whole
-    in one tile, a new tile opened when a state does not fit in the open one (next fit): (tile [S], row offset in
-    it [S], tiles used []). An associative scan over each state's map 'rows used in the open tile -> rows used
-    after the state, tiles opened', tabulated over the ``tile`` + 1 values (a map of a finite set: composing
-    tables is associative), so the layout is log-depth, not a loop over states."""
-    used = jnp.arange(tile + 1, dtype=jnp.int32)[None, :]
-    c = counts.astype(jnp.int32)[:, None]
-    fits = used + c <= tile
-    after, opened = jnp.where(fits, used + c, c), (~fits).astype(jnp.int32)
-
-    def then(a, b):  # a's map, then b's
-        return jnp.take_along_axis(b[0], a[0], -1), a[1] + jnp.take_along_axis(b[1], a[0], -1)
-
-    after, opened = jax.lax.associative_scan(then, (after, opened))
-    zero = jnp.zeros((1,), jnp.int32)
-    before = jnp.concatenate([zero, after[:-1, 0]])  # rows used in the open tile when state s comes, from empty
-    tiles_before = jnp.concatenate([zero, opened[:-1, 0]])
-    fit = before + counts <= tile
-    return tiles_before + (~fit), jnp.where(fit, before, 0), opened[-1, 0] + (after[-1, 0] > 0)
+def _blocks(counts: jax.Array, tile: int):
+    """Where states of ``counts`` [S] real nodes (each <= ``tile``) go in rows of ``tile``-row tiles: each state
+    gets the power-of-two block of rows >= its count (none for none), and the blocks lie largest first, each size
+    in state order. As every block size divides the larger ones and the tile, no block crosses a tile, and the
+    offsets are cumulative sums, not a loop over the states. (row offset of each state's block [S], rows used [])."""
+    sizes = 1 << jnp.arange(tile.bit_length() - 1, -1, -1, dtype=jnp.int32)  # tile, tile/2, ..., 1
+    c = counts.astype(jnp.int32)
+    size_of = (c[:, None] <= sizes[None, :]) & (c[:, None] > sizes[None, :] // 2)  # one-hot [S, classes]
+    rank = jnp.cumsum(size_of, axis=0, dtype=jnp.int32) - 1
+    per_size = jnp.sum(size_of, axis=0, dtype=jnp.int32) * sizes
+    start = jnp.cumsum(per_size) - per_size  # where each size's blocks begin
+    offset = jnp.sum(jnp.where(size_of, start[None, :] + rank * sizes[None, :], 0), axis=1)
+    return offset, jnp.sum(per_size)
 
 
 def tile_layout(node_mask: jax.Array, tokens: int):
     """(pack, unpack, overflow, root, segments) for the fused kernels: the states ``node_mask`` [..., N]'s real
-    nodes in tiles of `tile_rows` (N) rows, each state's nodes whole and in slot order in one tile (`_next_fit`),
+    nodes in tiles of `tile_rows` (N) rows, each state's nodes whole and in slot order in one tile (`_blocks`),
     ``tokens`` rows per state in all (the tiles: states x ``tokens`` / tile, rounded up). ``pack`` maps
     [..., N, F] to [tiles, tile, F] (empty rows zero), ``unpack`` back (padded rows zero), ``root`` maps
     [tiles, tile, F] to the roots' (slot 0's) rows [..., F], ``overflow`` [] is True when the states need more
@@ -130,8 +123,8 @@ def tile_layout(node_mask: jax.Array, tokens: int):
     tile, states = tile_rows(n), math.prod(lead)
     capacity = -(-states * int(tokens) // tile) * tile
     mask = node_mask.reshape(states, n)
-    tile_of, offset, used = _next_fit(jnp.sum(mask, axis=1, dtype=jnp.int32), tile)
-    place = (tile_of * tile + offset)[:, None] + jnp.cumsum(mask, axis=1, dtype=jnp.int32) - 1
+    offset, used = _blocks(jnp.sum(mask, axis=1, dtype=jnp.int32), tile)
+    place = offset[:, None] + jnp.cumsum(mask, axis=1, dtype=jnp.int32) - 1
     slots = states * n
     place = jnp.where(mask, place, capacity + jnp.arange(slots, dtype=jnp.int32).reshape(states, n)).reshape(slots)
     rows = jnp.arange(capacity, dtype=jnp.int32)
@@ -152,7 +145,7 @@ def tile_layout(node_mask: jax.Array, tokens: int):
         out = p.at[place.reshape(states, n)[:, 0]].get(mode="fill", fill_value=0, unique_indices=True)
         return out.reshape(lead + p.shape[1:])
 
-    return pack, unpack, used * tile > capacity, root, segments
+    return pack, unpack, used > capacity, root, segments
 
 
 def tiled_tokens_per_state(*node_masks: jax.Array) -> jax.Array:
@@ -161,7 +154,7 @@ def tiled_tokens_per_state(*node_masks: jax.Array) -> jax.Array:
     need = []
     for m in node_masks:
         states = math.prod(m.shape[:-1])
-        tiles = _next_fit(jnp.sum(m.reshape(states, -1), axis=1, dtype=jnp.int32), tile_rows(m.shape[-1]))[2]
-        # the smallest k with ceil(states k / tile) >= tiles
-        need.append(jnp.where(tiles > 0, (tiles - 1) * tile_rows(m.shape[-1]) // states + 1, 0))
+        tile = tile_rows(m.shape[-1])
+        tiles = -(-_blocks(jnp.sum(m.reshape(states, -1), axis=1, dtype=jnp.int32), tile)[1] // tile)
+        need.append(jnp.where(tiles > 0, (tiles - 1) * tile // states + 1, 0))  # least k: ceil(S k / tile) >= tiles
     return jnp.max(jnp.stack(need)).astype(jnp.int32)

@@ -143,20 +143,22 @@ def test_fisher_vector_product_on_packed_real_nodes_equals_the_padded_one(form):
 
 
 def test_tile_layout_packs_each_state_whole_into_one_tile_in_order():
-    """`compact.tile_layout` (the fused kernels' packing): next fit in state order, as a loop over the states would
-    place them; no state crosses a tile; pack/unpack/root and the segments agree with the real nodes; and
-    `tiled_tokens_per_state` is the fewest rows per state whose tiles hold the states (one fewer overflows)."""
+    """`compact.tile_layout` (the fused kernels' packing): each state in the power-of-two block of rows that holds
+    it, the blocks largest first and in state order, as a loop over the states would place them, so no state
+    crosses a tile; pack/unpack/root and the segments agree with the real nodes; and `tiled_tokens_per_state` is
+    the fewest rows per state whose tiles hold the states (one fewer overflows)."""
     rng = np.random.default_rng(4)
-    counts = rng.integers(0, 30, 300)
-    tile_of, offset, used = cp._next_fit(jnp.asarray(counts), 32)
-    want, tile, rows = [], 0, 0
-    for c in counts:
-        if rows + c > 32:
-            tile, rows = tile + 1, 0
-        want.append((tile, rows))
-        rows += c
-    np.testing.assert_array_equal(np.stack([tile_of, offset], 1), want)
-    assert int(used) == tile + 1
+    counts = rng.integers(0, 33, 300)
+    offset, used = cp._blocks(jnp.asarray(counts), 32)
+    want, row = {}, 0
+    for size in (32, 16, 8, 4, 2, 1):
+        for s, c in enumerate(counts):
+            if size // 2 < c <= size:
+                want[s], row = row, row + size
+    np.testing.assert_array_equal(np.asarray(offset)[list(want)], list(want.values()))
+    assert int(used) == row
+    for s, c in enumerate(counts):
+        assert c == 0 or offset[s] // 32 == (offset[s] + c - 1) // 32  # within one tile
 
     n = 29
     mask = np.zeros((3, 7, n), bool)

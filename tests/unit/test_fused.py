@@ -131,15 +131,14 @@ def test_networks_on_real_nodes_in_tiles_equal_the_padded_xla_networks():
     def loss(networks):
         def total(f, c):
             mean, v = outputs(networks, f, c)
-            return jnp.sum(mean * w) + jnp.sum(v)
+            return jnp.sum(mean * w) + jnp.sum(v), (mean, v)
 
-        return total
+        return jax.value_and_grad(total, argnums=(0, 1), has_aux=True)
 
-    tiled = xla.with_tokens(k).fused("reverse")
-    want = outputs(xla, follower, critic)
-    _close(jax.jit(lambda f, c: outputs(tiled, f, c))(follower, critic), want)
-    grads = jax.grad(loss(xla), argnums=(0, 1))(follower, critic)
-    _close(jax.jit(jax.grad(loss(tiled), argnums=(0, 1)))(follower, critic), grads)
+    (_, want), grads = loss(xla)(follower, critic)
+    (_, got), got_grads = jax.jit(loss(xla.with_tokens(k).fused("reverse")))(follower, critic)
+    _close(got, want)
+    _close(got_grads, grads)
     assert float(jnp.max(jnp.abs(want[0]))) > 0.1  # the comparisons are not between zeros
     assert max(float(jnp.max(jnp.abs(g))) for g in jax.tree.leaves(grads)) > 0.1
 
