@@ -31,7 +31,7 @@ from jax.experimental import pallas as pl
 from jax.experimental.pallas import triton as pltriton
 
 EPSILON = 1e-5  # networks.Block's LayerNorms
-GROUP = 16  # tiles per program: 2048 tiles make 128 programs (an H100 has 132 SMs)
+GROUP = 16  # tiles per program: 2048 states make 128 programs padded (an H100 has 132 SMs), 64 in 16-row blocks
 NUM_WARPS = None  # Triton warps per program (None: Pallas' default); tools/gpu/fused_check.py --num-warps sweeps it
 KERNEL_SCOPE = "fused_kernel"  # named scope of every kernel here (experiments/cost.py: one kernel each)
 _PARAMS = (  # (sub-module, parameter) of a Block, in the kernels' argument order
