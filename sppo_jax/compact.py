@@ -15,6 +15,10 @@ The capacity is ``rows x k``, with ``k`` the mean real nodes per state that a mi
 (`tokens_per_state`: the largest mean over the state arrays its networks see). Designs of 5-23 real nodes in 29
 slots average ~13, so the per-node layers see under half the padded rows, where a cut at the largest body would
 keep 23 of 29. A batch with more real nodes than the capacity gives NaN outputs, never silently wrong ones.
+
+The fused blocks (`sppo_jax.fused`) keep a whole block on chip, attention too, so they take another packing
+(`tile_layout`): each state's real nodes whole in one tile of 32 rows, several states per tile, attention within
+each state's segment. Its bucket statistic is `tiled_tokens_per_state`, the rows per state its tiles need.
 """
 
 from __future__ import annotations
