@@ -130,7 +130,9 @@ def tile_layout(node_mask: jax.Array, tokens: int):
     offset, used = _blocks(jnp.sum(mask, axis=1, dtype=jnp.int32), tile)
     place = offset[:, None] + jnp.cumsum(mask, axis=1, dtype=jnp.int32) - 1
     slots = states * n
-    place = jnp.where(mask, place, capacity + jnp.arange(slots, dtype=jnp.int32).reshape(states, n)).reshape(slots)
+    # padded slots: distinct and out of range, beyond every real row even when the tiles overflow (< states x tile)
+    padded = states * tile + jnp.arange(slots, dtype=jnp.int32).reshape(states, n)
+    place = jnp.where(mask, place, padded).reshape(slots)
     rows = jnp.arange(capacity, dtype=jnp.int32)
     source = (slots + rows).at[place].set(jnp.arange(slots, dtype=jnp.int32), mode="drop", unique_indices=True)
     segments = jnp.where(source < slots, source // n + 1, 0).astype(jnp.float32).reshape(-1, tile)
