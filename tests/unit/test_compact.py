@@ -149,13 +149,14 @@ def test_tile_layout_packs_each_state_whole_into_one_tile_in_order():
     the fewest rows per state whose tiles hold the states (one fewer overflows)."""
     rng = np.random.default_rng(4)
     counts = rng.integers(0, 33, 300)
-    offset, used = cp._blocks(jnp.asarray(counts), 32)
+    offset, used = jax.jit(cp._blocks, static_argnums=1)(jnp.asarray(counts), 32)
+    offset = np.asarray(offset)
     want, row = {}, 0
     for size in (32, 16, 8, 4, 2, 1):
         for s, c in enumerate(counts):
             if size // 2 < c <= size:
                 want[s], row = row, row + size
-    np.testing.assert_array_equal(np.asarray(offset)[list(want)], list(want.values()))
+    np.testing.assert_array_equal(offset[list(want)], list(want.values()))
     assert int(used) == row
     for s, c in enumerate(counts):
         assert c == 0 or offset[s] // 32 == (offset[s] + c - 1) // 32  # within one tile
@@ -175,12 +176,13 @@ def test_tile_layout_packs_each_state_whole_into_one_tile_in_order():
     assert packed.shape == (-(-21 * k // 32), 32, 2) and segments.shape == packed.shape[:2]
     np.testing.assert_array_equal(unpack(packed), jnp.where(mask[..., None], x, 0))
     np.testing.assert_array_equal(root(packed), x[..., 0, :])
-    seg = np.asarray(segments).astype(int)
+    seg, packed = np.asarray(segments).astype(int), np.asarray(packed)
+    states, real = np.asarray(x).reshape(21, n, 2), np.asarray(mask).reshape(21, n)
     for s in range(1, 22):  # each state's rows: its real nodes in slot order, in one tile
         tiles, cols = np.nonzero(seg == s)
-        assert len(set(tiles)) == 1 and len(cols) == int(mask.reshape(21, n)[s - 1].sum())
-        np.testing.assert_array_equal(packed[tiles, cols], x.reshape(21, n, 2)[s - 1][mask.reshape(21, n)[s - 1]])
-    assert np.all(np.asarray(packed)[seg == 0] == 0)
+        assert len(set(tiles)) == 1 and len(cols) == real[s - 1].sum()
+        np.testing.assert_array_equal(packed[tiles, cols], states[s - 1][real[s - 1]])
+    assert np.all(packed[seg == 0] == 0)
 
 
 def test_node_buckets_config_takes_integers_or_none():

@@ -135,7 +135,7 @@ def test_networks_on_real_nodes_in_tiles_equal_the_padded_xla_networks():
 
         return jax.value_and_grad(total, argnums=(0, 1), has_aux=True)
 
-    (_, want), grads = loss(xla)(follower, critic)
+    (_, want), grads = jax.jit(loss(xla))(follower, critic)
     (_, got), got_grads = jax.jit(loss(xla.with_tokens(k).fused("reverse")))(follower, critic)
     _close(got, want)
     _close(got_grads, grads)
@@ -144,7 +144,7 @@ def test_networks_on_real_nodes_in_tiles_equal_the_padded_xla_networks():
 
     u = jax.tree.map(lambda x: jnp.asarray(np.random.default_rng(2).normal(size=x.shape), jnp.float32), follower)
     forward = xla.with_tokens(k).fused("forward")
-    tangent = jax.jvp(lambda f: outputs(xla, f, critic)[0], (follower,), (u,))[1]
+    tangent = jax.jit(lambda f, v: jax.jvp(lambda f_: outputs(xla, f_, critic)[0], (f,), (v,))[1])(follower, u)
     jvp = jax.jit(lambda f, v: jax.jvp(lambda f_: outputs(forward, f_, critic)[0], (f,), (v,))[1])
     _close(jvp(follower, u), tangent)
 
