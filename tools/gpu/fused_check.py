@@ -32,7 +32,7 @@ def main(argv=None) -> dict:
     ap.add_argument("--states", type=int, default=2048)
     ap.add_argument("--slots", type=int, default=29)
     ap.add_argument("--repeats", type=int, default=20)
-    ap.add_argument("--groups", default="16", help="comma-separated states per program")
+    ap.add_argument("--groups", default="16", help="comma-separated states (tiles) per program")
     ap.add_argument("--num-warps", default="0", help="comma-separated Triton warps per program (0: default)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args(argv)
@@ -42,17 +42,17 @@ def main(argv=None) -> dict:
     w = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     block = nets.Block(jnp.float32)
     params = block.init(jax.random.key(0), h[:2], mask[:2], _same, _same)["params"]
-    paths = {"xla": (None, None, (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2)}
+    paths = {"xla": (None, (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2)}
     for g in map(int, a.groups.split(",")):
         for warps in map(int, a.num_warps.split(",")):
             reverse = lambda h, p, g=g: fused_block(h, mask, p, g)  # noqa: E731
             forward = lambda h, p, g=g: fused_block_tangent(h, mask, p, g)  # noqa: E731
-            paths[f"fused g{g} w{warps or 'default'}"] = (g, warps or None, (reverse, forward))
+            paths[f"fused g{g} w{warps or 'default'}"] = (warps or None, (reverse, forward))
     dh = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     dp = jax.tree.map(lambda x: jnp.asarray(rng.normal(size=x.shape), jnp.float32), params)
     out = {"device": str(jax.devices()[0]), "jax": jax.__version__, "states": a.states, "slots": a.slots}
     results = {}
-    for name, (_, warps, (reverse, forward)) in paths.items():
+    for name, (warps, (reverse, forward)) in paths.items():
         fused.NUM_WARPS = warps  # read when the kernels are traced, under the jit below
         loss = lambda h, p, f=reverse: jnp.sum(jnp.where(mask[..., None], f(h, p), 0) * w)  # noqa: E731
         tangent = lambda h, p, f=forward: jnp.where(mask[..., None], jax.jvp(f, (h, p), (dh, dp))[1], 0)  # noqa: E731
