@@ -308,7 +308,7 @@ class Networks:
 
     def with_tokens(self, tokens: int | None) -> "Networks":
         """The same networks (same parameters) with the per-node layers packed at ``tokens`` real nodes per state
-        (`compact.token_layout`); None: every slot."""
+        (`compact.token_layout`; fused blocks: `compact.tile_layout`); None: every slot."""
         modules = {f: getattr(self, f).clone(tokens=tokens) for f in _MODULES}
         return dataclasses.replace(self, **modules)
 
