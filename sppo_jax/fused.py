@@ -30,6 +30,8 @@ import jax.numpy as jnp
 from jax.experimental import pallas as pl
 from jax.experimental.pallas import triton as pltriton
 
+from sppo_jax.compact import tile_rows
+
 EPSILON = 1e-5  # networks.Block's LayerNorms
 GROUP = 16  # tiles per program: 2048 states make 128 programs padded (an H100 has 132 SMs), 64 in 16-row blocks
 NUM_WARPS = None  # Triton warps per program (None: Pallas' default); tools/gpu/fused_check.py --num-warps sweeps it
@@ -239,7 +241,7 @@ def _rows_call(kernel, group, h, segments, rows, params, partials=()):
     h) as rows, and the 2-d ``params`` (`_flat_params`) whole in every program. Returns its row output shaped as
     h, and per 2-d array of ``partials`` the sum over programs of the block [r, c] each writes."""
     *lead, n, d = h.shape
-    states, m = math.prod(lead), max(8, 1 << (n - 1).bit_length())
+    states, m = math.prod(lead), tile_rows(n)
     padded = -(-states // group) * group
     programs = padded // group
 

@@ -165,7 +165,7 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
 
     # with fused blocks the shared Gauss-Newton linearisation takes J u from forward-mode kernels and Jᵀ from
     # reverse-mode ones (`sb.linearise_dist`); the other curvatures keep XLA's blocks
-    fused_fisher = _fused_fisher(cfg) and shared_linearisation
+    fused_fisher = cfg.fused_blocks and cfg.curvature == "fisher" and shared_linearisation
     forward = learner.networks.fused("forward") if fused_fisher else learner.networks
 
     def follower_dist(theta_f, networks=forward):
@@ -356,12 +356,13 @@ def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, si
         grid = [at(c) for c in episodes]
         return grid[0][0] if len(episodes) == len(sizes) == 1 else grid
 
+    tokens_per_state = _tokens_per_state(learner.config)
+
     def tokens(sub):
         design = lbp.design_obs.node_mask[sub]
         sidx = jax.lax.dynamic_slice_in_dim(lbp.sample_idx[sub], epoch * m, m, axis=1)
         samples = lbp.samples.obs.node_mask[sidx]
-        tokens = _tokens_per_state(learner.config)
-        return cp.bucket_index(sizes, tokens(design[:, :num_skel], design[:, num_skel:], samples))
+        return cp.bucket_index(sizes, tokens_per_state(design[:, :num_skel], design[:, num_skel:], samples))
 
     def branch(idx):
         if len(episodes) == len(sizes) == 1:
@@ -371,11 +372,6 @@ def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, si
         return e, k
 
     return steps, branch
-
-
-def _fused_fisher(config) -> bool:
-    """Whether the leader's CG takes its Fisher products from fused kernels (`_leader_minibatch`)."""
-    return config.fused_blocks and config.curvature == "fisher"
 
 
 def _reverse_only(learner: Learner) -> Learner:

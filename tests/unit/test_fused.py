@@ -1,7 +1,7 @@
 """The fused transformer block (sppo_jax/fused.py, Pallas interpret mode on the CPU) equals `networks.Block` on the
-padded layout in value, in input and parameter gradients (also vmapped) and in forward-mode tangents; and the cost
-model counts each of its kernels once, by what it reads and writes. Inside the networks, a whole update:
-tests/e2e/test_node_buckets.py."""
+padded layout in value, in input and parameter gradients (also vmapped) and in forward-mode tangents; networks on
+tiles of several designs equal the padded XLA networks; and the cost model counts each of its kernels once, by what
+it reads and writes. A whole update: tests/e2e/test_node_buckets.py."""
 
 import jax
 import jax.numpy as jnp
@@ -143,10 +143,11 @@ def test_networks_on_real_nodes_in_tiles_equal_the_padded_xla_networks():
     assert max(float(jnp.max(jnp.abs(g))) for g in jax.tree.leaves(grads)) > 0.1
 
     u = jax.tree.map(lambda x: jnp.asarray(np.random.default_rng(2).normal(size=x.shape), jnp.float32), follower)
-    forward = xla.with_tokens(k).fused("forward")
-    tangent = jax.jit(lambda f, v: jax.jvp(lambda f_: outputs(xla, f_, critic)[0], (f,), (v,))[1])(follower, u)
-    jvp = jax.jit(lambda f, v: jax.jvp(lambda f_: outputs(forward, f_, critic)[0], (f,), (v,))[1])
-    _close(jvp(follower, u), tangent)
+
+    def tangent(networks):
+        return jax.jit(lambda f, v: jax.jvp(lambda f_: outputs(networks, f_, critic)[0], (f,), (v,))[1])(follower, u)
+
+    _close(tangent(xla.with_tokens(k).fused("forward")), tangent(xla))
 
     short = xla.with_tokens(k - 1).fused("reverse")
     assert np.all(np.isnan(np.asarray(jax.jit(lambda f, c: outputs(short, f, c)[1])(follower, critic))))
