@@ -129,47 +129,61 @@ def test_vmapped_seeds_in_different_buckets_match_each_seed_alone_padded(tiny_co
         chex.assert_trees_all_close(jax.tree.map(lambda x: x[i], out), ref, rtol=1e-9, atol=1e-12)
 
 
-def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config):
-    """One sppo update with ``fused_blocks`` (fused kernels, which compute in float32, in the follower's PPO and
-    control-critic steps, and in the leader minibatch's design critics, leader log-probs and the follower
-    linearisation of its CG solve), with node buckets (8, 16) and so on tiles of several designs
-    (`compact.tile_layout`), equals the padded float64 XLA update to float32 rounding. The key biases are left out
-    of the comparison: their gradient is zero in exact arithmetic (softmax ignores a constant per query), so their
-    Adam steps follow the sign of rounding noise; each is checked to stay within its Adam bound instead (one
-    learning rate per step)."""
-    from experiments.cost import in_scope, parse_hlo
-    from sppo_jax.updates import _leader_buckets, _valid_first_perm, sppo_update
+# per method: the update's loop bodies that must hold fused kernels, and its minibatch steps per epoch
+_FUSED_SCOPES = {
+    "sppo": (("follower_minibatch", "leader_minibatch", "cg"), lambda lb, fb: 2),  # 32 follower slots in 16s
+    "bodygen": (("bodygen_minibatch",), lambda lb, fb: (lb.design_obs.stage.size + fb.mask.size) // 32),  # mixed 32s
+}
 
-    tr, st, rng, obs = _tiny_learner(tiny_config, "sppo", seed=3)
+
+@pytest.mark.parametrize("method", ["sppo", "bodygen"])
+def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config, method):
+    """One update with ``fused_blocks`` (fused kernels, which compute in float32: for sppo in the follower's PPO
+    and control-critic steps, and in the leader minibatch's design critics, leader log-probs and the follower
+    linearisation of its CG solve; for BodyGen in its joint minibatches), with node buckets (8, 16) and so on tiles
+    of several designs (`compact.tile_layout`), equals the padded float64 XLA update to float32 rounding.
+
+    Adam steps each element by about g / (|g| + 1e-8), so an element whose gradient is at rounding level takes a
+    step set by the rounding: the key biases always (their gradient is zero in exact arithmetic: softmax ignores a
+    constant per query), and now and then a weight whose gradient cancels to ~1e-8 (BodyGen's attribute FFN here).
+    So each leaf's step is compared as a whole (relative error <= 1e-3), every element is held within its Adam
+    bound (one learning rate per step), and the key biases to that bound only."""
+    from experiments.cost import in_scope, parse_hlo
+    from sppo_jax.updates import _leader_buckets, _valid_first_perm, bodygen_update, sppo_update
+
+    tr, st, rng, obs = _tiny_learner(tiny_config, method, seed=3)
     fb, lb = _batches(tr, st, rng, obs)
     params, key, num_skel = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4), tr.env.config.num_skeleton_steps
+    upd = bodygen_update if method == "bodygen" else sppo_update
     outs, texts = {}, {}
     for fused in (True, False):
         cfg = tr.config.replace(fused_blocks=fused, node_buckets=(8, 16) if fused else None)
         learner = dataclasses.replace(tr.learner, config=cfg)
-        update = jax.jit(functools.partial(sppo_update, learner, num_skel=num_skel))
+        update = jax.jit(functools.partial(upd, learner, num_skel=num_skel))
         texts[fused] = update.lower(params, st.opt, fb, lb, key).compile().as_text()
         outs[fused] = update(params, st.opt, fb, lb, key)
     names = [i.op_name for instrs in parse_hlo(texts[True])[0].values() for i in instrs]
-    for scope in ("follower_minibatch", "leader_minibatch", "cg"):
-        assert any(in_scope(n, scope) and in_scope(n, "fused_kernel") for n in names), scope
-    for scope in ("nodes8", "nodes16"):  # a tiled copy of the steps per bucket
+    scopes, steps_per_epoch = _FUSED_SCOPES[method]
+    for scope in scopes + ("nodes8", "nodes16"):  # and a tiled copy of the steps per bucket
         assert any(in_scope(n, scope) and in_scope(n, "fused_kernel") for n in names), scope
     assert "fused_kernel" not in texts[False]
-    on = dataclasses.replace(tr.learner, config=tr.config.replace(fused_blocks=True, node_buckets=(8, 16)))
-    _, branch = _leader_buckets(on, lb.pad_one(), 0, num_skel, (8, 16, 29))
-    assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), lb.mask))[1]) == 1  # the leader runs on tiles
+    if method == "sppo":
+        on = dataclasses.replace(tr.learner, config=tr.config.replace(fused_blocks=True, node_buckets=(8, 16)))
+        _, branch = _leader_buckets(on, lb.pad_one(), 0, num_skel, (8, 16, 29))
+        assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), lb.mask))[1]) == 1  # the leader runs on tiles
 
     def split(tree):
         flat = [(jax.tree_util.keystr(p), v) for p, v in jax.tree_util.tree_flatten_with_path(tree)[0]]
         is_kb = [("'key'" in p and "bias" in p) for p, _ in flat]
         return [v for (_, v), k in zip(flat, is_kb) if not k], [v for (_, v), k in zip(flat, is_kb) if k]
 
-    (got, got_kb), (want, want_kb) = split(outs[True][0]), split(outs[False][0])
-    for a, b in zip(got, want):
-        np.testing.assert_allclose(a, b, rtol=1e-4, atol=1e-6)
-    steps = tr.config.num_epochs * 2  # follower minibatches of 16 from 32 slots, per epoch
-    lr = max(tr.config.policy_lr, tr.config.critic_lr)
+    (got, got_kb), (want, want_kb), (init, _) = split(outs[True][0]), split(outs[False][0]), split(params)
+    steps = tr.config.num_epochs * steps_per_epoch(lb, fb)
+    bound = 2 * steps * max(tr.config.policy_lr, tr.config.critic_lr) * 1.01
+    for a, b, p in zip(got, want, init):
+        a, b, p = (np.asarray(x, np.float64) for x in (a, b, p))
+        assert np.linalg.norm(a - b) <= 1e-3 * np.linalg.norm(b - p), a.shape
+        assert np.max(np.abs(a - b)) <= bound
     for a, b in zip(got_kb, want_kb):
-        assert float(jnp.max(jnp.abs(a - b))) <= 2 * steps * lr * 1.01
+        assert float(jnp.max(jnp.abs(a - b))) <= bound
     chex.assert_trees_all_close(outs[True][2], outs[False][2], rtol=1e-4, atol=1e-6)
