@@ -34,7 +34,12 @@ from sppo_jax.compact import tile_rows
 
 EPSILON = 1e-5  # networks.Block's LayerNorms
 GROUP = 16  # tiles per program: 2048 states make 128 programs padded (an H100 has 132 SMs), 64 in 16-row blocks
-NUM_WARPS = None  # Triton warps per program (None: Pallas' default); tools/gpu/fused_check.py --num-warps sweeps it
+# Triton's launch settings, compiled for sm_90 by tools/triton_resources.py. Software pipelining (Pallas' default:
+# 3 stages) buffers each stage's parameter loads of the tile loop in shared memory: 416 / 678 / 831 KB for the
+# forward / VJP / JVP kernels, of an H100's 227 KB per block, where one stage needs 96 / 80 / 128 KB. At 255
+# registers per thread ptxas spills 0.5 / 3.4 / 2.3 KB per thread with 4 warps, 0.4 / 0.7 / 0.9 KB with 8.
+NUM_STAGES = 1
+NUM_WARPS = 8  # None: Pallas' default (4); tools/gpu/fused_check.py --num-warps times others on a GPU
 KERNEL_SCOPE = "fused_kernel"  # named scope of every kernel here (experiments/cost.py: one kernel each)
 _PARAMS = (  # (sub-module, parameter) of a Block, in the kernels' argument order
     ("ln1", "scale"),
@@ -84,23 +89,38 @@ def _t_dot(a, b):  # a.T @ b
     return jax.lax.dot_general(a, b, (((0,), (0,)), ((), ())), preferred_element_type=jnp.float32)
 
 
+def _attention_weights(q, k, seg):
+    """Softmax of the scaled scores q kᵀ, a row attending to the rows of its own nonzero segment (``seg``: the
+    segments as a column [N, 1] and a row [1, N])."""
+    (seg_q, seg_k) = seg
+    scores = _dot_t(q, k) / math.sqrt(q.shape[-1])
+    scores = jnp.where((seg_q == seg_k) & (seg_k > 0), scores, jnp.finfo(jnp.float32).min)
+    e = jnp.exp(scores - jnp.max(scores, axis=-1, keepdims=True))
+    return e / jnp.sum(e, axis=-1, keepdims=True)
+
+
+def _silu(z):
+    """(sigmoid(z), z·sigmoid(z)) and, as a function of them, SiLU's slope."""
+    sig = 1.0 / (1.0 + jnp.exp(-z))
+    return sig, z * sig
+
+
+def _silu_slope(z, sig):
+    return sig * (1.0 + z * (1.0 - sig))
+
+
 def _forward(x, seg, p):
-    """One tile's block, x [N, D] with its rows' segments ``seg`` ([N, 1] and [1, N]: a row attends to the rows
-    of its own nonzero segment), with the parameter refs ``p`` (`_PARAMS` order; each read where it is used, to
-    keep the kernel's live values few): the output and what the VJP needs."""
+    """One tile's block, x [N, D] with its rows' segments ``seg`` (`_attention_weights`), with the parameter refs
+    ``p`` (`_PARAMS` order; each read where it is used, to keep the kernel's live values few): the output and what
+    the VJP needs."""
     s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
     y1, xh1, r1 = _ln(x, s1[...], b1[...])
     q, k, v = _dot(y1, wq[...]) + bq[...], _dot(y1, wk[...]) + bk[...], _dot(y1, wv[...]) + bv[...]
-    scores = _dot_t(q, k) / math.sqrt(x.shape[-1])
-    (seg_q, seg_k) = seg
-    scores = jnp.where((seg_q == seg_k) & (seg_k > 0), scores, jnp.finfo(jnp.float32).min)
-    e = jnp.exp(scores - jnp.max(scores, axis=-1, keepdims=True))
-    weights = e / jnp.sum(e, axis=-1, keepdims=True)
+    weights = _attention_weights(q, k, seg)
     h = x + _dot(weights, v)
     y2, xh2, r2 = _ln(h, s2[...], b2[...])
     z = _dot(y2, w1[...]) + c1[...]
-    sig = 1.0 / (1.0 + jnp.exp(-z))
-    act = z * sig
+    sig, act = _silu(z)
     out = h + _dot(act, w2[...]) + c2[...]
     return out, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act)
 
@@ -113,7 +133,7 @@ def _backward(x, seg, p, d_out, g):
     _, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act) = _forward(x, seg, p)
     _add(g_w2, _t_dot(act, d_out))
     _add(g_c2, _colsum(d_out))
-    d_z = _dot_t(d_out, w2[...]) * (sig * (1.0 + z * (1.0 - sig)))
+    d_z = _dot_t(d_out, w2[...]) * _silu_slope(z, sig)
     _add(g_w1, _t_dot(y2, d_z))
     _add(g_c1, _colsum(d_z))
     d_h = d_out + _ln_vjp(_dot_t(d_z, w1[...]), xh2, r2, s2, g_s2, g_b2)
@@ -136,22 +156,28 @@ def _ln_jvp(dx, x_hat, r, scale, d_scale, d_bias):
 
 
 def _tangent(x, dx, seg, p, dp):
-    """One tile's output tangent for the input tangent ``dx`` and the parameter tangents ``dp`` (refs, as ``p``)."""
+    """One tile's output tangent for the input tangent ``dx`` and the parameter tangents ``dp`` (refs, as ``p``).
+    Each step's value and tangent are formed together, so only the current step's stay live (recomputing the whole
+    forward first kept all of it in registers: ptxas spilled 31 KB per thread, `tools/triton_resources.py`)."""
     s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
     ds1, db1, dwq, dbq, dwk, dbk, dwv, dbv, ds2, db2, dw1, dc1, dw2, dc2 = dp
-    _, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act) = _forward(x, seg, p)
+    y1, xh1, r1 = _ln(x, s1[...], b1[...])
     dy1 = _ln_jvp(dx, xh1, r1, s1[...], ds1[...], db1[...])
-    dq, dk, dv = (
-        _dot(dy1, w[...]) + _dot(y1, dw[...]) + db[...]
-        for w, dw, db in ((wq, dwq, dbq), (wk, dwk, dbk), (wv, dwv, dbv))
+    (q, dq), (k, dk), (v, dv) = (
+        (_dot(y1, w[...]) + b[...], _dot(dy1, w[...]) + _dot(y1, dw[...]) + db[...])
+        for w, b, dw, db in ((wq, bq, dwq, dbq), (wk, bk, dwk, dbk), (wv, bv, dwv, dbv))
     )
+    weights = _attention_weights(q, k, seg)
     d_scores = (_dot_t(dq, k) + _dot_t(q, dk)) / math.sqrt(x.shape[-1])
     d_weights = weights * (d_scores - jnp.sum(weights * d_scores, axis=-1, keepdims=True))
+    h = x + _dot(weights, v)
     dh = dx + _dot(d_weights, v) + _dot(weights, dv)
+    y2, xh2, r2 = _ln(h, s2[...], b2[...])
     dy2 = _ln_jvp(dh, xh2, r2, s2[...], ds2[...], db2[...])
+    z = _dot(y2, w1[...]) + c1[...]
     dz = _dot(dy2, w1[...]) + _dot(y2, dw1[...]) + dc1[...]
-    d_act = dz * (sig * (1.0 + z * (1.0 - sig)))
-    return dh + _dot(d_act, w2[...]) + _dot(act, dw2[...]) + dc2[...]
+    sig, act = _silu(z)
+    return dh + _dot(dz * _silu_slope(z, sig), w2[...]) + _dot(act, dw2[...]) + dc2[...]
 
 
 def _colsum(x):
@@ -227,7 +253,7 @@ def _call(kernel, grid, in_arrays, in_specs, out_shapes, out_specs):
             in_specs=in_specs,
             out_specs=out_specs,
             interpret=interpret,
-            compiler_params=None if interpret else pltriton.CompilerParams(num_warps=NUM_WARPS),
+            compiler_params=None if interpret else pltriton.CompilerParams(num_warps=NUM_WARPS, num_stages=NUM_STAGES),
         )
 
     with jax.named_scope(KERNEL_SCOPE):

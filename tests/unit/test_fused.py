@@ -192,4 +192,6 @@ def test_the_kernels_lower_to_triton_for_a_gpu():
     for fn, args, kernels in ((value_and_grad, (h, params), 2), (tangent, (h, params, h, params), 2)):
         module = export.export(jax.jit(fn), platforms=["cuda"], disabled_checks=checks)(*args).mlir_module()
         assert module.count(f"@{triton}(") == kernels, fn.__name__
+        # one pipelining stage: Pallas' default three overflow an H100's shared memory (`fused.NUM_STAGES`)
+        assert module.count("num_stages = 1 : i32") == kernels == module.count("num_stages"), fn.__name__
         assert triton not in export.export(jax.jit(fn), platforms=["cpu"])(*args).mlir_module()
