@@ -24,6 +24,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+os.environ.setdefault("TRITON_DEFAULT_FP_FUSION", "1")  # Triton's current default, stated (it warns when unset)
 
 import jax  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
@@ -78,7 +79,9 @@ def compile_kernel(text: str, stages: int, warps: int) -> dict:
         path = os.path.join(tmp, "kernel.ttir")
         with open(path, "w") as f:
             f.write(text)
-        kernel = triton.compile(path, target=GPUTarget("cuda", 90, 32), options={"num_warps": warps, "num_stages": stages})
+        kernel = triton.compile(
+            path, target=GPUTarget("cuda", 90, 32), options={"num_warps": warps, "num_stages": stages}
+        )
         ptx = os.path.join(tmp, "kernel.ptx")
         with open(ptx, "w") as f:
             f.write(kernel.asm["ptx"])
