@@ -33,12 +33,16 @@ from jax.experimental.pallas import triton as pltriton
 from sppo_jax.compact import tile_rows
 
 EPSILON = 1e-5  # networks.Block's LayerNorms
-GROUP = 16  # tiles per program: 2048 states make 128 programs padded (an H100 has 132 SMs), 64 in 16-row blocks
+GROUP = 16  # tiles per program at most: 2048 states make 128 programs padded (an H100 has 132 SMs)
+PROGRAMS = 128  # programs `program_group` keeps where it can: about one per SM (one fits, by its registers)
 # Triton's launch settings, compiled for sm_90 by tools/triton_resources.py. Software pipelining (Pallas' default:
-# 3 stages) buffers each stage's parameter loads of the tile loop in shared memory: 416 / 678 / 831 KB for the
-# forward / VJP / JVP kernels, of an H100's 227 KB per block, where one stage needs 96 / 80 / 128 KB. At 255
-# registers per thread ptxas spills 0.5 / 3.4 / 2.3 KB per thread with 4 warps, 0.4 / 0.7 / 0.9 KB with 8.
+# 3 stages) buffers each stage's parameter loads of the tile loop in shared memory: 399 / 646 / 798 KB for the
+# forward / VJP / JVP kernels, of an H100's 227 KB per block, where one stage needs 32 / 40 / 48 KB. Every kernel
+# takes all 255 registers a thread may have; ptxas spills 0.2 / 2.1 / 0.8 KB per thread with 4 warps, 0 / 0.7 /
+# 0.6 KB with 8, and on an H200 the VJP ran twice as fast with 8 warps as with 4 (docs/performance.md).
 NUM_STAGES = 1
+FFN_CHUNK = 64  # the FFN's hidden columns per step: [N, 64] pieces stay live, not [N, 256] arrays (shared memory
+# of one stage 96 / 80 / 128 KB without chunks)
 NUM_WARPS = 8  # None: Pallas' default (4); tools/gpu/fused_check.py --num-warps times others on a GPU
 KERNEL_SCOPE = "fused_kernel"  # named scope of every kernel here (experiments/cost.py: one kernel each)
 _PARAMS = (  # (sub-module, parameter) of a Block, in the kernels' argument order
@@ -109,34 +113,52 @@ def _silu_slope(z, sig):
     return sig * (1.0 + z * (1.0 - sig))
 
 
-def _forward(x, seg, p):
-    """One tile's block, x [N, D] with its rows' segments ``seg`` (`_attention_weights`), with the parameter refs
-    ``p`` (`_PARAMS` order; each read where it is used, to keep the kernel's live values few): the output and what
-    the VJP needs."""
-    s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
+def _chunks(features: int):
+    """The FFN's hidden columns in pieces of `FFN_CHUNK` (static slices of ``features``)."""
+    return [pl.ds(j, FFN_CHUNK) for j in range(0, features, FFN_CHUNK)]
+
+
+def _attention(x, seg, p):
+    """The block's first half on one tile: h = x + attention(LN1(x)), and what its VJP needs."""
+    s1, b1, wq, bq, wk, bk, wv, bv = p[:8]
     y1, xh1, r1 = _ln(x, s1[...], b1[...])
     q, k, v = _dot(y1, wq[...]) + bq[...], _dot(y1, wk[...]) + bk[...], _dot(y1, wv[...]) + bv[...]
     weights = _attention_weights(q, k, seg)
-    h = x + _dot(weights, v)
-    y2, xh2, r2 = _ln(h, s2[...], b2[...])
-    z = _dot(y2, w1[...]) + c1[...]
-    sig, act = _silu(z)
-    out = h + _dot(act, w2[...]) + c2[...]
-    return out, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act)
+    return x + _dot(weights, v), (y1, xh1, r1, q, k, v, weights)
+
+
+def _forward(x, seg, p):
+    """One tile's block, x [N, D] with its rows' segments ``seg`` (`_attention_weights`), with the parameter refs
+    ``p`` (`_PARAMS` order; each read where it is used, and the FFN's hidden layer formed `FFN_CHUNK` columns at
+    a time, to keep the kernel's live values few)."""
+    s2, b2, w1, c1, w2, c2 = p[8:]
+    h, _ = _attention(x, seg, p)
+    y2, _, _ = _ln(h, s2[...], b2[...])
+    out = h + c2[...]
+    for cols in _chunks(w1.shape[1]):
+        _, act = _silu(_dot(y2, w1[:, cols]) + c1[:, cols])
+        out = out + _dot(act, w2[cols, :])
+    return out
 
 
 def _backward(x, seg, p, d_out, g):
     """One tile's input cotangent for the output cotangent ``d_out``, its parameter cotangents added into the
-    refs ``g`` (`_PARAMS` order) as they are formed."""
+    refs ``g`` (`_PARAMS` order) as they are formed; the forward is recomputed, the FFN's chunk by chunk."""
     s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
     g_s1, g_b1, g_wq, g_bq, g_wk, g_bk, g_wv, g_bv, g_s2, g_b2, g_w1, g_c1, g_w2, g_c2 = g
-    _, (y1, xh1, r1, q, k, v, weights, y2, xh2, r2, z, sig, act) = _forward(x, seg, p)
-    _add(g_w2, _t_dot(act, d_out))
+    h, (y1, xh1, r1, q, k, v, weights) = _attention(x, seg, p)
+    y2, xh2, r2 = _ln(h, s2[...], b2[...])
     _add(g_c2, _colsum(d_out))
-    d_z = _dot_t(d_out, w2[...]) * _silu_slope(z, sig)
-    _add(g_w1, _t_dot(y2, d_z))
-    _add(g_c1, _colsum(d_z))
-    d_h = d_out + _ln_vjp(_dot_t(d_z, w1[...]), xh2, r2, s2, g_s2, g_b2)
+    d_y2 = jnp.zeros_like(y2)
+    for cols in _chunks(w1.shape[1]):
+        z = _dot(y2, w1[:, cols]) + c1[:, cols]
+        sig, act = _silu(z)
+        _add(g_w2, _t_dot(act, d_out), (cols, slice(None)))
+        d_z = _dot_t(d_out, w2[cols, :]) * _silu_slope(z, sig)
+        _add(g_w1, _t_dot(y2, d_z), (slice(None), cols))
+        _add(g_c1, _colsum(d_z), (slice(None), cols))
+        d_y2 = d_y2 + _dot_t(d_z, w1[:, cols])
+    d_h = d_out + _ln_vjp(d_y2, xh2, r2, s2, g_s2, g_b2)
     d_weights = _dot_t(d_h, v)
     d_v = _t_dot(weights, d_h)
     d_scores = weights * (d_weights - jnp.sum(d_weights * weights, axis=-1, keepdims=True)) / math.sqrt(x.shape[-1])
@@ -174,18 +196,21 @@ def _tangent(x, dx, seg, p, dp):
     dh = dx + _dot(d_weights, v) + _dot(weights, dv)
     y2, xh2, r2 = _ln(h, s2[...], b2[...])
     dy2 = _ln_jvp(dh, xh2, r2, s2[...], ds2[...], db2[...])
-    z = _dot(y2, w1[...]) + c1[...]
-    dz = _dot(dy2, w1[...]) + _dot(y2, dw1[...]) + dc1[...]
-    sig, act = _silu(z)
-    return dh + _dot(dz * _silu_slope(z, sig), w2[...]) + _dot(act, dw2[...]) + dc2[...]
+    d_out = dh + dc2[...]
+    for cols in _chunks(w1.shape[1]):
+        z = _dot(y2, w1[:, cols]) + c1[:, cols]
+        dz = _dot(dy2, w1[:, cols]) + _dot(y2, dw1[:, cols]) + dc1[:, cols]
+        sig, act = _silu(z)
+        d_out = d_out + _dot(dz * _silu_slope(z, sig), w2[cols, :]) + _dot(act, dw2[cols, :])
+    return d_out
 
 
 def _colsum(x):
     return jnp.sum(x, axis=0, keepdims=True)
 
 
-def _add(ref, value):
-    ref[...] += value
+def _add(ref, value, at=...):
+    ref[at] += value
 
 
 def _full(a):
@@ -208,7 +233,7 @@ def _forward_kernel(group, n, x_ref, seg_ref, seg_col_ref, *refs):
     *p_refs, out_ref = refs
 
     def tile(rows, seg):
-        out_ref[rows, :] = _forward(x_ref[rows, :], seg, p_refs)[0]
+        out_ref[rows, :] = _forward(x_ref[rows, :], seg, p_refs)
 
     _each_tile(group, n, seg_ref, seg_col_ref, tile)
 
@@ -232,6 +257,17 @@ def _tangent_kernel(group, n, x_ref, seg_ref, seg_col_ref, dx_ref, *refs):
         d_out_ref[rows, :] = _tangent(x_ref[rows, :], dx_ref[rows, :], seg, p_refs, dp_refs)
 
     _each_tile(group, n, seg_ref, seg_col_ref, tile)
+
+
+def program_group(tiles: int) -> int:
+    """Tiles per program for ``tiles`` tiles: `GROUP`, halved while fewer than `PROGRAMS` programs would run. A
+    program takes a whole SM (all its registers), and on an H200 8 tiles per program ran as fast as 16 where both
+    made >= 128 programs, so the time follows the tiles per SM; in 16-row blocks 2048 states make 1024 tiles, which
+    16 per program would put on half the SMs."""
+    group = GROUP
+    while group > 1 and tiles // group < PROGRAMS:
+        group //= 2
+    return group
 
 
 def _flat_params(params):

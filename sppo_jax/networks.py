@@ -27,7 +27,7 @@ import numpy as np
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec
 from sppo_jax.compact import tile_layout, token_layout
-from sppo_jax.fused import GROUP, fused_block, fused_block_tangent
+from sppo_jax.fused import fused_block, fused_block_tangent, program_group
 
 STAGES = (SKELETON, ATTRIBUTE, CONTROL)
 STAGE_NAMES = ("skeleton", "attribute", "control")  # keys of the parameter pytrees, by stage id
@@ -177,7 +177,8 @@ class Block(nn.Module):
     def __call__(self, h, node_mask, pack, unpack, root=None, segments=None):
         if self.fused is not None and not self.is_initializing():
             kernels = {"reverse": fused_block, "forward": fused_block_tangent}[self.fused]
-            out = kernels(h, node_mask if segments is None else segments, self.variables["params"], GROUP)
+            group = program_group(math.prod(h.shape[:-2]))
+            out = kernels(h, node_mask if segments is None else segments, self.variables["params"], group)
             return out if root is None else root(out)
         dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
         norm = functools.partial(LayerNorm, epsilon=1e-5, param_dtype=self.param_dtype)

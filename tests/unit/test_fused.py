@@ -195,3 +195,11 @@ def test_the_kernels_lower_to_triton_for_a_gpu():
         # one pipelining stage: Pallas' default three overflow an H100's shared memory (`fused.NUM_STAGES`)
         assert module.count("num_stages = 1 : i32") == kernels == module.count("num_stages"), fn.__name__
         assert triton not in export.export(jax.jit(fn), platforms=["cpu"])(*args).mlir_module()
+
+
+def test_program_group_keeps_a_program_per_sm_where_it_can():
+    """16 tiles per program while that makes >= 128 programs (2048 padded states), fewer for fewer tiles (2048
+    states in 16-row blocks are 1024 tiles: 8 per program), one when even that leaves SMs idle."""
+    from sppo_jax.fused import program_group
+
+    assert [program_group(t) for t in (4096, 2048, 2047, 1024, 300, 100)] == [16, 16, 8, 8, 2, 1]
