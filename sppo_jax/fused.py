@@ -104,7 +104,7 @@ def _attention_weights(q, k, seg):
 
 
 def _silu(z):
-    """(sigmoid(z), z·sigmoid(z)) and, as a function of them, SiLU's slope."""
+    """(sigmoid(z), SiLU(z) = z·sigmoid(z)); the sigmoid also gives SiLU's slope (`_silu_slope`)."""
     sig = 1.0 / (1.0 + jnp.exp(-z))
     return sig, z * sig
 
