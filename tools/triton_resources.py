@@ -8,7 +8,7 @@ memory exceeds a block's limit fails to launch on the GPU ("Shared memory size l
 check to run before a kernel change goes to one. The Triton that jaxlib bundles is another build, so the GPU's
 numbers differ slightly (e.g. the forward at 3 stages: 412,672 bytes there, 415,744 here).
 
-    python tools/triton_resources.py [--stages 1,3] [--warps 4,8] [--group 16] [--out resources.json]
+    python tools/triton_resources.py [--stages 1,3] [--warps 4,8] [--group 16] [--rows 32] [--out resources.json]
 
 Exits 1 when the kernels at `fused.NUM_STAGES` / `fused.NUM_WARPS` exceed `--limit` (an H100's 232,448 bytes).
 """
@@ -38,12 +38,12 @@ from sppo_jax import networks as nets  # noqa: E402
 H100_SHARED = 232_448  # bytes of shared memory one block may use on an H100 (227 KB)
 
 
-def triton_modules(group: int) -> dict:
+def triton_modules(group: int, rows: int = 32) -> dict:
     """{kernel name: Triton module text} of the forward, VJP and JVP kernels, lowered for CUDA at one program's
-    shape (``group`` tiles of 32 rows)."""
+    shape (``group`` tiles of ``rows`` rows, a power of two)."""
     rng = np.random.default_rng(0)
-    h = jnp.asarray(rng.normal(size=(group, 29, nets.HIDDEN)), jnp.float32)
-    mask = jnp.ones((group, 29), bool)
+    h = jnp.asarray(rng.normal(size=(group, rows, nets.HIDDEN)), jnp.float32)
+    mask = jnp.ones((group, rows), bool)
     params = nets.Block(jnp.float32).init(jax.random.key(0), h, mask, lambda x: x, lambda x: x)["params"]
     modules, lower = {}, registration.lowering.lower_jaxpr_to_triton_module
 
@@ -97,6 +97,9 @@ def compile_kernel(text: str, stages: int, warps: int) -> dict:
         "registers": int(re.search(r"Used (\d+) registers", report).group(1)),
         "spill_store_bytes": int(spills.group(1)),
         "spill_load_bytes": int(spills.group(2)),
+        # matrix instructions: Hopper's warp-group MMA, or Ampere's (what Triton emits for fewer than 64 rows)
+        "wgmma": kernel.asm["ptx"].count("wgmma.mma_async"),
+        "mma_sync": kernel.asm["ptx"].count("mma.sync"),
     }
 
 
@@ -105,6 +108,7 @@ def main(argv=None) -> int:
     ap.add_argument("--stages", default="1,3", help="software-pipelining stages, comma-separated")
     ap.add_argument("--warps", default="4,8", help="warps per program, comma-separated")
     ap.add_argument("--group", type=int, default=fused.GROUP, help="tiles per program")
+    ap.add_argument("--rows", type=int, default=32, help="rows per tile (a power of two; 32 on today's layouts)")
     ap.add_argument("--limit", type=int, default=H100_SHARED, help="shared memory per block, bytes")
     ap.add_argument("--out", help="write the results as JSON here")
     args = ap.parse_args(argv)
@@ -115,24 +119,25 @@ def main(argv=None) -> int:
     stages = [int(s) for s in args.stages.split(",")]
     warps = [int(w) for w in args.warps.split(",")]
     default = (fused.NUM_STAGES, fused.NUM_WARPS or 4)
-    rows = []
-    for name, text in sorted(triton_modules(args.group).items()):
+    results = []
+    for name, text in sorted(triton_modules(args.group, args.rows).items()):
         for s in sorted(set(stages) | {default[0]}):
             for w in sorted(set(warps) | {default[1]}):
                 r = {"kernel": name, "stages": s, "warps": w, **compile_kernel(text, s, w)}
                 r["fits"] = r["shared_bytes"] <= args.limit
-                rows.append(r)
+                results.append(r)
                 mark = " (fused.py's)" if (s, w) == default else ""
                 print(
                     f"{name:18s} stages {s} warps {w:2d}: shared {r['shared_bytes']:>7,} B"
                     f"{'' if r['fits'] else ' > limit'}, {r['registers']} registers,"
-                    f" spills {r['spill_store_bytes']:,} / {r['spill_load_bytes']:,} B stored / loaded{mark}",
+                    f" spills {r['spill_store_bytes']:,} / {r['spill_load_bytes']:,} B stored / loaded,"
+                    f" {r['wgmma']} wgmma / {r['mma_sync']} mma.sync{mark}",
                     flush=True,
                 )
     if args.out:
         with open(args.out, "w") as f:
-            json.dump({"group": args.group, "limit": args.limit, "kernels": rows}, f, indent=1)
-    bad = [r["kernel"] for r in rows if (r["stages"], r["warps"]) == default and not r["fits"]]
+            json.dump({"group": args.group, "rows": args.rows, "limit": args.limit, "kernels": results}, f, indent=1)
+    bad = [r["kernel"] for r in results if (r["stages"], r["warps"]) == default and not r["fits"]]
     if bad:
         print(f"over {args.limit:,} bytes of shared memory at fused.py's settings: {', '.join(bad)}", file=sys.stderr)
     return 1 if bad else 0
