@@ -39,7 +39,8 @@ PROGRAMS = 128  # programs `program_group` keeps where it can: about one per SM 
 # 3 stages) buffers each stage's parameter loads of the tile loop in shared memory: 399 / 646 / 798 KB for the
 # forward / VJP / JVP kernels, of an H100's 227 KB per block, where one stage needs 32 / 40 / 48 KB. Every kernel
 # takes all 255 registers a thread may have; ptxas spills 0.2 / 2.1 / 0.8 KB per thread with 4 warps, 0 / 0.7 /
-# 0.6 KB with 8, and on an H200 the VJP ran twice as fast with 8 warps as with 4 (docs/performance.md).
+# 0.6 KB with 8; on an H200 a gradient (forward and VJP, before the FFN chunks) took half the time with 8 warps as
+# with 4 (docs/performance.md).
 NUM_STAGES = 1
 FFN_CHUNK = 64  # the FFN's hidden columns per step: [N, 64] pieces stay live, not [N, 256] arrays (shared memory
 # of one stage 96 / 80 / 128 KB without chunks)

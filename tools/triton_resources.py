@@ -6,7 +6,7 @@ sm_90 by the `triton` package (`pip install triton`, not a dependency of the pro
 software-pipelining stages and warps; ptxas (bundled with it) reports registers and spills. A kernel whose shared
 memory exceeds a block's limit fails to launch on the GPU ("Shared memory size limit exceeded"), so this is the
 check to run before a kernel change goes to one. The Triton that jaxlib bundles is another build, so the GPU's
-numbers differ slightly (e.g. the forward at 3 stages: 412,672 bytes there, 415,744 here).
+numbers differ slightly (the forward at 3 stages, before the FFN chunks: 412,672 bytes there, 415,744 here).
 
     python tools/triton_resources.py [--stages 1,3] [--warps 4,8] [--group 16] [--rows 32] [--out resources.json]
 
