@@ -27,6 +27,7 @@ CG_PRECONDITIONERS = ("jacobi",)
 INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")  # MuJoCo's
 FLOORS = ("plane", "none", "terrain")
 COMPUTE_DTYPES = ("float32", "bfloat16")  # sppo_jax.networks.COMPUTE_DTYPES
+FUSED_TILE_ROWS = (32, 64, 128)  # config.fused_tile_rows
 
 
 def _is_whole(x) -> bool:
@@ -310,6 +311,9 @@ class TrainConfig:
     # with the "fisher" curvature; with node_buckets on the real nodes, several designs per tile
     # (compact.tile_layout), the bucket picked by the tiles' rows per state; float32 only. Off: XLA's blocks
     fused_blocks: bool = False
+    # rows of a fused kernel's tile, at least (32, 64 or 128): smaller tiles are joined (sppo_jax.fused.TILE_ROWS);
+    # on Hopper GPUs products of >= 64 rows run as wgmma, and each tile reloads the block's parameters
+    fused_tile_rows: int = 32
 
     # evaluation (docs/algorithm.md, evaluation): deterministic episodes from the initial body
     eval_envs: int = 8
@@ -449,6 +453,8 @@ class TrainConfig:
             _bad(f"compute_dtype {self.compute_dtype!r} is for float32 runs: use float32 under jax_enable_x64")
         if self.fused_blocks and self.method in ("transform2act", *EVOLUTION_METHODS):
             _bad(f"fused_blocks fuses the transformer blocks: method {self.method!r} has GNNs")
+        if self.fused_tile_rows not in FUSED_TILE_ROWS:
+            _bad(f"fused_tile_rows must be one of {', '.join(map(str, FUSED_TILE_ROWS))} (got {self.fused_tile_rows})")
         if self.fused_blocks and self.compute_dtype != "float32":
             _bad(f"fused_blocks runs float32 kernels: use compute_dtype 'float32' (got {self.compute_dtype!r})")
         if self.method == "transform2act" and self.compute_dtype != "float32":

@@ -35,6 +35,11 @@ from sppo_jax.compact import tile_rows
 EPSILON = 1e-5  # networks.Block's LayerNorms
 GROUP = 16  # tiles per program at most: 2048 states make 128 programs padded (an H100 has 132 SMs)
 PROGRAMS = 128  # programs `program_group` keeps where it can: about one per SM (one fits, by its registers)
+# Rows of a kernel tile, at least: consecutive tiles of fewer rows are joined into one (their segments kept apart).
+# On Hopper, Triton emits wgmma for products of >= 64 rows, mma.sync below; and each tile of a program reloads the
+# parameters and adds its partial parameter gradients, so larger tiles move fewer bytes per row on chip
+# (`config.fused_tile_rows`; tools/triton_resources.py --rows gives their registers and spills).
+TILE_ROWS = 32
 # Triton's launch settings, compiled for sm_90 by tools/triton_resources.py. Software pipelining (Pallas' default:
 # 3 stages) buffers each stage's parameter loads of the tile loop in shared memory: 399 / 646 / 798 KB for the
 # forward / VJP / JVP kernels, of an H100's 227 KB per block, where one stage needs 32 / 40 / 48 KB. Every kernel
@@ -297,29 +302,38 @@ def _call(kernel, grid, in_arrays, in_specs, out_shapes, out_specs):
         return jax.lax.platform_dependent(*in_arrays, cpu=run(True), default=run(False))
 
 
-def _rows_call(kernel, group, h, segments, rows, params, partials=()):
-    """``kernel`` over the tiles of h [..., N, D], ``group`` per program, each tile's N rows rounded up to M (a
-    power of two) and the tiles to a multiple of ``group``, the added rows in segment 0. Its inputs: h as rows
-    [S·M, D], the rows' ``segments`` [..., N] as [S, M] and as a column [S·M, 1], the arrays ``rows`` (shaped as
-    h) as rows, and the 2-d ``params`` (`_flat_params`) whole in every program. Returns its row output shaped as
-    h, and per 2-d array of ``partials`` the sum over programs of the block [r, c] each writes."""
+def _rows_call(kernel, group, rows, h, segments, row_inputs, params, partials=()):
+    """``kernel`` over the tiles of h [..., N, D]: each tile's N rows rounded up to a power of two M, consecutive
+    tiles joined into kernel tiles of ``rows`` rows where M is fewer (a row's segment s > 0 becomes s·J + j for
+    tile j of the J joined, so no two tiles' segments meet), ``group`` kernel tiles per program (None:
+    `program_group`), the kernel tiles padded to a multiple of it, the added rows in segment 0. Its inputs: h as
+    rows [T·R, D], the rows' segments [..., N] as [T, R] and as a column [T·R, 1], the arrays ``row_inputs``
+    (shaped as h) as rows, and the 2-d ``params`` (`_flat_params`) whole in every program. Returns its row output
+    shaped as h, and per 2-d array of ``partials`` the sum over programs of the block [r, c] each writes."""
     *lead, n, d = h.shape
     states, m = math.prod(lead), tile_rows(n)
-    padded = -(-states // group) * group
-    programs = padded // group
+    join = max(1, rows // m)  # tiles per kernel tile
+    r = m * join
+    tiles = -(-states // join)
+    group = program_group(tiles) if group is None else group
+    programs = -(-tiles // group)
+    padded = programs * group * join  # tiles of m rows, padding included
 
     def as_rows(a):
         x = jnp.zeros((padded, m, d), jnp.float32)
         return x.at[:states, :n].set(a.reshape(states, n, d).astype(jnp.float32)).reshape(padded * m, d)
 
     seg = jnp.zeros((padded, m), jnp.float32).at[:states, :n].set(segments.reshape(states, n).astype(jnp.float32))
-    row_spec = pl.BlockSpec((group * m, d), lambda i: (i, 0))
-    seg_specs = [pl.BlockSpec((group, m), lambda i: (i, 0)), pl.BlockSpec((group * m, 1), lambda i: (i, 0))]
+    if join > 1:
+        seg = jnp.where(seg > 0, seg * join + (jnp.arange(padded) % join)[:, None], 0)
+    seg = seg.reshape(padded // join, r)
+    row_spec = pl.BlockSpec((group * r, d), lambda i: (i, 0))
+    seg_specs = [pl.BlockSpec((group, r), lambda i: (i, 0)), pl.BlockSpec((group * r, 1), lambda i: (i, 0))]
     out, *parts = _call(
-        functools.partial(kernel, group, m),
+        functools.partial(kernel, group, r),
         (programs,),
-        [as_rows(h), seg, seg.reshape(padded * m, 1), *map(as_rows, rows), *params],
-        [row_spec, *seg_specs, *(row_spec for _ in rows), *map(_full, params)],
+        [as_rows(h), seg, seg.reshape(padded * m, 1), *map(as_rows, row_inputs), *params],
+        [row_spec, *seg_specs, *(row_spec for _ in row_inputs), *map(_full, params)],
         [jax.ShapeDtypeStruct((padded * m, d), jnp.float32)]
         + [jax.ShapeDtypeStruct((programs * a.shape[0], a.shape[1]), jnp.float32) for a in partials],
         [row_spec, *(pl.BlockSpec(a.shape, lambda i: (i, 0)) for a in partials)],
@@ -328,13 +342,13 @@ def _rows_call(kernel, group, h, segments, rows, params, partials=()):
     return out, [part.reshape(programs, *a.shape).sum(axis=0) for a, part in zip(partials, parts)]
 
 
-def _run_forward(h, segments, params, group):
-    return _rows_call(_forward_kernel, group, h, segments, [], _flat_params(params))[0]
+def _run_forward(h, segments, params, group, rows):
+    return _rows_call(_forward_kernel, group, rows, h, segments, [], _flat_params(params))[0]
 
 
-def _run_backward(h, segments, params, d_out, group):
+def _run_backward(h, segments, params, d_out, group, rows):
     p = _flat_params(params)
-    d_h, sums = _rows_call(_backward_kernel, group, h, segments, [d_out], p, partials=p)
+    d_h, sums = _rows_call(_backward_kernel, group, rows, h, segments, [d_out], p, partials=p)
     grads = {}
     for (mod, name), g in zip(_PARAMS, sums):
         ref = params[mod][name]
@@ -342,46 +356,47 @@ def _run_backward(h, segments, params, d_out, group):
     return d_h, grads
 
 
-def _run_tangent(h, segments, params, dh, d_params, group):
+def _run_tangent(h, segments, params, dh, d_params, group, rows):
     p = _flat_params(params) + _flat_params(d_params)
-    return _rows_call(_tangent_kernel, group, h, segments, [dh], p)[0]
+    return _rows_call(_tangent_kernel, group, rows, h, segments, [dh], p)[0]
 
 
-@functools.partial(jax.custom_vjp, nondiff_argnums=(3,))
-def fused_block(h, segments, params, group: int = GROUP):
+@functools.partial(jax.custom_vjp, nondiff_argnums=(3, 4))
+def fused_block(h, segments, params, group: int | None = None, rows: int = TILE_ROWS):
     """`networks.Block` as fused Pallas kernels on tiles h [..., N, 64] (``params``: the block's flax parameters
-    {ln1, query, key, value, ln2, ffn_in, ffn_out}), ``group`` tiles per program. ``segments`` [..., N] numbers
-    each tile's rows: a row attends to the rows of its tile in its own segment, none in segment 0. A node mask
-    is the padded layout (a tile per state, its real nodes segment 1); `compact.tile_layout` packs several states
-    per tile. Rows in segment 0 come out meaningless. Reverse mode only (`fused_block_tangent` is the forward-mode
-    twin)."""
-    return _run_forward(h, segments, params, group)
+    {ln1, query, key, value, ln2, ffn_in, ffn_out}), in kernel tiles of ``rows`` rows at least (`TILE_ROWS`),
+    ``group`` of them per program (None: `program_group`). ``segments`` [..., N] numbers each tile's rows: a row
+    attends to the rows of its tile in its own segment, none in segment 0. A node mask is the padded layout (a
+    tile per state, its real nodes segment 1); `compact.tile_layout` packs several states per tile. Rows in
+    segment 0 come out meaningless. Reverse mode only (`fused_block_tangent` is the forward-mode twin)."""
+    return _run_forward(h, segments, params, group, rows)
 
 
-def _fused_fwd(h, segments, params, group):
-    return _run_forward(h, segments, params, group), (h, segments, params)
+def _fused_fwd(h, segments, params, group, rows):
+    return _run_forward(h, segments, params, group, rows), (h, segments, params)
 
 
-def _fused_bwd(group, res, d_out):
+def _fused_bwd(group, rows, res, d_out):
     h, segments, params = res
-    d_h, grads = _run_backward(h, segments, params, d_out, group)
+    d_h, grads = _run_backward(h, segments, params, d_out, group, rows)
     return d_h, None, grads
 
 
 fused_block.defvjp(_fused_fwd, _fused_bwd)
 
 
-@functools.partial(jax.custom_jvp, nondiff_argnums=(3,))
-def fused_block_tangent(h, segments, params, group: int = GROUP):
+@functools.partial(jax.custom_jvp, nondiff_argnums=(3, 4))
+def fused_block_tangent(h, segments, params, group: int | None = None, rows: int = TILE_ROWS):
     """`fused_block` for forward mode: the same forward kernel, and its JVP as a third kernel (input and parameter
     tangents in, output tangent out, the forward recomputed inside). Its tangent is no transposable map, so reverse
     mode goes through `fused_block`; the Fisher-vector products take J u here and Jᵀ there (`sppo_jax.stackelberg`,
     `linearise_dist`)."""
-    return _run_forward(h, segments, params, group)
+    return _run_forward(h, segments, params, group, rows)
 
 
 @fused_block_tangent.defjvp
-def _fused_block_tangent_jvp(group, primals, tangents):
+def _fused_block_tangent_jvp(group, rows, primals, tangents):
     h, segments, params = primals
     dh, _, d_params = tangents
-    return _run_forward(h, segments, params, group), _run_tangent(h, segments, params, dh, d_params, group)
+    out = _run_forward(h, segments, params, group, rows)
+    return out, _run_tangent(h, segments, params, dh, d_params, group, rows)

@@ -27,7 +27,7 @@ import numpy as np
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec
 from sppo_jax.compact import tile_layout, token_layout
-from sppo_jax.fused import fused_block, fused_block_tangent, program_group
+from sppo_jax.fused import TILE_ROWS, fused_block, fused_block_tangent
 
 STAGES = (SKELETON, ATTRIBUTE, CONTROL)
 STAGE_NAMES = ("skeleton", "attribute", "control")  # keys of the parameter pytrees, by stage id
@@ -166,19 +166,21 @@ class Block(nn.Module):
     ``fused``: once the parameters exist, the block as fused kernels with the same parameters (`sppo_jax.fused`,
     float32) on the tiles that ``segments`` number (`compact.tile_layout`; None: the padded layout, a tile per
     state): "reverse" differentiable in reverse mode only (`fused_block`), "forward" in forward mode only
-    (`fused_block_tangent`); None: XLA's, for which a tile layout's pack/unpack serve as any other.
+    (`fused_block_tangent`); None: XLA's, for which a tile layout's pack/unpack serve as any other. ``fused_rows``:
+    the kernels' tile rows at least (smaller tiles joined, `fused.TILE_ROWS`).
     """
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
     fused: str | None = None
+    fused_rows: int = TILE_ROWS  # the fused kernels' tile rows at least (`sppo_jax.fused.TILE_ROWS`)
 
     @nn.compact
     def __call__(self, h, node_mask, pack, unpack, root=None, segments=None):
         if self.fused is not None and not self.is_initializing():
             kernels = {"reverse": fused_block, "forward": fused_block_tangent}[self.fused]
-            group = program_group(math.prod(h.shape[:-2]))
-            out = kernels(h, node_mask if segments is None else segments, self.variables["params"], group)
+            seg = node_mask if segments is None else segments
+            out = kernels(h, seg, self.variables["params"], None, self.fused_rows)
             return out if root is None else root(out)
         dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
         norm = functools.partial(LayerNorm, epsilon=1e-5, param_dtype=self.param_dtype)
@@ -208,13 +210,15 @@ class TransformerSimple(nn.Module):
     (`compact.token_layout`; NaN outputs if they do not fit); None: on every slot. ``root_only``: return the root's
     row alone, [..., 64], with the last block computed at the root alone (`Block`; the critics' use); the same
     parameters and the same root output. ``fused``: the blocks as fused kernels (`Block`'s modes), with ``tokens``
-    on the real nodes in tiles (`compact.tile_layout`), else on the padded layout."""
+    on the real nodes in tiles (`compact.tile_layout`), else on the padded layout, in kernel tiles of
+    ``fused_rows`` rows at least."""
 
     param_dtype: Any = jnp.float32
     dtype: Any = None
     tokens: int | None = None
     root_only: bool = False
     fused: str | None = None
+    fused_rows: int = TILE_ROWS
 
     @nn.compact
     def __call__(self, x, node_mask, body_index):
@@ -237,7 +241,7 @@ class TransformerSimple(nn.Module):
         h = h + index_embed(table, body_index)
         for i in range(NUM_BLOCKS):
             last = self.root_only and i == NUM_BLOCKS - 1
-            h = Block(self.param_dtype, self.dtype, self.fused, name=f"block_{i}")(
+            h = Block(self.param_dtype, self.dtype, self.fused, self.fused_rows, name=f"block_{i}")(
                 h, node_mask, pack, unpack, root if last else None, segments
             )
         h = h if self.root_only else unpack(h)
@@ -259,11 +263,14 @@ class Policy(nn.Module):
     dtype: Any = None
     tokens: int | None = None  # TransformerSimple.tokens
     fused: str | None = None  # TransformerSimple.fused
+    fused_rows: int = TILE_ROWS  # TransformerSimple.fused_rows
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
         x = nodes if self.columns is None else nodes[..., np.asarray(self.columns)]
-        trunk = TransformerSimple(self.param_dtype, self.dtype, self.tokens, fused=self.fused, name="transformer")
+        trunk = TransformerSimple(
+            self.param_dtype, self.dtype, self.tokens, fused=self.fused, fused_rows=self.fused_rows, name="transformer"
+        )
         h = trunk(x, node_mask, body_index)
         out = Linear(self.features, head=self.mean_head, param_dtype=self.param_dtype, name=self.head_name)(h)
         if self.log_std_shape is None:
@@ -282,12 +289,19 @@ class Critic(nn.Module):
     dtype: Any = None
     tokens: int | None = None  # TransformerSimple.tokens
     fused: str | None = None  # TransformerSimple.fused
+    fused_rows: int = TILE_ROWS  # TransformerSimple.fused_rows
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
         # the value is read at the root alone, so the last block runs there alone (TransformerSimple.root_only)
         trunk = TransformerSimple(
-            self.param_dtype, self.dtype, self.tokens, root_only=True, fused=self.fused, name="transformer"
+            self.param_dtype,
+            self.dtype,
+            self.tokens,
+            root_only=True,
+            fused=self.fused,
+            fused_rows=self.fused_rows,
+            name="transformer",
         )
         h = trunk(nodes, node_mask, body_index)
         for i, width in enumerate(CRITIC_HIDDEN):
@@ -313,10 +327,12 @@ class Networks:
         modules = {f: getattr(self, f).clone(tokens=tokens) for f in _MODULES}
         return dataclasses.replace(self, **modules)
 
-    def fused(self, mode: str = "reverse") -> "Networks":
+    def fused(self, mode: str = "reverse", rows: int = TILE_ROWS) -> "Networks":
         """The same networks (same parameters, same tokens per state) with their transformer blocks as fused kernels
-        (`sppo_jax.fused`), differentiable in reverse mode alone ("reverse") or in forward mode alone ("forward")."""
-        return dataclasses.replace(self, **{f: getattr(self, f).clone(fused=mode) for f in _MODULES})
+        (`sppo_jax.fused`) in kernel tiles of ``rows`` rows at least, differentiable in reverse mode alone
+        ("reverse") or in forward mode alone ("forward")."""
+        modules = {f: getattr(self, f).clone(fused=mode, fused_rows=rows) for f in _MODULES}
+        return dataclasses.replace(self, **modules)
 
 
 _MODULES = ("skeleton", "attribute", "control", "critic")  # the Networks fields that are flax modules

@@ -166,7 +166,7 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     # with fused blocks the shared Gauss-Newton linearisation takes J u from forward-mode kernels and Jᵀ from
     # reverse-mode ones (`sb.linearise_dist`); the other curvatures keep XLA's blocks
     fused_fisher = cfg.fused_blocks and cfg.curvature == "fisher" and shared_linearisation
-    forward = learner.networks.fused("forward") if fused_fisher else learner.networks
+    forward = learner.networks.fused("forward", cfg.fused_tile_rows) if fused_fisher else learner.networks
 
     def follower_dist(theta_f, networks=forward):
         mean, log_std = nets.control_dist(networks, theta_f, *graph(flat_obs_f))
@@ -381,7 +381,7 @@ def _reverse_only(learner: Learner) -> Learner:
     `_leader_minibatch`)."""
     if not learner.config.fused_blocks:
         return learner
-    return dataclasses.replace(learner, networks=learner.networks.fused())
+    return dataclasses.replace(learner, networks=learner.networks.fused("reverse", learner.config.fused_tile_rows))
 
 
 def _tokens_per_state(config):

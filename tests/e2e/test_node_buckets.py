@@ -141,7 +141,8 @@ def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config, method):
     """One update with ``fused_blocks`` (fused kernels, which compute in float32: for sppo in the follower's PPO
     and control-critic steps, and in the leader minibatch's design critics, leader log-probs and the follower
     linearisation of its CG solve; for BodyGen in its joint minibatches), with node buckets (8, 16) and so on tiles
-    of several designs (`compact.tile_layout`), equals the padded float64 XLA update to float32 rounding.
+    of several designs (`compact.tile_layout`; for sppo joined in pairs into kernel tiles of 64 rows,
+    ``fused_tile_rows``), equals the padded float64 XLA update to float32 rounding.
 
     Adam steps each element by about g / (|g| + 1e-8), so an element whose gradient is at rounding level takes a
     step set by the rounding: the key biases always (their gradient is zero in exact arithmetic: softmax ignores a
@@ -149,7 +150,7 @@ def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config, method):
     So each leaf's step is compared as a whole (relative error <= 1e-3), every element is held within its Adam
     bound (one learning rate per step), and the key biases to that bound only."""
     from experiments.cost import in_scope, parse_hlo
-    from sppo_jax.updates import _leader_buckets, _valid_first_perm, bodygen_update, sppo_update
+    from sppo_jax.updates import _leader_buckets, _reverse_only, _valid_first_perm, bodygen_update, sppo_update
 
     tr, st, rng, obs = _tiny_learner(tiny_config, method, seed=3)
     fb, lb = _batches(tr, st, rng, obs)
@@ -157,8 +158,10 @@ def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config, method):
     upd = bodygen_update if method == "bodygen" else sppo_update
     outs, texts = {}, {}
     for fused in (True, False):
-        cfg = tr.config.replace(fused_blocks=fused, node_buckets=(8, 16) if fused else None)
+        rows = 64 if method == "sppo" else 32
+        cfg = tr.config.replace(fused_blocks=fused, node_buckets=(8, 16) if fused else None, fused_tile_rows=rows)
         learner = dataclasses.replace(tr.learner, config=cfg)
+        assert not fused or _reverse_only(learner).networks.control.fused_rows == rows  # the config reaches them
         update = jax.jit(functools.partial(upd, learner, num_skel=num_skel))
         texts[fused] = update.lower(params, st.opt, fb, lb, key).compile().as_text()
         outs[fused] = update(params, st.opt, fb, lb, key)

@@ -178,6 +178,7 @@ def test_set_overrides_reach_the_typed_config():
         (dict(cg_atol=-1), "cg_atol must be >= 0"),
         (dict(fused_blocks=True, compute_dtype="bfloat16"), "fused_blocks runs float32 kernels: use compute_dtype"),
         (dict(fused_blocks=True, method="transform2act"), "fused_blocks fuses the transformer blocks"),
+        (dict(fused_tile_rows=48), "fused_tile_rows must be one of 32, 64, 128 (got 48)"),
         (dict(fused_blocks=True, method="nge"), "fused_blocks fuses the transformer blocks: method 'nge' has GNNs"),
         (dict(reward_shift=math.nan), "reward_shift must be finite (got nan)"),
         (dict(eval_interval=0), "eval_interval must be an integer >= 1, or none: never evaluate (got 0)"),

@@ -197,6 +197,41 @@ def test_the_kernels_lower_to_triton_for_a_gpu():
         assert triton not in export.export(jax.jit(fn), platforms=["cpu"])(*args).mlir_module()
 
 
+def test_tiles_joined_into_larger_kernel_tiles_keep_their_segments_apart():
+    """Kernel tiles of 64 and 128 rows (`fused.TILE_ROWS`, config.fused_tile_rows) join 2 and 4 tiles of 32: on
+    the padded layout (every state segment 1) and on `compact.tile_layout`'s tiles (segments numbered by state) the
+    values, gradients and tangents equal those of 32-row tiles, so no row attends across the joined tiles. 20
+    states: the last kernel tile is part padding."""
+    h, mask, _, params, w = _block_case((4, 5), seed=4)
+    dh = jnp.asarray(np.random.default_rng(5).normal(size=h.shape), jnp.float32)
+    real = mask[..., None]
+
+    def run(rows):
+        def loss(h, p):
+            return jnp.sum(jnp.where(real, fused_block(h, mask, p, None, rows), 0) * w)
+
+        def tangent(h):
+            return jax.jvp(lambda a: fused_block_tangent(a, mask, params, None, rows), (h,), (dh,))[1]
+
+        return jax.jit(lambda h, p: (jax.grad(loss, argnums=(0, 1))(h, p), jnp.where(real, tangent(h), 0)))(h, params)
+
+    want = run(32)
+    _close(run(64), want)
+    _close(run(128), want)
+
+    spec, nodes, mask, index = _graph(states=40, seed=3)
+    networks = nets.make_networks(spec, control_log_std_init=-0.5)
+    _, follower, _ = nets.init_params(networks, jax.random.key(1))
+    tiled = networks.with_tokens(int(cp.tiled_tokens_per_state(mask)))
+
+    def means(rows):
+        f = jax.jit(lambda p: nets.control_dist(tiled.fused("reverse", rows), p, nodes, mask, index)[0])
+        return jnp.where(mask, f(follower), 0)
+
+    assert float(jnp.max(jnp.abs(means(32)))) > 0.1
+    _close(means(128), means(32))
+
+
 def test_program_group_keeps_a_program_per_sm_where_it_can():
     """16 tiles per program while that makes >= 128 programs (2048 padded states), fewer for fewer tiles (2048
     states in 16-row blocks are 1024 tiles: 8 per program), one when even that leaves SMs idle."""

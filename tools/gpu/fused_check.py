@@ -1,10 +1,12 @@
 """The fused transformer block (sppo_jax/fused.py) on this machine's device against the XLA block: the largest
 errors of its gradients (reverse mode, `fused_block`) and of its tangents (forward mode, `fused_block_tangent`), and
 the time of one gradient and of one JVP of each at the follower minibatch's shape (2048 states x 29 slots x 64),
-for every pair of states per program (``--groups``) and Triton warps per program (``--num-warps``; 0: Pallas'
-default).
+for every combination of kernel tiles per program (``--groups``; 0: `fused.program_group`'s), Triton warps per
+program (``--num-warps``; 0: Pallas' default) and rows per kernel tile (``--rows``: states' tiles of 32 joined into
+64 or 128, `fused.TILE_ROWS`).
 
-  python tools/gpu/fused_check.py [--states 2048] [--repeats 20] [--groups 16] [--num-warps 0] [--out FILE.json]
+  python tools/gpu/fused_check.py [--states 2048] [--repeats 20] [--groups 16] [--num-warps 0] [--rows 32]
+      [--out FILE.json]
 
 On a GPU the kernels run as Triton kernels; on the CPU in interpret mode (slow; use --states 64)."""
 
@@ -32,7 +34,8 @@ def main(argv=None) -> dict:
     ap.add_argument("--states", type=int, default=2048)
     ap.add_argument("--slots", type=int, default=29)
     ap.add_argument("--repeats", type=int, default=20)
-    ap.add_argument("--groups", default="16", help="comma-separated states (tiles) per program")
+    ap.add_argument("--groups", default="16", help="comma-separated kernel tiles per program (0: program_group)")
+    ap.add_argument("--rows", default="32", help="comma-separated rows per kernel tile (32, 64, 128)")
     ap.add_argument("--num-warps", default="0", help="comma-separated Triton warps per program (0: default)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args(argv)
@@ -43,11 +46,13 @@ def main(argv=None) -> dict:
     block = nets.Block(jnp.float32)
     params = block.init(jax.random.key(0), h[:2], mask[:2], _same, _same)["params"]
     paths = {"xla": (None, (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2)}
-    for g in map(int, a.groups.split(",")):
-        for warps in map(int, a.num_warps.split(",")):
-            reverse = lambda h, p, g=g: fused_block(h, mask, p, g)  # noqa: E731
-            forward = lambda h, p, g=g: fused_block_tangent(h, mask, p, g)  # noqa: E731
-            paths[f"fused g{g} w{warps or 'default'}"] = (warps or None, (reverse, forward))
+    for rows in map(int, a.rows.split(",")):
+        for g in map(int, a.groups.split(",")):
+            for warps in map(int, a.num_warps.split(",")):
+                reverse = lambda h, p, g=g or None, r=rows: fused_block(h, mask, p, g, r)  # noqa: E731
+                forward = lambda h, p, g=g or None, r=rows: fused_block_tangent(h, mask, p, g, r)  # noqa: E731
+                name = f"fused g{g or 'auto'} w{warps or 'default'}" + (f" r{rows}" if rows != 32 else "")
+                paths[name] = (warps or None, (reverse, forward))
     dh = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     dp = jax.tree.map(lambda x: jnp.asarray(rng.normal(size=x.shape), jnp.float32), params)
     out = {"device": str(jax.devices()[0]), "jax": jax.__version__, "states": a.states, "slots": a.slots}
