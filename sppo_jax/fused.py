@@ -40,6 +40,10 @@ PROGRAMS = 128  # programs `program_group` keeps where it can: about one per SM 
 # parameters and adds its partial parameter gradients, so larger tiles move fewer bytes per row on chip
 # (`config.fused_tile_rows`; tools/triton_resources.py --rows gives their registers and spills).
 TILE_ROWS = 32
+# Where the VJP's partial parameter gradients go: False, one block per program, each tile adding its part into it
+# (a load, an add and a store per tile, one after the other); True, one block per tile, each stored once (no loads,
+# tiles x ~180 KB of output for XLA to sum).
+TILE_PARTIALS = False
 # Triton's launch settings, compiled for sm_90 by tools/triton_resources.py. Software pipelining (Pallas' default:
 # 3 stages) buffers each stage's parameter loads of the tile loop in shared memory: 399 / 646 / 798 KB for the
 # forward / VJP / JVP kernels, of an H100's 227 KB per block, where one stage needs 32 / 40 / 48 KB. Every kernel
@@ -78,10 +82,11 @@ def _ln(x, scale, bias):
     return x_hat * scale + bias, x_hat, r
 
 
-def _ln_vjp(dy, x_hat, r, scale_ref, g_scale, g_bias):
-    """The input cotangent of `_ln` for the output cotangent ``dy``; the scale's and bias's added into their refs."""
-    _add(g_scale, _colsum(dy * x_hat))
-    _add(g_bias, _colsum(dy))
+def _ln_vjp(dy, x_hat, r, scale_ref, g_scale, g_bias, add):
+    """The input cotangent of `_ln` for the output cotangent ``dy``; the scale's and bias's given to ``add`` with
+    their refs (`_backward`)."""
+    add(g_scale, _colsum(dy * x_hat))
+    add(g_bias, _colsum(dy))
     d_hat = dy * scale_ref[...]
     mean = functools.partial(jnp.mean, axis=-1, keepdims=True)
     return r * (d_hat - mean(d_hat) - x_hat * mean(d_hat * x_hat))
@@ -147,33 +152,34 @@ def _forward(x, seg, p):
     return out
 
 
-def _backward(x, seg, p, d_out, g):
-    """One tile's input cotangent for the output cotangent ``d_out``, its parameter cotangents added into the
-    refs ``g`` (`_PARAMS` order) as they are formed; the forward is recomputed, the FFN's chunk by chunk."""
+def _backward(x, seg, p, d_out, g, add):
+    """One tile's input cotangent for the output cotangent ``d_out``, its parameter cotangents given to
+    ``add(ref, value, at)`` with their refs ``g`` (`_PARAMS` order) as they are formed, each element once; the
+    forward is recomputed, the FFN's chunk by chunk."""
     s1, b1, wq, bq, wk, bk, wv, bv, s2, b2, w1, c1, w2, c2 = p
     g_s1, g_b1, g_wq, g_bq, g_wk, g_bk, g_wv, g_bv, g_s2, g_b2, g_w1, g_c1, g_w2, g_c2 = g
     h, (y1, xh1, r1, q, k, v, weights) = _attention(x, seg, p)
     y2, xh2, r2 = _ln(h, s2[...], b2[...])
-    _add(g_c2, _colsum(d_out))
+    add(g_c2, _colsum(d_out))
     d_y2 = jnp.zeros_like(y2)
     for cols in _chunks(w1.shape[1]):
         z = _dot(y2, w1[:, cols]) + c1[:, cols]
         sig, act = _silu(z)
-        _add(g_w2, _t_dot(act, d_out), (cols, slice(None)))
+        add(g_w2, _t_dot(act, d_out), (cols, slice(None)))
         d_z = _dot_t(d_out, w2[cols, :]) * _silu_slope(z, sig)
-        _add(g_w1, _t_dot(y2, d_z), (slice(None), cols))
-        _add(g_c1, _colsum(d_z), (slice(None), cols))
+        add(g_w1, _t_dot(y2, d_z), (slice(None), cols))
+        add(g_c1, _colsum(d_z), (slice(None), cols))
         d_y2 = d_y2 + _dot_t(d_z, w1[:, cols])
-    d_h = d_out + _ln_vjp(d_y2, xh2, r2, s2, g_s2, g_b2)
+    d_h = d_out + _ln_vjp(d_y2, xh2, r2, s2, g_s2, g_b2, add)
     d_weights = _dot_t(d_h, v)
     d_v = _t_dot(weights, d_h)
     d_scores = weights * (d_weights - jnp.sum(d_weights * weights, axis=-1, keepdims=True)) / math.sqrt(x.shape[-1])
     d_q, d_k = _dot(d_scores, k), _t_dot(d_scores, q)
     for d, g_w, g_b in ((d_q, g_wq, g_bq), (d_k, g_wk, g_bk), (d_v, g_wv, g_bv)):
-        _add(g_w, _t_dot(y1, d))
-        _add(g_b, _colsum(d))
+        add(g_w, _t_dot(y1, d))
+        add(g_b, _colsum(d))
     d_y1 = _dot_t(d_q, wq[...]) + _dot_t(d_k, wk[...]) + _dot_t(d_v, wv[...])
-    return d_h + _ln_vjp(d_y1, xh1, r1, s1, g_s1, g_b1)
+    return d_h + _ln_vjp(d_y1, xh1, r1, s1, g_s1, g_b1, add)
 
 
 def _ln_jvp(dx, x_hat, r, scale, d_scale, d_bias):
@@ -219,17 +225,26 @@ def _add(ref, value, at=...):
     ref[at] += value
 
 
+def _put(tile, group, ref, value, at=...):
+    """``value`` stored at ``at`` in tile ``tile``'s slot of ``ref`` [group·R, C], one slot of R rows per tile of
+    the program (`TILE_PARTIALS`)."""
+    rows = ref.shape[0] // group
+    r, c = (slice(None), slice(None)) if at is ... else at
+    start, size = (0, rows) if isinstance(r, slice) else (r.start, r.size)
+    ref[pl.ds(tile * rows + start, size), c] = value
+
+
 def _full(a):
     return pl.BlockSpec(a.shape, lambda i: (0,) * a.ndim)
 
 
 def _each_tile(group, n, seg_ref, seg_col_ref, tile):
-    """``tile(rows, seg)`` for the program's ``group`` tiles of ``n`` rows one after the other (``rows``: tile g's
-    rows; ``seg``: their segments as a column and as a row, `_forward`)."""
+    """``tile(g, rows, seg)`` for the program's ``group`` tiles of ``n`` rows one after the other (``rows``: tile
+    g's rows; ``seg``: their segments as a column and as a row, `_forward`)."""
 
     def body(g, carry):
         rows = pl.ds(g * n, n)
-        tile(rows, (seg_col_ref[rows, :], seg_ref[pl.ds(g, 1), :]))
+        tile(g, rows, (seg_col_ref[rows, :], seg_ref[pl.ds(g, 1), :]))
         return carry
 
     jax.lax.fori_loop(0, group, body, 0)
@@ -238,20 +253,23 @@ def _each_tile(group, n, seg_ref, seg_col_ref, tile):
 def _forward_kernel(group, n, x_ref, seg_ref, seg_col_ref, *refs):
     *p_refs, out_ref = refs
 
-    def tile(rows, seg):
+    def tile(g, rows, seg):
         out_ref[rows, :] = _forward(x_ref[rows, :], seg, p_refs)
 
     _each_tile(group, n, seg_ref, seg_col_ref, tile)
 
 
 def _backward_kernel(group, n, x_ref, seg_ref, seg_col_ref, d_out_ref, *refs):
-    """The program's parameter cotangents summed over its tiles in its blocks of the outputs."""
+    """The parameter cotangents in the blocks of the outputs: summed over the program's tiles, or one slot per
+    tile (`TILE_PARTIALS`)."""
     p_refs, (d_x_ref, *g_refs) = refs[: len(_PARAMS)], refs[len(_PARAMS) :]
-    for r in g_refs:
-        r[...] = jnp.zeros(r.shape, jnp.float32)
+    if not TILE_PARTIALS:
+        for r in g_refs:
+            r[...] = jnp.zeros(r.shape, jnp.float32)
 
-    def tile(rows, seg):
-        d_x_ref[rows, :] = _backward(x_ref[rows, :], seg, p_refs, d_out_ref[rows, :], g_refs)
+    def tile(g, rows, seg):
+        add = functools.partial(_put, g, group) if TILE_PARTIALS else _add
+        d_x_ref[rows, :] = _backward(x_ref[rows, :], seg, p_refs, d_out_ref[rows, :], g_refs, add)
 
     _each_tile(group, n, seg_ref, seg_col_ref, tile)
 
@@ -259,7 +277,7 @@ def _backward_kernel(group, n, x_ref, seg_ref, seg_col_ref, d_out_ref, *refs):
 def _tangent_kernel(group, n, x_ref, seg_ref, seg_col_ref, dx_ref, *refs):
     p_refs, dp_refs, d_out_ref = refs[: len(_PARAMS)], refs[len(_PARAMS) : 2 * len(_PARAMS)], refs[-1]
 
-    def tile(rows, seg):
+    def tile(g, rows, seg):
         d_out_ref[rows, :] = _tangent(x_ref[rows, :], dx_ref[rows, :], seg, p_refs, dp_refs)
 
     _each_tile(group, n, seg_ref, seg_col_ref, tile)
@@ -309,7 +327,8 @@ def _rows_call(kernel, group, rows, h, segments, row_inputs, params, partials=()
     `program_group`), the kernel tiles padded to a multiple of it, the added rows in segment 0. Its inputs: h as
     rows [T·R, D], the rows' segments [..., N] as [T, R] and as a column [T·R, 1], the arrays ``row_inputs``
     (shaped as h) as rows, and the 2-d ``params`` (`_flat_params`) whole in every program. Returns its row output
-    shaped as h, and per 2-d array of ``partials`` the sum over programs of the block [r, c] each writes."""
+    shaped as h, and per 2-d array [a, b] of ``partials`` the sum of the blocks each program writes: [a, b], or
+    [group·a, b] with `TILE_PARTIALS` (a slot per tile)."""
     *lead, n, d = h.shape
     states, m = math.prod(lead), tile_rows(n)
     join = max(1, rows // m)  # tiles per kernel tile
@@ -318,6 +337,7 @@ def _rows_call(kernel, group, rows, h, segments, row_inputs, params, partials=()
     group = program_group(tiles) if group is None else group
     programs = -(-tiles // group)
     padded = programs * group * join  # tiles of m rows, padding included
+    slots = group if TILE_PARTIALS else 1  # partial-gradient blocks per program
 
     def as_rows(a):
         x = jnp.zeros((padded, m, d), jnp.float32)
@@ -335,11 +355,11 @@ def _rows_call(kernel, group, rows, h, segments, row_inputs, params, partials=()
         [as_rows(h), seg, seg.reshape(padded * m, 1), *map(as_rows, row_inputs), *params],
         [row_spec, *seg_specs, *(row_spec for _ in row_inputs), *map(_full, params)],
         [jax.ShapeDtypeStruct((padded * m, d), jnp.float32)]
-        + [jax.ShapeDtypeStruct((programs * a.shape[0], a.shape[1]), jnp.float32) for a in partials],
-        [row_spec, *(pl.BlockSpec(a.shape, lambda i: (i, 0)) for a in partials)],
+        + [jax.ShapeDtypeStruct((programs * slots * a.shape[0], a.shape[1]), jnp.float32) for a in partials],
+        [row_spec, *(pl.BlockSpec((slots * a.shape[0], a.shape[1]), lambda i: (i, 0)) for a in partials)],
     )
     out = out.reshape(padded, m, d)[:states, :n].reshape(h.shape).astype(h.dtype)
-    return out, [part.reshape(programs, *a.shape).sum(axis=0) for a, part in zip(partials, parts)]
+    return out, [part.reshape(programs * slots, *a.shape).sum(axis=0) for a, part in zip(partials, parts)]
 
 
 def _run_forward(h, segments, params, group, rows):

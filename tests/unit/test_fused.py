@@ -232,6 +232,23 @@ def test_tiles_joined_into_larger_kernel_tiles_keep_their_segments_apart():
     _close(means(128), means(32))
 
 
+def test_per_tile_partial_gradients_equal_the_xla_gradients(monkeypatch):
+    """With `fused.TILE_PARTIALS` each tile stores its parameter gradients in its own slot (4 tiles per program,
+    of 32 and of 64 rows), and their sum is the XLA block's gradient."""
+    from sppo_jax import fused
+
+    h, mask, block, params, w = _block_case((20,), seed=6)
+    real = mask[..., None]
+
+    def grads(f):
+        return jax.jit(jax.grad(lambda h, p: jnp.sum(jnp.where(real, f(h, p), 0) * w), argnums=(0, 1)))(h, params)
+
+    want = grads(lambda h, p: block.apply({"params": p}, h, mask, _same, _same))
+    monkeypatch.setattr(fused, "TILE_PARTIALS", True)
+    for rows in (32, 64):
+        _close(grads(lambda h, p, r=rows: fused_block(h, mask, p, 4, r)), want)
+
+
 def test_program_group_keeps_a_program_per_sm_where_it_can():
     """16 tiles per program while that makes >= 128 programs (2048 padded states), fewer for fewer tiles (2048
     states in 16-row blocks are 1024 tiles: 8 per program), one when even that leaves SMs idle."""

@@ -2,17 +2,19 @@
 errors of its gradients (reverse mode, `fused_block`) and of its tangents (forward mode, `fused_block_tangent`), and
 the time of one gradient and of one JVP of each at the follower minibatch's shape (2048 states x 29 slots x 64),
 for every combination of kernel tiles per program (``--groups``; 0: `fused.program_group`'s), Triton warps per
-program (``--num-warps``; 0: Pallas' default) and rows per kernel tile (``--rows``: states' tiles of 32 joined into
-64 or 128, `fused.TILE_ROWS`).
+program (``--num-warps``; 0: Pallas' default), rows per kernel tile (``--rows``: states' tiles of 32 joined into
+64 or 128, `fused.TILE_ROWS`) and where the VJP puts its partial gradients (``--tile-partials``: 0 one block per
+program, 1 one per tile, `fused.TILE_PARTIALS`).
 
   python tools/gpu/fused_check.py [--states 2048] [--repeats 20] [--groups 16] [--num-warps 0] [--rows 32]
-      [--out FILE.json]
+      [--tile-partials 0] [--out FILE.json]
 
 On a GPU the kernels run as Triton kernels; on the CPU in interpret mode (slow; use --states 64)."""
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import time
 
@@ -36,6 +38,7 @@ def main(argv=None) -> dict:
     ap.add_argument("--repeats", type=int, default=20)
     ap.add_argument("--groups", default="16", help="comma-separated kernel tiles per program (0: program_group)")
     ap.add_argument("--rows", default="32", help="comma-separated rows per kernel tile (32, 64, 128)")
+    ap.add_argument("--tile-partials", default="0", help="comma-separated 0 / 1: partial gradients per tile")
     ap.add_argument("--num-warps", default="0", help="comma-separated Triton warps per program (0: default)")
     ap.add_argument("--out", default=None)
     a = ap.parse_args(argv)
@@ -45,20 +48,20 @@ def main(argv=None) -> dict:
     w = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     block = nets.Block(jnp.float32)
     params = block.init(jax.random.key(0), h[:2], mask[:2], _same, _same)["params"]
-    paths = {"xla": (None, (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2)}
-    for rows in map(int, a.rows.split(",")):
-        for g in map(int, a.groups.split(",")):
-            for warps in map(int, a.num_warps.split(",")):
-                reverse = lambda h, p, g=g or None, r=rows: fused_block(h, mask, p, g, r)  # noqa: E731
-                forward = lambda h, p, g=g or None, r=rows: fused_block_tangent(h, mask, p, g, r)  # noqa: E731
-                name = f"fused g{g or 'auto'} w{warps or 'default'}" + (f" r{rows}" if rows != 32 else "")
-                paths[name] = (warps or None, (reverse, forward))
+    paths = {"xla": ((None, False), (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2)}
+    for rows, g, warps, per_tile in itertools.product(
+        *(map(int, x.split(",")) for x in (a.rows, a.groups, a.num_warps, a.tile_partials))
+    ):
+        reverse = lambda h, p, g=g or None, r=rows: fused_block(h, mask, p, g, r)  # noqa: E731
+        forward = lambda h, p, g=g or None, r=rows: fused_block_tangent(h, mask, p, g, r)  # noqa: E731
+        name = f"fused g{g or 'auto'} w{warps or 'default'}" + (f" r{rows}" if rows != 32 else "")
+        paths[name + (" per-tile" if per_tile else "")] = ((warps or None, bool(per_tile)), (reverse, forward))
     dh = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     dp = jax.tree.map(lambda x: jnp.asarray(rng.normal(size=x.shape), jnp.float32), params)
     out = {"device": str(jax.devices()[0]), "jax": jax.__version__, "states": a.states, "slots": a.slots}
     results = {}
-    for name, (warps, (reverse, forward)) in paths.items():
-        fused.NUM_WARPS = warps  # read when the kernels are traced, under the jit below
+    for name, ((warps, per_tile), (reverse, forward)) in paths.items():
+        fused.NUM_WARPS, fused.TILE_PARTIALS = warps, per_tile  # read when the kernels are traced, under the jit below
         loss = lambda h, p, f=reverse: jnp.sum(jnp.where(mask[..., None], f(h, p), 0) * w)  # noqa: E731
         tangent = lambda h, p, f=forward: jnp.where(mask[..., None], jax.jvp(f, (h, p), (dh, dp))[1], 0)  # noqa: E731
         out[name] = {}
