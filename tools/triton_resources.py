@@ -108,7 +108,7 @@ def main(argv=None) -> int:
     ap.add_argument("--stages", default="1,3", help="software-pipelining stages, comma-separated")
     ap.add_argument("--warps", default="4,8", help="warps per program, comma-separated")
     ap.add_argument("--group", type=int, default=fused.GROUP, help="tiles per program")
-    ap.add_argument("--rows", type=int, default=32, help="rows per tile (a power of two; 32 on today's layouts)")
+    ap.add_argument("--rows", type=int, default=32, help="rows per kernel tile (32, 64, 128: fused_tile_rows)")
     ap.add_argument("--limit", type=int, default=H100_SHARED, help="shared memory per block, bytes")
     ap.add_argument("--out", help="write the results as JSON here")
     args = ap.parse_args(argv)

@@ -1,8 +1,9 @@
 """`sppo bench` with the fused kernels' launch settings, which are module constants of `sppo_jax.fused` and not
 config options: warps per program, tiles per program and where the VJP puts its partial gradients. Given
 `tools/gpu/fused_check.py` results (``--check``), it takes the settings of their fastest fused path (gradient time
-plus a third of the JVP's: an update takes about three gradients per Fisher product), so one machine can time a
-block and then the update at the block's best settings without a person in between.
+plus a third of the JVP's: by the loops' trip counts an sppo update runs about three block VJPs per JVP, from 250
+follower minibatches of two networks and ~270 CG iterations of one J u and one Jᵀ each), so one machine can time
+a block and then the update at the block's best settings without a person in between.
 
   python tools/gpu/fused_check.py --rows 32,128 --groups 0 --out /tmp/fc.json
   python tools/gpu/fused_bench.py --check /tmp/fc.json -- --parts train --methods sppo --set fused_blocks=true \\
@@ -22,24 +23,19 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspa
 
 
 def fastest(paths: dict) -> tuple[str, dict]:
-    """(name, settings) of the fastest fused path of `fused_check` results ``paths`` ({name: {grad, jvp, ...}}):
-    settings {warps, group, rows, tile_partials} parsed from its name ("fused g4 w8 r128 per-tile")."""
+    """(name, settings) of the fastest fused path of `fused_check` results ``paths`` ({name: {settings, grad, jvp,
+    ...}}; settings {warps, group, rows, tile_partials} as fused_check.py ran it)."""
 
     def is_timed(v):
-        return "ms" in v.get("grad", {}) and "ms" in v.get("jvp", {})
+        return "settings" in v and "ms" in v.get("grad", {}) and "ms" in v.get("jvp", {})
 
-    timed = {k: v for k, v in paths.items() if k.startswith("fused") and is_timed(v)}
+    timed = {k: v for k, v in paths.items() if is_timed(v)}
     if not timed:
-        raise SystemExit("fused_bench: no timed fused path in the --check files")
+        raise SystemExit(
+            "fused_bench: no fused path with settings and timings in the --check files (fused_check.py output)"
+        )
     name = min(timed, key=lambda k: timed[k]["grad"]["ms"] + timed[k]["jvp"]["ms"] / 3)
-    words = name.split()
-    group, warps = words[1][1:], words[2][1:]
-    return name, {
-        "warps": 0 if warps == "default" else int(warps),
-        "group": 0 if group == "auto" else int(group),
-        "rows": next((int(w[1:]) for w in words[3:] if w.startswith("r")), 32),
-        "tile_partials": "per-tile" in words,
-    }
+    return name, timed[name]["settings"]
 
 
 def main(argv=None) -> int:

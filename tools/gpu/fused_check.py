@@ -48,23 +48,25 @@ def main(argv=None) -> dict:
     w = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     block = nets.Block(jnp.float32)
     params = block.init(jax.random.key(0), h[:2], mask[:2], _same, _same)["params"]
-    paths = {"xla": ((None, False), (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2)}
+    paths = {"xla": (None, (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2)}
     for rows, g, warps, per_tile in itertools.product(
         *(map(int, x.split(",")) for x in (a.rows, a.groups, a.num_warps, a.tile_partials))
     ):
         reverse = lambda h, p, g=g or None, r=rows: fused_block(h, mask, p, g, r)  # noqa: E731
         forward = lambda h, p, g=g or None, r=rows: fused_block_tangent(h, mask, p, g, r)  # noqa: E731
         name = f"fused g{g or 'auto'} w{warps or 'default'}" + (f" r{rows}" if rows != 32 else "")
-        paths[name + (" per-tile" if per_tile else "")] = ((warps or None, bool(per_tile)), (reverse, forward))
+        settings = {"warps": warps, "group": g, "rows": rows, "tile_partials": bool(per_tile)}  # fused_bench.py's
+        paths[name + (" per-tile" if per_tile else "")] = (settings, (reverse, forward))
     dh = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     dp = jax.tree.map(lambda x: jnp.asarray(rng.normal(size=x.shape), jnp.float32), params)
     out = {"device": str(jax.devices()[0]), "jax": jax.__version__, "states": a.states, "slots": a.slots}
     results = {}
-    for name, ((warps, per_tile), (reverse, forward)) in paths.items():
-        fused.NUM_WARPS, fused.TILE_PARTIALS = warps, per_tile  # read when the kernels are traced, under the jit below
+    for name, (settings, (reverse, forward)) in paths.items():
+        kernel = settings or {"warps": 0, "tile_partials": False}  # XLA's path: no kernels, fused.py's defaults
+        fused.NUM_WARPS, fused.TILE_PARTIALS = kernel["warps"] or None, kernel["tile_partials"]  # read when traced
         loss = lambda h, p, f=reverse: jnp.sum(jnp.where(mask[..., None], f(h, p), 0) * w)  # noqa: E731
         tangent = lambda h, p, f=forward: jnp.where(mask[..., None], jax.jvp(f, (h, p), (dh, dp))[1], 0)  # noqa: E731
-        out[name] = {}
+        out[name] = {} if settings is None else {"settings": settings}
         for kind, fn in (("grad", jax.value_and_grad(loss, argnums=(0, 1))), ("jvp", tangent)):
             try:
                 out[name][kind], results[name, kind] = _timed(jax.jit(fn), (h, params), a.repeats)
@@ -72,7 +74,9 @@ def main(argv=None) -> dict:
                 out[name][kind] = {"error": f"{type(e).__name__}: {str(e)[:300]}"}
         if name != "xla":
             out[name]["max_relative_error"] = _errors(results, name)
-        shown = {k: v.get("worst", v) if k == "max_relative_error" else v for k, v in out[name].items()}
+        shown = {
+            k: v.get("worst", v) if k == "max_relative_error" else v for k, v in out[name].items() if k != "settings"
+        }
         print(name, shown, flush=True)
         if a.out:  # after every path, so that a run cut short keeps what it measured
             with open(a.out, "w") as fh:
