@@ -820,7 +820,7 @@ def cost_lines(res: dict) -> list:
         design = f" ({share:.0%} with design states)" if share is not None else ""
         nodes = f"{a['real_nodes']} real nodes per state" if a.get("real_nodes") else f"{c['num_nodes']} padded nodes"
         if a.get("bucket_tokens") not in (None, a.get("real_nodes") or c["num_nodes"]):
-            nodes += f" ({a['bucket_tokens']} rows per state in the fused blocks' tiles)"
+            nodes += f" ({a['bucket_tokens']} rows per state in tiles)"
         episodes = a.get("leader_minibatch_episodes")
         full = "every minibatch full" if episodes is None else f"leader minibatches of {episodes} episodes"
         out += [

@@ -434,9 +434,11 @@ def leader_plan(trainer, episodes: int | None) -> list | None:
 
 def bucket_tokens(config, num_nodes: int, real_nodes: int) -> int:
     """What the update's node-bucket switch measures on minibatches of states with ``real_nodes`` real nodes each:
-    that mean, or with ``fused_blocks`` the rows per state of their tiles (`compact.tiled_tokens_per_state`:
-    2 states of 13 per 32-row tile make 16)."""
-    if not config.fused_blocks:
+    that mean, or with tiles (`updates.tiled`: the "tiles" token layout or fused kernels) the rows per state of
+    their tiles (`compact.tiled_tokens_per_state`: 2 states of 13 per 32-row tile make 16)."""
+    from sppo_jax.updates import tiled
+
+    if not tiled(config):
         return real_nodes
     import jax.numpy as jnp
 
@@ -457,7 +459,7 @@ def learning_phase_cost(
     and per loop body (follower / leader / BodyGen minibatch, one CG iteration; the leader minibatch without its
     CG solve). Assumed: ``cg_iterations`` per solve; every minibatch full (BodyGen: design states in
     `design_minibatch_share` of them); with node buckets, every minibatch's states have ``real_nodes`` real nodes
-    on average (None: as many as the task has slots, the worst case; with ``fused_blocks`` every state has that
+    on average (None: as many as the task has slots, the worst case; with tiles every state has that
     many, and the bucket is the one its tiles pick, `bucket_tokens`), and ``by_real_nodes`` gives the update's
     totals at each bucket; the leader batch holds ``leader_episodes`` valid episodes (None: its capacity), which
     fill its minibatches in order (`leader_plan`; with ``leader_episode_buckets`` a part-full one runs at the

@@ -28,6 +28,7 @@ INTEGRATORS = ("Euler", "RK4", "implicit", "implicitfast")  # MuJoCo's
 FLOORS = ("plane", "none", "terrain")
 COMPUTE_DTYPES = ("float32", "bfloat16")  # sppo_jax.networks.COMPUTE_DTYPES
 FUSED_TILE_ROWS = (32, 64, 128)  # config.fused_tile_rows
+TOKEN_LAYOUTS = ("list", "tiles")  # config.token_layout
 
 
 def _is_whole(x) -> bool:
@@ -273,6 +274,10 @@ class TrainConfig:
     # padded layout) is always one. Each bucket is another compiled copy of the minibatch step (~1.7x the compile
     # time for two), so None (off) is the default and the GPU presets turn it on (docs/performance.md, what moved it)
     node_buckets: tuple | None = None
+    # how a bucket packs the real nodes: "list", one list of them, attention on the padded layout in between
+    # (compact.token_layout); "tiles", tiles of several states each, attention within the tiles, the bucket picked
+    # by the tiles' rows per state (compact.tile_layout; 13-node designs take 16 rows). No effect without buckets
+    token_layout: str = "list"
     policy_lr: float = 5e-5
     critic_lr: float = 3e-4
     max_grad_norm: float = 40.0
@@ -314,6 +319,10 @@ class TrainConfig:
     # rows of a fused kernel's tile, at least (32, 64 or 128): smaller tiles are joined (sppo_jax.fused.TILE_ROWS);
     # on Hopper GPUs products of >= 64 rows run as wgmma, and each tile reloads the block's parameters
     fused_tile_rows: int = 32
+    # the forward-mode products J u of the leader's CG (the "fisher" curvature's Gauss-Newton Fisher) as fused
+    # kernels, XLA's blocks everywhere else (Jᵀ included); with node_buckets in tiles, as with fused_blocks.
+    # float32, sppo only
+    fused_jvp: bool = False
 
     # evaluation (docs/algorithm.md, evaluation): deterministic episodes from the initial body
     eval_envs: int = 8
@@ -392,6 +401,7 @@ class TrainConfig:
             ("rollout_loop", ROLLOUT_LOOPS),
             ("curvature", CURVATURES),
             ("compute_dtype", COMPUTE_DTYPES),
+            ("token_layout", TOKEN_LAYOUTS),
             ("task", envs_mjx.names()),
         ):
             if getattr(self, k) not in valid:
@@ -455,6 +465,12 @@ class TrainConfig:
             _bad(f"fused_blocks fuses the transformer blocks: method {self.method!r} has GNNs")
         if self.fused_tile_rows not in FUSED_TILE_ROWS:
             _bad(f"fused_tile_rows must be one of {', '.join(map(str, FUSED_TILE_ROWS))} (got {self.fused_tile_rows})")
+        if self.fused_jvp and self.method != "sppo":
+            _bad(f"fused_jvp fuses the leader's CG solve: method {self.method!r} has none (use method 'sppo')")
+        if self.fused_jvp and self.curvature != "fisher":
+            _bad(f"fused_jvp fuses the Gauss-Newton Fisher's J u: use curvature 'fisher' (got {self.curvature!r})")
+        if self.fused_jvp and self.compute_dtype != "float32":
+            _bad(f"fused_jvp runs float32 kernels: use compute_dtype 'float32' (got {self.compute_dtype!r})")
         if self.fused_blocks and self.compute_dtype != "float32":
             _bad(f"fused_blocks runs float32 kernels: use compute_dtype 'float32' (got {self.compute_dtype!r})")
         if self.method == "transform2act" and self.compute_dtype != "float32":

@@ -145,8 +145,8 @@ class JSMLP(nn.Module):
 
 class GNNPolicy(nn.Module):
     """One stage's T2A policy: GNNSimple on the node-row ``columns`` (None = full row), then a JSMLP head; with
-    ``log_std_shape`` also a learnable state-independent log-std (T2A's ``*_action_log_std``). ``tokens`` is
-    accepted for `networks.Networks.with_tokens` and unused: the GNN runs on the padded layout."""
+    ``log_std_shape`` also a learnable state-independent log-std (T2A's ``*_action_log_std``). ``tokens`` and
+    ``tiles`` are accepted for `networks.Networks.with_tokens` and unused: the GNN runs on the padded layout."""
 
     tree: tuple  # the template's parent array (-1 at the root); flax reserves `parent`
     columns: tuple | None
@@ -155,6 +155,7 @@ class GNNPolicy(nn.Module):
     log_std_init: float = 0.0
     param_dtype: Any = jnp.float32
     tokens: int | None = None
+    tiles: bool = False
     activation: Any = jax.nn.relu  # the trunk's (`GNNSimple`)
 
     @nn.compact
@@ -177,6 +178,7 @@ class GNNCritic(nn.Module):
     tree: tuple  # the template's parent array (-1 at the root); flax reserves `parent`
     param_dtype: Any = jnp.float32
     tokens: int | None = None
+    tiles: bool = False
     activation: Any = jax.nn.relu  # the trunk's (`GNNSimple`)
 
     @nn.compact

@@ -159,9 +159,11 @@ class Block(nn.Module):
     are stored in it; h, the LayerNorm statistics, the scores and the softmax stay float32.
 
     ``pack``/``unpack`` (`compact.token_layout`): h is the packed list of real nodes [C, 64] and attention runs on
-    the padded [..., N] layout in between; with the identities h is [..., N, 64]. With ``root`` (the layout's map
-    to the roots' rows) the block returns the root's output alone, [..., 64]: every node's keys and values, but the
-    root's query, attention, LN2 and FFN only (a critic reads its last block at the root alone).
+    the padded [..., N] layout in between; with the identities h is [..., N, 64]. With ``segments`` (`compact.
+    tile_layout`'s [tiles, R] state numbers) h is tiles [tiles, R, 64] and attention runs within each tile, a row
+    seeing the rows of its own state only, with no unpacking. With ``root`` (the layout's map to the roots' rows)
+    the block returns the root's output alone, [..., 64]: every node's keys and values (unpacked to the padded
+    layout), but the root's query, attention, LN2 and FFN only (a critic reads its last block at the root alone).
 
     ``fused``: once the parameters exist, the block as fused kernels with the same parameters (`sppo_jax.fused`,
     float32) on the tiles that ``segments`` number (`compact.tile_layout`; None: the padded layout, a tile per
@@ -185,21 +187,38 @@ class Block(nn.Module):
         dense = functools.partial(Linear, param_dtype=self.param_dtype, dtype=self.dtype)
         norm = functools.partial(LayerNorm, epsilon=1e-5, param_dtype=self.param_dtype)
         cast, acc = _cast(self.dtype), _accumulating(self.dtype)
+        in_tiles = segments is not None and root is None  # attention within the tiles, no unpacking
+        to_keys = _same if in_tiles else unpack
         y = cast(norm(name="ln1")(h))
         if root is None:
-            q = unpack(cast(dense(HIDDEN, name="query")(y)))
+            q = to_keys(cast(dense(HIDDEN, name="query")(y)))
         else:
             q = cast(dense(HIDDEN, name="query")(root(y)))[..., None, :]
-        k, v = (unpack(cast(dense(HIDDEN, name=n)(y))) for n in ("key", "value"))
+        k, v = (to_keys(cast(dense(HIDDEN, name=n)(y))) for n in ("key", "value"))
         scores = jnp.einsum("...qd,...kd->...qk", q, k, preferred_element_type=acc) / math.sqrt(HIDDEN)
-        # Key-padding mask with a finite floor: padded keys get weight exactly 0, and a row with no real key
-        # (never the case for a real graph, whose root is real) stays finite instead of becoming NaN.
-        scores = jnp.where(node_mask[..., None, :], scores, jnp.finfo(scores.dtype).min)
+        # Key mask with a finite floor: padded keys (in tiles: other states' rows and empty ones) get weight
+        # exactly 0, and a row with no key (an empty tile row; never a real graph's, whose root is real) stays
+        # finite instead of becoming NaN.
+        sees = same_state(segments) if in_tiles else node_mask[..., None, :]
+        scores = jnp.where(sees, scores, jnp.finfo(scores.dtype).min)
         weights = cast(jax.nn.softmax(scores, axis=-1))
         attn = jnp.einsum("...qk,...kd->...qd", weights, v, preferred_element_type=acc)
-        h = h + pack(attn) if root is None else root(h) + attn[..., 0, :]
+        if root is not None:
+            h = root(h) + attn[..., 0, :]
+        else:
+            h = h + (attn if in_tiles else pack(attn))
         y = cast(norm(name="ln2")(h))
         return h + dense(HIDDEN, name="ffn_out")(cast(silu(dense(FFN_DIM, name="ffn_in")(y))))
+
+
+def _same(x):
+    return x
+
+
+def same_state(segments: jax.Array) -> jax.Array:
+    """Which rows of a tile each row attends to, from `compact.tile_layout`'s ``segments`` [..., R] (1 + the
+    state's index; 0: an empty row): the rows of its own state. bool [..., R, R]."""
+    return (segments[..., :, None] == segments[..., None, :]) & (segments[..., None, :] > 0)
 
 
 class TransformerSimple(nn.Module):
@@ -209,8 +228,10 @@ class TransformerSimple(nn.Module):
     parameters'). ``tokens``: the per-node layers run on the batch's real nodes packed at that many rows per state
     (`compact.token_layout`; NaN outputs if they do not fit); None: on every slot. ``root_only``: return the root's
     row alone, [..., 64], with the last block computed at the root alone (`Block`; the critics' use); the same
-    parameters and the same root output. ``fused``: the blocks as fused kernels (`Block`'s modes), with ``tokens``
-    on the real nodes in tiles (`compact.tile_layout`), else on the padded layout, in kernel tiles of
+    parameters and the same root output. ``tiles``: with ``tokens``, the real nodes in tiles of several states
+    (`compact.tile_layout`) instead of one list (`compact.token_layout`), so attention runs within the tiles and
+    no block unpacks to the padded layout. ``fused``: the blocks as fused kernels (`Block`'s modes), with
+    ``tokens`` on the real nodes in tiles (whatever ``tiles`` says), else on the padded layout, in kernel tiles of
     ``fused_rows`` rows at least."""
 
     param_dtype: Any = jnp.float32
@@ -219,13 +240,15 @@ class TransformerSimple(nn.Module):
     root_only: bool = False
     fused: str | None = None
     fused_rows: int = TILE_ROWS
+    tiles: bool = False
 
     @nn.compact
     def __call__(self, x, node_mask, body_index):
         x = jnp.where(node_mask[..., None], x, 0)  # padded rows are content-free: garbage (even NaN) cannot leak
         body_index = jnp.where(node_mask, body_index, 0)
         segments = None
-        if self.fused is not None and self.tokens is not None and self.tokens < node_mask.shape[-1]:
+        in_tiles = self.fused is not None or self.tiles
+        if in_tiles and self.tokens is not None and self.tokens < node_mask.shape[-1]:
             pack, unpack, overflow, root, segments = tile_layout(node_mask, self.tokens)
         else:
             pack, unpack, overflow, root = token_layout(node_mask, self.tokens)
@@ -264,12 +287,19 @@ class Policy(nn.Module):
     tokens: int | None = None  # TransformerSimple.tokens
     fused: str | None = None  # TransformerSimple.fused
     fused_rows: int = TILE_ROWS  # TransformerSimple.fused_rows
+    tiles: bool = False  # TransformerSimple.tiles
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
         x = nodes if self.columns is None else nodes[..., np.asarray(self.columns)]
         trunk = TransformerSimple(
-            self.param_dtype, self.dtype, self.tokens, fused=self.fused, fused_rows=self.fused_rows, name="transformer"
+            self.param_dtype,
+            self.dtype,
+            self.tokens,
+            fused=self.fused,
+            fused_rows=self.fused_rows,
+            tiles=self.tiles,
+            name="transformer",
         )
         h = trunk(x, node_mask, body_index)
         out = Linear(self.features, head=self.mean_head, param_dtype=self.param_dtype, name=self.head_name)(h)
@@ -290,6 +320,7 @@ class Critic(nn.Module):
     tokens: int | None = None  # TransformerSimple.tokens
     fused: str | None = None  # TransformerSimple.fused
     fused_rows: int = TILE_ROWS  # TransformerSimple.fused_rows
+    tiles: bool = False  # TransformerSimple.tiles
 
     @nn.compact
     def __call__(self, nodes, node_mask, body_index):
@@ -301,6 +332,7 @@ class Critic(nn.Module):
             root_only=True,
             fused=self.fused,
             fused_rows=self.fused_rows,
+            tiles=self.tiles,
             name="transformer",
         )
         h = trunk(nodes, node_mask, body_index)
@@ -321,10 +353,11 @@ class Networks:
     dtype: Any  # the parameters' (and log-probs') dtype
     compute_dtype: Any = None  # the transformers' matmul-input dtype; None: dtype
 
-    def with_tokens(self, tokens: int | None) -> "Networks":
-        """The same networks (same parameters) with the per-node layers packed at ``tokens`` real nodes per state
-        (`compact.token_layout`; fused blocks: `compact.tile_layout`); None: every slot."""
-        modules = {f: getattr(self, f).clone(tokens=tokens) for f in _MODULES}
+    def with_tokens(self, tokens: int | None, tiles: bool = False) -> "Networks":
+        """The same networks (same parameters) with the per-node layers packed at ``tokens`` real nodes per state,
+        in one list (`compact.token_layout`) or with ``tiles`` (and for fused blocks) in tiles of several states
+        (`compact.tile_layout`); None: every slot."""
+        modules = {f: getattr(self, f).clone(tokens=tokens, tiles=tiles) for f in _MODULES}
         return dataclasses.replace(self, **modules)
 
     def fused(self, mode: str = "reverse", rows: int = TILE_ROWS) -> "Networks":
@@ -364,9 +397,10 @@ def make_networks(
     dtype = jnp.dtype(jax.dtypes.canonicalize_dtype(jnp.float64) if param_dtype is None else param_dtype)
     compute = _compute_dtype(compute_dtype, dtype)
     design = tuple(obs_spec.design_columns)
+    common = dict(param_dtype=dtype, dtype=compute)
     return Networks(
         obs_spec=obs_spec,
-        skeleton=Policy(design, NUM_SKELETON_OPS, "action_logits", param_dtype=dtype, dtype=compute),
+        skeleton=Policy(design, NUM_SKELETON_OPS, "action_logits", **common),
         attribute=Policy(
             design,
             obs_spec.design_dim,
@@ -374,8 +408,7 @@ def make_networks(
             mean_head=True,
             log_std_shape=(obs_spec.design_dim,),
             log_std_init=ATTRIBUTE_LOG_STD_INIT,
-            param_dtype=dtype,
-            dtype=compute,
+            **common,
         ),
         control=Policy(
             None,
@@ -384,10 +417,9 @@ def make_networks(
             mean_head=True,
             log_std_shape=(),
             log_std_init=float(control_log_std_init),
-            param_dtype=dtype,
-            dtype=compute,
+            **common,
         ),
-        critic=Critic(dtype, compute),
+        critic=Critic(**common),
         dtype=dtype,
         compute_dtype=compute,
     )

@@ -163,9 +163,9 @@ def _leader_minibatch(learner: Learner, params, opt, lb: LeaderBatch, idx, epoch
     def follower_logp(theta_f):
         return control_logp(learner.networks, theta_f, flat_obs_f, _flat2(ctrl_f)).reshape(f_mask.shape)
 
-    # with fused blocks the shared Gauss-Newton linearisation takes J u from forward-mode kernels and Jᵀ from
-    # reverse-mode ones (`sb.linearise_dist`); the other curvatures keep XLA's blocks
-    fused_fisher = cfg.fused_blocks and cfg.curvature == "fisher" and shared_linearisation
+    # with fused blocks (or fused_jvp) the shared Gauss-Newton linearisation takes J u from forward-mode kernels
+    # and Jᵀ from `reverse` (fused kernels or XLA's blocks, `sb.linearise_dist`); other curvatures keep XLA's
+    fused_fisher = (cfg.fused_blocks or cfg.fused_jvp) and cfg.curvature == "fisher" and shared_linearisation
     forward = learner.networks.fused("forward", cfg.fused_tile_rows) if fused_fisher else learner.networks
 
     def follower_dist(theta_f, networks=forward):
@@ -317,16 +317,17 @@ def _on_flat(steps, unravel):
 
 def _bucket_steps(learner: Learner, sizes: tuple, step, scopes: tuple = ()) -> list:
     """One minibatch step per token bucket in ``sizes``, for `_run_if`: ``step(learner_k, params, opt)`` with the
-    networks packed at ``k`` real nodes per state (`Networks.with_tokens`), under the named scope ``nodes{k}`` (the
-    cost model's name for a bucket, experiments/cost.py); with one size (buckets off) today's step alone. Each
-    under the named ``scopes``, outermost first."""
+    networks packed at ``k`` real nodes per state (`Networks.with_tokens`; in tiles where `tiled`), under the named
+    scope ``nodes{k}`` (the cost model's name for a bucket, experiments/cost.py); with one size (buckets off)
+    today's step alone. Each under the named ``scopes``, outermost first."""
 
     def one(k):
         def run(p, o):
             if len(sizes) == 1:
                 return step(learner, p, o)
             with jax.named_scope(f"nodes{k}"):
-                return step(dataclasses.replace(learner, networks=learner.networks.with_tokens(k)), p, o)
+                networks = learner.networks.with_tokens(k, tiled(learner.config))
+                return step(dataclasses.replace(learner, networks=networks), p, o)
 
         for scope in reversed(scopes):
             run = jax.named_scope(scope)(run)
@@ -384,11 +385,17 @@ def _reverse_only(learner: Learner) -> Learner:
     return dataclasses.replace(learner, networks=learner.networks.fused("reverse", learner.config.fused_tile_rows))
 
 
+def tiled(config) -> bool:
+    """Whether a minibatch's networks pack its real nodes in `compact.tile_layout`'s tiles: the "tiles" token
+    layout, or any fused kernels (``fused_blocks``, ``fused_jvp``), which run on tiles, as do XLA's blocks beside
+    them."""
+    return config.fused_blocks or config.fused_jvp or config.token_layout == "tiles"
+
+
 def _tokens_per_state(config):
-    """The statistic that picks a minibatch's token bucket: the rows per state of `compact.tile_layout` with
-    ``fused_blocks`` (which also hold `compact.token_layout`'s, for the XLA blocks beside the fused ones), else
-    the mean real nodes per state (`compact.tokens_per_state`)."""
-    return cp.tiled_tokens_per_state if config.fused_blocks else cp.tokens_per_state
+    """The statistic that picks a minibatch's token bucket: the rows per state of `compact.tile_layout` when the
+    networks use tiles (`tiled`), else the mean real nodes per state (`compact.tokens_per_state`)."""
+    return cp.tiled_tokens_per_state if tiled(config) else cp.tokens_per_state
 
 
 def _follower_buckets(learner: Learner, sizes: tuple, fb: FollowerBatch):

@@ -75,21 +75,27 @@ def _batches(tr, st, rng, obs, control_nodes=(2, 7)):
     return fb, lb
 
 
-@pytest.mark.parametrize("method", ["sppo", "bodygen"])
-def test_an_update_with_node_and_episode_buckets_equals_the_padded_full_update(tiny_config, method):
+@pytest.mark.parametrize("method, layout", [("sppo", "list"), ("bodygen", "list"), ("sppo", "tiles")])
+def test_an_update_with_node_and_episode_buckets_equals_the_padded_full_update(tiny_config, method, layout):
     """Parameters, optimiser states and metrics after one update with node buckets (8, 16) (+ the full 29) and
     leader episode buckets (2,) (+ the full 4) equal those of the padded full-minibatch update (both off), to float
     rounding, for leader batches of 3 and 1 valid episodes, whose sppo leader minibatch runs at episode bucket 4
-    and 2 (BodyGen has no leader minibatch); and the update moved every network."""
-    from sppo_jax.updates import _leader_buckets, _valid_first_perm, bodygen_update, sppo_update
+    and 2 (BodyGen has no leader minibatch); and the update moved every network. With the "tiles" token layout
+    the real nodes lie in tiles of several states (`compact.tile_layout`), whose rows per state pick the bucket."""
+    from sppo_jax import compact as cp
+    from sppo_jax.updates import _leader_buckets, _tokens_per_state, _valid_first_perm, bodygen_update, sppo_update
 
     tr, st, rng, obs = _tiny_learner(tiny_config, method, seed=3)
     fb, lb = _batches(tr, st, rng, obs)
     upd = bodygen_update if method == "bodygen" else sppo_update
     params, key, num_skel = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4), tr.env.config.num_skeleton_steps
     assert tr.config.leader_episodes_per_minibatch == lb.mask.shape[0] == 4
-    on = dataclasses.replace(tr.learner, config=tr.config.replace(node_buckets=(8, 16), leader_episode_buckets=(2,)))
+    buckets = dict(node_buckets=(8, 16), leader_episode_buckets=(2,), token_layout=layout)
+    on = dataclasses.replace(tr.learner, config=tr.config.replace(**buckets))
     off = dataclasses.replace(tr.learner, config=tr.config.replace(node_buckets=None, leader_episode_buckets=None))
+    tokens = _tokens_per_state(on.config)
+    assert tokens is (cp.tiled_tokens_per_state if layout == "tiles" else cp.tokens_per_state)
+    assert int(cp.bucket_index((8, 16, 29), tokens(fb.obs.node_mask))) < 2  # the follower's states pack below 29
     batches = [(lb, 1), (lb.replace(mask=jnp.asarray([False, False, True, False])), 0)]  # (batch, episode bucket)
     for b, bucket in batches:
         _, branch = _leader_buckets(on, b.pad_one(), 0, num_skel, (8, 16, 29))
@@ -129,20 +135,27 @@ def test_vmapped_seeds_in_different_buckets_match_each_seed_alone_padded(tiny_co
         chex.assert_trees_all_close(jax.tree.map(lambda x: x[i], out), ref, rtol=1e-9, atol=1e-12)
 
 
-# per method: the update's loop bodies that must hold fused kernels, and its minibatch steps per epoch
+# per method and fused option: the update's loop bodies that must hold fused kernels, those that must hold none,
+# and its minibatch steps per epoch
 _FUSED_SCOPES = {
-    "sppo": (("follower_minibatch", "leader_minibatch", "cg"), lambda lb, fb: 2),  # 32 follower slots in 16s
-    "bodygen": (("bodygen_minibatch",), lambda lb, fb: (lb.design_obs.stage.size + fb.mask.size) // 32),  # mixed 32s
+    ("sppo", "fused_blocks"): (("follower_minibatch", "leader_minibatch", "cg"), (), lambda lb, fb: 2),  # 32 in 16s
+    ("sppo", "fused_jvp"): (("cg",), ("follower_minibatch",), lambda lb, fb: 2),
+    ("bodygen", "fused_blocks"): (
+        ("bodygen_minibatch",),
+        (),
+        lambda lb, fb: (lb.design_obs.stage.size + fb.mask.size) // 32,  # mixed 32s
+    ),
 }
 
 
-@pytest.mark.parametrize("method", ["sppo", "bodygen"])
-def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config, method):
+@pytest.mark.parametrize("method, option", list(_FUSED_SCOPES))
+def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config, method, option):
     """One update with ``fused_blocks`` (fused kernels, which compute in float32: for sppo in the follower's PPO
     and control-critic steps, and in the leader minibatch's design critics, leader log-probs and the follower
-    linearisation of its CG solve; for BodyGen in its joint minibatches), with node buckets (8, 16) and so on tiles
-    of several designs (`compact.tile_layout`; for sppo joined in pairs into kernel tiles of 64 rows,
-    ``fused_tile_rows``), equals the padded float64 XLA update to float32 rounding.
+    linearisation of its CG solve; for BodyGen in its joint minibatches), or with ``fused_jvp`` (the CG's J u
+    alone), with node buckets (8, 16) and so on tiles of several designs (`compact.tile_layout`; for sppo joined in
+    pairs into kernel tiles of 64 rows, ``fused_tile_rows``), equals the padded float64 XLA update to float32
+    rounding.
 
     Adam steps each element by about g / (|g| + 1e-8), so an element whose gradient is at rounding level takes a
     step set by the rounding: the key biases always (their gradient is zero in exact arithmetic: softmax ignores a
@@ -159,19 +172,22 @@ def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config, method):
     outs, texts = {}, {}
     for fused in (True, False):
         rows = 64 if method == "sppo" else 32
-        cfg = tr.config.replace(fused_blocks=fused, node_buckets=(8, 16) if fused else None, fused_tile_rows=rows)
+        cfg = tr.config.replace(**{option: fused}, node_buckets=(8, 16) if fused else None, fused_tile_rows=rows)
         learner = dataclasses.replace(tr.learner, config=cfg)
-        assert not fused or _reverse_only(learner).networks.control.fused_rows == rows  # the config reaches them
+        if fused and option == "fused_blocks":
+            assert _reverse_only(learner).networks.control.fused_rows == rows  # the config reaches them
         update = jax.jit(functools.partial(upd, learner, num_skel=num_skel))
         texts[fused] = update.lower(params, st.opt, fb, lb, key).compile().as_text()
         outs[fused] = update(params, st.opt, fb, lb, key)
     names = [i.op_name for instrs in parse_hlo(texts[True])[0].values() for i in instrs]
-    scopes, steps_per_epoch = _FUSED_SCOPES[method]
+    scopes, unfused, steps_per_epoch = _FUSED_SCOPES[method, option]
     for scope in scopes + ("nodes8", "nodes16"):  # and a tiled copy of the steps per bucket
         assert any(in_scope(n, scope) and in_scope(n, "fused_kernel") for n in names), scope
+    for scope in unfused:
+        assert not any(in_scope(n, scope) and in_scope(n, "fused_kernel") for n in names), scope
     assert "fused_kernel" not in texts[False]
     if method == "sppo":
-        on = dataclasses.replace(tr.learner, config=tr.config.replace(fused_blocks=True, node_buckets=(8, 16)))
+        on = dataclasses.replace(tr.learner, config=tr.config.replace(**{option: True}, node_buckets=(8, 16)))
         _, branch = _leader_buckets(on, lb.pad_one(), 0, num_skel, (8, 16, 29))
         assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), lb.mask))[1]) == 1  # the leader runs on tiles
 

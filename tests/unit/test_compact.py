@@ -14,6 +14,7 @@ from envs_mjx.types import CONTROL, Action, Observation, ObsSpec
 from sppo_jax import compact as cp
 from sppo_jax import networks as nw
 from sppo_jax import stackelberg as sb
+from sppo_jax.config import TOKEN_LAYOUTS
 
 SPEC = ObsSpec(num_nodes=12, depth_dim=4, sim_dim=5)
 COUNTS = np.array([1, 3, 8, 5, 2, 8])  # real nodes per sample: 27 in all, 4.5 per sample
@@ -50,13 +51,19 @@ def _batch(seed=0):
     return obs, act
 
 
-@functools.lru_cache(maxsize=1)
-def _setup():
+@functools.lru_cache(maxsize=2)
+def _setup(layout="list"):
+    """(padded networks, their parameters, observations, actions, (tokens per state that hold the batch in the
+    ``layout``, whether it is tiles): `Networks.with_tokens`' arguments)."""
     with jax.enable_x64(True):
         nets = nw.make_networks(SPEC, control_log_std_init=-0.5)
         params = jax.jit(nw.init_params, static_argnums=0)(nets, jax.random.key(0))
         obs, act = _batch()
-    return nets, params, obs, act
+        tokens = K if layout == "list" else int(cp.tiled_tokens_per_state(obs.node_mask))
+    return nets, params, obs, act, (tokens, layout == "tiles")
+
+
+LAYOUTS = pytest.mark.parametrize("layout", TOKEN_LAYOUTS)
 
 
 @functools.partial(jax.jit, static_argnums=0)
@@ -98,9 +105,10 @@ def test_buckets_are_the_smallest_size_holding_the_mean_real_nodes():
     assert int(cp.tokens_per_state(obs.node_mask[:2], obs.node_mask[2:])) == 6  # the larger: ceil(23 / 4)
 
 
-def test_outputs_and_per_node_heads_on_packed_real_nodes_equal_the_padded_ones():
-    nets, params, obs, act = _setup()
-    packed = nets.with_tokens(K)
+@LAYOUTS
+def test_outputs_and_per_node_heads_on_packed_real_nodes_equal_the_padded_ones(layout):
+    nets, params, obs, act, k = _setup(layout)
+    packed = nets.with_tokens(*k)
     chex.assert_trees_all_close(_terms(packed, params, obs, act), _terms(nets, params, obs, act), rtol=1e-12)
     dist = functools.partial(jax.jit, static_argnums=0)(
         lambda n, o: nw.control_dist(n, params[1], o.nodes, o.node_mask, o.body_index)[0]
@@ -108,23 +116,25 @@ def test_outputs_and_per_node_heads_on_packed_real_nodes_equal_the_padded_ones()
     mask = np.asarray(obs.node_mask)
     np.testing.assert_allclose(np.asarray(dist(packed, obs))[mask], np.asarray(dist(nets, obs))[mask], rtol=1e-12)
     # too few rows for the batch's real nodes: NaN, never a silently different number
-    assert np.all(np.isnan(np.asarray(_terms(nets.with_tokens(K - 1), params, obs, act))))
+    assert np.all(np.isnan(np.asarray(_terms(nets.with_tokens(k[0] - 1, k[1]), params, obs, act))))
 
 
-def test_gradients_on_packed_real_nodes_equal_the_padded_ones():
-    nets, params, obs, act = _setup()
+@LAYOUTS
+def test_gradients_on_packed_real_nodes_equal_the_padded_ones(layout):
+    nets, params, obs, act, k = _setup(layout)
     weights = jnp.asarray(np.random.default_rng(1).normal(size=(6, len(COUNTS))))
 
     @functools.partial(jax.jit, static_argnums=0)
     def grad(n, p):
         return jax.grad(lambda p_: jnp.sum(weights * _terms(n, p_, obs, act)))(p)
 
-    chex.assert_trees_all_close(grad(nets.with_tokens(K), params), grad(nets, params), rtol=1e-10, atol=1e-13)
+    chex.assert_trees_all_close(grad(nets.with_tokens(*k), params), grad(nets, params), rtol=1e-10, atol=1e-13)
 
 
+@LAYOUTS
 @pytest.mark.parametrize("form", ["gauss_newton", "hessian"])
-def test_fisher_vector_product_on_packed_real_nodes_equals_the_padded_one(form):
-    nets, (_, follower, _), obs, _ = _setup()
+def test_fisher_vector_product_on_packed_real_nodes_equals_the_padded_one(form, layout):
+    nets, (_, follower, _), obs, _, k = _setup(layout)
     sample_mask = jnp.asarray(np.arange(len(COUNTS)) != 3)  # one padded sample, as in a leader minibatch
 
     def dist_fn(n):
@@ -139,7 +149,7 @@ def test_fisher_vector_product_on_packed_real_nodes_equals_the_padded_one(form):
     fvp_of = functools.partial(jax.jit, static_argnums=0)(
         lambda n, v: sb.fisher_vector_product(dist_fn(n), follower, form)(v)
     )
-    chex.assert_trees_all_close(fvp_of(nets.with_tokens(K), u), fvp_of(nets, u), rtol=1e-10, atol=1e-13)
+    chex.assert_trees_all_close(fvp_of(nets.with_tokens(*k), u), fvp_of(nets, u), rtol=1e-10, atol=1e-13)
 
 
 def test_tile_layout_packs_each_state_whole_into_one_tile_in_order():
