@@ -48,7 +48,8 @@ def bucket_index(sizes: tuple[int, ...], tokens: jax.Array) -> jax.Array:
     return jnp.searchsorted(jnp.asarray(sizes, jnp.int32), tokens.astype(jnp.int32), side="left").astype(jnp.int32)
 
 
-def _same(x):
+def identity(x):
+    """The padded layout's pack and unpack (and a tile layout's, where attention needs no unpacking)."""
     return x
 
 
@@ -67,7 +68,7 @@ def token_layout(node_mask: jax.Array, tokens: int | None):
     reverse mode -- are collision-free scatters, and forward mode (the Fisher-vector products) stays a gather."""
     lead, n = node_mask.shape[:-1], node_mask.shape[-1]
     if tokens is None or tokens >= n:
-        return _same, _same, None, _slot0
+        return identity, identity, None, _slot0
     slots = math.prod(lead) * n
     capacity = math.prod(lead) * int(tokens)
     flat = node_mask.reshape(slots)

@@ -26,7 +26,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from envs_mjx.types import ATTRIBUTE, CONTROL, SKELETON, Action, Observation, ObsSpec
-from sppo_jax.compact import tile_layout, token_layout
+from sppo_jax.compact import identity, tile_layout, token_layout
 from sppo_jax.fused import TILE_ROWS, fused_block, fused_block_tangent
 
 STAGES = (SKELETON, ATTRIBUTE, CONTROL)
@@ -188,7 +188,7 @@ class Block(nn.Module):
         norm = functools.partial(LayerNorm, epsilon=1e-5, param_dtype=self.param_dtype)
         cast, acc = _cast(self.dtype), _accumulating(self.dtype)
         in_tiles = segments is not None and root is None  # attention within the tiles, no unpacking
-        to_keys = _same if in_tiles else unpack
+        to_keys = identity if in_tiles else unpack
         y = cast(norm(name="ln1")(h))
         if root is None:
             q = to_keys(cast(dense(HIDDEN, name="query")(y)))
@@ -209,10 +209,6 @@ class Block(nn.Module):
             h = h + (attn if in_tiles else pack(attn))
         y = cast(norm(name="ln2")(h))
         return h + dense(HIDDEN, name="ffn_out")(cast(silu(dense(FFN_DIM, name="ffn_in")(y))))
-
-
-def _same(x):
-    return x
 
 
 def same_state(segments: jax.Array) -> jax.Array:
