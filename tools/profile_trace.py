@@ -1,6 +1,6 @@
 """Where one update's device time goes: a `jax.profiler` trace of one jitted update, summed per named scope.
 
-    python tools/profile_trace.py --task crawler --methods sppo,bodygen --out runs/profile/profile.json
+    python tools/profile_trace.py --task crawler --methods sppo,bodygen [--set KEY=VALUE] --out runs/profile/p.json
 
 For each method, one update of `sppo bench`'s train part (the `fast` preset's 2048 envs x 25 steps on a GPU, the
 smoke batch on a CPU) runs once to compile, then once under the profiler. The Perfetto trace's device kernels are
@@ -169,6 +169,13 @@ def main(argv=None) -> int:
         help="where jax.profiler writes its trace (one folder per method)",
     )
     p.add_argument("--out", default=os.path.join("runs", "profile", "profile.json"))
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a config value, as `sppo bench --set` (e.g. --set token_layout=tiles)",
+    )
     args = p.parse_args(argv)
 
     import jax
@@ -177,7 +184,14 @@ def main(argv=None) -> int:
 
     dev = jax.devices()[0]
     fast = bench.bench_configs(args.quick or dev.platform == "cpu")[2]
-    res = {"device": dev.device_kind, "platform": dev.platform, "task": args.task, "profile": {}}
+    if args.set:
+        from experiments.cli import UsageError, apply_overrides
+
+        try:
+            fast = apply_overrides(fast, args.set)
+        except UsageError as e:
+            p.error(str(e))
+    res = {"device": dev.device_kind, "platform": dev.platform, "task": args.task, "sets": args.set, "profile": {}}
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     for m in (s.strip() for s in args.methods.split(",")):
         res["profile"][m] = r = profile_update(args.task, m, fast, args.trace_dir)
