@@ -1,6 +1,6 @@
 """Where one update's device time goes: a `jax.profiler` trace of one jitted update, summed per named scope.
 
-    python tools/profile_trace.py --task crawler --methods sppo,bodygen [--set KEY=VALUE] --out runs/profile/p.json
+    python tools/profile_trace.py --methods sppo,bodygen [--set KEY=VALUE] --out runs/profile/profile.json
 
 For each method, one update of `sppo bench`'s train part (the `fast` preset's 2048 envs x 25 steps on a GPU, the
 smoke batch on a CPU) runs once to compile, then once under the profiler. The Perfetto trace's device kernels are
