@@ -48,7 +48,8 @@ def layouts(names, list_tokens: int, tile_tokens: int) -> dict:
 
 
 def programs(compute_dtype, tokens, tiles, nodes, mask, index):
-    """{name: (jitted fn, its params)}: the control policy's gradient and JVP, a critic's gradient."""
+    """{name: (jitted fn, its arguments)}: the control policy's gradient and JVP, a critic's gradient. The batch is
+    an argument, not a constant, so XLA cannot fold a layout's index arithmetic into the program."""
     dtype = None if compute_dtype == "float32" else jnp.bfloat16
     policy = nets.Policy(
         None, 1, "action_mean", mean_head=True, log_std_shape=(), dtype=dtype, tokens=tokens, tiles=tiles
@@ -57,23 +58,24 @@ def programs(compute_dtype, tokens, tiles, nodes, mask, index):
     pp = policy.init(jax.random.key(0), nodes[:1], mask[:1], index[:1])["params"]
     cp = critic.init(jax.random.key(1), nodes[:1], mask[:1], index[:1])["params"]
     w = jnp.where(mask, jnp.linspace(-1.0, 1.0, mask.size).reshape(mask.shape), 0.0)
+    data = (nodes, mask, index)
 
-    def mean(p):
-        return policy.apply({"params": p}, nodes, mask, index)[0][..., 0]
+    def mean(p, nodes, mask, index):
+        return jnp.where(mask, policy.apply({"params": p}, nodes, mask, index)[0][..., 0], 0.0)
 
-    def policy_loss(p):
-        return jnp.sum(jnp.where(mask, mean(p), 0.0) * w)
+    def policy_loss(p, w, *data):
+        return jnp.sum(mean(p, *data) * w)
 
-    def critic_loss(p):
-        return jnp.sum(critic.apply({"params": p}, nodes, mask, index) ** 2)
+    def critic_loss(p, *data):
+        return jnp.sum(critic.apply({"params": p}, *data) ** 2)
 
-    def jvp(p, u):
-        return jnp.where(mask, jax.jvp(mean, (p,), (u,))[1], 0.0)
+    def jvp(p, u, *data):
+        return jax.jvp(lambda q: mean(q, *data), (p,), (u,))[1]
 
     return {
-        "policy_grad": (jax.jit(jax.grad(policy_loss)), (pp,)),
-        "critic_grad": (jax.jit(jax.grad(critic_loss)), (cp,)),
-        "policy_jvp": (jax.jit(jvp), (pp, jax.tree.map(jnp.ones_like, pp))),
+        "policy_grad": (jax.jit(jax.grad(policy_loss)), (pp, w, *data)),
+        "critic_grad": (jax.jit(jax.grad(critic_loss)), (cp, *data)),
+        "policy_jvp": (jax.jit(jvp), (pp, jax.tree.map(jnp.ones_like, pp), *data)),
     }
 
 
