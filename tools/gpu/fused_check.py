@@ -69,7 +69,7 @@ def main(argv=None) -> dict:
         out[name] = {} if settings is None else {"settings": settings}
         for kind, fn in (("grad", jax.value_and_grad(loss, argnums=(0, 1))), ("jvp", tangent)):
             try:
-                out[name][kind], results[name, kind] = _timed(jax.jit(fn), (h, params), a.repeats)
+                out[name][kind], results[name, kind] = timed(jax.jit(fn), (h, params), a.repeats)
             except Exception as e:  # a configuration Triton cannot compile: reported, the others still run
                 out[name][kind] = {"error": f"{type(e).__name__}: {str(e)[:300]}"}
         if name != "xla":
@@ -84,7 +84,7 @@ def main(argv=None) -> dict:
     return out
 
 
-def _timed(fn, args, repeats):
+def timed(fn, args, repeats):
     """({compile_s, ms}, the result) of ``fn(*args)``: the first call's seconds, then the mean of ``repeats``."""
     t0 = time.perf_counter()
     result = jax.block_until_ready(fn(*args))

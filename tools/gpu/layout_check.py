@@ -14,13 +14,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
+import os
+import sys
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 
 from sppo_jax import networks as nets
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # its sibling, when imported from elsewhere
+from fused_check import timed  # noqa: E402
 
 FEATURES = 40  # node-row width; the layers after the input projection do not depend on it
 
@@ -79,18 +83,6 @@ def programs(compute_dtype, tokens, tiles, nodes, mask, index):
     }
 
 
-def _timed(fn, args, repeats):
-    """({compile_s, ms}, result): the first call's seconds, then the mean of ``repeats`` calls."""
-    t0 = time.perf_counter()
-    result = jax.block_until_ready(fn(*args))
-    compile_s = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    for _ in range(repeats):
-        r = fn(*args)
-    jax.block_until_ready(r)
-    return {"compile_s": compile_s, "ms": 1e3 * (time.perf_counter() - t0) / repeats}, result
-
-
 def _error(got, want) -> float:
     """Largest difference over the leaves, relative to each leaf's largest reference value, leaving out the key
     bias's gradient (zero in exact arithmetic: softmax ignores a constant per row, so rounding only)."""
@@ -128,7 +120,7 @@ def main(argv=None) -> dict:
     reference = {}
     for name, (tokens, tiles) in layouts(names, a.list_tokens, a.tile_tokens).items():
         for prog, (fn, args) in programs(a.compute_dtype, tokens, tiles, *data).items():
-            timing, out = _timed(fn, args, a.repeats)
+            timing, out = timed(fn, args, a.repeats)
             res["times"][f"{name} {prog}"] = timing
             reference.setdefault(prog, out)
             err = _error(out, reference[prog])
