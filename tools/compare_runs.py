@@ -16,23 +16,23 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # the repository, run as a script
+from experiments.rundir import RunDir, RunError  # noqa: E402
+
 
 def load(run: str, key: str) -> dict:
-    """{"config": the run's config overrides, "curves": {seed: [value per update, in update order]},
-    "final_eval": [per seed] or None} of a run folder."""
-    path = os.path.join(run, "metrics.jsonl")
-    if not os.path.isfile(path):
+    """{"curves": {seed: [value per update, in update order]}, "final_eval": [per seed] or None} of a run folder,
+    read through `experiments.rundir.RunDir` (an update logged again by a resumed call: its last row)."""
+    rd = RunDir(run)
+    if not os.path.isfile(rd.metrics_path):
         raise FileNotFoundError(f"{run}: no metrics.jsonl (not an `sppo train` run folder)")
     curves = {}
-    with open(path) as fh:
-        for line in fh:
-            row = json.loads(line)
-            if row.get(key) is not None and row.get("update") is not None and row.get("seed") is not None:
-                curves.setdefault(int(row["seed"]), {})[int(row["update"])] = float(row[key])
+    for row in rd.read_metrics():
+        if row.get(key) is not None and row.get("update") is not None and row.get("seed") is not None:
+            curves.setdefault(int(row["seed"]), {})[int(row["update"])] = float(row[key])
     if not curves:
         raise ValueError(f"{run}: no {key!r} in metrics.jsonl")
-    summary = os.path.join(run, "summary.json")
-    final = json.load(open(summary)).get("final_eval_return") if os.path.isfile(summary) else None
+    final = rd.read_summary().get("final_eval_return")
     return {"curves": {s: [c[u] for u in sorted(c)] for s, c in sorted(curves.items())}, "final_eval": final}
 
 
@@ -100,7 +100,7 @@ def main(argv=None) -> int:
         p.error(f"--last must be >= 1, got {a.last}")
     try:
         res = compare(a.runs, a.key, a.last)
-    except (FileNotFoundError, ValueError) as e:
+    except (FileNotFoundError, ValueError, RunError) as e:
         p.error(str(e))
     table = markdown(res)
     print(table, end="")
