@@ -3,10 +3,11 @@
     python tools/profile_trace.py --methods sppo,bodygen [--set KEY=VALUE] --out runs/profile/profile.json
 
 For each method, one update of `sppo bench`'s train part (the `fast` preset's 2048 envs x 25 steps on a GPU, the
-smoke batch on a CPU) runs once to compile, then once under the profiler. The Perfetto trace's device kernels are
-summed per named scope of `sppo_jax` (rollout, leader / follower / bodygen minibatch, CG, learn; see
-docs/performance.md, where an update's time goes) and the busiest kernels listed. On the GPU the update's kernels
-run inside CUDA graphs, whose events name only the command buffer, so each kernel's scope is read from the
+smoke batch on a CPU) is compiled once and runs twice, the second time under the profiler. The trace's device
+kernels are summed per named scope of `sppo_jax` (rollout, leader / follower / bodygen minibatch, CG, learn; see
+docs/performance.md, where an update's time goes), per kind (GEMMs, fusions, copies, ...) and per duration, with
+the device's idle time between kernels and the busiest kernels. On the GPU the update's kernels run inside CUDA
+graphs, whose events name only the command buffer, so each kernel's scope is read from the
 compiled program's optimised HLO instead (`kernel_scopes`). A CPU trace has no device kernels: the tool runs
 there, but counts nothing. Writes ``--out`` (JSON) and keeps the raw trace under ``--trace-dir``.
 """
@@ -15,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import glob
-import gzip
 import json
 import os
 import re
@@ -57,6 +57,47 @@ def kernel_scopes(hlo_text: str) -> dict:
         if scope != "other":
             out[re.sub(r"[.\-]", "_", name)] = scope
     return out
+
+
+_KINDS = (  # (kind, name fragments), first match wins: what sort of work a GPU kernel's name says it does
+    ("triton gemm", ("gemm_fusion", "triton_gemm")),
+    ("library gemm", ("xmma", "cutlass", "gemm", "gemv", "splitk")),
+    ("copy", ("memcpy", "memset", "copy")),
+    ("scatter", ("scatter",)),
+    ("reduction", ("reduce", "reduction")),
+    ("fusion", ("fusion",)),
+)
+DURATION_EDGES_US = (2.0, 5.0, 10.0, 50.0, 200.0)  # the kernel-duration histogram's bin edges
+
+
+def kernel_kind(name: str) -> str:
+    """The sort of work a kernel does, from its name (`_KINDS`): library or Triton GEMMs, copies, scatters,
+    reductions, other XLA fusions, else "other"."""
+    low = name.lower()
+    return next((kind for kind, parts in _KINDS if any(p in low for p in parts)), "other")
+
+
+def _duration_bin(us: float) -> str:
+    """The histogram bin of a kernel of ``us`` microseconds, labelled by its edges ("2-5 us", ">=200 us")."""
+    lo = 0.0
+    for hi in DURATION_EDGES_US:
+        if us < hi:
+            return f"{lo:g}-{hi:g} us"
+        lo = hi
+    return f">={lo:g} us"
+
+
+_DURATION_BINS = [_duration_bin(lo) for lo in (0.0, *DURATION_EDGES_US)]  # the bins in order
+
+
+def _union_s(intervals: list) -> float:
+    """The length of the union of (start, end) intervals (us in, s out): time at least one kernel ran."""
+    total, end = 0.0, float("-inf")
+    for a, b in sorted(intervals):
+        if b > end:
+            total += b - max(a, end)
+            end = b
+    return total * 1e-6
 
 
 def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | None = None) -> dict:
@@ -102,13 +143,29 @@ def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | No
         t = by_scope_ops[_scope_of(e)]
         t[0] += float(e.get("dur", 0.0)) * 1e-6
         t[1] += 1
+    by_kind, by_duration = defaultdict(lambda: [0.0, 0]), defaultdict(lambda: [0.0, 0])
+    for e in kernels:
+        d = float(e.get("dur", 0.0))
+        for table, key in ((by_kind, kernel_kind(e.get("name", ""))), (by_duration, _duration_bin(d))):
+            table[key][0] += d * 1e-6
+            table[key][1] += 1
     busy = sum(v[0] for v in by_scope.values())
+    spans = [(float(e.get("ts", 0.0)), float(e.get("ts", 0.0)) + float(e.get("dur", 0.0))) for e in kernels]
+    span = (max(b for _, b in spans) - min(a for a, _ in spans)) * 1e-6 if spans else 0.0
     return {
         "wall_s": wall_s,
         "kernel_s": busy,
         "kernels": len(kernels),
         "busy_fraction": busy / wall_s if wall_s else None,
         "mean_kernel_us": 1e6 * busy / max(len(kernels), 1),
+        # from the first kernel's start to the last one's end, and the part of it in which no kernel ran (the
+        # launches' and the host's share, when kernels are short)
+        "kernel_span_s": span,
+        "idle_in_span_s": span - _union_s(spans),
+        "by_kind": {k: {"s": v[0], "kernels": v[1]} for k, v in sorted(by_kind.items(), key=lambda x: -x[1][0])},
+        "by_duration": {
+            k: {"s": by_duration[k][0], "kernels": by_duration[k][1]} for k in _DURATION_BINS if k in by_duration
+        },
         "threads": {k: {"s": v[0], "events": v[1]} for k, v in per_thread.items()},
         "example_args": [
             {k: str(v)[:300] for k, v in list((e.get("args") or {}).items())[:6]} for e in kernels[:2] + ops[:2]
@@ -121,38 +178,77 @@ def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | No
     }
 
 
+def xspace_events(path: str) -> dict:
+    """The device planes of a `jax.profiler` XSpace file (``*.xplane.pb``) as Chrome trace events, the shape
+    `summarize_trace` reads: one process per plane, one thread per line, one "X" event per event, its stats as
+    args. Reading the XSpace directly (`jax.profiler.ProfileData`) skips the Perfetto conversion of the whole
+    trace, host planes included."""
+    from jax.profiler import ProfileData
+
+    events = []
+    for pid, plane in enumerate(ProfileData.from_file(path).planes):
+        if "/device:" not in plane.name.lower():
+            continue
+        events.append({"ph": "M", "pid": pid, "name": "process_name", "args": {"name": plane.name}})
+        for tid, line in enumerate(plane.lines):
+            events.append({"ph": "M", "pid": pid, "tid": tid, "name": "thread_name", "args": {"name": line.name}})
+            for e in line.events:
+                events.append(
+                    {
+                        "ph": "X",
+                        "pid": pid,
+                        "tid": tid,
+                        "ts": e.start_ns * 1e-3,
+                        "dur": e.duration_ns * 1e-3,
+                        "name": e.name,
+                        "args": dict(e.stats),
+                    }
+                )
+    return {"traceEvents": events}
+
+
+def _stage(t0: float, what: str) -> None:
+    print(f"  [{time.perf_counter() - t0:7.1f} s] {what}", flush=True)
+
+
 def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> dict:
     """One whole update (rollout + learning) under `jax.profiler`, after a warm-up call; returns
-    `summarize_trace` of it (device kernels only, so on CPU there is nothing to count)."""
+    `summarize_trace` of it (device kernels only, so on CPU there is nothing to count). The program is compiled
+    once (`lower().compile()`, from the compilation cache if it is on) and that executable runs both calls and
+    gives the HLO that names each kernel's scope; each stage prints its time, so a call cut short says where."""
     import jax
 
     from experiments import bench
 
+    t0 = time.perf_counter()
     tr, st = bench.bench_trainer(task, method, overrides)
-    fn = tr.jit_train_chunk_seeds
-    st, _ = fn(st)
+    _stage(t0, f"{method}: initial state")
+    compiled = tr.jit_train_chunk_seeds.lower(st).compile()
+    _stage(t0, "compiled")
+    st, _ = compiled(st)
     jax.block_until_ready(st)
+    _stage(t0, "warm-up update done")
     scopes = {}
     if jax.devices()[0].platform != "cpu":  # (the CPU trace has no kernels to attribute)
-        try:  # the program's HLO names the scope of each fusion kernel (from the compilation cache, if it is on)
-            scopes = kernel_scopes(fn.lower(st).compile().as_text())
-        except Exception:  # noqa: BLE001 - attribution is a help, the profile stands without it
-            pass
+        scopes = kernel_scopes(compiled.as_text())
+        _stage(t0, f"scopes of {len(scopes)} kernels read from the HLO")
     d = os.path.join(trace_dir, method)
     opts = jax.profiler.ProfileOptions()
     opts.host_tracer_level = 0  # device activity only: the trace keeps at most ~1M events
     opts.python_tracer_level = 0
-    jax.profiler.start_trace(d, create_perfetto_trace=True, profiler_options=opts)
-    t0 = time.perf_counter()
-    st, _ = fn(st)
+    jax.profiler.start_trace(d, profiler_options=opts)
+    t1 = time.perf_counter()
+    st, _ = compiled(st)
     jax.block_until_ready(st)
-    wall = time.perf_counter() - t0
+    wall = time.perf_counter() - t1
     jax.profiler.stop_trace()
-    files = sorted(glob.glob(os.path.join(d, "**", "perfetto_trace.json.gz"), recursive=True))
+    _stage(t0, f"profiled update: {wall:.3f} s; trace written")
+    files = sorted(glob.glob(os.path.join(d, "**", "*.xplane.pb"), recursive=True), key=os.path.getmtime)
     if not files:
-        return {"wall_s": wall, "error": f"no perfetto trace under {d}"}
-    with gzip.open(files[-1], "rt") as fh:
-        out = summarize_trace(json.load(fh), wall, scopes=scopes)
+        return {"wall_s": wall, "error": f"no xplane.pb under {d}"}
+    trace = xspace_events(files[-1])
+    _stage(t0, f"trace read: {len(trace['traceEvents'])} device events")
+    out = summarize_trace(trace, wall, scopes=scopes)
     out["trace_file"] = files[-1]
     out["hlo_kernels_with_scope"] = len(scopes)
     return out
@@ -195,10 +291,12 @@ def main(argv=None) -> int:
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     for m in (s.strip() for s in args.methods.split(",")):
         res["profile"][m] = r = profile_update(args.task, m, fast, args.trace_dir)
-        shares = ", ".join(f"{k} {v['s']:.3f} s" for k, v in list((r.get("by_scope") or {}).items())[:6])
+        top = lambda table: ", ".join(f"{k} {v['s']:.3f} s" for k, v in list((r.get(table) or {}).items())[:6])  # noqa: E731
         print(
             f"{m}: wall {r['wall_s']:.3f} s, device kernels {r.get('kernel_s', 0):.3f} s in "
-            f"{r.get('kernels', 0)} launches ({r.get('mean_kernel_us', 0):.1f} us each); {shares}",
+            f"{r.get('kernels', 0)} launches ({r.get('mean_kernel_us', 0):.1f} us each), idle between them "
+            f"{r.get('idle_in_span_s', 0):.3f} s\n  by scope: {top('by_scope')}\n  by kind: {top('by_kind')}\n"
+            f"  by duration: {top('by_duration')}",
             flush=True,
         )
         with open(args.out, "w") as fh:  # after each method: a run cut short keeps the finished ones

@@ -96,3 +96,70 @@ def test_kernels_inside_cuda_graphs_get_their_scope_from_the_compiled_hlo():
     assert math.isclose(sc["cg"]["s"], 30e-6) and math.isclose(sc["follower_minibatch"]["s"], 20e-6)
     assert sc["other"]["kernels"] == 1  # a library kernel: no fusion of that name
     assert pt.summarize_trace(trace, wall_s=1e-4)["by_scope"]["other"]["kernels"] == 3
+
+
+def test_kernels_by_kind_and_duration_and_the_idle_time_between_them():
+    meta = [
+        {"ph": "M", "pid": 1, "name": "process_name", "args": {"name": "/device:GPU:0"}},
+        {"ph": "M", "pid": 1, "tid": 7, "name": "thread_name", "args": {"name": "Stream #13(Compute)"}},
+        {"ph": "M", "pid": 1, "tid": 8, "name": "thread_name", "args": {"name": "Stream #14(Compute)"}},
+    ]
+    k = lambda name, ts, dur, tid=7: {"ph": "X", "pid": 1, "tid": tid, "ts": ts, "dur": dur, "name": name}  # noqa
+    ev = [
+        k("sm90_xmma_gemm_f32f32_tf32", 0.0, 100.0),
+        k("gemm_fusion_dot_3", 100.0, 50.0),
+        k("loop_multiply_fusion_2", 200.0, 1.0),  # 50 us idle before it
+        k("input_reduce_fusion_1", 201.0, 3.0),
+        k("MemcpyD2D", 300.0, 10.0),  # 96 us idle before it
+        k("scatter_add_7", 305.0, 10.0, tid=8),  # overlaps the copy on another stream: 5 us busy more
+        k("cub_sort", 400.0, 300.0),  # 85 us idle before it
+    ]
+    s = pt.summarize_trace({"traceEvents": meta + ev}, wall_s=1e-3)
+    kinds = s["by_kind"]
+    assert kinds["library gemm"]["kernels"] == 1 and math.isclose(kinds["library gemm"]["s"], 100e-6)
+    assert kinds["triton gemm"]["kernels"] == 1 and kinds["fusion"]["kernels"] == 1
+    assert {kinds[x]["kernels"] for x in ("copy", "scatter", "reduction", "other")} == {1}
+    assert list(kinds)[0] == "other"  # largest time first
+    bins = s["by_duration"]
+    assert list(bins) == ["0-2 us", "2-5 us", "10-50 us", "50-200 us", ">=200 us"]  # in order, empty bins left out
+    assert [bins[b]["kernels"] for b in bins] == [1, 1, 2, 2, 1]
+    assert math.isclose(s["kernel_span_s"], 700e-6)
+    assert math.isclose(s["idle_in_span_s"], (50 + 96 + 85) * 1e-6)
+
+
+def test_the_xspace_file_is_read_as_device_trace_events(tmp_path):
+    """`xspace_events` reads the profiler's own output (an XSpace protobuf) without the Perfetto conversion:
+    device planes only, every line a thread, every event with its stats."""
+    from jax.profiler import ProfileData
+
+    text = """
+    planes {
+      id: 1 name: "/device:GPU:0"
+      lines {
+        id: 7 name: "Stream #13(Compute)" timestamp_ns: 1000
+        events {
+          metadata_id: 1 offset_ps: 0 duration_ps: 3000000 stats { metadata_id: 1 str_value: "command_buffer_3" }
+        }
+        events { metadata_id: 2 offset_ps: 5000000 duration_ps: 2000000 }
+      }
+      lines { id: 8 name: "XLA Ops" timestamp_ns: 1000 events { metadata_id: 1 offset_ps: 0 duration_ps: 3000000 } }
+      event_metadata { key: 1 value { id: 1 name: "loop_add_fusion_39" } }
+      event_metadata { key: 2 value { id: 2 name: "sm90_xmma_gemm" } }
+      stat_metadata { key: 1 value { id: 1 name: "hlo_op" } }
+    }
+    planes {
+      id: 2 name: "/host:CPU"
+      lines { id: 1 name: "python" events { metadata_id: 1 duration_ps: 9000000 } }
+      event_metadata { key: 1 value { id: 1 name: "host_work" } }
+    }
+    """
+    path = tmp_path / "host.xplane.pb"
+    path.write_bytes(ProfileData.text_proto_to_serialized_xspace(text))
+    trace = pt.xspace_events(str(path))
+    names = [e["name"] for e in trace["traceEvents"] if e["ph"] == "X"]
+    assert names == ["loop_add_fusion_39", "sm90_xmma_gemm", "loop_add_fusion_39"]  # no host event
+    first = next(e for e in trace["traceEvents"] if e["ph"] == "X")
+    assert first["args"] == {"hlo_op": "command_buffer_3"} and math.isclose(first["dur"], 3.0)
+    s = pt.summarize_trace(trace, wall_s=1e-5, scopes={"loop_add_fusion_39": "cg"})
+    assert s["kernels"] == 2  # the stream's kernels; the XLA Ops line is the op view
+    assert math.isclose(s["by_scope"]["cg"]["s"], 3e-6) and math.isclose(s["idle_in_span_s"], 2e-6)
