@@ -100,24 +100,27 @@ def tile_rows(num_nodes: int) -> int:
     return max(8, 1 << (int(num_nodes) - 1).bit_length())
 
 
-def _blocks(counts: jax.Array, tile: int):
-    """Where states of ``counts`` [S] real nodes (each <= ``tile``) go in rows of ``tile``-row tiles: each state
-    gets the power-of-two block of rows >= its count (none for none), and the blocks lie largest first, each size
-    in state order. As every block size divides the larger ones and the tile, no block crosses a tile, and the
-    offsets are cumulative sums, not a loop over the states. (row offset of each state's block [S], rows used [])."""
-    sizes = 1 << jnp.arange(tile.bit_length() - 1, -1, -1, dtype=jnp.int32)  # tile, tile/2, ..., 1
+def _next_fit(counts: jax.Array, tile: int):
+    """Where states of ``counts`` [S] real nodes (each <= ``tile``) go in rows of ``tile``-row tiles: next fit, in
+    state order, as a loop over the states would place them: a state goes whole into the current tile if its rows
+    fit there, else it starts the next tile (a state of no nodes takes no rows). The loop's carry, the current
+    tile's fill, has ``tile`` + 1 values, so each state is a map of fills (a table), and the fill before every
+    state is a prefix of table compositions (`jax.lax.associative_scan`): ~2 log2(S) gathers of [S, tile + 1],
+    not S steps. (row offset of each state [S], rows used [], i.e. the last tile's end.)"""
     c = counts.astype(jnp.int32)
-    size_of = (c[:, None] <= sizes[None, :]) & (c[:, None] > sizes[None, :] // 2)  # one-hot [S, classes]
-    rank = jnp.cumsum(size_of, axis=0, dtype=jnp.int32) - 1
-    per_size = jnp.sum(size_of, axis=0, dtype=jnp.int32) * sizes
-    start = jnp.cumsum(per_size) - per_size  # where each size's blocks begin
-    offset = jnp.sum(jnp.where(size_of, start[None, :] + rank * sizes[None, :], 0), axis=1)
-    return offset, jnp.sum(per_size)
+    fill = jnp.arange(tile + 1, dtype=jnp.int32)[None, :] + c[:, None]
+    step = jnp.where(fill <= tile, fill, c[:, None])  # [S, tile + 1]: the fill after a state, by the fill before
+    after = jax.lax.associative_scan(lambda a, b: jnp.take_along_axis(b, a, axis=-1), step)[:, 0]
+    before = jnp.concatenate([jnp.zeros(1, jnp.int32), after[:-1]])
+    new = (c > 0) & ((before == 0) | (before + c > tile))  # the state opens a tile (the first one, or a full one)
+    tile_of = jnp.cumsum(new, dtype=jnp.int32) - 1
+    offset = tile_of * tile + jnp.where(new, 0, before)
+    return offset, jnp.where(tile_of[-1] >= 0, tile_of[-1] * tile + after[-1], 0)
 
 
 def tile_layout(node_mask: jax.Array, tokens: int):
     """(pack, unpack, overflow, root, segments) for the fused kernels: the states ``node_mask`` [..., N]'s real
-    nodes in tiles of `tile_rows` (N) rows, each state's nodes whole and in slot order in one tile (`_blocks`),
+    nodes in tiles of `tile_rows` (N) rows, each state's nodes whole and in slot order in one tile (`_next_fit`),
     ``tokens`` rows per state in all (the tiles: states x ``tokens`` / tile, rounded up). ``pack`` maps
     [..., N, F] to [tiles, tile, F] (empty rows zero), ``unpack`` back (padded rows zero), ``root`` maps
     [tiles, tile, F] to the roots' (slot 0's) rows [..., F], ``overflow`` [] is True when the states need more
@@ -128,7 +131,7 @@ def tile_layout(node_mask: jax.Array, tokens: int):
     tile, states = tile_rows(n), math.prod(lead)
     capacity = -(-states * int(tokens) // tile) * tile
     mask = node_mask.reshape(states, n)
-    offset, used = _blocks(jnp.sum(mask, axis=1, dtype=jnp.int32), tile)
+    offset, used = _next_fit(jnp.sum(mask, axis=1, dtype=jnp.int32), tile)
     place = offset[:, None] + jnp.cumsum(mask, axis=1, dtype=jnp.int32) - 1
     slots = states * n
     # padded slots: distinct and out of range, beyond every real row even when the tiles overflow (< states x tile)
@@ -162,6 +165,6 @@ def tiled_tokens_per_state(*node_masks: jax.Array) -> jax.Array:
     for m in node_masks:
         states = math.prod(m.shape[:-1])
         tile = tile_rows(m.shape[-1])
-        tiles = -(-_blocks(jnp.sum(m.reshape(states, -1), axis=1, dtype=jnp.int32), tile)[1] // tile)
+        tiles = -(-_next_fit(jnp.sum(m.reshape(states, -1), axis=1, dtype=jnp.int32), tile)[1] // tile)
         need.append(jnp.where(tiles > 0, (tiles - 1) * tile // states + 1, 0))  # least k: ceil(S k / tile) >= tiles
     return jnp.max(jnp.stack(need)).astype(jnp.int32)

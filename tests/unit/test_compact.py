@@ -153,23 +153,28 @@ def test_fisher_vector_product_on_packed_real_nodes_equals_the_padded_one(form, 
 
 
 def test_tile_layout_packs_each_state_whole_into_one_tile_in_order():
-    """`compact.tile_layout` (the fused kernels' packing): each state in the power-of-two block of rows that holds
-    it, the blocks largest first and in state order, as a loop over the states would place them, so no state
-    crosses a tile; pack/unpack/root and the segments agree with the real nodes; and `tiled_tokens_per_state` is
-    the fewest rows per state whose tiles hold the states (one fewer overflows)."""
+    """`compact.tile_layout`: states placed by next fit in state order, exactly as a loop over the states would
+    place them (a state of no nodes takes no rows), so no state crosses a tile; pack/unpack/root and the segments
+    agree with the real nodes; and `tiled_tokens_per_state` is the fewest rows per state whose tiles hold the
+    states (one fewer overflows)."""
     rng = np.random.default_rng(4)
-    counts = rng.integers(0, 33, 300)
-    offset, used = jax.jit(cp._blocks, static_argnums=1)(jnp.asarray(counts), 32)
-    offset = np.asarray(offset)
-    want, row = {}, 0
-    for size in (32, 16, 8, 4, 2, 1):
+    next_fit = jax.jit(cp._next_fit, static_argnums=1)
+    cases = [rng.integers(0, 33, 300), rng.integers(5, 24, 2048), np.zeros(5, int), np.array([0, 0, 32, 1, 31, 32])]
+    for counts in cases:
+        offset, used = next_fit(jnp.asarray(counts), 32)
+        offset = np.asarray(offset)
+        tile, fill, row = -1, 32, 0
+        for s, c in enumerate(counts):  # the loop the prefix scan replaces
+            if c == 0:
+                continue
+            if fill + c > 32:
+                tile, fill = tile + 1, 0
+            assert offset[s] == 32 * tile + fill, (s, c)
+            fill += c
+            row = 32 * tile + fill
+        assert int(used) == row
         for s, c in enumerate(counts):
-            if size // 2 < c <= size:
-                want[s], row = row, row + size
-    np.testing.assert_array_equal(offset[list(want)], list(want.values()))
-    assert int(used) == row
-    for s, c in enumerate(counts):
-        assert c == 0 or offset[s] // 32 == (offset[s] + c - 1) // 32  # within one tile
+            assert c == 0 or offset[s] // 32 == (offset[s] + c - 1) // 32  # within one tile
 
     n = 29
     mask = np.zeros((3, 7, n), bool)
