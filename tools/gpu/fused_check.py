@@ -24,11 +24,8 @@ import numpy as np
 
 from sppo_jax import fused
 from sppo_jax import networks as nets
+from sppo_jax.compact import identity
 from sppo_jax.fused import fused_block, fused_block_tangent
-
-
-def _same(x):
-    return x
 
 
 def main(argv=None) -> dict:
@@ -47,8 +44,8 @@ def main(argv=None) -> dict:
     mask = jnp.asarray(rng.random((a.states, a.slots)) < 0.45).at[:, 0].set(True)
     w = jnp.asarray(rng.normal(size=h.shape), jnp.float32)
     block = nets.Block(jnp.float32)
-    params = block.init(jax.random.key(0), h[:2], mask[:2], _same, _same)["params"]
-    paths = {"xla": (None, (lambda h, p: block.apply({"params": p}, h, mask, _same, _same),) * 2)}
+    params = block.init(jax.random.key(0), h[:2], mask[:2], identity, identity)["params"]
+    paths = {"xla": (None, (lambda h, p: block.apply({"params": p}, h, mask, identity, identity),) * 2)}
     for rows, g, warps, per_tile in itertools.product(
         *(map(int, x.split(",")) for x in (a.rows, a.groups, a.num_warps, a.tile_partials))
     ):
