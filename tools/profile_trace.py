@@ -228,6 +228,11 @@ def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> d
     st, _ = compiled(st)
     jax.block_until_ready(st)
     _stage(t0, "warm-up update done")
+    t1 = time.perf_counter()
+    st, _ = compiled(st)
+    jax.block_until_ready(st)
+    untraced = time.perf_counter() - t1
+    _stage(t0, f"untraced update: {untraced:.3f} s")
     scopes = {}
     if jax.devices()[0].platform != "cpu":  # (the CPU trace has no kernels to attribute)
         scopes = kernel_scopes(compiled.as_text())
@@ -249,9 +254,25 @@ def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> d
     trace = xspace_events(files[-1])
     _stage(t0, f"trace read: {len(trace['traceEvents'])} device events")
     out = summarize_trace(trace, wall, scopes=scopes)
+    out["untraced_s"] = untraced
     out["trace_file"] = files[-1]
     out["hlo_kernels_with_scope"] = len(scopes)
     return out
+
+
+def report(method: str, r: dict) -> str:
+    """The lines `main` prints for one method's `profile_update` result: times, then the largest entries of each
+    table."""
+
+    def top(table):
+        return ", ".join(f"{k} {v['s']:.3f} s" for k, v in list((r.get(table) or {}).items())[:6])
+
+    return (
+        f"{method}: wall {r['wall_s']:.3f} s (untraced {r.get('untraced_s', 0):.3f} s), device kernels "
+        f"{r.get('kernel_s', 0):.3f} s in {r.get('kernels', 0)} launches ({r.get('mean_kernel_us', 0):.1f} us each), "
+        f"idle between them {r.get('idle_in_span_s', 0):.3f} s\n  by scope: {top('by_scope')}\n"
+        f"  by kind: {top('by_kind')}\n  by duration: {top('by_duration')}"
+    )
 
 
 def main(argv=None) -> int:
@@ -272,7 +293,16 @@ def main(argv=None) -> int:
         metavar="KEY=VALUE",
         help="override a config value, as `sppo bench --set` (e.g. --set token_layout=tiles)",
     )
+    p.add_argument(
+        "--command-buffers",
+        choices=("off", "on"),
+        default="off",
+        help="XLA's CUDA graphs (command buffers) in the profiled program (default off: traced inside CUDA graphs "
+        "an update did not finish in 500 s on an H100; the untraced time of the same program is reported beside)",
+    )
     args = p.parse_args(argv)
+    if args.command_buffers == "off":  # read when jax's backend starts, so before the first use of jax
+        os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " --xla_gpu_enable_command_buffer=").strip()
 
     import jax
 
@@ -287,18 +317,18 @@ def main(argv=None) -> int:
             fast = apply_overrides(fast, args.set)
         except UsageError as e:
             p.error(str(e))
-    res = {"device": dev.device_kind, "platform": dev.platform, "task": args.task, "sets": args.set, "profile": {}}
+    res = {
+        "device": dev.device_kind,
+        "platform": dev.platform,
+        "task": args.task,
+        "sets": args.set,
+        "command_buffers": args.command_buffers,
+        "profile": {},
+    }
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     for m in (s.strip() for s in args.methods.split(",")):
         res["profile"][m] = r = profile_update(args.task, m, fast, args.trace_dir)
-        top = lambda table: ", ".join(f"{k} {v['s']:.3f} s" for k, v in list((r.get(table) or {}).items())[:6])  # noqa: E731
-        print(
-            f"{m}: wall {r['wall_s']:.3f} s, device kernels {r.get('kernel_s', 0):.3f} s in "
-            f"{r.get('kernels', 0)} launches ({r.get('mean_kernel_us', 0):.1f} us each), idle between them "
-            f"{r.get('idle_in_span_s', 0):.3f} s\n  by scope: {top('by_scope')}\n  by kind: {top('by_kind')}\n"
-            f"  by duration: {top('by_duration')}",
-            flush=True,
-        )
+        print(report(m, r), flush=True)
         with open(args.out, "w") as fh:  # after each method: a run cut short keeps the finished ones
             json.dump(res, fh, indent=2)
     print(f"wrote {args.out}")

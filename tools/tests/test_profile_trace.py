@@ -1,7 +1,9 @@
 """`tools/profile_trace.py`: device time per named scope from a profiler trace, and each fusion kernel's scope
 from the compiled program's HLO (for kernels inside CUDA graphs, whose events carry no scope)."""
 
+import json
 import math
+import os
 
 import profile_trace as pt
 
@@ -163,3 +165,18 @@ def test_the_xspace_file_is_read_as_device_trace_events(tmp_path):
     s = pt.summarize_trace(trace, wall_s=1e-5, scopes={"loop_add_fusion_39": "cg"})
     assert s["kernels"] == 2  # the stream's kernels; the XLA Ops line is the op view
     assert math.isclose(s["by_scope"]["cg"]["s"], 3e-6) and math.isclose(s["idle_in_span_s"], 2e-6)
+
+
+def test_main_turns_off_command_buffers_and_reports_each_method(tmp_path, monkeypatch, capsys):
+    """By default the profiled program runs without XLA's CUDA graphs (traced inside them an update stalled on
+    an H100): the flag is added to XLA_FLAGS before jax's backend starts, and the output says so."""
+    monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_enable_concurrency_optimized_scheduler=false")
+    summary = pt.summarize_trace(_trace(), wall_s=0.001)
+    monkeypatch.setattr(pt, "profile_update", lambda task, method, overrides, trace_dir: {**summary, "untraced_s": 2.0})
+    out = tmp_path / "p.json"
+    assert pt.main(["--methods", "sppo", "--out", str(out)]) == 0
+    assert os.environ["XLA_FLAGS"].endswith(" --xla_gpu_enable_command_buffer=")
+    res = json.loads(out.read_text())
+    assert res["command_buffers"] == "off" and res["profile"]["sppo"]["kernels"] == 5
+    printed = capsys.readouterr().out
+    assert "sppo: wall 0.001 s (untraced 2.000 s)" in printed and "by scope: follower_minibatch 0.000 s" in printed
