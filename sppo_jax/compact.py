@@ -105,7 +105,7 @@ def _next_fit(counts: jax.Array, tile: int):
     state order, as a loop over the states would place them: a state goes whole into the current tile if its rows
     fit there, else it starts the next tile (a state of no nodes takes no rows). The loop's carry, the current
     tile's fill, has ``tile`` + 1 values, so each state is a map of fills (a table), and the fill before every
-    state is a prefix of table compositions (`jax.lax.associative_scan`): ~2 log2(S) gathers of [S, tile + 1],
+    state is a prefix of table compositions (`jax.lax.associative_scan`): ~2 log2(S) rounds of small gathers,
     not S steps. (row offset of each state [S], rows used [], i.e. the last tile's end.)"""
     c = counts.astype(jnp.int32)
     fill = jnp.arange(tile + 1, dtype=jnp.int32)[None, :] + c[:, None]
