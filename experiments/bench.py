@@ -159,6 +159,19 @@ def _time_calls(fn, state, repeats: int):
     return state, metrics, first, (time.perf_counter() - t0) / repeats
 
 
+def bucket_tokens(metrics: dict) -> dict:
+    """{name: rows per state} that an update's minibatches ran at, with node buckets on (the ``update/*
+    tokens_per_state`` metrics: the follower's mean over its minibatches, the leader's last minibatch, BodyGen's
+    mean), averaged over seeds and updates; {} with buckets off."""
+    import numpy as np
+
+    return {
+        k.split("/", 1)[1]: float(np.mean(np.asarray(v)))
+        for k, v in metrics.items()
+        if k.startswith("update/") and k.endswith("tokens_per_state")
+    }
+
+
 def train_rate(
     task: str, method: str, overrides: dict, num_seeds: int = 1, repeats: int = 3, compile_only: bool = False
 ) -> dict:
@@ -177,6 +190,7 @@ def train_rate(
 
     cg = np.asarray(m.get("update/cg_iterations", np.zeros(1)))
     per_update = float(np.mean(np.asarray(m["train/valid_transitions"])))  # per seed (reference: varies)
+    buckets = bucket_tokens(m)
     return {
         "method": method,
         "episode_mode": tr.config.episode_mode,
@@ -188,6 +202,7 @@ def train_rate(
         "transitions_per_s": per_update * num_seeds / dt,
         "jit_s": jit,
         "cg_iterations": float(cg.mean()),
+        **({"bucket_tokens": buckets} if buckets else {}),
     }
 
 
@@ -484,7 +499,10 @@ def _train_part(b: _Bench) -> None:
             continue
         b.res["train"][m] = r = train_rate(b.task, m, b.fast, repeats=b.repeats, **b.co)
         cg = "" if b.compile_only else f", CG iterations {r['cg_iterations']:.1f}"
-        b.done(f"(c) train {m} (fast physics): {b.rate(r)}{b.jit(r)}{b.per_update(r)}{cg}")
+        rows = ", ".join(f"{k} {v:g}" for k, v in r.get("bucket_tokens", {}).items())
+        b.done(
+            f"(c) train {m} (fast physics): {b.rate(r)}{b.jit(r)}{b.per_update(r)}{cg}{rows and ', buckets: ' + rows}"
+        )
 
 
 def _seeds_part(b: _Bench) -> None:

@@ -315,10 +315,11 @@ def _on_flat(steps, unravel):
     return [_on_flat(s, unravel) for s in steps]
 
 
-def _bucket_steps(learner: Learner, sizes: tuple, step, scopes: tuple = ()) -> list:
+def _bucket_steps(learner: Learner, sizes: tuple, step, scopes: tuple = (), metric: str = "tokens_per_state") -> list:
     """One minibatch step per token bucket in ``sizes``, for `_run_if`: ``step(learner_k, params, opt)`` with the
     networks packed at ``k`` real nodes per state (`Networks.with_tokens`; in tiles where `tiled`), under the named
-    scope ``nodes{k}`` (the cost model's name for a bucket, experiments/cost.py); with one size (buckets off)
+    scope ``nodes{k}`` (the cost model's name for a bucket, experiments/cost.py), its metrics with ``k`` as
+    ``metric`` (the bucket a minibatch took: which rows per state real designs need); with one size (buckets off)
     today's step alone. Each under the named ``scopes``, outermost first."""
 
     def one(k):
@@ -327,7 +328,8 @@ def _bucket_steps(learner: Learner, sizes: tuple, step, scopes: tuple = ()) -> l
                 return step(learner, p, o)
             with jax.named_scope(f"nodes{k}"):
                 networks = learner.networks.with_tokens(k, tiled(learner.config))
-                return step(dataclasses.replace(learner, networks=networks), p, o)
+                p, o, met = step(dataclasses.replace(learner, networks=networks), p, o)
+                return p, o, {**met, metric: jnp.asarray(k, jnp.float32)}
 
         for scope in reversed(scopes):
             run = jax.named_scope(scope)(run)
@@ -352,7 +354,7 @@ def _leader_buckets(learner: Learner, lbp: LeaderBatch, epoch, num_skel: int, si
     def steps(idx):
         def at(c):
             step = lambda lr, p, o: _leader_minibatch(lr, p, o, lbp, idx[:c], epoch, num_skel)  # noqa: E731
-            return _bucket_steps(learner, sizes, step, ("leader_minibatch", f"episodes{c}"))
+            return _bucket_steps(learner, sizes, step, ("leader_minibatch", f"episodes{c}"), "leader_tokens_per_state")
 
         grid = [at(c) for c in episodes]
         return grid[0][0] if len(episodes) == len(sizes) == 1 else grid
@@ -405,7 +407,7 @@ def _follower_buckets(learner: Learner, sizes: tuple, fb: FollowerBatch):
 
     def steps(idx):
         step = lambda lr, p, o: _follower_minibatch(lr, p, o, fb, idx)  # noqa: E731
-        return _bucket_steps(learner, sizes, step, ("follower_minibatch",))
+        return _bucket_steps(learner, sizes, step, ("follower_minibatch",), "follower_tokens_per_state")
 
     if len(sizes) == 1:
         return lambda idx: steps(idx)[0], lambda idx: None

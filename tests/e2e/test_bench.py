@@ -63,6 +63,17 @@ def test_first_nonfinite_names_the_earliest_diverged_seed_and_update():
     assert first_nonfinite(bad, [0, 5, 7], 10) == {"seed": 7, "update": 12}
 
 
+def test_the_buckets_an_update_ran_at_come_from_its_tokens_per_state_metrics():
+    metrics = {
+        "update/follower_tokens_per_state": np.array([[16.0, 22.0]]),  # [seeds, updates]
+        "update/leader_tokens_per_state": np.array([[16.0, 16.0]]),
+        "update/cg_iterations": np.array([[9.0, 9.0]]),
+        "train/valid_transitions": np.array([[512.0, 512.0]]),
+    }
+    assert bench.bucket_tokens(metrics) == {"follower_tokens_per_state": 19.0, "leader_tokens_per_state": 16.0}
+    assert bench.bucket_tokens({"update/cg_iterations": np.ones(2)}) == {}  # buckets off
+
+
 def test_compile_times_of_a_compile_only_bench_replace_the_cached_jit_times():
     """`sppo bench --compile-times`: the cold compile of a `--compile-only` bench (run beside other jobs to fill the
     compilation cache) replaces the cache-loaded first-call time in the run-time extrapolation and `jit_seconds`;

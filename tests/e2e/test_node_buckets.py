@@ -81,7 +81,8 @@ def test_an_update_with_node_and_episode_buckets_equals_the_padded_full_update(t
     leader episode buckets (2,) (+ the full 4) equal those of the padded full-minibatch update (both off), to float
     rounding, for leader batches of 3 and 1 valid episodes, whose sppo leader minibatch runs at episode bucket 4
     and 2 (BodyGen has no leader minibatch); and the update moved every network. With the "tiles" token layout
-    the real nodes lie in tiles of several states (`compact.tile_layout`), whose rows per state pick the bucket."""
+    the real nodes lie in tiles of several states (`compact.tile_layout`), whose rows per state pick the bucket.
+    The metrics also say which bucket the minibatches ran at (only with buckets on)."""
     from sppo_jax import compact as cp
     from sppo_jax.updates import _leader_buckets, _tokens_per_state, _valid_first_perm, bodygen_update, sppo_update
 
@@ -106,7 +107,12 @@ def test_an_update_with_node_and_episode_buckets_equals_the_padded_full_update(t
         outs[name] = [update(params, st.opt, fb, b, key) for b, _ in batches]
     for a, b in zip(outs["on"], outs["off"]):
         chex.assert_trees_all_close(a[:2], b[:2], rtol=1e-9, atol=1e-12)
+        taken = {k: float(a[2].pop(k)) for k in list(a[2]) if k.endswith("tokens_per_state")}  # buckets on only
         chex.assert_trees_all_close(a[2], b[2], rtol=1e-7, atol=1e-10)
+        if method == "bodygen":  # its minibatches' mean bucket
+            assert list(taken) == ["tokens_per_state"] and 8 <= taken["tokens_per_state"] <= 29
+        else:  # the follower's mean over its minibatches, which pack below 29 (above); the leader's last one
+            assert 8 <= taken["follower_tokens_per_state"] <= 16 and taken["leader_tokens_per_state"] in (8, 16, 29)
     for out in outs["off"]:
         moved = [not np.array_equal(a, b) for a, b in zip(jax.tree.leaves(out[0]), jax.tree.leaves(params))]
         assert all(moved), "every network learns, from one episode too"
@@ -205,4 +211,5 @@ def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config, method, 
         assert np.max(np.abs(a - b)) <= bound
     for a, b in zip(got_kb, want_kb):
         assert float(jnp.max(jnp.abs(a - b))) <= bound
-    chex.assert_trees_all_close(outs[True][2], outs[False][2], rtol=1e-4, atol=1e-6)
+    fused_met = {k: v for k, v in outs[True][2].items() if not k.endswith("tokens_per_state")}  # buckets on only
+    chex.assert_trees_all_close(fused_met, outs[False][2], rtol=1e-4, atol=1e-6)
