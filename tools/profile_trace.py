@@ -3,13 +3,14 @@
     python tools/profile_trace.py --methods sppo,bodygen [--set KEY=VALUE] --out runs/profile/profile.json
 
 For each method, one update of `sppo bench`'s train part (the `fast` preset's 2048 envs x 25 steps on a GPU, the
-smoke batch on a CPU) is compiled once and runs twice, the second time under the profiler. The trace's device
-kernels are summed per named scope of `sppo_jax` (rollout, leader / follower / bodygen minibatch, CG, learn; see
-docs/performance.md, where an update's time goes), per kind (GEMMs, fusions, copies, ...) and per duration, with
-the device's idle time between kernels and the busiest kernels. On the GPU the update's kernels run inside CUDA
-graphs, whose events name only the command buffer, so each kernel's scope is read from the
-compiled program's optimised HLO instead (`kernel_scopes`). A CPU trace has no device kernels: the tool runs
-there, but counts nothing. Writes ``--out`` (JSON) and keeps the raw trace under ``--trace-dir``.
+smoke batch on a CPU) is compiled once and runs three times: a warm-up, a timed one, one under the profiler. The
+trace's device kernels are summed per named scope of `sppo_jax` (rollout, leader / follower / bodygen minibatch,
+CG, learn; see docs/performance.md, where an update's time goes), per kind (GEMMs, fusions, copies, ...) and per
+duration, with the device's idle time between kernels and the busiest kernels. By default the program runs
+without XLA's CUDA graphs (`--command-buffers off`: traced inside them, an update stalled on an H100). Inside them
+(`--command-buffers on`) a kernel's events name only the command buffer, so each kernel's scope is also read from
+the compiled program's optimised HLO (`kernel_scopes`). A CPU trace has no device kernels: the tool runs there,
+but counts nothing. Writes ``--out`` (JSON) and keeps the raw trace under ``--trace-dir``.
 """
 
 from __future__ import annotations
@@ -212,10 +213,11 @@ def _stage(t0: float, what: str) -> None:
 
 
 def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> dict:
-    """One whole update (rollout + learning) under `jax.profiler`, after a warm-up call; returns
-    `summarize_trace` of it (device kernels only, so on CPU there is nothing to count). The program is compiled
-    once (`lower().compile()`, from the compilation cache if it is on) and that executable runs both calls and
-    gives the HLO that names each kernel's scope; each stage prints its time, so a call cut short says where."""
+    """One whole update (rollout + learning) under `jax.profiler`, after a warm-up call and a timed one (its
+    ``untraced_s``); returns `summarize_trace` of it (device kernels only, so on CPU there is nothing to count).
+    The program is compiled once (`lower().compile()`, from the compilation cache if it is on) and that
+    executable runs every call and gives the HLO that names each kernel's scope; each stage prints its time, so a
+    call cut short says where."""
     import jax
 
     from experiments import bench
@@ -246,8 +248,9 @@ def profile_update(task: str, method: str, overrides: dict, trace_dir: str) -> d
     st, _ = compiled(st)
     jax.block_until_ready(st)
     wall = time.perf_counter() - t1
+    _stage(t0, f"profiled update: {wall:.3f} s")
     jax.profiler.stop_trace()
-    _stage(t0, f"profiled update: {wall:.3f} s; trace written")
+    _stage(t0, "trace written")
     files = sorted(glob.glob(os.path.join(d, "**", "*.xplane.pb"), recursive=True), key=os.path.getmtime)
     if not files:
         return {"wall_s": wall, "error": f"no xplane.pb under {d}"}
