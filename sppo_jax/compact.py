@@ -44,8 +44,10 @@ def bucket_sizes(node_buckets: tuple | None, num_nodes: int) -> tuple[int, ...]:
 
 
 def bucket_index(sizes: tuple[int, ...], tokens: jax.Array) -> jax.Array:
-    """Index into ``sizes`` of the smallest size >= ``tokens`` (`tokens_per_state`): int32 []."""
-    return jnp.searchsorted(jnp.asarray(sizes, jnp.int32), tokens.astype(jnp.int32), side="left").astype(jnp.int32)
+    """Index into ``sizes`` of the smallest size >= ``tokens`` (`tokens_per_state`), else the last (the padded
+    layout, which holds any states; tiles may need more rows per state than the template has slots): int32 []."""
+    index = jnp.searchsorted(jnp.asarray(sizes, jnp.int32), tokens.astype(jnp.int32), side="left")
+    return jnp.minimum(index, len(sizes) - 1).astype(jnp.int32)
 
 
 def identity(x):
