@@ -82,6 +82,11 @@ def rollout_masks(task: str, preset: str, envs: int, updates: int):
     return out, tr.config.minibatch_size
 
 
+def _range(stat: list, fmt: str = ".2f") -> str:
+    mean, lo, hi = stat
+    return f"{mean:{fmt}} ({lo:{fmt}}-{hi:{fmt}})"
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--task", default="crawler")
@@ -112,13 +117,12 @@ def main(argv=None) -> int:
     for u, m in enumerate(masks):
         m = add_nodes(m, a.add_nodes)
         rows = [minibatch_rows(m[rng.choice(len(m), mb, replace=len(m) < mb)], *buckets) for _ in range(a.minibatches)]
-        summary = {k: [float(np.mean([r[k] for r in rows])), float(np.max([r[k] for r in rows]))] for k in rows[0]}
-        res["updates"].append({"update": u + 1, "transitions": len(m), "mean_and_max": summary})
+        summary = {k: [float(f([r[k] for r in rows])) for f in (np.mean, np.min, np.max)] for k in rows[0]}
+        res["updates"].append({"update": u + 1, "transitions": len(m), "mean_min_max": summary})
         print(
-            f"update {u + 1}: real nodes {summary['mean_real_nodes'][0]:.2f}; rows per state: next fit "
-            f"{summary['next_fit_rows'][0]:.2f} (max {summary['next_fit_rows'][1]:.2f}), power-of-two blocks "
-            f"{summary['power_of_two_rows'][0]:.2f}; bucket: list {summary['list_bucket'][1]:g}, tiles "
-            f"{summary['tiles_bucket'][1]:g} (the largest over the minibatches)",
+            f"update {u + 1}: real nodes {summary['mean_real_nodes'][0]:.2f}; rows per state (mean, min-max): "
+            f"next fit {_range(summary['next_fit_rows'])}, power-of-two blocks {_range(summary['power_of_two_rows'])}"
+            f"; bucket: list {_range(summary['list_bucket'], 'g')}, tiles {_range(summary['tiles_bucket'], 'g')}",
             flush=True,
         )
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)

@@ -44,7 +44,7 @@ def test_a_smoke_rollout_gives_each_update_its_statistics(tmp_path):
     args = ["--preset", "smoke", "--envs", "4", "--updates", "1", "--minibatches", "2", "--add-nodes", "1"]
     assert br.main([*args, "--out", str(out)]) == 0
     (u,) = json.loads(out.read_text())["updates"]
-    mean, _ = u["mean_and_max"]["mean_real_nodes"]
-    assert u["transitions"] > 0 and mean >= 2  # the root and its added node at least
-    assert u["mean_and_max"]["tiles_statistic"][0] >= u["mean_and_max"]["list_statistic"][0]
-    assert u["mean_and_max"]["next_fit_rows"][0] >= mean
+    mean, lo, hi = u["mean_min_max"]["mean_real_nodes"]
+    assert u["transitions"] > 0 and 2 <= lo <= mean <= hi  # the root and its added node at least
+    assert u["mean_min_max"]["tiles_statistic"][0] >= u["mean_min_max"]["list_statistic"][0]
+    assert u["mean_min_max"]["next_fit_rows"][0] >= mean
