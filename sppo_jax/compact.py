@@ -120,9 +120,29 @@ def _next_fit(counts: jax.Array, tile: int):
     return offset, jnp.where(tile_of[-1] >= 0, tile_of[-1] * tile + after[-1], 0)
 
 
+def fold_order(counts: jax.Array) -> jax.Array:
+    """The order `tile_layout` places states in: by real nodes, the largest and the smallest alternating
+    (largest, smallest, 2nd largest, 2nd smallest, ...), so next fit pairs a large design with a small one. In
+    state order two designs of 17 and 16 nodes cannot share a 32-row tile, and crawler's designs of 5-23 nodes
+    (mean ~13) needed ~16.4-16.9 rows per state; folded, every pair fits and they need 16 (docs/performance.md,
+    tiles). A permutation of the states [S]."""
+    s = counts.shape[0]
+    desc = jnp.argsort(-counts.astype(jnp.int32), stable=True)
+    j = jnp.arange(s)
+    return desc[jnp.where(j % 2 == 0, j // 2, s - 1 - j // 2)]
+
+
+def tile_offsets(counts: jax.Array, tile: int):
+    """(row offset of each state [S], rows used []) of states of ``counts`` real nodes in ``tile``-row tiles:
+    `_next_fit` over the states in `fold_order`, each state's offset returned in its own place."""
+    order = fold_order(counts)
+    offset, used = _next_fit(counts[order], tile)
+    return jnp.zeros_like(offset).at[order].set(offset, unique_indices=True), used
+
+
 def tile_layout(node_mask: jax.Array, tokens: int):
     """(pack, unpack, overflow, root, segments) for the fused kernels: the states ``node_mask`` [..., N]'s real
-    nodes in tiles of `tile_rows` (N) rows, each state's nodes whole and in slot order in one tile (`_next_fit`),
+    nodes in tiles of `tile_rows` (N) rows, each state's nodes whole and in slot order in one tile (`tile_offsets`),
     ``tokens`` rows per state in all (the tiles: states x ``tokens`` / tile, rounded up). ``pack`` maps
     [..., N, F] to [tiles, tile, F] (empty rows zero), ``unpack`` back (padded rows zero), ``root`` maps
     [tiles, tile, F] to the roots' (slot 0's) rows [..., F], ``overflow`` [] is True when the states need more
@@ -133,7 +153,7 @@ def tile_layout(node_mask: jax.Array, tokens: int):
     tile, states = tile_rows(n), math.prod(lead)
     capacity = -(-states * int(tokens) // tile) * tile
     mask = node_mask.reshape(states, n)
-    offset, used = _next_fit(jnp.sum(mask, axis=1, dtype=jnp.int32), tile)
+    offset, used = tile_offsets(jnp.sum(mask, axis=1, dtype=jnp.int32), tile)
     place = offset[:, None] + jnp.cumsum(mask, axis=1, dtype=jnp.int32) - 1
     slots = states * n
     # padded slots: distinct and out of range, beyond every real row even when the tiles overflow (< states x tile)
@@ -167,6 +187,6 @@ def tiled_tokens_per_state(*node_masks: jax.Array) -> jax.Array:
     for m in node_masks:
         states = math.prod(m.shape[:-1])
         tile = tile_rows(m.shape[-1])
-        tiles = -(-_next_fit(jnp.sum(m.reshape(states, -1), axis=1, dtype=jnp.int32), tile)[1] // tile)
+        tiles = -(-tile_offsets(jnp.sum(m.reshape(states, -1), axis=1, dtype=jnp.int32), tile)[1] // tile)
         need.append(jnp.where(tiles > 0, (tiles - 1) * tile // states + 1, 0))  # least k: ceil(S k / tile) >= tiles
     return jnp.max(jnp.stack(need)).astype(jnp.int32)

@@ -5,11 +5,13 @@ layout, on the designs of a task's rollouts (docs/performance.md, token packing 
 
 The rollouts run from the initial state with the preset's batch (``--envs`` envs instead of its own, so it runs on
 a CPU; the designs come from the same initial policy). For every rollout, ``--minibatches`` random minibatches of
-the preset's minibatch size are drawn from its valid transitions (as the trainer shuffles them), and for each:
-the list's bucket statistic (`compact.tokens_per_state`: the mean real nodes, rounded up), the rows per state of
-next fit in 32-row tiles (`compact.tile_layout` today) and of power-of-two blocks (the tiles' earlier packing:
-each state in the power of two of rows that holds it), the tiles' statistic (`compact.tiled_tokens_per_state`),
-and the bucket each layout's statistic picks (the list's of ``--list-buckets``, the tiles' of ``--tile-buckets``).
+the preset's minibatch size are drawn from its control-stage transitions (the follower's batch: complete designs;
+the design stages' growing bodies are smaller), as the trainer shuffles them, and for each: the list's bucket
+statistic (`compact.tokens_per_state`: the mean real nodes, rounded up), the rows per state in 32-row tiles of
+`compact.tile_offsets` (next fit in `compact.fold_order`, the layout's), of next fit in state order and of
+power-of-two blocks (the tiles' two earlier packings: each state in the power of two of rows that holds it), the
+tiles' statistic (`compact.tiled_tokens_per_state`), and the bucket each layout's statistic picks (the list's of
+``--list-buckets``, the tiles' of ``--tile-buckets``).
 Nothing is trained: the designs are the initial leader's. ``--add-nodes D`` asks what larger designs would need:
 every state gets D more real nodes (its first D padded slots; at most the template's).
 """
@@ -48,7 +50,8 @@ def minibatch_rows(node_mask: np.ndarray, list_buckets: tuple, tile_buckets: tup
         "mean_real_nodes": float(counts.mean()),
         "list_statistic": list_k,
         "list_bucket": list_sizes[int(cp.bucket_index(list_sizes, jnp.asarray(list_k)))],
-        "next_fit_rows": int(cp._next_fit(jnp.asarray(counts), tile)[1]) / len(counts),
+        "tile_rows": int(cp.tile_offsets(jnp.asarray(counts), tile)[1]) / len(counts),
+        "state_order_rows": int(cp._next_fit(jnp.asarray(counts), tile)[1]) / len(counts),
         "power_of_two_rows": power_of_two_rows(counts, tile),
         "tiles_statistic": tiles_k,
         "tiles_bucket": tile_sizes[int(cp.bucket_index(tile_sizes, jnp.asarray(tiles_k)))],
@@ -62,10 +65,11 @@ def add_nodes(node_mask: np.ndarray, extra: int) -> np.ndarray:
 
 
 def rollout_masks(task: str, preset: str, envs: int, updates: int):
-    """(node masks [valid transitions, N] of each of ``updates`` consecutive rollouts, minibatch size) of the
-    ``preset`` batch with ``envs`` envs, from the initial state of seed 0."""
+    """(node masks [control-stage transitions, N] of each of ``updates`` consecutive rollouts, minibatch size) of
+    the ``preset`` batch with ``envs`` envs, from the initial state of seed 0: the follower batch's states."""
     import jax
 
+    from envs_mjx.types import CONTROL
     from experiments import bench, presets
 
     overrides = {**presets.preset_overrides(preset), "num_envs": envs}
@@ -76,9 +80,10 @@ def rollout_masks(task: str, preset: str, envs: int, updates: int):
     for u in range(updates):
         carry, batch = collect(st, jax.random.PRNGKey(u))
         st = st.replace(carry=carry)
-        mask, valid = np.asarray(batch.obs.node_mask), np.asarray(batch.valid)
-        out.append(mask.reshape(-1, mask.shape[-1])[valid.reshape(-1) > 0])
-        print(f"rollout {u + 1}/{updates}: {len(out[-1])} valid transitions", flush=True)
+        mask = np.asarray(batch.obs.node_mask)
+        control = (np.asarray(batch.valid) > 0) & (np.asarray(batch.obs.stage) == CONTROL)
+        out.append(mask.reshape(-1, mask.shape[-1])[control.reshape(-1)])
+        print(f"rollout {u + 1}/{updates}: {len(out[-1])} control-stage transitions", flush=True)
     return out, tr.config.minibatch_size
 
 
@@ -121,7 +126,8 @@ def main(argv=None) -> int:
         res["updates"].append({"update": u + 1, "transitions": len(m), "mean_min_max": summary})
         print(
             f"update {u + 1}: real nodes {summary['mean_real_nodes'][0]:.2f}; rows per state (mean, min-max): "
-            f"next fit {_range(summary['next_fit_rows'])}, power-of-two blocks {_range(summary['power_of_two_rows'])}"
+            f"tiles {_range(summary['tile_rows'])}, next fit in state order {_range(summary['state_order_rows'])}, "
+            f"power-of-two blocks {_range(summary['power_of_two_rows'])}"
             f"; bucket: list {_range(summary['list_bucket'], 'g')}, tiles {_range(summary['tiles_bucket'], 'g')}",
             flush=True,
         )

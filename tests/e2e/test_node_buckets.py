@@ -195,7 +195,7 @@ def test_an_update_with_fused_blocks_equals_the_xla_update(tiny_config, method, 
     if method == "sppo":
         on = dataclasses.replace(tr.learner, config=tr.config.replace(**{option: True}, node_buckets=(8, 16)))
         _, branch = _leader_buckets(on, lb.pad_one(), 0, num_skel, (8, 16, 29))
-        assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), lb.mask))[1]) == 1  # the leader runs on tiles
+        assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), lb.mask))[1]) < 2  # on tiles, not padded (29)
 
     def split(tree):
         flat = [(jax.tree_util.keystr(p), v) for p, v in jax.tree_util.tree_flatten_with_path(tree)[0]]

@@ -204,6 +204,31 @@ def test_tile_layout_packs_each_state_whole_into_one_tile_in_order():
     assert np.all(packed[seg == 0] == 0)
 
 
+def test_tile_offsets_pair_large_designs_with_small_ones():
+    """`compact.tile_offsets`: next fit over the states in `fold_order` (largest, smallest, 2nd largest, ...),
+    each state whole in one tile, no two states' rows overlapping; where state order wastes a tile on designs
+    that cannot share one (17 then 16), the folded order pairs them with small ones."""
+    rng = np.random.default_rng(5)
+    offsets = jax.jit(cp.tile_offsets, static_argnums=1)
+    for counts in [rng.integers(0, 33, 301), rng.integers(5, 24, 2048), np.zeros(4, int), np.array([7])]:
+        order = np.asarray(cp.fold_order(jnp.asarray(counts)))
+        assert sorted(order) == list(range(len(counts)))
+        big, small = counts[order[0::2]], counts[order[1::2]]
+        assert np.all(np.diff(big) <= 0) and np.all(np.diff(small) >= 0) and big.min() >= small.max(initial=0)
+        offset, used = offsets(jnp.asarray(counts), 32)
+        offset = np.asarray(offset)
+        _, used_in_order = cp._next_fit(jnp.asarray(counts[order]), 32)
+        assert int(used) == int(used_in_order)
+        rows = np.zeros(int(used) + 32, int)
+        for o, c in zip(offset, counts):
+            assert c == 0 or o // 32 == (o + c - 1) // 32  # within one tile
+            rows[o : o + c] += 1
+        assert rows.max(initial=0) <= 1 and rows.sum() == counts.sum()
+    counts = jnp.asarray([17, 16, 15, 14])
+    assert int(cp._next_fit(counts, 32)[1]) == 78 and int(cp.tile_offsets(counts, 32)[1]) == 63
+    assert int(cp.tiled_tokens_per_state(jnp.arange(29) < counts[:, None])) == 9  # 2 tiles (state order: 3, k 17)
+
+
 def test_node_buckets_config_takes_integers_or_none():
     from sppo_jax.config import ConfigError, TrainConfig
 

@@ -14,10 +14,17 @@ def _states(counts, n=29):
 def test_thirteen_node_states_pair_up_in_tiles_and_take_the_sixteen_row_bucket():
     r = br.minibatch_rows(_states([13] * 64), (14, 20), (16, 22))
     assert r["mean_real_nodes"] == 13 and r["list_statistic"] == 13 and r["list_bucket"] == 14
-    assert r["next_fit_rows"] == (31 * 32 + 26) / 64  # two per tile, the last tile's end
+    assert r["tile_rows"] == r["state_order_rows"] == (31 * 32 + 26) / 64  # two per tile, the last tile's end
     assert r["power_of_two_rows"] == 16 and r["tiles_statistic"] == 16 and r["tiles_bucket"] == 16
     big = br.minibatch_rows(_states([17] * 64), (14, 20), (16, 22))  # one per tile: past every tiles bucket
     assert big["list_bucket"] == 20 and big["tiles_bucket"] == 29 and big["power_of_two_rows"] == 32
+
+
+def test_the_folded_order_pairs_designs_that_state_order_cannot():
+    r = br.minibatch_rows(_states([17, 16, 15, 14] * 16), (14, 20), (16, 22))
+    assert r["state_order_rows"] == (32 * 32 + 14) / 64  # 17 | 16 15 | 14 17 | 16 15 | ... | 14: 33 tiles
+    # folded: 17 14 | 17 14 | ... | 16 15 | 16 15: 32 tiles, the last one of 31 rows
+    assert r["tile_rows"] == (31 * 32 + 31) / 64 and r["tiles_statistic"] == 16 and r["tiles_bucket"] == 16
 
 
 def test_power_of_two_blocks_and_added_nodes():
@@ -47,4 +54,4 @@ def test_a_smoke_rollout_gives_each_update_its_statistics(tmp_path):
     mean, lo, hi = u["mean_min_max"]["mean_real_nodes"]
     assert u["transitions"] > 0 and 2 <= lo <= mean <= hi  # the root and its added node at least
     assert u["mean_min_max"]["tiles_statistic"][0] >= u["mean_min_max"]["list_statistic"][0]
-    assert u["mean_min_max"]["next_fit_rows"][0] >= mean
+    assert u["mean_min_max"]["state_order_rows"][0] >= u["mean_min_max"]["tile_rows"][0] >= mean
