@@ -123,9 +123,9 @@ def _next_fit(counts: jax.Array, tile: int):
 def fold_order(counts: jax.Array) -> jax.Array:
     """The order `tile_layout` places states in: by real nodes, the largest and the smallest alternating
     (largest, smallest, 2nd largest, 2nd smallest, ...), so next fit pairs a large design with a small one. In
-    state order two designs of 17 and 16 nodes cannot share a 32-row tile, and crawler's designs of 5-23 nodes
-    (mean ~13) needed ~16.4-16.9 rows per state; folded, every pair fits and they need 16 (docs/performance.md,
-    tiles). A permutation of the states [S]."""
+    state order a design of 17 nodes followed by one of 16 closes its tile with 15 rows empty, and crawler's
+    designs of 5-23 nodes (mean ~13) needed 16.3-16.8 rows per state; folded, every pair fits and they need 16
+    (docs/performance.md, tiles). A permutation of the states [S]."""
     s = counts.shape[0]
     desc = jnp.argsort(-counts.astype(jnp.int32), stable=True)
     j = jnp.arange(s)
