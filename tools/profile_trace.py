@@ -145,9 +145,10 @@ def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | No
         t[0] += float(e.get("dur", 0.0)) * 1e-6
         t[1] += 1
     by_kind, by_duration = defaultdict(lambda: [0.0, 0]), defaultdict(lambda: [0.0, 0])
+    by_scope_kind = defaultdict(lambda: defaultdict(lambda: [0.0, 0]))  # which kinds of kernel each scope spends on
     for e in kernels:
-        d = float(e.get("dur", 0.0))
-        for table, key in ((by_kind, kernel_kind(e.get("name", ""))), (by_duration, _duration_bin(d))):
+        d, kind, scope = float(e.get("dur", 0.0)), kernel_kind(e.get("name", "")), _scope_of(e, scopes)
+        for table, key in ((by_kind, kind), (by_duration, _duration_bin(d)), (by_scope_kind[scope], kind)):
             table[key][0] += d * 1e-6
             table[key][1] += 1
     busy = sum(v[0] for v in by_scope.values())
@@ -173,6 +174,10 @@ def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | No
         ],
         "by_scope_ops": {k: {"s": v[0], "ops": v[1]} for k, v in sorted(by_scope_ops.items(), key=lambda x: -x[1][0])},
         "by_scope": {k: {"s": v[0], "kernels": v[1]} for k, v in sorted(by_scope.items(), key=lambda x: -x[1][0])},
+        "by_scope_kind": {
+            scope: {k: {"s": v[0], "kernels": v[1]} for k, v in sorted(kinds.items(), key=lambda x: -x[1][0])}
+            for scope, kinds in sorted(by_scope_kind.items(), key=lambda x: -sum(v[0] for v in x[1].values()))
+        },
         "top_kernels": [
             {"name": k, "s": v[0], "count": v[1]} for k, v in sorted(by_name.items(), key=lambda x: -x[1][0])[:top]
         ],
@@ -275,6 +280,10 @@ def report(method: str, r: dict) -> str:
         f"{r.get('kernel_s', 0):.3f} s in {r.get('kernels', 0)} launches ({r.get('mean_kernel_us', 0):.1f} us each), "
         f"idle between them {r.get('idle_in_span_s', 0):.3f} s\n  by scope: {top('by_scope')}\n"
         f"  by kind: {top('by_kind')}\n  by duration: {top('by_duration')}"
+        + "".join(
+            f"\n  {scope} by kind: " + ", ".join(f"{k} {v['s']:.3f} s" for k, v in list(kinds.items())[:4])
+            for scope, kinds in list((r.get("by_scope_kind") or {}).items())[:4]
+        )
     )
 
 

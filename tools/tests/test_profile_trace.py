@@ -50,6 +50,12 @@ def test_trace_summary_counts_device_kernels_by_scope():
     top = s["top_kernels"][0]
     assert top["name"] == "gemm_a" and top["count"] == 2 and math.isclose(top["s"], 400e-6)
     assert s["by_scope_ops"]["follower_minibatch"]["ops"] == 1
+    for scope, kinds in s["by_scope_kind"].items():  # each scope's kinds add up to its time and kernels
+        assert math.isclose(sum(v["s"] for v in kinds.values()), sc[scope]["s"])
+        assert sum(v["kernels"] for v in kinds.values()) == sc[scope]["kernels"]
+    (other,) = s["by_scope_kind"]["other"].items()
+    assert other[0] == "copy" and other[1]["kernels"] == 1 and math.isclose(other[1]["s"], 25e-6)
+    assert list(s["by_scope_kind"])[0] == "follower_minibatch"  # largest time first
 
 
 def test_kernels_inside_cuda_graphs_get_their_scope_from_the_compiled_hlo():
