@@ -134,23 +134,18 @@ def summarize_trace(trace: dict, wall_s: float, top: int = 25, scopes: dict | No
         for e in events
         if e.get("ph") == "X" and e.get("pid") in dev and "xla ops" in tname.get((e["pid"], e.get("tid")), "").lower()
     ]
-    by_scope, by_name, by_scope_ops = (defaultdict(lambda: [0.0, 0]) for _ in range(3))
-    for e in kernels:
-        d = float(e.get("dur", 0.0)) * 1e-6
-        for table, key in ((by_scope, _scope_of(e, scopes)), (by_name, e.get("name", "?")[:80])):
-            table[key][0] += d
+    by_scope, by_name, by_kind, by_duration, by_scope_ops = (defaultdict(lambda: [0.0, 0]) for _ in range(5))
+    by_scope_kind = defaultdict(lambda: defaultdict(lambda: [0.0, 0]))  # which kinds of kernel each scope spends on
+    for e in kernels:  # one pass: each kernel's scope is looked up once
+        us, scope, kind = float(e.get("dur", 0.0)), _scope_of(e, scopes), kernel_kind(e.get("name", ""))
+        keys = (scope, e.get("name", "?")[:80], kind, _duration_bin(us), kind)
+        for table, key in zip((by_scope, by_name, by_kind, by_duration, by_scope_kind[scope]), keys):
+            table[key][0] += us * 1e-6
             table[key][1] += 1
     for e in ops:  # the HLO-op view of the same device time: its metadata carries the named scopes
         t = by_scope_ops[_scope_of(e)]
         t[0] += float(e.get("dur", 0.0)) * 1e-6
         t[1] += 1
-    by_kind, by_duration = defaultdict(lambda: [0.0, 0]), defaultdict(lambda: [0.0, 0])
-    by_scope_kind = defaultdict(lambda: defaultdict(lambda: [0.0, 0]))  # which kinds of kernel each scope spends on
-    for e in kernels:
-        d, kind, scope = float(e.get("dur", 0.0)), kernel_kind(e.get("name", "")), _scope_of(e, scopes)
-        for table, key in ((by_kind, kind), (by_duration, _duration_bin(d)), (by_scope_kind[scope], kind)):
-            table[key][0] += d * 1e-6
-            table[key][1] += 1
     busy = sum(v[0] for v in by_scope.values())
     spans = [(float(e.get("ts", 0.0)), float(e.get("ts", 0.0)) + float(e.get("dur", 0.0))) for e in kernels]
     span = (max(b for _, b in spans) - min(a for a, _ in spans)) * 1e-6 if spans else 0.0
