@@ -23,10 +23,12 @@ PAPER_TASKS = (
 )
 
 _FAST_PHYSICS = {"integrator": "Euler", "solver_iterations": 4, "ls_iterations": 4}
-# The GPU presets' node buckets (`TrainConfig.node_buckets`): minibatches averaging <= 14 or <= 20 real nodes per
-# state run their per-node layers on those alone; compiling the two extra copies pays off at the GPU's batch, not
-# at a CPU's (docs/performance.md).
-_GPU_BUCKETS = (14, 20)
+# The GPU presets' token packing (`TrainConfig.node_buckets`, `token_layout`): a minibatch's real nodes lie in
+# 32-row tiles of several designs, and minibatches whose tiles need <= 16 or <= 22 rows per state run their networks
+# on those alone (a crawler design of 13 nodes takes 16); compiling the two extra copies pays off at the GPU's
+# batch, not at a CPU's. On one H100 this took 1.97 s per crawler sppo update against 2.20 s for the list at
+# (14, 20) (docs/performance.md).
+_GPU_PACKING = {"node_buckets": (16, 22), "token_layout": "tiles"}
 
 PRESETS = {
     "smoke": (
@@ -68,7 +70,7 @@ PRESETS = {
         "the paper's batch: the reference sampler, 64 envs collecting >= 50,000 transitions of whole on-policy "
         "episodes per update, 1000 updates, RK4 physics",
         dict(
-            node_buckets=_GPU_BUCKETS,
+            **_GPU_PACKING,
             episode_mode="reference",
             num_envs=64,
             min_batch_size=50_000,
@@ -80,7 +82,7 @@ PRESETS = {
         "one GPU: the paper's batch (reference sampler, 64 envs per seed), updates in chunks of 10; fill the GPU "
         "with vmapped seeds (--seeds 0-6)",
         dict(
-            node_buckets=_GPU_BUCKETS,
+            **_GPU_PACKING,
             episode_mode="reference",
             num_envs=64,
             min_batch_size=50_000,
@@ -93,7 +95,7 @@ PRESETS = {
     "fast": (
         "the gpu preset with fast physics (Euler, 4 solver iterations)",
         dict(
-            node_buckets=_GPU_BUCKETS,
+            **_GPU_PACKING,
             episode_mode="reference",
             num_envs=64,
             min_batch_size=50_000,
@@ -108,7 +110,7 @@ PRESETS = {
         "lagged records, 2048 envs x 25 steps (~51k transitions per update), fast physics: a stale, length-mixed "
         "leader batch (docs/batch-layouts.md), kept for comparison",
         dict(
-            node_buckets=_GPU_BUCKETS,
+            **_GPU_PACKING,
             episode_mode="lagged",
             num_envs=2048,
             unroll_length=25,
@@ -122,7 +124,7 @@ PRESETS = {
     "fast-lagged-is": (
         "fast-lagged with the leader's data reweighted to the current leader (truncated importance weights)",
         dict(
-            node_buckets=_GPU_BUCKETS,
+            **_GPU_PACKING,
             episode_mode="lagged-is",
             num_envs=2048,
             unroll_length=25,

@@ -75,7 +75,7 @@ def _batches(tr, st, rng, obs, control_nodes=(2, 7)):
     return fb, lb
 
 
-@pytest.mark.parametrize("method, layout", [("sppo", "list"), ("bodygen", "list"), ("sppo", "tiles")])
+@pytest.mark.parametrize("method, layout", [("sppo", "list"), ("sppo", "tiles"), ("bodygen", "tiles")])
 def test_an_update_with_node_and_episode_buckets_equals_the_padded_full_update(tiny_config, method, layout):
     """Parameters, optimiser states and metrics after one update with node buckets (8, 16) (+ the full 29) and
     leader episode buckets (2,) (+ the full 4) equal those of the padded full-minibatch update (both off), to float
