@@ -263,27 +263,33 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         ep_perm = jnp.concatenate([ep_perm, jnp.full((n_l * per - e_cap,), e_cap, ep_perm.dtype)])
         lbp = lb.pad_one()  # pad index e_cap -> an invalid episode slot (mask False)
         leader_steps, leader_branch = _leader_buckets(learner, lbp, k, num_skel, sizes)
+        # every minibatch's bucket at once: one batched statistic per epoch instead of one per minibatch
+        leader_branches = jax.vmap(leader_branch)(ep_perm.reshape(n_l, per))
 
-        def leader_step(c, j):
+        def leader_step(c, xs):
+            j, branch = xs
             idx = jax.lax.dynamic_slice_in_dim(ep_perm, j * per, per)
             steps = _on_flat(leader_steps(idx), unravel)
-            p, o, met = _run_if(learner, jnp.any(lbp.mask[idx]), steps, *c, leader_branch(idx))
+            p, o, met = _run_if(learner, jnp.any(lbp.mask[idx]), steps, *c, branch)
             return (p, o), met
 
         x0 = {"cg_x0": jax.tree.map(jnp.zeros_like, unravel(flat)[1])} if cfg.cg_warm_start else {}  # CG's start
-        (flat, opt), lmet = jax.lax.scan(leader_step, (flat, {**opt, **x0}), jnp.arange(n_l))
+        (flat, opt), lmet = jax.lax.scan(leader_step, (flat, {**opt, **x0}), (jnp.arange(n_l), leader_branches))
         opt = {k2: v for k2, v in opt.items() if k2 != "cg_x0"}
         perm = _valid_first_perm(k_f, fb.mask)
         follower_steps, follower_branch = _follower_buckets(_reverse_only(learner), sizes, fb)
+        # every minibatch's bucket at once: one batched statistic per epoch instead of one per minibatch
+        branches = jax.vmap(follower_branch)(perm[: n_f * mb].reshape(n_f, mb))
 
-        def follower_step(c, j):
+        def follower_step(c, xs):
+            j, branch = xs
             idx = jax.lax.dynamic_slice_in_dim(perm, j * mb, mb)
             # beyond the whole minibatches: skipped
             steps = _on_flat(follower_steps(idx), unravel)
-            p, o, met = _run_if(learner, j < n_valid_f, steps, *c, follower_branch(idx))
+            p, o, met = _run_if(learner, j < n_valid_f, steps, *c, branch)
             return (p, o), met
 
-        (flat, opt), fmet = jax.lax.scan(follower_step, (flat, opt), jnp.arange(n_f))
+        (flat, opt), fmet = jax.lax.scan(follower_step, (flat, opt), (jnp.arange(n_f), branches))
         # the leader metrics of the last non-empty minibatch (docs/algorithm.md, the leader's Stackelberg gradient);
         # follower: mean over active
         last = jnp.maximum(jnp.sum(jnp.any(lbp.mask[ep_perm.reshape(n_l, per)], axis=1)) - 1, 0)
@@ -402,8 +408,8 @@ def _tokens_per_state(config):
 
 def _follower_buckets(learner: Learner, sizes: tuple, fb: FollowerBatch):
     """(steps(idx), branch(idx)) of the follower minibatch of transitions ``idx`` for `_run_if`, as
-    `_leader_buckets`: one step per token bucket, and the smallest bucket holding the minibatch's real nodes.
-    One bucket (off): today's step."""
+    `_leader_buckets`: one step per token bucket, and the smallest bucket holding the minibatch's real nodes (a
+    tuple of one index). One bucket (off): today's step, and no branch (None)."""
 
     def steps(idx):
         step = lambda lr, p, o: _follower_minibatch(lr, p, o, fb, idx)  # noqa: E731
@@ -670,11 +676,14 @@ def _bodygen_epoch(
         _, di, ci, _, _ = design_first_minibatch(dperm, cperm, design.mask, fb.mask, j, mb)
         return (cp.bucket_index(sizes, tokens(design.obs.node_mask[di], fb.obs.node_mask[ci])),)
 
-    def step(c, j):
-        p, o, met = _run_if(learner, j < n_valid, _on_flat(steps(j), unravel), *c, branch(j))
+    branches = jax.vmap(branch)(jnp.arange(n_mb))  # every minibatch's bucket in one batched statistic
+
+    def step(c, xs):
+        j, b = xs
+        p, o, met = _run_if(learner, j < n_valid, _on_flat(steps(j), unravel), *c, b)
         return (p, o), met
 
-    carry, met = jax.lax.scan(step, carry, jnp.arange(n_mb))
+    carry, met = jax.lax.scan(step, carry, (jnp.arange(n_mb), branches))
     act = (jnp.arange(n_mb) < n_valid).astype(jnp.float32)
     return carry, {k: jnp.sum(v * act) / jnp.maximum(jnp.sum(act), 1.0) for k, v in met.items()}
 

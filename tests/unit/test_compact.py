@@ -100,6 +100,9 @@ def test_buckets_are_the_smallest_size_holding_the_mean_real_nodes():
     assert cp.bucket_sizes(None, 29) == (29,)
     sizes = cp.bucket_sizes((8, 12), 29)
     assert [int(cp.bucket_index(sizes, jnp.asarray(c))) for c in (1, 8, 9, 12, 13, 29)] == [0, 0, 1, 1, 2, 2]
+    many = jnp.asarray([[0, 1, 8, 9], [12, 13, 29, 40]])  # one index per element, as a binary search gives
+    want = np.minimum(np.searchsorted(np.asarray(sizes), np.asarray(many), side="left"), len(sizes) - 1)
+    np.testing.assert_array_equal(np.asarray(cp.bucket_index(sizes, many)), want)
     # tiles of states of 17+ nodes need 32 rows each, more than the 29 slots: the padded layout, never an index past
     # it (which in a grid of episode x token buckets would name the next episode bucket's smallest token bucket)
     big = jnp.asarray(np.arange(29)[None, :] < 17).repeat(64, axis=0)
