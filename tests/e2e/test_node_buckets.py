@@ -77,10 +77,11 @@ def _batches(tr, st, rng, obs, control_nodes=(2, 7)):
 
 @pytest.mark.parametrize("method, layout", [("sppo", "list"), ("sppo", "tiles"), ("bodygen", "tiles")])
 def test_an_update_with_node_and_episode_buckets_equals_the_padded_full_update(tiny_config, method, layout):
-    """Parameters, optimiser states and metrics after one update with node buckets (8, 16) (+ the full 29) and
-    leader episode buckets (2,) (+ the full 4) equal those of the padded full-minibatch update (both off), to float
-    rounding, for leader batches of 3 and 1 valid episodes, whose sppo leader minibatch runs at episode bucket 4
-    and 2 (BodyGen has no leader minibatch); and the update moved every network. With the "tiles" token layout
+    """Parameters, optimiser states and metrics after one update with node buckets (8, 16) (+ the full 29) equal
+    those of the padded full-minibatch update (buckets off), to float rounding, for leader batches of 3 and 1 valid
+    episodes; and the update moved every network. On the list the sppo update also has leader episode buckets (2,)
+    (+ the full 4), so its leader minibatch runs at episode bucket 4 and 2 (they do not depend on the layout, and
+    each doubles the leader step's compiled copies; BodyGen has no leader minibatch). With the "tiles" token layout
     the real nodes lie in tiles of several states (`compact.tile_layout`), whose rows per state pick the bucket.
     The metrics also say which bucket the minibatches ran at (only with buckets on)."""
     from sppo_jax import compact as cp
@@ -91,7 +92,8 @@ def test_an_update_with_node_and_episode_buckets_equals_the_padded_full_update(t
     upd = bodygen_update if method == "bodygen" else sppo_update
     params, key, num_skel = (st.leader, st.follower, st.critic), jax.random.PRNGKey(4), tr.env.config.num_skeleton_steps
     assert tr.config.leader_episodes_per_minibatch == lb.mask.shape[0] == 4
-    buckets = dict(node_buckets=(8, 16), leader_episode_buckets=(2,), token_layout=layout)
+    episode_buckets = (2,) if (method, layout) == ("sppo", "list") else None
+    buckets = dict(node_buckets=(8, 16), leader_episode_buckets=episode_buckets, token_layout=layout)
     on = dataclasses.replace(tr.learner, config=tr.config.replace(**buckets))
     off = dataclasses.replace(tr.learner, config=tr.config.replace(node_buckets=None, leader_episode_buckets=None))
     tokens = _tokens_per_state(on.config)
@@ -100,7 +102,7 @@ def test_an_update_with_node_and_episode_buckets_equals_the_padded_full_update(t
     batches = [(lb, 1), (lb.replace(mask=jnp.asarray([False, False, True, False])), 0)]  # (batch, episode bucket)
     for b, bucket in batches:
         _, branch = _leader_buckets(on, b.pad_one(), 0, num_skel, (8, 16, 29))
-        assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), b.mask))[0]) == bucket
+        assert int(branch(_valid_first_perm(jax.random.PRNGKey(0), b.mask))[0]) == (bucket if episode_buckets else 0)
     outs = {}
     for name, learner in (("on", on), ("off", off)):
         update = jax.jit(functools.partial(upd, learner, num_skel=num_skel))
