@@ -47,7 +47,7 @@ def bucket_index(sizes: tuple[int, ...], tokens: jax.Array) -> jax.Array:
     """Index into ``sizes`` (ascending, `bucket_sizes`) of the smallest size >= ``tokens`` (`tokens_per_state`),
     else the last (the padded layout, which holds any states; tiles may need more rows per state than the template
     has slots): int32 [], or one per element of ``tokens``. It counts the sizes below ``tokens``: one fused
-    comparison, where a binary search (`jnp.searchsorted`) is a loop of small kernels on a GPU."""
+    comparison, where a binary search (`jnp.searchsorted`) is a while loop of small kernels in the HLO."""
     below = jnp.sum(jnp.asarray(sizes, jnp.int32) < tokens.astype(jnp.int32)[..., None], axis=-1, dtype=jnp.int32)
     return jnp.minimum(below, len(sizes) - 1)
 

@@ -263,36 +263,36 @@ def sppo_update(learner: Learner, params, opt, fb: FollowerBatch, lb: LeaderBatc
         ep_perm = jnp.concatenate([ep_perm, jnp.full((n_l * per - e_cap,), e_cap, ep_perm.dtype)])
         lbp = lb.pad_one()  # pad index e_cap -> an invalid episode slot (mask False)
         leader_steps, leader_branch = _leader_buckets(learner, lbp, k, num_skel, sizes)
+        ep_blocks = ep_perm.reshape(n_l, per)  # each leader minibatch's episodes
         # every minibatch's bucket at once: one batched statistic per epoch instead of one per minibatch
-        leader_branches = jax.vmap(leader_branch)(ep_perm.reshape(n_l, per))
+        leader_branches = jax.vmap(leader_branch)(ep_blocks)
 
         def leader_step(c, xs):
-            j, branch = xs
-            idx = jax.lax.dynamic_slice_in_dim(ep_perm, j * per, per)
+            idx, branch = xs
             steps = _on_flat(leader_steps(idx), unravel)
             p, o, met = _run_if(learner, jnp.any(lbp.mask[idx]), steps, *c, branch)
             return (p, o), met
 
         x0 = {"cg_x0": jax.tree.map(jnp.zeros_like, unravel(flat)[1])} if cfg.cg_warm_start else {}  # CG's start
-        (flat, opt), lmet = jax.lax.scan(leader_step, (flat, {**opt, **x0}), (jnp.arange(n_l), leader_branches))
+        (flat, opt), lmet = jax.lax.scan(leader_step, (flat, {**opt, **x0}), (ep_blocks, leader_branches))
         opt = {k2: v for k2, v in opt.items() if k2 != "cg_x0"}
         perm = _valid_first_perm(k_f, fb.mask)
         follower_steps, follower_branch = _follower_buckets(_reverse_only(learner), sizes, fb)
+        blocks = perm[: n_f * mb].reshape(n_f, mb)  # each follower minibatch's transitions
         # every minibatch's bucket at once: one batched statistic per epoch instead of one per minibatch
-        branches = jax.vmap(follower_branch)(perm[: n_f * mb].reshape(n_f, mb))
+        branches = jax.vmap(follower_branch)(blocks)
 
         def follower_step(c, xs):
-            j, branch = xs
-            idx = jax.lax.dynamic_slice_in_dim(perm, j * mb, mb)
+            j, idx, branch = xs
             # beyond the whole minibatches: skipped
             steps = _on_flat(follower_steps(idx), unravel)
             p, o, met = _run_if(learner, j < n_valid_f, steps, *c, branch)
             return (p, o), met
 
-        (flat, opt), fmet = jax.lax.scan(follower_step, (flat, opt), (jnp.arange(n_f), branches))
+        (flat, opt), fmet = jax.lax.scan(follower_step, (flat, opt), (jnp.arange(n_f), blocks, branches))
         # the leader metrics of the last non-empty minibatch (docs/algorithm.md, the leader's Stackelberg gradient);
         # follower: mean over active
-        last = jnp.maximum(jnp.sum(jnp.any(lbp.mask[ep_perm.reshape(n_l, per)], axis=1)) - 1, 0)
+        last = jnp.maximum(jnp.sum(jnp.any(lbp.mask[ep_blocks], axis=1)) - 1, 0)
         met = {k2: v[last] for k2, v in lmet.items()}
         act = (jnp.arange(n_f) < n_valid_f).astype(jnp.float32)
         met.update({k2: jnp.sum(v * act) / jnp.maximum(jnp.sum(act), 1.0) for k2, v in fmet.items()})
